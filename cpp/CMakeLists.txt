@@ -1,0 +1,13 @@
+add_library(vibrodrill_core STATIC
+  src/params.cpp
+  src/model.cpp
+  src/integrator.cpp
+  src/analysis.cpp)
+target_include_directories(vibrodrill_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(vibrodrill_core
+  PUBLIC Eigen3::Eigen
+  PRIVATE SUNDIALS::cvode SUNDIALS::nvecserial SUNDIALS::sunmatrixdense SUNDIALS::sunlinsoldense)
+target_compile_options(vibrodrill_core PRIVATE
+  $<$<CXX_COMPILER_ID:GNU,Clang>:-Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion>
+  $<$<BOOL:${VIBRODRILL_WERROR}>:-Werror>)
+add_library(vibrodrill::core ALIAS vibrodrill_core)

@@ -1,0 +1,92 @@
+#pragma once
+/// The model's continuous dynamics per discrete mode, its guards and its forces (paper eqs 1-6).
+///
+/// State relative to the drive: y = (x1, x2, x1', x2'); the absolute bit velocity is u = x1' + v.
+/// Equations (eq 2 with eqs 3, 4, 6):
+///   m1 x1'' = A - F,       A = -k1 x1 - k2 (x1 - x2)  [+ mu I in the literal reading of eq 4]
+///   m2 x2'' = -c2 x2' - k2 (x2 - x1) - I
+/// F is the friction force (positive when it opposes forward sliding): in slip mu N shape(|u|) sgn(u),
+/// in stick F = A (the bit does not accelerate) while |A| <= mu N; N = m1 g (+ I in the normal-force reading).
+#include <array>
+#include <cstdint>
+#include <string>
+
+#include "vibrodrill/params.hpp"
+
+namespace vibrodrill {
+
+/// Dry-friction state of the bit.
+enum class BitMode : std::int8_t { Stick = 0, SlipForward = 1, SlipBackward = 2 };
+/// Striker-bit contact state (eq 6).
+enum class ContactMode : std::int8_t { Free = 0, Touching = 1 };
+
+/// Discrete state of the hybrid system.
+struct Mode {
+  BitMode bit = BitMode::SlipForward;
+  ContactMode contact = ContactMode::Free;
+  bool operator==(const Mode& o) const { return bit == o.bit && contact == o.contact; }
+  bool operator!=(const Mode& o) const { return !(*this == o); }
+};
+
+/// "stick", "slip_forward", "slip_backward".
+const char* bit_mode_name(BitMode m);
+/// "stick/free", "slip_forward/touching", ...
+std::string mode_name(const Mode& m);
+
+using State = std::array<double, 4>;
+
+/// Number of primary guards per subsystem slot group.
+constexpr int kBitGuards = 2;
+constexpr int kContactGuards = 2;
+
+/// Forces at one state in one mode, all in N.
+struct Forces {
+  double contact_formula;  ///< k0 (x2 - gap) + c0 x2' (eq 6 before the one-sided cut)
+  double contact;          ///< I: the formula when touching, else 0
+  double applied;          ///< A: spring forces on the bit (+ mu I, literal reading)
+  double threshold;        ///< static friction threshold mu N
+  double friction;         ///< F, positive opposing forward sliding
+};
+
+/// The model with its constants folded once; cheap to copy, no state of its own.
+class Model {
+ public:
+  explicit Model(const Params& p);
+
+  const Params& params() const { return p_; }
+
+  /// Friction shape of eq 1, 1 - s/v_cr + s^3/(3 v_cr^3), for s = |u| >= 0 (and continued analytically for s < 0).
+  double shape(double s) const { return 1.0 - s * inv_vcr_ + s * s * s * inv_3vcr3_; }
+  /// d shape / ds.
+  double shape_slope(double s) const { return -inv_vcr_ + s * s * 3.0 * inv_3vcr3_; }
+
+  /// All forces at state y in mode m.
+  Forces forces(const double* y, const Mode& m) const;
+  /// dy/dt in mode m (4 components).
+  void rhs(const double* y, const Mode& m, double* dydt) const;
+  /// d(rhs)/dy, row-major 4x4.
+  void jacobian(const double* y, const Mode& m, double* J) const;
+
+  /// Primary guards of mode m: each positive inside the mode, the mode is left when one falls through 0.
+  /// out[0..1]: bit guards; out[2..3]: contact guards (only if impact is on). Inactive slots are 1.
+  /// dout: their time derivatives along the flow f = rhs(y).
+  void guards(const double* y, const double* f, const Mode& m, double* out, double* dout) const;
+
+  /// Energy stored in the springs, the contact and the masses (drive frame) [J].
+  double stored_energy(const double* y, const Mode& m) const;
+  /// Power flows [W]: drive input v F, friction dissipation F u, damper c2 x2'^2,
+  /// contact dissipation c0 x2'^2 (touching), external power of the literal +Phi term.
+  void power(const double* y, const Mode& m, double* out5) const;
+
+  /// The mode consistent with a state at rest or sliding (used for the initial state).
+  Mode initial_mode(const double* y) const;
+
+  int num_primary_guards() const { return p_.impact ? kBitGuards + kContactGuards : kBitGuards; }
+
+ private:
+  Params p_;
+  double inv_m1_, inv_m2_, k12_, inv_vcr_, inv_3vcr3_, normal0_;
+  bool literal_;
+};
+
+}  // namespace vibrodrill

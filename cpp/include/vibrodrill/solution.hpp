@@ -1,0 +1,59 @@
+#pragma once
+/// What one run returns: samples, the event log, counters and what approximations were used.
+#include <array>
+#include <cstdint>
+#include <vector>
+
+#include "vibrodrill/model.hpp"
+#include "vibrodrill/params.hpp"
+
+namespace vibrodrill {
+
+/// Kinds of discrete events, named as in the event log.
+enum class EventKind : std::int8_t { Stick = 0, Slip = 1, Reversal = 2, ContactOn = 3, ContactOff = 4 };
+/// "stick", "slip", "reversal", "contact_on", "contact_off".
+const char* event_kind_name(EventKind k);
+
+/// Columnar event log; state is row-major (n x 4), the state right after the reset.
+struct EventLog {
+  std::vector<double> t;
+  std::vector<std::int8_t> kind;
+  std::vector<double> state;
+  std::vector<std::int8_t> bit_mode;   ///< bit mode after the event
+  std::vector<std::int8_t> contact;    ///< contact mode after the event
+  std::vector<std::int8_t> recovered;  ///< 1 if found through the guard's extremum (inside one step)
+  std::size_t size() const { return t.size(); }
+};
+
+/// Counters accumulated over all CVODE (re)initialisations, and time spent per mode.
+struct Stats {
+  long steps = 0, rhs_evals = 0, jac_evals = 0, root_evals = 0, nonlinear_iterations = 0,
+       nonlinear_convergence_failures = 0, error_test_failures = 0, linear_setups = 0;
+  long reinits = 0, events = 0, recovered_events = 0, extremum_roots = 0;
+  double time_stick = 0, time_slip_forward = 0, time_slip_backward = 0, time_touching = 0;  ///< [s]
+};
+
+/// Number of energy columns: drive work, friction, damper and contact dissipation, external (literal Phi) work,
+/// stored energy, and the balance residual, all [J].
+constexpr int kEnergyColumns = 7;
+
+struct Solution {
+  std::vector<double> t;             ///< sample times [s]
+  std::vector<double> y;             ///< row-major (n x 4): x1, x2 [m], x1', x2' [m/s]
+  std::vector<double> x_abs;         ///< absolute bit displacement x1 + v t [m]
+  std::vector<double> friction;      ///< friction force F [N], positive opposing forward sliding (eq 3)
+  std::vector<double> contact_force; ///< contact force I [N] (eq 6), never negative
+  std::vector<std::int8_t> bit_mode; ///< BitMode at each sample
+  std::vector<std::int8_t> contact;  ///< ContactMode at each sample
+  std::vector<double> energy;        ///< row-major (n x kEnergyColumns) when Options::energy, else empty
+  EventLog events;
+  Stats stats;
+  State y_end{};                     ///< state at t_end
+  Mode mode_end;
+  double t_end = 0;
+  std::array<double, kEnergyColumns> energy_end{};  ///< energy columns at t_end (when Options::energy)
+  Params params;                     ///< the parameters used
+  Options options;                   ///< the approximations used
+};
+
+}  // namespace vibrodrill

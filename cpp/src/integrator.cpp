@@ -1,0 +1,539 @@
+// The hybrid step loop. CVODE runs in one-step mode so that every sample is taken from the interpolant of the
+// step that contains it, after the events of that step are settled (a sample is never taken from the flow of a
+// mode that an event inside the step has already left).
+#include "vibrodrill/integrator.hpp"
+
+#include <cvode/cvode.h>
+#include <cvode/cvode_ls.h>
+#include <nvector/nvector_serial.h>
+#include <sundials/sundials_math.h>
+#include <sunlinsol/sunlinsol_dense.h>
+#include <sunmatrix/sunmatrix_dense.h>
+#include <sunnonlinsol/sunnonlinsol_fixedpoint.h>
+#include <sunnonlinsol/sunnonlinsol_newton.h>
+
+#include <algorithm>
+#include <cmath>
+#include <exception>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+
+#include "sundials_handles.hpp"
+
+namespace vibrodrill {
+
+const char* event_kind_name(EventKind k) {
+  switch (k) {
+    case EventKind::Stick: return "stick";
+    case EventKind::Slip: return "slip";
+    case EventKind::Reversal: return "reversal";
+    case EventKind::ContactOn: return "contact_on";
+    case EventKind::ContactOff: return "contact_off";
+  }
+  return "unknown";
+}
+
+namespace {
+
+constexpr int kMaxGuards = 2 * (kBitGuards + kContactGuards);
+constexpr int kEnergyStates = 5;  // integrated power flows (Model::power)
+
+// Everything the C callbacks see. Callbacks never throw: they stash the exception and return -1.
+struct Driver {
+  Model model;
+  Options opt;
+  Mode mode;
+  int nprim = 0;   // primary guards
+  int nroot = 0;   // primary + extremum companions
+  int nstate = 4;  // 4, or 4 + kEnergyStates with energy accounting
+  std::exception_ptr pending;
+  std::string sundials_message;
+
+  Driver(const Params& p, const Options& o) : model(p), opt(o) {
+    nprim = model.num_primary_guards();
+    nroot = opt.detect_grazing ? 2 * nprim : nprim;
+    nstate = opt.energy ? 4 + kEnergyStates : 4;
+  }
+
+  // Primary guards and their time derivatives at y (4 states), in the current mode.
+  void eval_guards(const double* y, double* g, double* dg) const {
+    double f[4];
+    model.rhs(y, mode, f);
+    model.guards(y, f, mode, g, dg);
+  }
+};
+
+int rhs_cb(sunrealtype, N_Vector yv, N_Vector ydotv, void* data) {
+  auto* d = static_cast<Driver*>(data);
+  try {
+    const double* y = N_VGetArrayPointer(yv);
+    double* dy = N_VGetArrayPointer(ydotv);
+    for (int i = 0; i < 4; ++i)
+      if (!std::isfinite(y[i])) return 1;  // recoverable: CVODE retries with a smaller step
+    d->model.rhs(y, d->mode, dy);
+    if (d->nstate > 4) d->model.power(y, d->mode, dy + 4);
+    return 0;
+  } catch (...) {
+    d->pending = std::current_exception();
+    return -1;
+  }
+}
+
+int jac_cb(sunrealtype, N_Vector yv, N_Vector, SUNMatrix J, void* data, N_Vector, N_Vector, N_Vector) {
+  auto* d = static_cast<Driver*>(data);
+  try {
+    double a[16];
+    d->model.jacobian(N_VGetArrayPointer(yv), d->mode, a);
+    SUNMatZero(J);
+    for (int i = 0; i < 4; ++i)
+      for (int j = 0; j < 4; ++j) SM_ELEMENT_D(J, i, j) = a[i * 4 + j];
+    // Energy rows are left zero: those states never feed back into the dynamics, so Newton still converges.
+    return 0;
+  } catch (...) {
+    d->pending = std::current_exception();
+    return -1;
+  }
+}
+
+// Root functions, all "exit when falling through zero": primaries, then (if enabled) the negated derivative of
+// each primary, whose falling zero is a minimum of the primary.
+int root_cb(sunrealtype, N_Vector yv, sunrealtype* gout, void* data) {
+  auto* d = static_cast<Driver*>(data);
+  try {
+    double g[kBitGuards + kContactGuards], dg[kBitGuards + kContactGuards];
+    d->eval_guards(N_VGetArrayPointer(yv), g, dg);
+    for (int i = 0; i < d->nprim; ++i) gout[i] = g[i];
+    if (d->nroot > d->nprim)
+      for (int i = 0; i < d->nprim; ++i) gout[d->nprim + i] = dg[i] == 0.0 && g[i] == 1.0 ? 1.0 : -dg[i];
+    return 0;
+  } catch (...) {
+    d->pending = std::current_exception();
+    return -1;
+  }
+}
+
+void err_cb(int, const char*, const char* function, char* msg, void* data) {
+  auto* d = static_cast<Driver*>(data);
+  try {
+    d->sundials_message = std::string(function) + ": " + msg;
+  } catch (...) {
+  }
+}
+
+class Run {
+ public:
+  Run(const Params& p, const Options& o, double t_end, const State& y0, const std::vector<double>& t_eval)
+      : d_(p, o), t_end_(t_end), t_eval_(t_eval) {
+    if (!(std::isfinite(t_end) && t_end > 0.0)) {
+      std::ostringstream os;
+      os.precision(17);
+      os << "t_end = " << t_end << " is out of range: must be finite and > 0";
+      throw std::invalid_argument(os.str());
+    }
+    for (int i = 0; i < 4; ++i)
+      if (!std::isfinite(y0[i])) {
+        std::ostringstream os;
+        os << "y0[" << i << "] = " << y0[i] << " is out of range: must be finite";
+        throw std::invalid_argument(os.str());
+      }
+    for (std::size_t k = 0; k < t_eval.size(); ++k) {
+      const double tk = t_eval[k];
+      if (!(tk >= 0.0 && tk <= t_end) || (k > 0 && !(tk > t_eval[k - 1]))) {
+        std::ostringstream os;
+        os.precision(17);
+        os << "t_eval[" << k << "] = " << tk << " is out of range: must be strictly increasing inside [0, t_end = "
+           << t_end << "]";
+        throw std::invalid_argument(os.str());
+      }
+    }
+    sol_.params = p;
+    sol_.options = o;
+    sol_.t_end = t_end;
+    setup(y0);
+  }
+
+  Solution run();
+
+ private:
+  void setup(const State& y0);
+  void check(int flag, const char* call) const;
+  void accumulate_counters();
+  void reinit(double t);
+  void interpolate(double t, N_Vector out);
+  void emit_samples_until(double t_limit, bool inclusive, const double* y_at_limit);
+  void push_sample(double t, const double* y);
+  double locate_crossing(int guard, double t_lo, double t_hi);
+  bool apply_events(double t, double* y, const bool* fired, bool recovered);
+  void record_event(EventKind kind, double t, const double* y, bool recovered);
+  void add_mode_time(double dt);
+  [[noreturn]] void fail_budget(const std::string& what, double t) const {
+    throw BudgetError(what, t, mode_name(d_.mode));
+  }
+
+  Driver d_;
+  double t_end_;
+  std::vector<double> t_eval_;
+  std::size_t next_sample_ = 0;
+  Solution sol_;
+  double t_ = 0.0;  // time of the last settled point
+  double last_event_t_ = -1.0;
+  long close_events_ = 0;
+  double stored0_ = 0.0;
+  detail::ContextPtr ctx_;
+  detail::VectorPtr y_, work_, atol_;
+  detail::MatrixPtr A_;
+  detail::LinearSolverPtr ls_;
+  detail::NonlinearSolverPtr nls_;
+  detail::CVodePtr mem_;
+};
+
+void Run::check(int flag, const char* call) const {
+  if (d_.pending) std::rethrow_exception(d_.pending);
+  if (flag >= 0) return;
+  const char* name = CVodeGetReturnFlagName(flag);
+  std::string flag_name = name ? name : "unknown";
+  free(const_cast<char*>(name));  // CVodeGetReturnFlagName allocates its answer
+  std::ostringstream os;
+  os.precision(10);
+  sunrealtype tcur = t_;
+  if (mem_) CVodeGetCurrentTime(mem_.get(), &tcur);
+  os << call << " failed with " << flag_name << " at t = " << tcur << " s in mode " << mode_name(d_.mode);
+  if (!d_.sundials_message.empty()) os << ": " << d_.sundials_message;
+  throw SolverError(os.str(), tcur, mode_name(d_.mode), call, flag_name);
+}
+
+void Run::setup(const State& y0) {
+  SUNContext ctx = nullptr;
+  if (SUNContext_Create(nullptr, &ctx) != 0) throw SolverError("SUNContext_Create failed", 0, "", "SUNContext_Create", "");
+  ctx_.reset(ctx);
+  y_.reset(N_VNew_Serial(d_.nstate, ctx));
+  work_.reset(N_VNew_Serial(d_.nstate, ctx));
+  atol_.reset(N_VNew_Serial(d_.nstate, ctx));
+  if (!y_ || !work_ || !atol_) throw SolverError("N_VNew_Serial failed", 0, "", "N_VNew_Serial", "");
+  double* y = N_VGetArrayPointer(y_.get());
+  double* at = N_VGetArrayPointer(atol_.get());
+  for (int i = 0; i < d_.nstate; ++i) y[i] = i < 4 ? y0[i] : 0.0;
+  // Energy states are in J: scale the state tolerance by the static friction force (J per m of state).
+  for (int i = 0; i < d_.nstate; ++i) at[i] = i < 4 ? d_.opt.atol : d_.opt.atol * d_.model.params().static_friction();
+  d_.mode = d_.model.initial_mode(y);
+  if (d_.mode.bit == BitMode::Stick) y[2] = -d_.model.params().v;  // exactly at rest
+
+  const int lmm = d_.opt.method == Method::Bdf ? CV_BDF : CV_ADAMS;
+  mem_.reset(CVodeCreate(lmm, ctx));
+  if (!mem_) throw SolverError("CVodeCreate failed", 0, mode_name(d_.mode), "CVodeCreate", "");
+  void* mem = mem_.get();
+  check(CVodeSetErrHandlerFn(mem, err_cb, &d_), "CVodeSetErrHandlerFn");
+  check(CVodeInit(mem, rhs_cb, 0.0, y_.get()), "CVodeInit");
+  check(CVodeSetUserData(mem, &d_), "CVodeSetUserData");
+  check(CVodeSVtolerances(mem, d_.opt.rtol, atol_.get()), "CVodeSVtolerances");
+  if (d_.opt.method == Method::Bdf) {
+    A_.reset(SUNDenseMatrix(d_.nstate, d_.nstate, ctx));
+    ls_.reset(SUNLinSol_Dense(y_.get(), A_.get(), ctx));
+    nls_.reset(SUNNonlinSol_Newton(y_.get(), ctx));
+    check(CVodeSetNonlinearSolver(mem, nls_.get()), "CVodeSetNonlinearSolver");
+    check(CVodeSetLinearSolver(mem, ls_.get(), A_.get()), "CVodeSetLinearSolver");
+    check(CVodeSetJacFn(mem, jac_cb), "CVodeSetJacFn");
+  } else {
+    // Adams for non-stiff scenes: fixed-point iteration, no Jacobian.
+    nls_.reset(SUNNonlinSol_FixedPoint(y_.get(), 0, ctx));
+    check(CVodeSetNonlinearSolver(mem, nls_.get()), "CVodeSetNonlinearSolver");
+  }
+  if (d_.opt.max_step > 0) check(CVodeSetMaxStep(mem, d_.opt.max_step), "CVodeSetMaxStep");
+  check(CVodeSetMaxNumSteps(mem, -1), "CVodeSetMaxNumSteps");  // the run's own budget applies instead
+  check(CVodeSetStopTime(mem, t_end_), "CVodeSetStopTime");
+  check(CVodeRootInit(mem, d_.nroot, root_cb), "CVodeRootInit");
+  int dirs[kMaxGuards];
+  std::fill(dirs, dirs + kMaxGuards, -1);  // every guard is left by falling through zero
+  check(CVodeSetRootDirection(mem, dirs), "CVodeSetRootDirection");
+  check(CVodeSetNoInactiveRootWarn(mem), "CVodeSetNoInactiveRootWarn");  // a guard sitting on 0 after a reset
+}
+
+void Run::accumulate_counters() {
+  void* mem = mem_.get();
+  long n = 0;
+  Stats& s = sol_.stats;
+  CVodeGetNumSteps(mem, &n), s.steps += n;
+  CVodeGetNumRhsEvals(mem, &n), s.rhs_evals += n;
+  CVodeGetNumGEvals(mem, &n), s.root_evals += n;
+  CVodeGetNumNonlinSolvIters(mem, &n), s.nonlinear_iterations += n;
+  CVodeGetNumNonlinSolvConvFails(mem, &n), s.nonlinear_convergence_failures += n;
+  CVodeGetNumErrTestFails(mem, &n), s.error_test_failures += n;
+  if (d_.opt.method == Method::Bdf) {
+    CVodeGetNumJacEvals(mem, &n), s.jac_evals += n;
+    CVodeGetNumLinSolvSetups(mem, &n), s.linear_setups += n;
+  }
+}
+
+void Run::reinit(double t) {
+  accumulate_counters();  // CVodeReInit resets CVODE's counters
+  check(CVodeReInit(mem_.get(), t, y_.get()), "CVodeReInit");
+  check(CVodeSetStopTime(mem_.get(), t_end_), "CVodeSetStopTime");
+  ++sol_.stats.reinits;
+}
+
+void Run::interpolate(double t, N_Vector out) { check(CVodeGetDky(mem_.get(), t, 0, out), "CVodeGetDky"); }
+
+void Run::push_sample(double t, const double* y) {
+  sol_.t.push_back(t);
+  sol_.y.insert(sol_.y.end(), y, y + 4);
+  const Forces f = d_.model.forces(y, d_.mode);
+  sol_.x_abs.push_back(y[0] + d_.model.params().v * t);
+  sol_.friction.push_back(f.friction);
+  sol_.contact_force.push_back(std::max(0.0, f.contact));
+  sol_.bit_mode.push_back(static_cast<std::int8_t>(d_.mode.bit));
+  sol_.contact.push_back(static_cast<std::int8_t>(d_.mode.contact));
+  if (d_.opt.energy) {
+    const double* q = y + 4;
+    const double stored = d_.model.stored_energy(y, d_.mode);
+    sol_.energy.insert(sol_.energy.end(), q, q + kEnergyStates);
+    sol_.energy.push_back(stored);
+    const double balance = q[0] - q[1] - q[2] - q[3] + q[4];  // drive work - dissipation + external work
+    sol_.energy.push_back(stored - stored0_ - balance);
+  }
+}
+
+
+void Run::add_mode_time(double dt) {
+  Stats& s = sol_.stats;
+  switch (d_.mode.bit) {
+    case BitMode::Stick: s.time_stick += dt; break;
+    case BitMode::SlipForward: s.time_slip_forward += dt; break;
+    case BitMode::SlipBackward: s.time_slip_backward += dt; break;
+  }
+  if (d_.mode.contact == ContactMode::Touching) s.time_touching += dt;
+}
+
+// Samples in (t_, t_limit] (or (t_, t_limit) when not inclusive) from the interpolant of the current step.
+void Run::emit_samples_until(double t_limit, bool inclusive, const double* y_at_limit) {
+  while (next_sample_ < t_eval_.size()) {
+    const double tk = t_eval_[next_sample_];
+    if (tk > t_limit || (!inclusive && tk == t_limit)) break;
+    if (tk == t_limit) {
+      push_sample(tk, y_at_limit);
+    } else {
+      interpolate(tk, work_.get());
+      push_sample(tk, N_VGetArrayPointer(work_.get()));
+    }
+    ++next_sample_;
+  }
+}
+
+// The time in [t_lo, t_hi] where primary guard `guard` falls through zero, on the interpolant of the last step
+// (Illinois false position). Returns the exit side of the bracket, where the guard is <= 0.
+double Run::locate_crossing(int guard, double t_lo, double t_hi) {
+  double g[kBitGuards + kContactGuards], dg[kBitGuards + kContactGuards];
+  auto eval = [&](double t) {
+    interpolate(t, work_.get());
+    d_.eval_guards(N_VGetArrayPointer(work_.get()), g, dg);
+    return g[guard];
+  };
+  double a = t_lo, b = t_hi, ga = eval(a), gb = eval(b);
+  if (ga <= 0.0) return a;
+  int side = 0;
+  const double tol = 4.0 * SUN_UNIT_ROUNDOFF * std::max(1.0, std::fabs(t_hi));
+  for (int it = 0; it < 200 && b - a > tol; ++it) {
+    double c = b - gb * (b - a) / (gb - ga);
+    if (!(c > a && c < b)) c = 0.5 * (a + b);
+    const double gc = eval(c);
+    if (gc <= 0.0) {
+      b = c, gb = gc;
+      if (side == -1) ga *= 0.5;
+      side = -1;
+    } else {
+      a = c, ga = gc;
+      if (side == +1) gb *= 0.5;
+      side = +1;
+    }
+  }
+  return b;
+}
+
+void Run::record_event(EventKind kind, double t, const double* y, bool recovered) {
+  EventLog& e = sol_.events;
+  e.t.push_back(t);
+  e.kind.push_back(static_cast<std::int8_t>(kind));
+  e.state.insert(e.state.end(), y, y + 4);
+  e.bit_mode.push_back(static_cast<std::int8_t>(d_.mode.bit));
+  e.contact.push_back(static_cast<std::int8_t>(d_.mode.contact));
+  e.recovered.push_back(recovered ? 1 : 0);
+  ++sol_.stats.events;
+  if (recovered) ++sol_.stats.recovered_events;
+  close_events_ = (t - last_event_t_ < d_.opt.zeno_dt) ? close_events_ + 1 : 0;
+  last_event_t_ = t;
+  if (close_events_ >= d_.opt.zeno_events) {
+    std::ostringstream os;
+    os.precision(12);
+    os << "Zeno behaviour: " << close_events_ << " events within " << d_.opt.zeno_dt << " s of each other at t = " << t
+       << " s in mode " << mode_name(d_.mode) << " (last event " << event_kind_name(kind) << ")";
+    throw ZenoError(os.str(), t, mode_name(d_.mode));
+  }
+  if (sol_.stats.events > d_.opt.max_events) {
+    std::ostringstream os;
+    os << "event budget max_events = " << d_.opt.max_events << " exhausted at t = " << t << " s in mode "
+       << mode_name(d_.mode);
+    fail_budget(os.str(), t);
+  }
+}
+
+// The reset map. Contact first (it changes the friction threshold), then the bit, then a consistency pass
+// so that the new mode is valid at the state. Returns true when CVODE must be reinitialised.
+bool Run::apply_events(double t, double* y, const bool* fired, bool recovered) {
+  const Params& p = d_.model.params();
+  bool changed = false;
+  if (p.impact) {
+    const double formula = p.k0 * (y[1] - p.gap) + p.c0 * y[3];
+    if (d_.mode.contact == ContactMode::Free) {
+      // x2 reached the gap moving in, or (above the gap) the force of eq 6 turned compressive.
+      const bool on = (fired[2] && y[3] > 0.0) || (fired[3] && y[1] >= p.gap && formula >= 0.0);
+      if (on) {
+        d_.mode.contact = ContactMode::Touching;
+        record_event(EventKind::ContactOn, t, y, recovered);
+        changed = true;
+      }
+    } else if (fired[2]) {
+      d_.mode.contact = ContactMode::Free;
+      record_event(EventKind::ContactOff, t, y, recovered);
+      changed = true;
+    }
+  }
+  const double v1_before = y[2];
+  switch (d_.mode.bit) {
+    case BitMode::SlipForward:
+    case BitMode::SlipBackward:
+      if (fired[0]) {
+        y[2] = -p.v;  // project onto u = 0 exactly
+        const Forces f = d_.model.forces(y, Mode{BitMode::Stick, d_.mode.contact});
+        const bool forward = d_.mode.bit == BitMode::SlipForward;
+        if (std::fabs(f.applied) <= f.threshold) {
+          d_.mode.bit = BitMode::Stick;
+          record_event(EventKind::Stick, t, y, recovered);
+          changed = true;
+        } else if (forward ? f.applied < -f.threshold : f.applied > f.threshold) {
+          d_.mode.bit = forward ? BitMode::SlipBackward : BitMode::SlipForward;
+          record_event(EventKind::Reversal, t, y, recovered);
+          changed = true;
+        } else {
+          y[2] = v1_before;  // tangency: the applied force carries the bit on in the same direction
+        }
+      }
+      break;
+    case BitMode::Stick:
+      if (fired[0] || fired[1]) {
+        d_.mode.bit = fired[0] ? BitMode::SlipForward : BitMode::SlipBackward;
+        record_event(EventKind::Slip, t, y, recovered);
+        changed = true;
+      }
+      break;
+  }
+  if (d_.mode.bit == BitMode::Stick) {
+    // Consistency: a stick whose threshold is already exceeded, or sits on it and is about to be exceeded
+    // (a guard that starts on zero is inactive in CVODE, so that crossing would otherwise be lost).
+    double g[kBitGuards + kContactGuards], dg[kBitGuards + kContactGuards];
+    d_.eval_guards(y, g, dg);
+    const double tol = 1e-12 * d_.model.forces(y, d_.mode).threshold;
+    for (int i = 0; i < 2; ++i) {
+      if (g[i] < 0.0 || (g[i] <= tol && dg[i] < 0.0)) {
+        d_.mode.bit = i == 0 ? BitMode::SlipForward : BitMode::SlipBackward;
+        record_event(EventKind::Slip, t, y, recovered);
+        changed = true;
+        break;
+      }
+    }
+  }
+  return changed;
+}
+
+Solution Run::run() {
+  void* mem = mem_.get();
+  double* y = N_VGetArrayPointer(y_.get());
+  stored0_ = d_.model.stored_energy(y, d_.mode);
+  emit_samples_until(0.0, true, y);
+  int rootsfound[kMaxGuards];
+  const long max_returns = d_.opt.max_steps + 4 * d_.opt.max_events + 16;
+  for (long returns = 0;; ++returns) {
+    if (returns > max_returns) fail_budget("too many solver returns without progress", t_);
+    sunrealtype tret = t_;
+    const int flag = CVode(mem, t_end_, y_.get(), &tret, CV_ONE_STEP);
+    check(flag, "CVode");
+    long nst = 0;
+    CVodeGetNumSteps(mem, &nst);
+    if (sol_.stats.steps + nst > d_.opt.max_steps) {
+      std::ostringstream os;
+      os << "step budget max_steps = " << d_.opt.max_steps << " exhausted at t = " << tret << " s in mode "
+         << mode_name(d_.mode);
+      fail_budget(os.str(), tret);
+    }
+    bool fired[kBitGuards + kContactGuards] = {};
+    bool any = false, recovered = false;
+    double t_event = tret;
+    if (flag == CV_ROOT_RETURN) {
+      check(CVodeGetRootInfo(mem, rootsfound), "CVodeGetRootInfo");
+      for (int i = 0; i < d_.nprim; ++i)
+        if (rootsfound[i] != 0) fired[i] = any = true;
+      if (d_.nroot > d_.nprim) {
+        // An extremum of a guard: if the guard is already past zero there, it crossed and came back (or is
+        // about to) inside this one step, which the end-of-step sign test cannot see. Find that crossing.
+        double g[kBitGuards + kContactGuards], dg[kBitGuards + kContactGuards];
+        d_.eval_guards(y, g, dg);
+        const Params& p = d_.model.params();
+        int missed = -1;
+        double t_missed = tret;
+        for (int i = 0; i < d_.nprim; ++i) {
+          if (rootsfound[d_.nprim + i] == 0) continue;
+          ++sol_.stats.extremum_roots;
+          if (!(g[i] < 0.0)) continue;
+          // Above-gap re-contact guard only counts above the gap.
+          if (i == 3 && d_.mode.contact == ContactMode::Free && y[1] < p.gap) continue;
+          sunrealtype tcur = tret, hlast = 0.0;
+          CVodeGetCurrentTime(mem, &tcur);
+          CVodeGetLastStep(mem, &hlast);
+          const double t_lo = std::max(t_, static_cast<double>(tcur - hlast));
+          const double tc = locate_crossing(i, t_lo, tret);
+          if (missed < 0 || tc < t_missed) missed = i, t_missed = tc;
+        }
+        if (missed >= 0 && t_missed < tret) {
+          std::fill(fired, fired + kBitGuards + kContactGuards, false);
+          fired[missed] = any = recovered = true;
+          t_event = t_missed;
+          interpolate(t_event, y_.get());
+        } else if (missed >= 0) {
+          fired[missed] = any = recovered = true;
+        }
+      }
+    }
+    emit_samples_until(t_event, !any, y);
+    add_mode_time(t_event - t_);
+    t_ = t_event;
+    if (any) {
+      const bool changed = apply_events(t_event, y, fired, recovered);
+      emit_samples_until(t_event, true, y);  // a sample exactly at an event carries the new mode
+      if (changed || recovered) reinit(t_event);
+    }
+    if (flag == CV_TSTOP_RETURN || t_ >= t_end_) break;
+  }
+  emit_samples_until(t_end_, true, y);
+  accumulate_counters();
+  for (int i = 0; i < 4; ++i) sol_.y_end[i] = y[i];
+  sol_.mode_end = d_.mode;
+  if (d_.opt.energy) {
+    const double* q = y + 4;
+    const double stored = d_.model.stored_energy(y, d_.mode);
+    for (int i = 0; i < kEnergyStates; ++i) sol_.energy_end[i] = q[i];
+    sol_.energy_end[5] = stored;
+    sol_.energy_end[6] = stored - stored0_ - (q[0] - q[1] - q[2] - q[3] + q[4]);
+  }
+  return std::move(sol_);
+}
+
+}  // namespace
+
+Solution simulate(const Params& params, const Options& options, double t_end, const State& y0,
+                  const std::vector<double>& t_eval) {
+  params.validate();
+  options.validate();
+  Run run(params, options, t_end, y0, t_eval);
+  return run.run();
+}
+
+}  // namespace vibrodrill

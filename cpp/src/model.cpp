@@ -1,0 +1,154 @@
+#include "vibrodrill/model.hpp"
+
+#include <cmath>
+
+namespace vibrodrill {
+
+const char* bit_mode_name(BitMode m) {
+  switch (m) {
+    case BitMode::Stick: return "stick";
+    case BitMode::SlipForward: return "slip_forward";
+    case BitMode::SlipBackward: return "slip_backward";
+  }
+  return "unknown";
+}
+
+std::string mode_name(const Mode& m) {
+  return std::string(bit_mode_name(m.bit)) + (m.contact == ContactMode::Touching ? "/touching" : "/free");
+}
+
+Model::Model(const Params& p)
+    : p_(p),
+      inv_m1_(1.0 / p.m1),
+      inv_m2_(1.0 / p.m2),
+      k12_(p.k1 + p.k2),
+      inv_vcr_(1.0 / p.v_cr),
+      inv_3vcr3_(1.0 / (3.0 * p.v_cr * p.v_cr * p.v_cr)),
+      normal0_(p.m1 * p.g),
+      literal_(p.added_friction == AddedFriction::Literal) {
+  p_.validate();
+}
+
+Forces Model::forces(const double* y, const Mode& m) const {
+  Forces f{};
+  const double x1 = y[0], x2 = y[1], v1 = y[2], v2 = y[3];
+  if (p_.impact) {
+    f.contact_formula = p_.k0 * (x2 - p_.gap) + p_.c0 * v2;  // eq 6
+    f.contact = m.contact == ContactMode::Touching ? f.contact_formula : 0.0;
+  }
+  // eq 2: spring forces on the bit; eq 4 literal: +Phi = +mu I is an applied force.
+  f.applied = -k12_ * x1 + p_.k2 * x2 + (literal_ ? p_.mu * f.contact : 0.0);
+  // eq 4 normal-force reading: the blow adds I to the normal force m1 g.
+  f.threshold = p_.mu * (normal0_ + (literal_ ? 0.0 : f.contact));
+  const double u = v1 + p_.v;  // absolute bit velocity
+  switch (m.bit) {
+    case BitMode::Stick: f.friction = f.applied; break;  // eq 3 stick branch: balances A (|A| <= threshold)
+    case BitMode::SlipForward: f.friction = f.threshold * shape(u); break;
+    case BitMode::SlipBackward: f.friction = -f.threshold * shape(-u); break;
+  }
+  return f;
+}
+
+void Model::rhs(const double* y, const Mode& m, double* dydt) const {
+  const Forces f = forces(y, m);
+  dydt[0] = y[2];
+  dydt[1] = y[3];
+  dydt[2] = m.bit == BitMode::Stick ? 0.0 : (f.applied - f.friction) * inv_m1_;
+  dydt[3] = (-p_.c2 * y[3] - p_.k2 * (y[1] - y[0]) - f.contact) * inv_m2_;
+}
+
+void Model::jacobian(const double* y, const Mode& m, double* J) const {
+  for (int i = 0; i < 16; ++i) J[i] = 0.0;
+  J[0 * 4 + 2] = 1.0;
+  J[1 * 4 + 3] = 1.0;
+  const bool touching = p_.impact && m.contact == ContactMode::Touching;
+  const double dI_dx2 = touching ? p_.k0 : 0.0, dI_dv2 = touching ? p_.c0 : 0.0;
+  // striker row
+  J[3 * 4 + 0] = p_.k2 * inv_m2_;
+  J[3 * 4 + 1] = (-p_.k2 - dI_dx2) * inv_m2_;
+  J[3 * 4 + 3] = (-p_.c2 - dI_dv2) * inv_m2_;
+  if (m.bit == BitMode::Stick) return;
+  // bit row: a1 = (A - sgn * mu N shape(|u|)) / m1
+  const double u = y[2] + p_.v;
+  const double sgn = m.bit == BitMode::SlipForward ? 1.0 : -1.0;
+  const double s = shape(sgn * u), ds = shape_slope(sgn * u);  // d shape(sgn u)/du = sgn ds
+  const double normal = normal0_ + (literal_ ? 0.0 : (touching ? p_.k0 * (y[1] - p_.gap) + p_.c0 * y[3] : 0.0));
+  const double dA_dI = literal_ ? p_.mu : 0.0;
+  const double dFr_dI = literal_ ? 0.0 : sgn * p_.mu * s;  // friction = sgn mu N s
+  J[2 * 4 + 0] = -k12_ * inv_m1_;
+  J[2 * 4 + 1] = (p_.k2 + (dA_dI - dFr_dI) * dI_dx2) * inv_m1_;
+  J[2 * 4 + 2] = -(p_.mu * normal * ds) * inv_m1_;  // sgn * sgn = 1
+  J[2 * 4 + 3] = ((dA_dI - dFr_dI) * dI_dv2) * inv_m1_;
+}
+
+void Model::guards(const double* y, const double* f, const Mode& m, double* out, double* dout) const {
+  const Forces F = forces(y, m);
+  const bool touching = p_.impact && m.contact == ContactMode::Touching;
+  const double dformula = p_.impact ? p_.k0 * y[3] + p_.c0 * f[3] : 0.0;
+  const double dcontact = touching ? dformula : 0.0;
+  const double dA = -k12_ * f[0] + p_.k2 * f[1] + (literal_ ? p_.mu * dcontact : 0.0);
+  const double dFs = literal_ ? 0.0 : p_.mu * dcontact;
+  switch (m.bit) {
+    case BitMode::SlipForward:  // leave when u = x1' + v falls to 0
+      out[0] = y[2] + p_.v, dout[0] = f[2];
+      out[1] = 1.0, dout[1] = 0.0;
+      break;
+    case BitMode::SlipBackward:  // leave when -u falls to 0
+      out[0] = -(y[2] + p_.v), dout[0] = -f[2];
+      out[1] = 1.0, dout[1] = 0.0;
+      break;
+    case BitMode::Stick:  // leave when A reaches +threshold (slot 0) or -threshold (slot 1)
+      out[0] = F.threshold - F.applied, dout[0] = dFs - dA;
+      out[1] = F.threshold + F.applied, dout[1] = dFs + dA;
+      break;
+  }
+  if (!p_.impact) return;
+  if (touching) {  // contact ends when the force of eq 6 would turn tensile
+    out[2] = F.contact_formula, dout[2] = dformula;
+    out[3] = 1.0, dout[3] = 0.0;
+  } else {  // contact starts when x2 reaches the gap, or (above the gap) when the formula turns compressive
+    out[2] = p_.gap - y[1], dout[2] = -y[3];
+    out[3] = -F.contact_formula, dout[3] = -dformula;
+  }
+}
+
+double Model::stored_energy(const double* y, const Mode& m) const {
+  const double x1 = y[0], x2 = y[1], v1 = y[2], v2 = y[3];
+  double e = 0.5 * p_.m1 * v1 * v1 + 0.5 * p_.m2 * v2 * v2 + 0.5 * p_.k1 * x1 * x1 +
+             0.5 * p_.k2 * (x1 - x2) * (x1 - x2);
+  if (p_.impact && m.contact == ContactMode::Touching) e += 0.5 * p_.k0 * (x2 - p_.gap) * (x2 - p_.gap);
+  return e;
+}
+
+void Model::power(const double* y, const Mode& m, double* out5) const {
+  const Forces F = forces(y, m);
+  const double u = y[2] + p_.v;
+  const bool touching = p_.impact && m.contact == ContactMode::Touching;
+  out5[0] = p_.v * F.friction;                              // drive input: the surface moves at -v in the drive frame
+  out5[1] = m.bit == BitMode::Stick ? 0.0 : F.friction * u;  // friction dissipation (>= 0)
+  out5[2] = p_.c2 * y[3] * y[3];                            // dashpot 8
+  out5[3] = touching ? p_.c0 * y[3] * y[3] : 0.0;           // contact damping of eq 6
+  out5[4] = literal_ ? p_.mu * F.contact * y[2] : 0.0;      // power of the literal +Phi force
+}
+
+Mode Model::initial_mode(const double* y) const {
+  Mode m;
+  if (p_.impact) {
+    const double formula = p_.k0 * (y[1] - p_.gap) + p_.c0 * y[3];
+    m.contact = (y[1] >= p_.gap && formula > 0.0) ? ContactMode::Touching : ContactMode::Free;
+  }
+  const double u = y[2] + p_.v;
+  if (u > 0.0) {
+    m.bit = BitMode::SlipForward;
+  } else if (u < 0.0) {
+    m.bit = BitMode::SlipBackward;
+  } else {
+    m.bit = BitMode::Stick;
+    const Forces F = forces(y, m);
+    if (F.applied > F.threshold) m.bit = BitMode::SlipForward;
+    if (F.applied < -F.threshold) m.bit = BitMode::SlipBackward;
+  }
+  return m;
+}
+
+}  // namespace vibrodrill

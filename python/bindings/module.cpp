@@ -1,0 +1,10 @@
+// vibrodrill._core: the private extension. The Python package vibrodrill is the API.
+#include "binders.hpp"
+
+PYBIND11_MODULE(_core, m) {
+  m.doc() = "vibrodrill C++ core: hybrid stick-slip / vibro-impact integrator (private; use the vibrodrill package)";
+  vibrodrill::python::bind_errors(m);    // IntegrationError, SolverError, ZenoError, BudgetError
+  vibrodrill::python::bind_params(m);    // Params, Options, AddedFriction, Method
+  vibrodrill::python::bind_solution(m);  // Solution and simulate() (GIL released while integrating)
+  vibrodrill::python::bind_analysis(m);  // linear_analysis()
+}

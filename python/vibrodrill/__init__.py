@@ -1,0 +1,53 @@
+"""vibrodrill: simulator of the self-excited percussive-rotary drill.
+
+The model is the two-degree-of-freedom system of the paper in ``shared/paper`` (eqs 1-6): a bit dragged
+through a spring by a drive at constant speed sticks and slips on falling-then-rising friction; a striker on
+a lever, coupled through a second spring and a dashpot, hits the bit through a one-sided visco-elastic
+contact with a gap. A C++ hybrid integrator on SUNDIALS CVODE does the numerics; this package sets
+parameters, runs, analyses and plots.
+
+>>> import vibrodrill as vd
+>>> r = vd.simulate(vd.Params(), t_end=5.0)
+"""
+
+from __future__ import annotations
+
+__version__ = "0.1.0"
+
+from ._core import BudgetError, IntegrationError, SolverError, ZenoError
+from .analysis import NaturalFrequencies, Summary, natural_frequencies, summarize, upward_crossings
+from .params import Params
+from .simulate import (
+    BIT_MODES,
+    ENERGY_COLUMNS,
+    EVENT_KINDS,
+    SLIP_BACKWARD,
+    SLIP_FORWARD,
+    STICK,
+    Events,
+    Result,
+    simulate,
+)
+
+__all__ = [
+    "BIT_MODES",
+    "ENERGY_COLUMNS",
+    "EVENT_KINDS",
+    "SLIP_BACKWARD",
+    "SLIP_FORWARD",
+    "STICK",
+    "BudgetError",
+    "Events",
+    "IntegrationError",
+    "NaturalFrequencies",
+    "Params",
+    "Result",
+    "SolverError",
+    "Summary",
+    "ZenoError",
+    "__version__",
+    "natural_frequencies",
+    "simulate",
+    "summarize",
+    "upward_crossings",
+]

@@ -1,0 +1,90 @@
+"""Figures of a run. The only module that imports matplotlib (lazily, inside each function)."""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from .simulate import STICK, Result
+
+
+def _plt() -> Any:
+    import matplotlib
+
+    if matplotlib.get_backend().lower() not in ("agg", "module://matplotlib_inline.backend_inline"):
+        try:
+            matplotlib.use("Agg")
+        except Exception:  # a GUI backend already running: leave it
+            pass
+    import matplotlib.pyplot as plt
+
+    return plt
+
+
+def plot_time_history(result: Result, ax: Any = None, t_from: float = 0.0) -> Any:
+    """Bit relative displacement and absolute velocity against time, stick intervals shaded."""
+    plt = _plt()
+    if ax is None:
+        _, ax = plt.subplots(figsize=(9, 3.5))
+    w = result.t >= t_from
+    t = result.t[w]
+    ax.plot(t, 1e3 * result.x1[w], lw=0.8, label="bit $x_1$ [mm]")
+    ax.plot(t, 1e3 * result.x2[w], lw=0.8, label="striker $x_2$ [mm]")
+    ax.set_xlabel("time t [s]")
+    ax.set_ylabel("displacement relative to drive [mm]")
+    ax2 = ax.twinx()
+    ax2.plot(t, result.bit_velocity[w], color="k", lw=0.6, alpha=0.7, label="bit velocity $\\dot x$ [m/s]")
+    ax2.set_ylabel("absolute bit velocity [m/s]")
+    stick = result.mode[w] == STICK
+    if np.any(stick):
+        ax.fill_between(t, 0, 1, where=stick, transform=ax.get_xaxis_transform(), color="tab:red", alpha=0.15,
+                        lw=0, label="stick")
+    if result.params.impact:
+        ax.axhline(1e3 * result.params.gap, color="tab:orange", ls="--", lw=0.8, label="gap $\\Delta$")
+    lines = ax.get_legend_handles_labels()
+    lines2 = ax2.get_legend_handles_labels()
+    ax.legend(lines[0] + lines2[0], lines[1] + lines2[1], loc="upper left", fontsize=8, ncol=3)
+    return ax
+
+
+def plot_phase(result: Result, ax: Any = None, body: str = "bit", t_from: float = 0.0) -> Any:
+    """Phase portrait of the bit (``x1, x'``) or the striker (``x2, x2'``), coloured by time."""
+    plt = _plt()
+    if body not in ("bit", "striker"):
+        raise ValueError(f"body = {body!r} is out of range: must be 'bit' or 'striker'")
+    if ax is None:
+        _, ax = plt.subplots(figsize=(5, 4.5))
+    w = result.t >= t_from
+    if body == "bit":
+        x, v = 1e3 * result.x1[w], result.bit_velocity[w]
+        ax.set_xlabel("bit displacement $x_1$ [mm]")
+        ax.set_ylabel("absolute bit velocity $\\dot x$ [m/s]")
+    else:
+        x, v = 1e3 * result.x2[w], result.v2[w]
+        ax.set_xlabel("striker displacement $x_2$ [mm]")
+        ax.set_ylabel("striker velocity $\\dot x_2$ [m/s]")
+    sc = ax.scatter(x, v, c=result.t[w], s=0.3, cmap="viridis", rasterized=True)
+    plt.colorbar(sc, ax=ax, label="time [s]")
+    ax.set_title(f"phase portrait of the {body}")
+    return ax
+
+
+def plot_run(result: Result, path: str | Path | None = None, title: str | None = None) -> Any:
+    """The main job's figure: time history (whole run and the last second) and both phase portraits."""
+    plt = _plt()
+    fig = plt.figure(figsize=(12, 8), constrained_layout=True)
+    gs = fig.add_gridspec(2, 3)
+    plot_time_history(result, fig.add_subplot(gs[0, :2]))
+    ax_tail = fig.add_subplot(gs[1, :2])
+    plot_time_history(result, ax_tail, t_from=max(0.0, result.t[-1] - 1.0))
+    ax_tail.set_title("last second")
+    plot_phase(result, fig.add_subplot(gs[0, 2]), "bit")
+    plot_phase(result, fig.add_subplot(gs[1, 2]), "striker")
+    if title:
+        fig.suptitle(title)
+    if path is not None:
+        fig.savefig(path, dpi=120)
+        plt.close(fig)
+    return fig

@@ -1,0 +1,327 @@
+"""Run one simulation: a thin layer over the C++ hybrid integrator."""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from typing import Any, Literal, Sequence
+
+import numpy as np
+
+from . import _core
+from .params import Params
+
+MethodName = Literal["bdf", "adams"]
+_METHODS = {"bdf": _core.Method.Bdf, "adams": _core.Method.Adams}
+
+#: Bit mode codes used in ``Result.mode`` and ``Events.mode``.
+STICK, SLIP_FORWARD, SLIP_BACKWARD = 0, 1, 2
+BIT_MODES: tuple[str, ...] = tuple(_core.BIT_MODES)
+EVENT_KINDS: tuple[str, ...] = tuple(_core.EVENT_KINDS)
+ENERGY_COLUMNS: tuple[str, ...] = tuple(_core.ENERGY_COLUMNS)
+
+#: Default sampling interval when ``t_eval`` is None [s].
+DEFAULT_SAMPLE_INTERVAL = 1e-3
+
+
+@dataclass(frozen=True)
+class Events:
+    """Columnar event log.
+
+    Attributes
+    ----------
+    t : ndarray, shape (n,)
+        Event times [s].
+    kind : ndarray of str, shape (n,)
+        ``"stick"``, ``"slip"``, ``"reversal"``, ``"contact_on"`` or ``"contact_off"``.
+    state : ndarray, shape (n, 4)
+        State ``(x1, x2, x1', x2')`` right after the reset [m, m, m/s, m/s].
+    mode : ndarray of int8, shape (n,)
+        Bit mode after the event (``STICK``, ``SLIP_FORWARD``, ``SLIP_BACKWARD``).
+    contact : ndarray of bool, shape (n,)
+        Whether striker and bit touch after the event.
+    recovered : ndarray of bool, shape (n,)
+        True where the crossing began and ended inside one solver step and was found through the
+        guard's extremum (a grazing contact, a very short stick).
+    """
+
+    t: np.ndarray
+    kind: np.ndarray
+    state: np.ndarray
+    mode: np.ndarray
+    contact: np.ndarray
+    recovered: np.ndarray
+
+    def __len__(self) -> int:
+        return int(self.t.size)
+
+    def of_kind(self, kind: str) -> np.ndarray:
+        """Times [s] of the events of one kind."""
+        if kind not in EVENT_KINDS:
+            raise ValueError(f"kind = {kind!r} is out of range: must be one of {EVENT_KINDS}")
+        return self.t[self.kind == kind]
+
+
+@dataclass(frozen=True)
+class Result:
+    """One run: samples at ``t``, the event log, solver counters and the settings used.
+
+    Attributes
+    ----------
+    t : ndarray
+        Sample times [s].
+    x1, x2 : ndarray
+        Bit and striker displacement relative to the drive [m] (eq 2).
+    v1, v2 : ndarray
+        Their velocities relative to the drive [m/s].
+    x_abs : ndarray
+        Absolute bit displacement ``x1 + v t`` [m].
+    bit_velocity : ndarray
+        Absolute bit velocity ``x' = x1' + v`` [m/s] (exactly 0 in stick).
+    friction : ndarray
+        Friction force ``F_r`` [N] of eq 3, positive when it opposes forward sliding; in stick it
+        balances the applied force.
+    contact_force : ndarray
+        Contact force of eq 6 [N], never negative.
+    mode : ndarray of int8
+        Bit mode at each sample: ``STICK`` (0), ``SLIP_FORWARD`` (1), ``SLIP_BACKWARD`` (2).
+    contact : ndarray of bool
+        Whether striker and bit touch at each sample.
+    events : Events
+        The event log.
+    stats : dict
+        Counters accumulated across re-initialisations (steps, rhs_evals, jac_evals, root_evals, events,
+        ...) and the time spent in each mode [s].
+    energy : dict of ndarray or None
+        With ``energy=True``: drive work, friction, damper and contact dissipation, external work of the
+        literal eq-4 term, stored energy and the balance residual at each sample [J].
+    energy_end : dict of float or None
+        The same quantities at ``t_end``.
+    y_end : ndarray, shape (4,)
+        State at ``t_end``.
+    settings : dict
+        Every approximation of the run: method, rtol, atol, max_step, detect_grazing, ...
+    params : Params
+        The parameters used.
+    """
+
+    t: np.ndarray
+    y: np.ndarray
+    x_abs: np.ndarray
+    friction: np.ndarray
+    contact_force: np.ndarray
+    mode: np.ndarray
+    contact: np.ndarray
+    events: Events
+    stats: dict[str, Any]
+    energy: dict[str, np.ndarray] | None
+    energy_end: dict[str, float] | None
+    y_end: np.ndarray
+    settings: dict[str, Any]
+    params: Params
+    _core_solution: Any = field(repr=False, compare=False, default=None)
+
+    @property
+    def x1(self) -> np.ndarray:
+        return self.y[:, 0]
+
+    @property
+    def x2(self) -> np.ndarray:
+        return self.y[:, 1]
+
+    @property
+    def v1(self) -> np.ndarray:
+        return self.y[:, 2]
+
+    @property
+    def v2(self) -> np.ndarray:
+        return self.y[:, 3]
+
+    @property
+    def bit_velocity(self) -> np.ndarray:
+        """Absolute bit velocity ``x1' + v`` [m/s]; exactly zero in stick."""
+        u = self.y[:, 2] + self.params.v
+        return np.where(self.mode == STICK, 0.0, u)
+
+
+def _check_finite_real(name: str, value: Any, lo: float, lo_inclusive: bool = False) -> float:
+    if isinstance(value, bool) or not isinstance(value, (int, float, np.floating, np.integer)):
+        raise ValueError(f"{name} = {value!r} is out of range: must be a real number")
+    x = float(value)
+    ok = math.isfinite(x) and (x >= lo if lo_inclusive else x > lo)
+    if not ok:
+        raise ValueError(f"{name} = {value!r} is out of range: must be finite and {'>=' if lo_inclusive else '>'} {lo}")
+    return x
+
+
+def make_options(
+    method: MethodName = "bdf",
+    rtol: float = 1e-8,
+    atol: float = 1e-10,
+    *,
+    max_step: float | None = None,
+    max_steps: int | None = None,
+    max_events: int | None = None,
+    detect_grazing: bool = True,
+    energy: bool = False,
+) -> _core.Options:
+    """The C++ solver options, validated (``ValueError`` naming the bad argument)."""
+    if method not in _METHODS:
+        raise ValueError(f"method = {method!r} is out of range: must be one of {sorted(_METHODS)}")
+    o = _core.Options()
+    o.method = _METHODS[method]
+    o.rtol = _check_finite_real("rtol", rtol, 0.0)
+    o.atol = _check_finite_real("atol", atol, 0.0)
+    if max_step is not None:
+        o.max_step = _check_finite_real("max_step", max_step, 0.0)
+    if max_steps is not None:
+        o.max_steps = int(_check_finite_real("max_steps", max_steps, 1.0, lo_inclusive=True))
+    if max_events is not None:
+        o.max_events = int(_check_finite_real("max_events", max_events, 1.0, lo_inclusive=True))
+    o.detect_grazing = bool(detect_grazing)
+    o.energy = bool(energy)
+    o.validate()
+    return o
+
+
+def simulate(
+    params: Params | None = None,
+    t_end: float = 60.0,
+    y0: Sequence[float] | np.ndarray | None = None,
+    t_eval: Sequence[float] | np.ndarray | None = None,
+    method: MethodName = "bdf",
+    rtol: float = 1e-8,
+    atol: float = 1e-10,
+    *,
+    max_step: float | None = None,
+    max_steps: int | None = None,
+    max_events: int | None = None,
+    detect_grazing: bool = True,
+    energy: bool = False,
+) -> Result:
+    """Simulate the drill (eqs 2, 3, 4, 6) from ``t = 0`` to ``t_end``.
+
+    Parameters
+    ----------
+    params : Params, optional
+        Model parameters; default ``Params()`` (the paper's case).
+    t_end : float
+        End time [s] (> 0).
+    y0 : array_like of 4 floats, optional
+        Initial ``(x1, x2, x1', x2')`` relative to the drive [m, m, m/s, m/s]. Default zeros: the paper's
+        launch, the bit sliding with the drive (absolute velocity ``v``) with unstretched springs.
+    t_eval : array_like, optional
+        Sample times [s], strictly increasing inside ``[0, t_end]``, taken from CVODE's interpolant (no
+        re-integration). ``None``: every ``DEFAULT_SAMPLE_INTERVAL`` (1 ms). An empty array: events only
+        (no samples; the cheapest run).
+    method : {"bdf", "adams"}
+        CVODE's linear multistep family: BDF with Newton and the analytic Jacobian, or Adams-Moulton with
+        fixed-point iteration.
+    rtol, atol : float
+        Relative and absolute tolerances (> 0); ``atol`` in state units [m, m/s].
+    max_step : float, optional
+        Largest internal step [s] (default unbounded).
+    max_steps, max_events : int, optional
+        Budgets over the whole run; exceeding one raises ``BudgetError``.
+    detect_grazing : bool
+        Also track each guard's extremum so that a crossing that starts and ends inside one step (a
+        grazing contact, a very short stick) is found. On by default; off only to measure its cost.
+    energy : bool
+        Integrate the energy accounting (drive work and dissipations) alongside the state.
+
+    Returns
+    -------
+    Result
+
+    Raises
+    ------
+    ValueError
+        For a parameter or argument out of range (the message names it, its value and the valid range).
+    SolverError, ZenoError, BudgetError
+        On a solver failure, accumulating events, or an exhausted budget (with ``t`` and ``mode``).
+    """
+    p = Params() if params is None else params
+    if not isinstance(p, Params):
+        raise ValueError(f"params = {params!r} is out of range: must be a vibrodrill.Params")
+    t_end_f = _check_finite_real("t_end", t_end, 0.0)
+    if y0 is None:
+        y0_arr = np.zeros(4)
+    else:
+        y0_arr = np.asarray(y0, dtype=float).reshape(-1)
+        if y0_arr.shape != (4,) or not np.all(np.isfinite(y0_arr)):
+            raise ValueError(f"y0 = {y0!r} is out of range: must be 4 finite numbers (x1, x2, x1', x2')")
+    if t_eval is None:
+        n = int(math.floor(t_end_f / DEFAULT_SAMPLE_INTERVAL + 1e-9)) + 1
+        t_eval_arr = np.arange(n) * DEFAULT_SAMPLE_INTERVAL
+    else:
+        t_eval_arr = np.asarray(t_eval, dtype=float).reshape(-1)
+        if t_eval_arr.size:
+            if not np.all(np.isfinite(t_eval_arr)) or t_eval_arr[0] < 0 or t_eval_arr[-1] > t_end_f:
+                raise ValueError(
+                    f"t_eval spans [{t_eval_arr.min()}, {t_eval_arr.max()}] which is out of range: "
+                    f"must lie inside [0, t_end = {t_end_f}]"
+                )
+            if np.any(np.diff(t_eval_arr) <= 0):
+                k = int(np.argmax(np.diff(t_eval_arr) <= 0)) + 1
+                raise ValueError(f"t_eval[{k}] = {t_eval_arr[k]} is out of range: t_eval must be strictly increasing")
+    options = make_options(
+        method,
+        rtol,
+        atol,
+        max_step=max_step,
+        max_steps=max_steps,
+        max_events=max_events,
+        detect_grazing=detect_grazing,
+        energy=energy,
+    )
+    sol = _core.simulate(p.to_core(), options, t_end_f, y0_arr.tolist(), t_eval_arr.tolist())
+    return _wrap(sol, p, method)
+
+
+def _wrap(sol: Any, p: Params, method: str) -> Result:
+    kinds = np.asarray(EVENT_KINDS, dtype="<U11")
+    events = Events(
+        t=sol.event_t,
+        kind=kinds[sol.event_kind] if len(sol.event_kind) else np.empty(0, dtype="<U11"),
+        state=sol.event_state,
+        mode=sol.event_bit_mode,
+        contact=sol.event_contact.astype(bool),
+        recovered=sol.event_recovered.astype(bool),
+    )
+    o = sol.options
+    settings = {
+        "method": method,
+        "rtol": o.rtol,
+        "atol": o.atol,
+        "max_step": o.max_step if o.max_step > 0 else math.inf,
+        "max_steps": o.max_steps,
+        "max_events": o.max_events,
+        "detect_grazing": o.detect_grazing,
+        "energy": o.energy,
+        "contact_guards": p.impact,
+        "added_friction": p.added_friction,
+        "smoothing": None,  # the friction law is switched exactly, never regularised
+        "t_end": sol.t_end,
+    }
+    energy = energy_end = None
+    if o.energy:
+        e = sol.energy
+        energy = {name: e[:, i] for i, name in enumerate(ENERGY_COLUMNS)}
+        energy_end = {name: float(v) for name, v in zip(ENERGY_COLUMNS, sol.energy_end)}
+    return Result(
+        t=sol.t,
+        y=sol.y,
+        x_abs=sol.x_abs,
+        friction=sol.friction,
+        contact_force=sol.contact_force,
+        mode=sol.bit_mode,
+        contact=sol.contact.astype(bool),
+        events=events,
+        stats=dict(sol.stats),
+        energy=energy,
+        energy_end=energy_end,
+        y_end=np.asarray(sol.y_end),
+        settings=settings,
+        params=p,
+        _core_solution=sol,
+    )
