@@ -472,8 +472,10 @@ Solution Run::run() {
       for (int i = 0; i < d_.nprim; ++i)
         if (rootsfound[i] != 0) fired[i] = any = true;
       if (d_.nroot > d_.nprim) {
-        // An extremum of a guard: if the guard is already past zero there, it crossed and came back (or is
-        // about to) inside this one step, which the end-of-step sign test cannot see. Find that crossing.
+        // An extremum of a guard lies inside any excursion of that guard through zero, so the companion's sign
+        // change makes CVODE's root search (which watches every function while it narrows in on a root) land
+        // in the excursion and report the primary crossing itself. Should the search still stop at the
+        // extremum with the guard already past zero, locate the crossing here on the step's interpolant.
         double g[kBitGuards + kContactGuards], dg[kBitGuards + kContactGuards];
         d_.eval_guards(y, g, dg);
         const Params& p = d_.model.params();

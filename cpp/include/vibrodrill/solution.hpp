@@ -21,7 +21,7 @@ struct EventLog {
   std::vector<double> state;
   std::vector<std::int8_t> bit_mode;   ///< bit mode after the event
   std::vector<std::int8_t> contact;    ///< contact mode after the event
-  std::vector<std::int8_t> recovered;  ///< 1 if found through the guard's extremum (inside one step)
+  std::vector<std::int8_t> recovered;  ///< 1 if located by the fallback search after a guard's extremum
   std::size_t size() const { return t.size(); }
 };
 

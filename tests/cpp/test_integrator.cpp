@@ -1,0 +1,305 @@
+// The hybrid integrator against problems with known answers (tests/reference/problems.hpp).
+#include <gtest/gtest.h>
+
+#include <Eigen/Dense>
+#include <unsupported/Eigen/MatrixFunctions>
+#include <algorithm>
+#include <cmath>
+#include <string>
+#include <vector>
+
+#include "reference/problems.hpp"
+#include "vibrodrill/integrator.hpp"
+
+using namespace vibrodrill;
+namespace ref = vibrodrill::reference;
+
+namespace {
+
+std::vector<double> grid(double t_end, int n) {
+  std::vector<double> t(n + 1);
+  for (int i = 0; i <= n; ++i) t[i] = t_end * i / n;
+  t[n] = t_end;
+  return t;
+}
+
+Options tol(double rtol, double atol) {
+  Options o;
+  o.rtol = rtol;
+  o.atol = atol;
+  return o;
+}
+
+std::vector<double> events_of(const Solution& s, EventKind k) {
+  std::vector<double> t;
+  for (std::size_t i = 0; i < s.events.size(); ++i)
+    if (s.events.kind[i] == static_cast<std::int8_t>(k)) t.push_back(s.events.t[i]);
+  return t;
+}
+
+}  // namespace
+
+// Fact: with friction negligible and no impact, eq 5 is linear, x(t) = expm(S t) x0 exactly.
+TEST(Integrator, LinearSystemMatchesMatrixExponential) {
+  for (Method method : {Method::Bdf, Method::Adams}) {
+    Params p = ref::paper(false);
+    p.mu = 1e-12;  // friction force 2.5e-9 N: below the tolerance, and the bit never stops (u > 0)
+    Options o = tol(1e-11, 1e-13);
+    o.method = method;
+    const State y0{0.01, -0.01, 0.0, 0.0};
+    const auto t = grid(5.0, 50);
+    const Solution s = simulate(p, o, 5.0, y0, t);
+    ASSERT_EQ(s.t.size(), t.size());
+    EXPECT_EQ(s.events.size(), 0u);
+    Eigen::Matrix4d S = Eigen::Matrix4d::Zero();
+    S(0, 2) = S(1, 3) = 1.0;
+    S(2, 0) = -(p.k1 + p.k2) / p.m1, S(2, 1) = p.k2 / p.m1;
+    S(3, 0) = p.k2 / p.m2, S(3, 1) = -p.k2 / p.m2, S(3, 3) = -p.c2 / p.m2;
+    const Eigen::Vector4d x0(y0[0], y0[1], y0[2], y0[3]);
+    double worst = 0;
+    for (std::size_t k = 0; k < t.size(); ++k) {
+      const Eigen::Vector4d exact = (S * t[k]).exp() * x0;
+      for (int i = 0; i < 2; ++i) worst = std::max(worst, std::fabs(s.y[4 * k + i] - exact[i]));
+    }
+    EXPECT_LT(worst, 1e-8) << "method " << static_cast<int>(method);  // amplitude 1e-2 m
+  }
+}
+
+// Fact: the 1-DOF Coulomb block first stops at t1 = asin(v k1/(Fs w))/w and sticks for (Fs/k1) cos(w t1)/v.
+TEST(Integrator, CoulombBlockStickAndSlipTimes) {
+  const auto c = ref::coulomb_block();
+  for (double rtol : {1e-6, 1e-10}) {
+    const Solution s = simulate(c.p, tol(rtol, rtol * 1e-2), 1.0, c.y0, {});
+    const auto sticks = events_of(s, EventKind::Stick), slips = events_of(s, EventKind::Slip);
+    ASSERT_GE(sticks.size(), 1u);
+    ASSERT_GE(slips.size(), 1u);
+    EXPECT_NEAR(sticks[0], c.t_stop, 50 * rtol);
+    EXPECT_NEAR(slips[0] - sticks[0], c.t_stick, 50 * rtol);
+    EXPECT_TRUE(events_of(s, EventKind::Reversal).empty());
+  }
+}
+
+// Fact: a stick of one millisecond is found at every tolerance, with the right duration.
+TEST(Integrator, MillisecondStickFoundAtAnyTolerance) {
+  const auto c = ref::coulomb_block(1e-3);
+  ASSERT_NEAR(c.t_stick, 1e-3, 1e-9);
+  for (double rtol : {1e-3, 1e-4, 1e-6, 1e-8, 1e-10, 1e-12}) {
+    const Solution s = simulate(c.p, tol(rtol, 1e-6 * rtol), 0.9 * (c.t_stop + 2 * ref::kPi / c.omega), c.y0, {});
+    const auto sticks = events_of(s, EventKind::Stick), slips = events_of(s, EventKind::Slip);
+    ASSERT_EQ(sticks.size(), 1u) << "rtol " << rtol;
+    ASSERT_EQ(slips.size(), 1u) << "rtol " << rtol;
+    EXPECT_NEAR(sticks[0], c.t_stop, 1e-6 + 10 * rtol) << "rtol " << rtol;
+    EXPECT_NEAR(slips[0] - sticks[0], 1e-3, 1e-6 + 10 * rtol) << "rtol " << rtol;
+  }
+}
+
+// Fact: in stick the bit's absolute position does not move and its velocity is exactly zero (no creep).
+TEST(Integrator, StickHasZeroCreep) {
+  const auto c = ref::coulomb_block();
+  const auto t = grid(1.0, 2000);
+  const Solution s = simulate(c.p, tol(1e-6, 1e-8), 1.0, c.y0, t);
+  double x_stick = std::nan("");
+  int n_stick = 0;
+  for (std::size_t k = 0; k < s.t.size(); ++k) {
+    if (s.bit_mode[k] != static_cast<std::int8_t>(BitMode::Stick)) continue;
+    ++n_stick;
+    EXPECT_EQ(s.y[4 * k + 2], -c.p.v);  // exactly: u = x1' + v = 0
+    if (std::isnan(x_stick)) x_stick = s.x_abs[k];
+    EXPECT_NEAR(s.x_abs[k], x_stick, 1e-14);
+  }
+  EXPECT_GT(n_stick, 10);
+}
+
+// Fact: a bit pushed back by a compressed spring reverses where u = 0 with A < -Fs, at
+// sin(w t) = v / ((x0 - x*) w), x* = -Fs/k1; then it slides backward.
+TEST(Integrator, ReversalIsHandled) {
+  auto c = ref::coulomb_block();
+  const double fs = c.p.mu * c.p.m1 * c.p.g, xs = -fs / c.p.k1, x0 = 0.5;
+  const State y0{x0, 0.0, 0.0, 0.0};
+  const double t_rev = std::asin(c.p.v / ((x0 - xs) * c.omega)) / c.omega;
+  const auto t = grid(0.2, 400);
+  const Solution s = simulate(c.p, tol(1e-10, 1e-12), 0.2, y0, t);
+  const auto rev = events_of(s, EventKind::Reversal);
+  ASSERT_FALSE(rev.empty());
+  EXPECT_NEAR(rev[0], t_rev, 1e-8);
+  bool backward = false;
+  for (std::size_t k = 0; k < s.t.size(); ++k)
+    if (s.t[k] > rev[0] && s.t[k] < rev[0] + 0.05) {
+      backward = true;
+      EXPECT_EQ(s.bit_mode[k], static_cast<std::int8_t>(BitMode::SlipBackward));
+      EXPECT_LT(s.y[4 * k + 2] + c.p.v, 0.0);
+      EXPECT_LT(s.friction[k], 0.0);  // friction opposes backward sliding
+    }
+  EXPECT_TRUE(backward);
+}
+
+// Fact: the striker in free flight reaches the gap at (gap - x20)/V; the Kelvin-Voigt contact releases after
+// the closed-form time and rebounds with the closed-form velocity.
+TEST(Integrator, FreeFlightContactTimes) {
+  for (double c0 : {0.0, 0.1, 6000.0}) {
+    const auto f = ref::free_flight(c0);
+    for (Method method : {Method::Bdf, Method::Adams}) {
+      Options o = tol(1e-10, 1e-12);
+      o.method = method;
+      const Solution s = simulate(f.p, o, 0.1, f.y0, {});
+      const auto on = events_of(s, EventKind::ContactOn), off = events_of(s, EventKind::ContactOff);
+      ASSERT_EQ(on.size(), 1u) << "c0 " << c0;
+      ASSERT_EQ(off.size(), 1u) << "c0 " << c0;
+      EXPECT_NEAR(on[0], f.t_on, 1e-9);
+      EXPECT_NEAR(off[0], f.t_off, 1e-8) << "c0 " << c0;
+      // rebound velocity at release
+      std::size_t k = 0;
+      while (s.events.kind[k] != static_cast<std::int8_t>(EventKind::ContactOff)) ++k;
+      EXPECT_NEAR(s.events.state[4 * k + 3], f.rebound_velocity, 1e-6) << "c0 " << c0;
+      EXPECT_EQ(s.mode_end.contact, ContactMode::Free);
+    }
+  }
+}
+
+// Fact: a grazing contact, the striker 1 nm past the gap for ~20 us, is found at the analytic time when the
+// tolerance resolves a nanometre; the end-of-step sign test alone (detect_grazing off) misses it.
+TEST(Integrator, GrazingContactAtTightTolerance) {
+  for (double depth : {1e-9, 1e-8}) {
+    const auto g = ref::grazing(depth);
+    ASSERT_LT(g.duration, 1e-4);
+    for (double rtol : {1e-11, 1e-12}) {
+      Options o = tol(rtol, 1e-14);
+      const Solution s = simulate(g.p, o, 1.5 * g.t_peak, g.y0, {});
+      const auto on = events_of(s, EventKind::ContactOn), off = events_of(s, EventKind::ContactOff);
+      ASSERT_EQ(on.size(), 1u) << "rtol " << rtol << " depth " << depth;
+      ASSERT_EQ(off.size(), 1u) << "rtol " << rtol << " depth " << depth;
+      EXPECT_NEAR(on[0], g.t_peak - 0.5 * g.duration, 0.05 * g.duration);
+      EXPECT_NEAR(off[0], g.t_peak + 0.5 * g.duration, 0.05 * g.duration);
+      o.detect_grazing = false;
+      const Solution naive = simulate(g.p, o, 1.5 * g.t_peak, g.y0, {});
+      EXPECT_TRUE(events_of(naive, EventKind::ContactOn).empty()) << "the naive sign test should miss it";
+    }
+  }
+}
+
+// Fact: at any tolerance, every crossing of the gap that the solver's own interpolated trajectory makes is
+// reported. The naive run (no extremum guards) takes the same steps; where its interpolant, sampled every
+// microsecond, rises above the gap, the default run must report contact there.
+TEST(Integrator, GrazingContactFoundAtAnyTolerance) {
+  const auto g = ref::grazing(1e-9);
+  int crossings_in_interpolant = 0;
+  for (double rtol : {1e-3, 1e-4, 1e-5, 1e-6, 1e-7, 1e-8, 1e-9, 1e-10, 1e-11, 1e-12}) {
+    Options o = tol(rtol, 1e-14);
+    o.detect_grazing = false;
+    std::vector<double> t;
+    for (double tk = g.t_peak - 0.02; tk < g.t_peak + 0.02; tk += 1e-6) t.push_back(tk);
+    const Solution naive = simulate(g.p, o, g.t_peak + 0.03, g.y0, t);
+    double first_above = -1;
+    for (std::size_t k = 0; k < naive.t.size() && first_above < 0; ++k)
+      if (naive.y[4 * k + 1] > g.p.gap) first_above = naive.t[k];
+    o.detect_grazing = true;
+    const Solution s = simulate(g.p, o, g.t_peak + 0.03, g.y0, {});
+    const auto on = events_of(s, EventKind::ContactOn);
+    if (first_above >= 0) {
+      ++crossings_in_interpolant;
+      ASSERT_EQ(on.size(), 1u) << "rtol " << rtol;
+      EXPECT_NEAR(on[0], first_above, 2e-6) << "rtol " << rtol;
+    }
+  }
+  EXPECT_GE(crossings_in_interpolant, 3);  // the scene does graze at several tolerances
+}
+
+// Fact: energy is conserved: stored - stored(0) = drive work - dissipation (+ external work), to 1e-6 of
+// the drive work over 30 s at rtol 1e-10, in both readings of eq 4, with impacts.
+TEST(Integrator, EnergyBalanceCloses) {
+  for (auto reading : {AddedFriction::NormalForce, AddedFriction::Literal}) {
+    Params p = ref::paper(true);
+    p.added_friction = reading;
+    Options o = tol(1e-10, 1e-12);
+    o.energy = true;
+    const Solution s = simulate(p, o, 30.0, State{0, 0, 0, 0}, {});
+    const auto& e = s.energy_end;
+    ASSERT_GT(e[0], 0.0);
+    EXPECT_GT(e[1], 0.0);
+    EXPECT_GT(e[2], 0.0);
+    EXPECT_GE(e[3], 0.0);
+    EXPECT_LT(std::fabs(e[6]), 1e-6 * e[0]) << "residual " << e[6] << " of drive work " << e[0];
+    EXPECT_GT(events_of(s, EventKind::ContactOn).size(), 10u);  // the scene has impacts
+  }
+}
+
+// Fact: samples come from the interpolant: the sample at T equals the end state of a run that stops at T.
+TEST(Integrator, SamplesMatchEndStateOfShorterRun) {
+  const Params p = ref::paper(true);
+  const Options o = tol(1e-10, 1e-12);
+  const Solution full = simulate(p, o, 12.0, State{0, 0, 0, 0}, grid(12.0, 120));
+  const Solution part = simulate(p, o, 9.0, State{0, 0, 0, 0}, {});
+  for (int i = 0; i < 4; ++i) EXPECT_NEAR(full.y[4 * 90 + i], part.y_end[i], 2e-7);
+  EXPECT_EQ(full.t[90], 9.0);
+}
+
+// Fact: BDF and Adams integrate the same hybrid system: same event sequence, close times.
+TEST(Integrator, BdfAndAdamsAgree) {
+  const Params p = ref::paper(true);
+  Options a = tol(1e-10, 1e-12), b = a;
+  b.method = Method::Adams;
+  const Solution sa = simulate(p, a, 25.0, State{0, 0, 0, 0}, {});
+  const Solution sb = simulate(p, b, 25.0, State{0, 0, 0, 0}, {});
+  ASSERT_EQ(sa.events.size(), sb.events.size());
+  ASSERT_GT(sa.events.size(), 5u);
+  for (std::size_t i = 0; i < sa.events.size(); ++i) {
+    EXPECT_EQ(sa.events.kind[i], sb.events.kind[i]);
+    EXPECT_NEAR(sa.events.t[i], sb.events.t[i], 1e-5);  // 25 s of self-excited motion at rtol 1e-10
+  }
+}
+
+TEST(Integrator, CountersAccumulateAcrossReinit) {
+  const Solution s = simulate(ref::paper(true), Options(), 25.0, State{0, 0, 0, 0}, {});
+  EXPECT_GT(s.stats.events, 10);
+  EXPECT_LE(s.stats.reinits, s.stats.events);  // simultaneous events share one ReInit
+  EXPECT_GT(s.stats.steps, 1000);
+  EXPECT_GE(s.stats.rhs_evals, s.stats.steps);
+  EXPECT_GT(s.stats.jac_evals, 0);
+  EXPECT_GT(s.stats.root_evals, s.stats.steps);
+  EXPECT_NEAR(s.stats.time_stick + s.stats.time_slip_forward + s.stats.time_slip_backward, 25.0, 1e-9);
+}
+
+TEST(Integrator, BudgetsRaiseTypedErrors) {
+  Options o;
+  o.max_steps = 100;
+  try {
+    simulate(ref::paper(true), o, 10.0, State{0, 0, 0, 0}, {});
+    FAIL() << "expected BudgetError";
+  } catch (const BudgetError& e) {
+    EXPECT_GT(e.t(), 0.0);
+    EXPECT_NE(std::string(e.what()).find("max_steps"), std::string::npos);
+    EXPECT_FALSE(e.mode().empty());
+  }
+  o = Options();
+  o.max_events = 3;
+  auto c = ref::coulomb_block();
+  c.p.v_cr = 0.5;  // falling friction: steady stick-slip, two events a cycle
+  EXPECT_THROW(simulate(c.p, o, 10.0, c.y0, {}), BudgetError);
+}
+
+// Fact: accumulating events are reported as Zeno with where they happened (here forced by a wide window).
+TEST(Integrator, ZenoGuardReportsTimeAndMode) {
+  Options o;
+  o.zeno_dt = 10.0;
+  o.zeno_events = 4;
+  auto c = ref::coulomb_block();
+  c.p.v_cr = 0.5;
+  try {
+    simulate(c.p, o, 10.0, c.y0, {});
+    FAIL() << "expected ZenoError";
+  } catch (const ZenoError& e) {
+    EXPECT_GT(e.t(), 0.0);
+    EXPECT_NE(std::string(e.what()).find("Zeno"), std::string::npos);
+  }
+}
+
+TEST(Integrator, BadArgumentsThrowInvalidArgument) {
+  const Params p;
+  EXPECT_THROW(simulate(p, Options(), 0.0, State{0, 0, 0, 0}, {}), std::invalid_argument);
+  EXPECT_THROW(simulate(p, Options(), 1.0, State{0, 0, 0, 0}, {0.5, 0.2}), std::invalid_argument);
+  EXPECT_THROW(simulate(p, Options(), 1.0, State{0, 0, 0, 0}, {2.0}), std::invalid_argument);
+  EXPECT_THROW(simulate(p, Options(), 1.0, State{std::nan(""), 0, 0, 0}, {}), std::invalid_argument);
+  Options o;
+  o.rtol = 0;
+  EXPECT_THROW(simulate(p, o, 1.0, State{0, 0, 0, 0}, {}), std::invalid_argument);
+}
