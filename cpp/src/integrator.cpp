@@ -73,6 +73,8 @@ int rhs_cb(sunrealtype, N_Vector yv, N_Vector ydotv, void* data) {
       if (!std::isfinite(y[i])) return 1;  // recoverable: CVODE retries with a smaller step
     d->model.rhs(y, d->mode, dy);
     if (d->nstate > 4) d->model.power(y, d->mode, dy + 4);
+    for (int i = 0; i < 4; ++i)
+      if (!std::isfinite(dy[i])) return 1;  // overflow: never hand CVODE a NaN
     return 0;
   } catch (...) {
     d->pending = std::current_exception();

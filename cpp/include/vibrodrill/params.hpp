@@ -48,7 +48,7 @@ struct Options {
   double rtol = 1e-8;            ///< relative tolerance [-]
   double atol = 1e-10;           ///< absolute tolerance, same units as the state [m, m/s]
   double max_step = 0.0;         ///< largest internal step [s]; 0 = unbounded
-  long max_steps = 50'000'000;   ///< budget of internal steps over the whole run
+  long max_steps = 5'000'000;    ///< budget of internal steps over the whole run (~100x a 60-s paper run)
   long max_events = 5'000'000;   ///< budget of discrete events over the whole run
   /// Zeno / chattering guard: this many consecutive events, each closer than zeno_dt to the last,
   /// raise ZenoError.

@@ -1,0 +1,38 @@
+"""Linear analysis and run summaries."""
+
+import numpy as np
+import pytest
+
+import vibrodrill as vd
+
+
+def test_natural_frequencies_match_closed_form_and_paper():
+    p = vd.Params()
+    nf = vd.natural_frequencies(p)
+    a, b, c = p.m1 * p.m2, -(p.m1 * p.k2 + p.m2 * (p.k1 + p.k2)), p.k1 * p.k2
+    w2 = np.roots([a, b, c])
+    np.testing.assert_allclose(sorted(nf.undamped), sorted(np.sqrt(w2)), rtol=1e-12)
+    assert nf.undamped[0] == pytest.approx(29.34, rel=2e-3)  # section 4.2.1 reports 29.34 and 15.97 rad/s
+    assert nf.undamped[1] == pytest.approx(15.97, rel=2e-3)
+    assert (nf.omega1, nf.ratio) == (25.0, pytest.approx(0.75, abs=1e-4))
+    assert nf.sliding_growth_rate[0] > 0  # v < v_cr: steady sliding is self-excited
+
+
+def test_upward_crossings_of_a_sinusoid():
+    t = np.linspace(0, 10, 100001)
+    x = np.sin(2 * np.pi * 1.3 * t - 0.4)
+    c = vd.upward_crossings(t, x)
+    np.testing.assert_allclose(np.diff(c), 1 / 1.3, atol=1e-6)
+    assert c[0] == pytest.approx(0.4 / (2 * np.pi * 1.3), abs=1e-6)
+
+
+def test_summary_of_no_impact_stick_slip():
+    r = vd.simulate(vd.Params(impact=False), t_end=60.0)
+    s = vd.summarize(r, t_from=40.0)
+    nf = vd.natural_frequencies(r.params)
+    # the self-excited cycle locks near the upper normal frequency (paper: 29.29 rad/s)
+    assert s.frequency == pytest.approx(nf.sliding_frequency[0], rel=0.01)
+    assert 0 < s.stick_fraction < 0.2
+    assert s.impacts_per_cycle == 0
+    with pytest.raises(ValueError, match="t_from"):
+        vd.summarize(r, t_from=100.0)

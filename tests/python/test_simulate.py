@@ -1,0 +1,131 @@
+"""simulate(): the result's invariants, sampling, the event log, energy, and typed errors."""
+
+import numpy as np
+import pytest
+
+import vibrodrill as vd
+
+
+@pytest.fixture(scope="module")
+def paper_run():
+    """30 s of the paper's case: self-excitation builds up and the striker starts hitting the bit."""
+    return vd.simulate(vd.Params(), t_end=30.0, energy=True)
+
+
+def test_result_arrays_are_consistent(paper_run):
+    r = paper_run
+    n = r.t.size
+    assert n == 30001 and r.t[0] == 0.0 and r.t[-1] == 30.0  # default 1 ms sampling
+    for a in (r.x1, r.x2, r.v1, r.v2, r.x_abs, r.friction, r.contact_force, r.mode, r.contact):
+        assert a.shape == (n,)
+        assert np.all(np.isfinite(a))
+    np.testing.assert_allclose(r.x_abs, r.x1 + r.params.v * r.t, rtol=0, atol=1e-12)
+    assert np.all(r.contact_force >= 0.0)  # eq 6 is never tensile
+    assert np.all(r.contact_force[~r.contact] == 0.0)
+    assert np.all(r.bit_velocity[r.mode == vd.STICK] == 0.0)
+    np.testing.assert_array_equal(r.y_end, r.y[-1])
+
+
+def test_friction_obeys_eq_3(paper_run):
+    r, p = paper_run, paper_run.params
+    normal = p.m1 * p.g + r.contact_force  # normal-force reading of eq 4
+    slip = r.mode == vd.SLIP_FORWARD
+    u = r.bit_velocity[slip]
+    shape = 1 - u / p.v_cr + u**3 / (3 * p.v_cr**3)
+    np.testing.assert_allclose(r.friction[slip], p.mu * normal[slip] * shape, rtol=1e-12)
+    stick = r.mode == vd.STICK
+    assert np.all(np.abs(r.friction[stick]) <= p.mu * normal[stick] * (1 + 1e-9))
+
+
+def test_event_log_is_columnar_and_ordered(paper_run):
+    ev = paper_run.events
+    assert len(ev) > 10
+    assert set(ev.kind) <= set(vd.EVENT_KINDS)
+    assert ev.state.shape == (len(ev), 4)
+    assert np.all(np.diff(ev.t) >= 0)
+    on, off = ev.of_kind("contact_on"), ev.of_kind("contact_off")
+    assert on.size > 5 and abs(on.size - off.size) <= 1
+    assert np.all(off[: on.size] >= on[: off.size])  # contacts alternate on, off
+    assert paper_run.stats["events"] == len(ev)
+
+
+def test_energy_balance_closes(paper_run):
+    e = paper_run.energy_end
+    assert e["drive_work"] > 0 and e["friction_dissipation"] > 0 and e["damper_dissipation"] > 0
+    assert abs(e["residual"]) < 1e-6 * e["drive_work"]
+    assert paper_run.energy["residual"].shape == paper_run.t.shape
+
+
+def test_settings_record_every_approximation(paper_run):
+    s = paper_run.settings
+    assert s["method"] == "bdf" and s["rtol"] == 1e-8 and s["atol"] == 1e-10
+    assert s["detect_grazing"] and s["contact_guards"] and s["smoothing"] is None
+
+
+def test_events_only_run_matches_sampled_run(paper_run):
+    r = vd.simulate(vd.Params(), t_end=30.0, t_eval=[], energy=True)
+    assert r.t.size == 0
+    np.testing.assert_array_equal(r.events.t, paper_run.events.t)  # sampling never changes the trajectory
+    np.testing.assert_array_equal(r.y_end, paper_run.y_end)
+
+
+def test_no_impact_has_no_contact_events():
+    r = vd.simulate(vd.Params(impact=False), t_end=30.0, t_eval=[])
+    assert "contact_on" not in set(r.events.kind)
+    assert r.stats["time_touching"] == 0.0
+    assert not r.settings["contact_guards"]
+
+
+def test_adams_agrees_with_bdf_on_a_short_run():
+    p = vd.Params()
+    y0 = [0.0, -0.06, 0.0, 0.0]  # a launched striker reaches the gap in the first cycle
+    a = vd.simulate(p, t_end=2.0, y0=y0, t_eval=np.linspace(0, 2, 201), rtol=1e-10, atol=1e-12)
+    b = vd.simulate(p, t_end=2.0, y0=y0, t_eval=np.linspace(0, 2, 201), rtol=1e-10, atol=1e-12, method="adams")
+    np.testing.assert_array_equal(a.events.kind, b.events.kind)
+    np.testing.assert_allclose(a.y, b.y, atol=1e-6)
+
+
+@pytest.mark.parametrize(
+    "kwargs,fragment",
+    [
+        (dict(t_end=0.0), "t_end"),
+        (dict(t_end=-1.0), "t_end"),
+        (dict(t_end=float("nan")), "t_end"),
+        (dict(rtol=0.0), "rtol"),
+        (dict(atol=-1e-9), "atol"),
+        (dict(method="rk45"), "method"),
+        (dict(t_eval=[0.0, 0.5, 0.2]), "t_eval"),
+        (dict(t_eval=[0.0, 2.0]), "t_eval"),
+        (dict(t_eval=[-0.1, 0.5]), "t_eval"),
+        (dict(y0=[0.0, 0.0, 0.0]), "y0"),
+        (dict(y0=[0.0, np.nan, 0.0, 0.0]), "y0"),
+        (dict(max_step=-1.0), "max_step"),
+        (dict(params="paper"), "params"),
+    ],
+)
+def test_bad_arguments_raise_value_error(kwargs, fragment):
+    args = dict(t_end=1.0)
+    args.update(kwargs)
+    with pytest.raises(ValueError, match=fragment):
+        vd.simulate(**args)
+
+
+def test_budget_error_is_typed_with_time_and_mode():
+    with pytest.raises(vd.BudgetError) as e:
+        vd.simulate(vd.Params(), t_end=10.0, max_steps=50)
+    assert e.value.t > 0 and "/" in e.value.mode
+    assert isinstance(e.value, vd.IntegrationError) and isinstance(e.value, RuntimeError)
+
+
+def test_solver_failure_is_a_typed_solver_error():
+    # A state so large that the spring force overflows: the right-hand side refuses it, CVODE gives up.
+    with pytest.raises(vd.SolverError) as e:
+        vd.simulate(vd.Params(), t_end=1.0, y0=[1e306, 0.0, 0.0, 0.0])
+    assert e.value.call == "CVode" and e.value.flag == "CV_FIRST_RHSFUNC_ERR"
+    assert e.value.mode == "slip_forward/free" and e.value.t == 0.0
+    assert "t = 0" in str(e.value)
+
+
+def test_stiff_contact_hits_the_step_budget_not_a_hang():
+    with pytest.raises(vd.BudgetError, match="max_steps"):
+        vd.simulate(vd.Params(k0=1e30), t_end=1.0, y0=[0.0, -0.06, 0.0, 0.0], t_eval=[], max_steps=20000)
