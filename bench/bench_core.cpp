@@ -1,1 +1,95 @@
-int main(){}
+// C++ benchmarks of the core: a 10-s run of the paper's case from a state on its attractor, with and without
+// impact, at rtol 1e-8 (the benchmark), plus the cost of one right-hand side and one guard evaluation,
+// so that the integrator's overhead over pure right-hand-side work can be read off.
+#include <benchmark/benchmark.h>
+
+#include <vector>
+
+#include "reference/problems.hpp"
+#include "vibrodrill/integrator.hpp"
+
+using namespace vibrodrill;
+namespace ref = vibrodrill::reference;
+
+namespace {
+
+// A state on the attractor: 40 s from the paper's launch (the build-up takes ~25 s).
+const State& attractor(bool impact) {
+  static const State with = simulate(ref::paper(true), Options(), 40.0, State{0, 0, 0, 0}, {}).y_end;
+  static const State without = simulate(ref::paper(false), Options(), 40.0, State{0, 0, 0, 0}, {}).y_end;
+  return impact ? with : without;
+}
+
+void paper_run(benchmark::State& state, bool impact, Method method, double rtol, bool dense) {
+  const Params p = ref::paper(impact);
+  Options o;
+  o.method = method;
+  o.rtol = rtol;
+  o.atol = rtol * 1e-2;
+  const State y0 = attractor(impact);
+  std::vector<double> t_eval;
+  if (dense)
+    for (int i = 0; i <= 10000; ++i) t_eval.push_back(1e-3 * i);
+  Stats last;
+  for (auto _ : state) {
+    Solution s = simulate(p, o, 10.0, y0, t_eval);
+    benchmark::DoNotOptimize(s.y_end);
+    last = s.stats;
+  }
+  state.counters["steps"] = static_cast<double>(last.steps);
+  state.counters["events"] = static_cast<double>(last.events);
+  state.counters["rhs_evals"] = static_cast<double>(last.rhs_evals);
+  state.counters["root_evals"] = static_cast<double>(last.root_evals);
+  state.counters["steps_per_s"] =
+      benchmark::Counter(static_cast<double>(last.steps), benchmark::Counter::kIsIterationInvariantRate);
+  state.counters["events_per_s"] =
+      benchmark::Counter(static_cast<double>(last.events), benchmark::Counter::kIsIterationInvariantRate);
+}
+
+void BM_PaperImpact_Bdf(benchmark::State& s) { paper_run(s, true, Method::Bdf, 1e-8, false); }
+void BM_PaperNoImpact_Bdf(benchmark::State& s) { paper_run(s, false, Method::Bdf, 1e-8, false); }
+void BM_PaperImpact_Adams(benchmark::State& s) { paper_run(s, true, Method::Adams, 1e-8, false); }
+void BM_PaperNoImpact_Adams(benchmark::State& s) { paper_run(s, false, Method::Adams, 1e-8, false); }
+void BM_PaperImpact_Bdf_Sampled1ms(benchmark::State& s) { paper_run(s, true, Method::Bdf, 1e-8, true); }
+void BM_PaperImpact_Bdf_NoGrazingGuards(benchmark::State& s) {
+  const Params p = ref::paper(true);
+  Options o;
+  o.detect_grazing = false;
+  for (auto _ : s) benchmark::DoNotOptimize(simulate(p, o, 10.0, attractor(true), {}).y_end);
+}
+
+// One right-hand-side and one guard evaluation (the integrator's hottest code).
+void BM_Rhs(benchmark::State& s) {
+  const Model m(ref::paper(true));
+  double y[4] = {0.01, 0.026, 0.3, 0.5}, f[4];
+  const Mode mode{BitMode::SlipForward, ContactMode::Touching};
+  for (auto _ : s) {
+    m.rhs(y, mode, f);
+    benchmark::DoNotOptimize(f);
+    benchmark::ClobberMemory();
+  }
+}
+void BM_Guards(benchmark::State& s) {
+  const Model m(ref::paper(true));
+  double y[4] = {0.01, 0.026, 0.3, 0.5}, f[4], g[4], dg[4];
+  const Mode mode{BitMode::SlipForward, ContactMode::Touching};
+  for (auto _ : s) {
+    m.rhs(y, mode, f);
+    m.guards(y, f, mode, g, dg);
+    benchmark::DoNotOptimize(g);
+    benchmark::DoNotOptimize(dg);
+    benchmark::ClobberMemory();
+  }
+}
+
+}  // namespace
+
+BENCHMARK(BM_PaperImpact_Bdf)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_PaperNoImpact_Bdf)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_PaperImpact_Adams)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_PaperNoImpact_Adams)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_PaperImpact_Bdf_Sampled1ms)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_PaperImpact_Bdf_NoGrazingGuards)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_Rhs);
+BENCHMARK(BM_Guards);
+BENCHMARK_MAIN();

@@ -45,7 +45,8 @@ def plot_time_history(result: Result, ax: Any = None, t_from: float = 0.0) -> An
         ax.axhline(1e3 * result.params.gap, color="tab:orange", ls="--", lw=0.8, label="gap $\\Delta$")
     lines = ax.get_legend_handles_labels()
     lines2 = ax2.get_legend_handles_labels()
-    ax.legend(lines[0] + lines2[0], lines[1] + lines2[1], loc="upper left", fontsize=8, ncol=3)
+    ax.legend(lines[0] + lines2[0], lines[1] + lines2[1], loc="lower left", bbox_to_anchor=(0.0, 1.0),
+              fontsize=8, ncol=5, frameon=False, borderaxespad=0.2)
     return ax
 
 
@@ -79,7 +80,7 @@ def plot_run(result: Result, path: str | Path | None = None, title: str | None =
     plot_time_history(result, fig.add_subplot(gs[0, :2]))
     ax_tail = fig.add_subplot(gs[1, :2])
     plot_time_history(result, ax_tail, t_from=max(0.0, result.t[-1] - 1.0))
-    ax_tail.set_title("last second")
+    ax_tail.text(0.99, 0.02, "last second", transform=ax_tail.transAxes, ha="right", va="bottom", fontsize=9)
     plot_phase(result, fig.add_subplot(gs[0, 2]), "bit")
     plot_phase(result, fig.add_subplot(gs[1, 2]), "striker")
     if title:
