@@ -182,6 +182,7 @@ class Run {
   double last_event_t_ = -1.0;
   long close_events_ = 0;
   double stored0_ = 0.0;
+  double last_close_root_t_ = -1.0;
   detail::ContextPtr ctx_;
   detail::VectorPtr y_, work_, atol_;
   detail::MatrixPtr A_;
@@ -456,7 +457,19 @@ Solution Run::run() {
   for (long returns = 0;; ++returns) {
     if (returns > max_returns) fail_budget("too many solver returns without progress", t_);
     sunrealtype tret = t_;
+    d_.sundials_message.clear();
     const int flag = CVode(mem, t_end_, y_.get(), &tret, CV_ONE_STEP);
+    if (flag == CV_ILL_INPUT && d_.sundials_message.rfind("cvRcheck2", 0) == 0 && !d_.pending &&
+        t_ != last_close_root_t_) {
+      // A guard evaluated to exactly 0 at the last root and just after it (a companion whose value is a
+      // difference of nearly equal forces near an equilibrium). CVODE refuses to continue; restarting at the
+      // last settled point lets its start-up check deactivate that guard until it leaves zero.
+      last_close_root_t_ = t_;
+      ++sol_.stats.root_restarts;
+      interpolate(t_, y_.get());  // CVode wrote into y_ while checking: restore y(t_)
+      reinit(t_);
+      continue;
+    }
     check(flag, "CVode");
     long nst = 0;
     CVodeGetNumSteps(mem, &nst);

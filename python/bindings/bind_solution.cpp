@@ -32,6 +32,7 @@ py::dict stats_dict(const Stats& s) {
   d["events"] = s.events;
   d["recovered_events"] = s.recovered_events;
   d["extremum_roots"] = s.extremum_roots;
+  d["root_restarts"] = s.root_restarts;
   d["time_stick"] = s.time_stick;
   d["time_slip_forward"] = s.time_slip_forward;
   d["time_slip_backward"] = s.time_slip_backward;

@@ -129,3 +129,16 @@ def test_solver_failure_is_a_typed_solver_error():
 def test_stiff_contact_hits_the_step_budget_not_a_hang():
     with pytest.raises(vd.BudgetError, match="max_steps"):
         vd.simulate(vd.Params(k0=1e30), t_end=1.0, y0=[0.0, -0.06, 0.0, 0.0], t_eval=[], max_steps=20000)
+
+
+def test_stable_sliding_converges_to_its_equilibrium_without_solver_error():
+    # beta = 0.1 with k2 kept: the friction slope cannot destabilise steady sliding, so the motion decays to
+    # the equilibrium x1 = x2 = -F_r(v)/k1 (eq 5 at rest relative to the drive). Near it the guard extremum
+    # functions are differences of nearly equal forces and hit exactly zero; the run must still go through.
+    p = vd.Params(gap=0.01).with_ratios(beta=0.1)
+    assert vd.natural_frequencies(p).sliding_growth_rate[0] < 0
+    r = vd.simulate(p, t_end=80.0, t_eval=[])
+    u = p.v / p.v_cr
+    x_eq = -p.static_friction * (1 - u + u**3 / 3) / p.k1
+    np.testing.assert_allclose(r.y_end[:2], [x_eq, x_eq], rtol=1e-6)
+    assert abs(r.y_end[2]) < 1e-9 and len(r.events) == 0

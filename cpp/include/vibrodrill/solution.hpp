@@ -30,6 +30,7 @@ struct Stats {
   long steps = 0, rhs_evals = 0, jac_evals = 0, root_evals = 0, nonlinear_iterations = 0,
        nonlinear_convergence_failures = 0, error_test_failures = 0, linear_setups = 0;
   long reinits = 0, events = 0, recovered_events = 0, extremum_roots = 0;
+  long root_restarts = 0;  ///< restarts after CVODE found a guard exactly zero at and just after a root
   double time_stick = 0, time_slip_forward = 0, time_slip_backward = 0, time_touching = 0;  ///< [s]
 };
 
