@@ -167,6 +167,7 @@ class Run {
   void push_sample(double t, const double* y);
   double locate_crossing(int guard, double t_lo, double t_hi);
   bool apply_events(double t, double* y, const bool* fired, bool recovered);
+  BitMode mode_at_rest(const double* y) const;
   void record_event(EventKind kind, double t, const double* y, bool recovered);
   void add_mode_time(double dt);
   [[noreturn]] void fail_budget(const std::string& what, double t) const {
@@ -379,6 +380,24 @@ void Run::record_event(EventKind kind, double t, const double* y, bool recovered
   }
 }
 
+// Which way the bit goes from rest (u = 0) at state y: the force balance a moment ahead, so that a tangency (A
+// touching -threshold and turning back) sticks instead of starting a slide whose exit guard would sit on zero and
+// then leave it on the wrong side unseen.
+constexpr double kRestLookahead = 1e-6;  // [s]
+
+BitMode Run::mode_at_rest(const double* y) const {
+  const Mode stick{BitMode::Stick, d_.mode.contact};
+  double f[4], g[kBitGuards + kContactGuards], dg[kBitGuards + kContactGuards];
+  d_.model.rhs(y, stick, f);
+  d_.model.guards(y, f, stick, g, dg);  // g[0] = threshold - A, g[1] = threshold + A
+  // Look ahead by kRestLookahead: a slide that would turn back within it never reaches a bit velocity that
+  // x1' = u - v can even represent (u stays below ~1e-12 m/s next to v), so it is merged into the stick.
+  const double ahead0 = g[0] + kRestLookahead * dg[0], ahead1 = g[1] + kRestLookahead * dg[1];
+  if (ahead0 < 0.0 && ahead0 <= ahead1) return BitMode::SlipForward;
+  if (ahead1 < 0.0) return BitMode::SlipBackward;
+  return BitMode::Stick;
+}
+
 // The reset map. Contact first (it changes the friction threshold), then the bit, then a consistency pass
 // so that the new mode is valid at the state. Returns true when CVODE must be reinitialised.
 bool Run::apply_events(double t, double* y, const bool* fired, bool recovered) {
@@ -406,14 +425,13 @@ bool Run::apply_events(double t, double* y, const bool* fired, bool recovered) {
     case BitMode::SlipBackward:
       if (fired[0]) {
         y[2] = -p.v;  // project onto u = 0 exactly
-        const Forces f = d_.model.forces(y, Mode{BitMode::Stick, d_.mode.contact});
-        const bool forward = d_.mode.bit == BitMode::SlipForward;
-        if (std::fabs(f.applied) <= f.threshold) {
+        const BitMode next = mode_at_rest(y);
+        if (next == BitMode::Stick) {
           d_.mode.bit = BitMode::Stick;
           record_event(EventKind::Stick, t, y, recovered);
           changed = true;
-        } else if (forward ? f.applied < -f.threshold : f.applied > f.threshold) {
-          d_.mode.bit = forward ? BitMode::SlipBackward : BitMode::SlipForward;
+        } else if (next != d_.mode.bit) {
+          d_.mode.bit = next;
           record_event(EventKind::Reversal, t, y, recovered);
           changed = true;
         } else {
@@ -430,18 +448,13 @@ bool Run::apply_events(double t, double* y, const bool* fired, bool recovered) {
       break;
   }
   if (d_.mode.bit == BitMode::Stick) {
-    // Consistency: a stick whose threshold is already exceeded, or sits on it and is about to be exceeded
-    // (a guard that starts on zero is inactive in CVODE, so that crossing would otherwise be lost).
-    double g[kBitGuards + kContactGuards], dg[kBitGuards + kContactGuards];
-    d_.eval_guards(y, g, dg);
-    const double tol = 1e-12 * d_.model.forces(y, d_.mode).threshold;
-    for (int i = 0; i < 2; ++i) {
-      if (g[i] < 0.0 || (g[i] <= tol && dg[i] < 0.0)) {
-        d_.mode.bit = i == 0 ? BitMode::SlipForward : BitMode::SlipBackward;
-        record_event(EventKind::Slip, t, y, recovered);
-        changed = true;
-        break;
-      }
+    // Consistency: a stick whose threshold is exceeded, or is being reached (e.g. the contact just changed the
+    // threshold), slips at once; a guard that starts on zero is inactive in CVODE, so that crossing would be lost.
+    const BitMode next = mode_at_rest(y);
+    if (next != BitMode::Stick) {
+      d_.mode.bit = next;
+      record_event(EventKind::Slip, t, y, recovered);
+      changed = true;
     }
   }
   return changed;
@@ -518,6 +531,12 @@ Solution Run::run() {
           fired[missed] = any = recovered = true;
         }
       }
+    }
+    if (!any && d_.mode.bit != BitMode::Stick) {
+      // Safety net: a slide whose velocity has the wrong sign at a step end has lost its exit crossing (it
+      // can only happen through rounding at a tangency); treat it as the stop it must have been, here.
+      const double u = y[2] + d_.model.params().v;
+      if (d_.mode.bit == BitMode::SlipForward ? u < -d_.opt.atol : u > d_.opt.atol) fired[0] = any = recovered = true;
     }
     emit_samples_until(t_event, !any, y);
     add_mode_time(t_event - t_);

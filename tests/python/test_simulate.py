@@ -142,3 +142,30 @@ def test_stable_sliding_converges_to_its_equilibrium_without_solver_error():
     x_eq = -p.static_friction * (1 - u + u**3 / 3) / p.k1
     np.testing.assert_allclose(r.y_end[:2], [x_eq, x_eq], rtol=1e-6)
     assert abs(r.y_end[2]) < 1e-9 and len(r.events) == 0
+
+
+SCENES = [
+    ("paper", vd.Params()),
+    ("beta0.6_ratio0.75", vd.Params().with_ratios(beta=0.6, frequency_ratio=0.75)),  # a picosecond reversal
+    ("beta1.3_ratio0.75", vd.Params().with_ratios(beta=1.3, frequency_ratio=0.75)),
+    ("beta0.1_k2", vd.Params().with_ratios(beta=0.1)),
+    ("literal", vd.Params(added_friction="literal", gap=0.01)),
+    ("vcr3_no_impact", vd.Params(impact=False, v_cr=3.0)),  # backward slides every cycle
+]
+
+
+@pytest.mark.parametrize("name,p", SCENES, ids=[n for n, _ in SCENES])
+def test_modes_are_consistent_with_the_state(name, p):
+    # Invariant of the hybrid state: forward slip has x' >= 0, backward slip x' <= 0, stick x' == 0 with the
+    # applied force within the static threshold; contact carries a compressive force only.
+    r = vd.simulate(p, t_end=40.0)
+    u = r.v1 + p.v
+    tol = 1e-8
+    assert np.all(u[r.mode == vd.SLIP_FORWARD] >= -tol)
+    assert np.all(u[r.mode == vd.SLIP_BACKWARD] <= tol)
+    stick = r.mode == vd.STICK
+    assert np.all(r.v1[stick] == -p.v)
+    normal = p.m1 * p.g + (r.contact_force if p.added_friction == "normal_force" else 0.0 * r.t)
+    assert np.all(np.abs(r.friction[stick]) <= p.mu * normal[stick] * (1 + 1e-9) + 1e-6)
+    kinds = list(r.events.kind)
+    assert len(kinds) == r.stats["events"]
