@@ -15,7 +15,20 @@ from __future__ import annotations
 __version__ = "0.1.0"
 
 from ._core import BudgetError, IntegrationError, SolverError, ZenoError
-from .analysis import NaturalFrequencies, Summary, natural_frequencies, summarize, upward_crossings
+from .analysis import (
+    REGIMES,
+    Impacts,
+    NaturalFrequencies,
+    Summary,
+    detect_period,
+    fft_frequency,
+    impacts,
+    local_maxima,
+    natural_frequencies,
+    settling_index,
+    summarize,
+    upward_crossings,
+)
 from .params import Params
 from .simulate import (
     BIT_MODES,
@@ -31,6 +44,13 @@ from .simulate import (
 
 __all__ = [
     "BIT_MODES",
+    "REGIMES",
+    "Impacts",
+    "detect_period",
+    "fft_frequency",
+    "impacts",
+    "local_maxima",
+    "settling_index",
     "ENERGY_COLUMNS",
     "EVENT_KINDS",
     "SLIP_BACKWARD",

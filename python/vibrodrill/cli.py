@@ -81,6 +81,18 @@ def cmd_run(args: argparse.Namespace) -> int:
     return 0
 
 
+def cmd_paper(args: argparse.Namespace) -> int:
+    from .paper import reproduce
+
+    t0 = time.perf_counter()
+    res = reproduce(args.out, progress=not args.quiet, quick=args.quick)
+    verdicts = [row[3] for row in res["rows"]]
+    print(f"{len(res['figures'])} figures and {res['report']} written in {time.perf_counter() - t0:.0f} s: "
+          f"{verdicts.count('reproduced')} reproduced, {verdicts.count('not reproduced')} not reproduced, "
+          f"{verdicts.count('ambiguous')} ambiguous")
+    return 0
+
+
 def build_parser() -> argparse.ArgumentParser:
     ap = argparse.ArgumentParser(prog="vibrodrill", description=__doc__)
     ap.add_argument("--version", action="version", version=f"vibrodrill {__version__}")
@@ -96,6 +108,11 @@ def build_parser() -> argparse.ArgumentParser:
                      help="override a parameter, e.g. --set m2=75 --set gap=0.02")
     run.add_argument("--no-plot", action="store_true", help="skip the figure")
     run.set_defaults(func=cmd_run)
+    paper = sub.add_parser("paper", help="reproduce the paper's section 4: Figs 6-27, calibration, REPRODUCTION.md")
+    paper.add_argument("--out", default="paper", help="output folder (default ./paper)")
+    paper.add_argument("--quick", action="store_true", help="12-s scenes and coarse sweeps (a smoke test)")
+    paper.add_argument("--quiet", action="store_true", help="no progress lines")
+    paper.set_defaults(func=cmd_paper)
     return ap
 
 

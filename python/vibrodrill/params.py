@@ -69,7 +69,7 @@ class Params:
     mu: float = 0.4
     g: float = 9.81
     v_cr: float = 2.0
-    gap: float = 0.025
+    gap: float = 0.03
     k0: float = 9.0e6
     c0: float = 0.1
     impact: bool = True

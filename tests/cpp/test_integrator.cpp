@@ -249,14 +249,14 @@ TEST(Integrator, BdfAndAdamsAgree) {
 }
 
 TEST(Integrator, CountersAccumulateAcrossReinit) {
-  const Solution s = simulate(ref::paper(true), Options(), 25.0, State{0, 0, 0, 0}, {});
+  const Solution s = simulate(ref::paper(true), Options(), 30.0, State{0, 0, 0, 0}, {});
   EXPECT_GT(s.stats.events, 10);
   EXPECT_LE(s.stats.reinits, s.stats.events);  // simultaneous events share one ReInit
   EXPECT_GT(s.stats.steps, 1000);
   EXPECT_GE(s.stats.rhs_evals, s.stats.steps);
   EXPECT_GT(s.stats.jac_evals, 0);
   EXPECT_GT(s.stats.root_evals, s.stats.steps);
-  EXPECT_NEAR(s.stats.time_stick + s.stats.time_slip_forward + s.stats.time_slip_backward, 25.0, 1e-9);
+  EXPECT_NEAR(s.stats.time_stick + s.stats.time_slip_forward + s.stats.time_slip_backward, 30.0, 1e-9);
 }
 
 TEST(Integrator, BudgetsRaiseTypedErrors) {

@@ -10,9 +10,9 @@ CASES = {
     # no impact, from a compressed main spring: reversals, then stick and slip
     "no_impact": (vd.Params(impact=False), [0.1, 0.0, 0.0, 0.0]),
     # the striker launched towards the gap: impacts from the first cycle, normal-force reading
-    "impact": (vd.Params(), [0.0, -0.06, 0.0, 0.0]),
+    "impact": (vd.Params(gap=0.025), [0.0, -0.06, 0.0, 0.0]),
     # the same under the literal reading of eq 4
-    "impact_literal": (vd.Params(added_friction="literal"), [0.0, -0.06, 0.0, 0.0]),
+    "impact_literal": (vd.Params(gap=0.025, added_friction="literal"), [0.0, -0.06, 0.0, 0.0]),
 }
 
 

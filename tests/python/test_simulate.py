@@ -77,7 +77,7 @@ def test_no_impact_has_no_contact_events():
 
 
 def test_adams_agrees_with_bdf_on_a_short_run():
-    p = vd.Params()
+    p = vd.Params(gap=0.025)
     y0 = [0.0, -0.06, 0.0, 0.0]  # a launched striker reaches the gap in the first cycle
     a = vd.simulate(p, t_end=2.0, y0=y0, t_eval=np.linspace(0, 2, 201), rtol=1e-10, atol=1e-12)
     b = vd.simulate(p, t_end=2.0, y0=y0, t_eval=np.linspace(0, 2, 201), rtol=1e-10, atol=1e-12, method="adams")
@@ -128,7 +128,7 @@ def test_solver_failure_is_a_typed_solver_error():
 
 def test_stiff_contact_hits_the_step_budget_not_a_hang():
     with pytest.raises(vd.BudgetError, match="max_steps"):
-        vd.simulate(vd.Params(k0=1e30), t_end=1.0, y0=[0.0, -0.06, 0.0, 0.0], t_eval=[], max_steps=20000)
+        vd.simulate(vd.Params(k0=1e30, gap=0.025), t_end=1.0, y0=[0.0, -0.06, 0.0, 0.0], t_eval=[], max_steps=20000)
 
 
 def test_stable_sliding_converges_to_its_equilibrium_without_solver_error():

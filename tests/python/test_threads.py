@@ -10,7 +10,7 @@ import vibrodrill as vd
 
 
 def _solve(m2):
-    return vd.simulate(vd.Params(m2=m2), t_end=8.0, y0=[0.0, -0.06, 0.0, 0.0], t_eval=np.linspace(0, 8, 81))
+    return vd.simulate(vd.Params(m2=m2, gap=0.025), t_end=8.0, y0=[0.0, -0.06, 0.0, 0.0], t_eval=np.linspace(0, 8, 81))
 
 
 def test_threads_equal_serial_bitwise():

@@ -26,8 +26,8 @@ struct Params {
   double v = 1.5;         ///< drive speed [m/s]
   double mu = 0.4;        ///< coefficient of (static) dry friction [-]
   double g = 9.81;        ///< gravity acceleration [m/s^2]
-  double v_cr = 2.0;      ///< critical (Stribeck) velocity of eq 1 [m/s] (not in the paper: README)
-  double gap = 0.025;     ///< gap Delta of eq 6 between striker and bit [m] (not in the paper: README)
+  double v_cr = 2.0;      ///< critical (Stribeck) velocity of eq 1 [m/s] (calibrated: README)
+  double gap = 0.03;      ///< gap Delta of eq 6 between striker and bit [m] (calibrated: README)
   double k0 = 9.0e6;      ///< contact stiffness of eq 6 [N/m]
   double c0 = 0.1;        ///< contact damping of eq 6 [N s/m]
   bool impact = true;     ///< false: the no-impact system of eq 5 (no contact, no added friction)
