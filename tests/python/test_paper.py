@@ -98,3 +98,31 @@ def test_paper_cli_end_to_end_quick(tmp_path):
                   "sqrt((k1+k2)/m1)", "calibrated v_cr", "calibrated gap"):
         assert claim in report, claim
     assert report.count("| reproduced |") >= 3  # the frequencies of eq 5 at least
+
+
+def _synthetic_result(t, v1, mode, p):
+    """A Result built by hand: relative velocity v1 and bit modes given, no events."""
+    n = t.size
+    y = np.zeros((n, 4))
+    y[:, 2] = v1
+    empty = np.empty(0)
+    ev = vd.Events(t=empty, kind=np.empty(0, dtype="<U11"), state=np.empty((0, 4)), mode=empty.astype(np.int8),
+                   contact=empty.astype(bool), recovered=empty.astype(bool))
+    return vd.Result(t=t, y=y, x_abs=p.v * t, friction=0 * t, contact_force=0 * t, mode=mode,
+                     contact=np.zeros(n, bool), events=ev, stats={}, energy=None, energy_end=None,
+                     y_end=y[-1], settings={}, params=p)
+
+
+def test_summary_on_a_synthetic_signal_with_known_stick_fraction_and_frequency():
+    p = vd.Params()
+    t = np.arange(200001) * 1e-4  # 20 s
+    w = 2 * np.pi * 4.0  # 4 cycles per second
+    phase = (w * t) % (2 * np.pi)
+    ps = 2 * np.pi * 0.15  # the first 15 % of each cycle at rest, then one smooth slide
+    u = np.where(phase < ps, 0.0, 3.0 * np.sin(np.pi * (phase - ps) / (2 * np.pi - ps)))
+    v1 = u - p.v
+    mode = np.where(phase < ps, vd.STICK, vd.SLIP_FORWARD).astype(np.int8)
+    s = vd.summarize(_synthetic_result(t, v1, mode, p), t_from=5.0)
+    assert s.frequency == pytest.approx(w, rel=1e-6)
+    assert s.stick_fraction == pytest.approx(0.15, abs=1e-3)
+    assert s.cycles == 59 and s.regime == "stick_slip"
