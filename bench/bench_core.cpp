@@ -1,6 +1,6 @@
 // C++ benchmarks of the core: a 10-s run of the paper's case from a state on its attractor, with and without
-// impact, at rtol 1e-8 (the benchmark), plus the cost of one right-hand side and one guard evaluation,
-// so that the integrator's overhead over pure right-hand-side work can be read off.
+// impact, at rtol 1e-8 (the benchmark), for every method and formulation, plus the cost of one right-hand
+// side and one guard evaluation, so that the integrator's overhead over pure right-hand-side work can be read off.
 #include <benchmark/benchmark.h>
 
 #include <vector>
@@ -20,12 +20,8 @@ const State& attractor(bool impact) {
   return impact ? with : without;
 }
 
-void paper_run(benchmark::State& state, bool impact, Method method, double rtol, bool dense) {
+void paper_run_with(benchmark::State& state, bool impact, Options o, bool dense) {
   const Params p = ref::paper(impact);
-  Options o;
-  o.method = method;
-  o.rtol = rtol;
-  o.atol = rtol * 1e-2;
   const State y0 = attractor(impact);
   std::vector<double> t_eval;
   if (dense)
@@ -46,10 +42,42 @@ void paper_run(benchmark::State& state, bool impact, Method method, double rtol,
       benchmark::Counter(static_cast<double>(last.events), benchmark::Counter::kIsIterationInvariantRate);
 }
 
+void paper_run(benchmark::State& state, bool impact, Method method, double rtol, bool dense) {
+  Options o;
+  o.method = method;
+  o.rtol = rtol;
+  o.atol = rtol * 1e-2;
+  paper_run_with(state, impact, o, dense);
+}
+
 void BM_PaperImpact_Bdf(benchmark::State& s) { paper_run(s, true, Method::Bdf, 1e-8, false); }
 void BM_PaperNoImpact_Bdf(benchmark::State& s) { paper_run(s, false, Method::Bdf, 1e-8, false); }
 void BM_PaperImpact_Adams(benchmark::State& s) { paper_run(s, true, Method::Adams, 1e-8, false); }
 void BM_PaperNoImpact_Adams(benchmark::State& s) { paper_run(s, false, Method::Adams, 1e-8, false); }
+// The explicit pairs and the alternative formulations on the same 10-s scenes (rtol 1e-8 unless fixed-step).
+void BM_PaperImpact_Dopri5(benchmark::State& s) { paper_run(s, true, Method::DormandPrince, 1e-8, false); }
+void BM_PaperNoImpact_Dopri5(benchmark::State& s) { paper_run(s, false, Method::DormandPrince, 1e-8, false); }
+void BM_PaperImpact_Verner(benchmark::State& s) { paper_run(s, true, Method::Verner, 1e-8, false); }
+void BM_PaperNoImpact_Verner(benchmark::State& s) { paper_run(s, false, Method::Verner, 1e-8, false); }
+Options alternative(Method m, Friction f, double eps, EventLocation where, double h) {
+  Options o;
+  o.method = m, o.friction = f, o.epsilon = eps, o.event_location = where, o.fixed_step = h;
+  return o;
+}
+void BM_PaperNoImpact_RegularisedBdf_eps1e4(benchmark::State& s) {
+  paper_run_with(s, false, alternative(Method::Bdf, Friction::Regularised, 1e-4, EventLocation::Roots, 0), false);
+}
+void BM_PaperNoImpact_RegularisedDopri5_eps1e4(benchmark::State& s) {
+  paper_run_with(s, false, alternative(Method::DormandPrince, Friction::Regularised, 1e-4, EventLocation::Roots, 0),
+                 false);
+}
+void BM_PaperNoImpact_SignFixedStep_h1e4(benchmark::State& s) {
+  paper_run_with(s, false, alternative(Method::DormandPrince, Friction::Sign, 0, EventLocation::Roots, 1e-4), false);
+}
+void BM_PaperNoImpact_StepEndDopri5(benchmark::State& s) {
+  paper_run_with(s, false, alternative(Method::DormandPrince, Friction::Switched, 0, EventLocation::StepEnd, 0),
+                 false);
+}
 void BM_PaperImpact_Bdf_Sampled1ms(benchmark::State& s) { paper_run(s, true, Method::Bdf, 1e-8, true); }
 void BM_PaperImpact_Bdf_NoGrazingGuards(benchmark::State& s) {
   const Params p = ref::paper(true);
@@ -88,6 +116,14 @@ BENCHMARK(BM_PaperImpact_Bdf)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_PaperNoImpact_Bdf)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_PaperImpact_Adams)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_PaperNoImpact_Adams)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_PaperImpact_Dopri5)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_PaperNoImpact_Dopri5)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_PaperImpact_Verner)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_PaperNoImpact_Verner)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_PaperNoImpact_RegularisedBdf_eps1e4)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_PaperNoImpact_RegularisedDopri5_eps1e4)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_PaperNoImpact_SignFixedStep_h1e4)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_PaperNoImpact_StepEndDopri5)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_PaperImpact_Bdf_Sampled1ms)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_PaperImpact_Bdf_NoGrazingGuards)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Rhs);

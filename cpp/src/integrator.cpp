@@ -1,16 +1,11 @@
-// The hybrid step loop. CVODE runs in one-step mode so that every sample is taken from the interpolant of the
-// step that contains it, after the events of that step are settled (a sample is never taken from the flow of a
-// mode that an event inside the step has already left).
+// The hybrid step loop. The stepper (CVODE or ARKODE ERKStep, behind detail::Stepper) runs in one-step mode so
+// that every sample is taken from the interpolant of the step that contains it, after the events of that step
+// are settled (a sample is never taken from the flow of a mode that an event inside the step has already left).
 #include "vibrodrill/integrator.hpp"
 
-#include <cvode/cvode.h>
-#include <cvode/cvode_ls.h>
 #include <nvector/nvector_serial.h>
 #include <sundials/sundials_math.h>
-#include <sunlinsol/sunlinsol_dense.h>
 #include <sunmatrix/sunmatrix_dense.h>
-#include <sunnonlinsol/sunnonlinsol_fixedpoint.h>
-#include <sunnonlinsol/sunnonlinsol_newton.h>
 
 #include <algorithm>
 #include <cmath>
@@ -19,6 +14,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "stepper.hpp"
 #include "sundials_handles.hpp"
 
 namespace vibrodrill {
@@ -44,15 +40,23 @@ struct Driver {
   Model model;
   Options opt;
   Mode mode;
-  int nprim = 0;   // primary guards
-  int nroot = 0;   // primary + extremum companions
+  int nprim = 0;   // active primary guards
+  int slot[kBitGuards + kContactGuards] = {};  // guard index (0-1 bit, 2-3 contact) of each active primary
+  int nroot = 0;   // root functions: primaries + extremum companions; 0 when guards are checked at step ends
   int nstate = 4;  // 4, or 4 + kEnergyStates with energy accounting
+  bool step_end = false;  // the paper's Simulink-style test: guards checked at step ends only
   std::exception_ptr pending;
   std::string sundials_message;
 
-  Driver(const Params& p, const Options& o) : model(p), opt(o) {
-    nprim = model.num_primary_guards();
-    nroot = opt.detect_grazing ? 2 * nprim : nprim;
+  Driver(const Params& p, const Options& o) : model(p, o.friction, o.epsilon), opt(o) {
+    // Only the guards a formulation has: the bit guards with switched friction, the contact guards with
+    // event-driven contact (impact on, friction not Sign).
+    if (model.has_bit_guards())
+      for (int i = 0; i < kBitGuards; ++i) slot[nprim++] = i;
+    if (model.has_contact_guards())
+      for (int i = 0; i < kContactGuards; ++i) slot[nprim++] = kBitGuards + i;
+    step_end = opt.event_location == EventLocation::StepEnd;
+    nroot = step_end ? 0 : (opt.detect_grazing ? 2 * nprim : nprim);
     nstate = opt.energy ? 4 + kEnergyStates : 4;
   }
 
@@ -105,9 +109,12 @@ int root_cb(sunrealtype, N_Vector yv, sunrealtype* gout, void* data) {
   try {
     double g[kBitGuards + kContactGuards], dg[kBitGuards + kContactGuards];
     d->eval_guards(N_VGetArrayPointer(yv), g, dg);
-    for (int i = 0; i < d->nprim; ++i) gout[i] = g[i];
+    for (int k = 0; k < d->nprim; ++k) gout[k] = g[d->slot[k]];
     if (d->nroot > d->nprim)
-      for (int i = 0; i < d->nprim; ++i) gout[d->nprim + i] = dg[i] == 0.0 && g[i] == 1.0 ? 1.0 : -dg[i];
+      for (int k = 0; k < d->nprim; ++k) {
+        const int i = d->slot[k];
+        gout[d->nprim + k] = dg[i] == 0.0 && g[i] == 1.0 ? 1.0 : -dg[i];
+      }
     return 0;
   } catch (...) {
     d->pending = std::current_exception();
@@ -159,8 +166,6 @@ class Run {
 
  private:
   void setup(const State& y0);
-  void check(int flag, const char* call) const;
-  void accumulate_counters();
   void reinit(double t);
   void interpolate(double t, N_Vector out);
   void emit_samples_until(double t_limit, bool inclusive, const double* y_at_limit);
@@ -186,30 +191,13 @@ class Run {
   double last_close_root_t_ = -1.0;
   detail::ContextPtr ctx_;
   detail::VectorPtr y_, work_, atol_;
-  detail::MatrixPtr A_;
-  detail::LinearSolverPtr ls_;
-  detail::NonlinearSolverPtr nls_;
-  detail::CVodePtr mem_;
+  std::unique_ptr<detail::Stepper> stepper_;  // declared last: freed before the vectors and the context
 };
-
-void Run::check(int flag, const char* call) const {
-  if (d_.pending) std::rethrow_exception(d_.pending);
-  if (flag >= 0) return;
-  const char* name = CVodeGetReturnFlagName(flag);
-  std::string flag_name = name ? name : "unknown";
-  free(const_cast<char*>(name));  // CVodeGetReturnFlagName allocates its answer
-  std::ostringstream os;
-  os.precision(10);
-  sunrealtype tcur = t_;
-  if (mem_) CVodeGetCurrentTime(mem_.get(), &tcur);
-  os << call << " failed with " << flag_name << " at t = " << tcur << " s in mode " << mode_name(d_.mode);
-  if (!d_.sundials_message.empty()) os << ": " << d_.sundials_message;
-  throw SolverError(os.str(), tcur, mode_name(d_.mode), call, flag_name);
-}
 
 void Run::setup(const State& y0) {
   SUNContext ctx = nullptr;
-  if (SUNContext_Create(nullptr, &ctx) != 0) throw SolverError("SUNContext_Create failed", 0, "", "SUNContext_Create", "");
+  if (SUNContext_Create(nullptr, &ctx) != 0)
+    throw SolverError("SUNContext_Create failed", 0, "", "SUNContext_Create", "");
   ctx_.reset(ctx);
   y_.reset(N_VNew_Serial(d_.nstate, ctx));
   work_.reset(N_VNew_Serial(d_.nstate, ctx));
@@ -223,60 +211,31 @@ void Run::setup(const State& y0) {
   d_.mode = d_.model.initial_mode(y);
   if (d_.mode.bit == BitMode::Stick) y[2] = -d_.model.params().v;  // exactly at rest
 
-  const int lmm = d_.opt.method == Method::Bdf ? CV_BDF : CV_ADAMS;
-  mem_.reset(CVodeCreate(lmm, ctx));
-  if (!mem_) throw SolverError("CVodeCreate failed", 0, mode_name(d_.mode), "CVodeCreate", "");
-  void* mem = mem_.get();
-  check(CVodeSetErrHandlerFn(mem, err_cb, &d_), "CVodeSetErrHandlerFn");
-  check(CVodeInit(mem, rhs_cb, 0.0, y_.get()), "CVodeInit");
-  check(CVodeSetUserData(mem, &d_), "CVodeSetUserData");
-  check(CVodeSVtolerances(mem, d_.opt.rtol, atol_.get()), "CVodeSVtolerances");
-  if (d_.opt.method == Method::Bdf) {
-    A_.reset(SUNDenseMatrix(d_.nstate, d_.nstate, ctx));
-    ls_.reset(SUNLinSol_Dense(y_.get(), A_.get(), ctx));
-    nls_.reset(SUNNonlinSol_Newton(y_.get(), ctx));
-    check(CVodeSetNonlinearSolver(mem, nls_.get()), "CVodeSetNonlinearSolver");
-    check(CVodeSetLinearSolver(mem, ls_.get(), A_.get()), "CVodeSetLinearSolver");
-    check(CVodeSetJacFn(mem, jac_cb), "CVodeSetJacFn");
-  } else {
-    // Adams for non-stiff scenes: fixed-point iteration, no Jacobian.
-    nls_.reset(SUNNonlinSol_FixedPoint(y_.get(), 0, ctx));
-    check(CVodeSetNonlinearSolver(mem, nls_.get()), "CVodeSetNonlinearSolver");
-  }
-  if (d_.opt.max_step > 0) check(CVodeSetMaxStep(mem, d_.opt.max_step), "CVodeSetMaxStep");
-  check(CVodeSetMaxNumSteps(mem, -1), "CVodeSetMaxNumSteps");  // the run's own budget applies instead
-  check(CVodeSetStopTime(mem, t_end_), "CVodeSetStopTime");
-  check(CVodeRootInit(mem, d_.nroot, root_cb), "CVodeRootInit");
-  int dirs[kMaxGuards];
-  std::fill(dirs, dirs + kMaxGuards, -1);  // every guard is left by falling through zero
-  check(CVodeSetRootDirection(mem, dirs), "CVodeSetRootDirection");
-  check(CVodeSetNoInactiveRootWarn(mem), "CVodeSetNoInactiveRootWarn");  // a guard sitting on 0 after a reset
-}
-
-void Run::accumulate_counters() {
-  void* mem = mem_.get();
-  long n = 0;
-  Stats& s = sol_.stats;
-  CVodeGetNumSteps(mem, &n), s.steps += n;
-  CVodeGetNumRhsEvals(mem, &n), s.rhs_evals += n;
-  CVodeGetNumGEvals(mem, &n), s.root_evals += n;
-  CVodeGetNumNonlinSolvIters(mem, &n), s.nonlinear_iterations += n;
-  CVodeGetNumNonlinSolvConvFails(mem, &n), s.nonlinear_convergence_failures += n;
-  CVodeGetNumErrTestFails(mem, &n), s.error_test_failures += n;
-  if (d_.opt.method == Method::Bdf) {
-    CVodeGetNumJacEvals(mem, &n), s.jac_evals += n;
-    CVodeGetNumLinSolvSetups(mem, &n), s.linear_setups += n;
-  }
+  detail::StepperConfig c;
+  c.options = &d_.opt;
+  c.ctx = ctx;
+  c.y0 = y_.get();
+  c.atol = atol_.get();
+  c.t0 = 0.0;
+  c.t_stop = t_end_;
+  c.nroot = d_.nroot;
+  c.rhs = rhs_cb;
+  c.jac = jac_cb;
+  c.root = root_cb;
+  c.err = err_cb;
+  c.user_data = &d_;
+  c.mode = &d_.mode;
+  c.pending = &d_.pending;
+  c.message = &d_.sundials_message;
+  stepper_ = is_explicit(d_.opt.method) ? detail::make_erk_stepper(c) : detail::make_cvode_stepper(c);
 }
 
 void Run::reinit(double t) {
-  accumulate_counters();  // CVodeReInit resets CVODE's counters
-  check(CVodeReInit(mem_.get(), t, y_.get()), "CVodeReInit");
-  check(CVodeSetStopTime(mem_.get(), t_end_), "CVodeSetStopTime");
+  stepper_->reinit(t, y_.get(), sol_.stats);  // adds the counters first: the libraries reset theirs
   ++sol_.stats.reinits;
 }
 
-void Run::interpolate(double t, N_Vector out) { check(CVodeGetDky(mem_.get(), t, 0, out), "CVodeGetDky"); }
+void Run::interpolate(double t, N_Vector out) { stepper_->dky(t, out); }
 
 void Run::push_sample(double t, const double* y) {
   sol_.t.push_back(t);
@@ -285,8 +244,9 @@ void Run::push_sample(double t, const double* y) {
   sol_.x_abs.push_back(y[0] + d_.model.params().v * t);
   sol_.friction.push_back(f.friction);
   sol_.contact_force.push_back(std::max(0.0, f.contact));
-  sol_.bit_mode.push_back(static_cast<std::int8_t>(d_.mode.bit));
-  sol_.contact.push_back(static_cast<std::int8_t>(d_.mode.contact));
+  const Mode shown = d_.model.reported_mode(y, d_.mode);  // the mode itself with switched friction
+  sol_.bit_mode.push_back(static_cast<std::int8_t>(shown.bit));
+  sol_.contact.push_back(static_cast<std::int8_t>(shown.contact));
   if (d_.opt.energy) {
     const double* q = y + 4;
     const double stored = d_.model.stored_energy(y, d_.mode);
@@ -461,7 +421,7 @@ bool Run::apply_events(double t, double* y, const bool* fired, bool recovered) {
 }
 
 Solution Run::run() {
-  void* mem = mem_.get();
+  detail::Stepper& stepper = *stepper_;
   double* y = N_VGetArrayPointer(y_.get());
   stored0_ = d_.model.stored_energy(y, d_.mode);
   emit_samples_until(0.0, true, y);
@@ -469,24 +429,20 @@ Solution Run::run() {
   const long max_returns = d_.opt.max_steps + 4 * d_.opt.max_events + 16;
   for (long returns = 0;; ++returns) {
     if (returns > max_returns) fail_budget("too many solver returns without progress", t_);
-    sunrealtype tret = t_;
-    d_.sundials_message.clear();
-    const int flag = CVode(mem, t_end_, y_.get(), &tret, CV_ONE_STEP);
-    if (flag == CV_ILL_INPUT && d_.sundials_message.rfind("cvRcheck2", 0) == 0 && !d_.pending &&
-        t_ != last_close_root_t_) {
+    double tret = t_;
+    const detail::StepOutcome outcome = stepper.step(t_end_, y_.get(), &tret);
+    if (outcome == detail::StepOutcome::CloseRoots) {
       // A guard evaluated to exactly 0 at the last root and just after it (a companion whose value is a
-      // difference of nearly equal forces near an equilibrium). CVODE refuses to continue; restarting at the
-      // last settled point lets its start-up check deactivate that guard until it leaves zero.
+      // difference of nearly equal forces near an equilibrium). The library refuses to continue; restarting at
+      // the last settled point lets its start-up check deactivate that guard until it leaves zero. Once per t.
+      if (t_ == last_close_root_t_) stepper.fail_close_roots();
       last_close_root_t_ = t_;
       ++sol_.stats.root_restarts;
-      interpolate(t_, y_.get());  // CVode wrote into y_ while checking: restore y(t_)
+      interpolate(t_, y_.get());  // the step wrote into y_ while checking: restore y(t_)
       reinit(t_);
       continue;
     }
-    check(flag, "CVode");
-    long nst = 0;
-    CVodeGetNumSteps(mem, &nst);
-    if (sol_.stats.steps + nst > d_.opt.max_steps) {
+    if (sol_.stats.steps + stepper.steps() > d_.opt.max_steps) {
       std::ostringstream os;
       os << "step budget max_steps = " << d_.opt.max_steps << " exhausted at t = " << tret << " s in mode "
          << mode_name(d_.mode);
@@ -495,30 +451,28 @@ Solution Run::run() {
     bool fired[kBitGuards + kContactGuards] = {};
     bool any = false, recovered = false;
     double t_event = tret;
-    if (flag == CV_ROOT_RETURN) {
-      check(CVodeGetRootInfo(mem, rootsfound), "CVodeGetRootInfo");
-      for (int i = 0; i < d_.nprim; ++i)
-        if (rootsfound[i] != 0) fired[i] = any = true;
+    if (outcome == detail::StepOutcome::Root) {
+      stepper.root_info(rootsfound);
+      for (int k = 0; k < d_.nprim; ++k)
+        if (rootsfound[k] != 0) fired[d_.slot[k]] = any = true;
       if (d_.nroot > d_.nprim) {
         // An extremum of a guard lies inside any excursion of that guard through zero, so the companion's sign
-        // change makes CVODE's root search (which watches every function while it narrows in on a root) land
-        // in the excursion and report the primary crossing itself. Should the search still stop at the
-        // extremum with the guard already past zero, locate the crossing here on the step's interpolant.
+        // change makes the root search (which watches every function while it narrows in on a root) land in
+        // the excursion and report the primary crossing itself. Should the search still stop at the extremum
+        // with the guard already past zero, locate the crossing here on the step's interpolant.
         double g[kBitGuards + kContactGuards], dg[kBitGuards + kContactGuards];
         d_.eval_guards(y, g, dg);
         const Params& p = d_.model.params();
         int missed = -1;
         double t_missed = tret;
-        for (int i = 0; i < d_.nprim; ++i) {
-          if (rootsfound[d_.nprim + i] == 0) continue;
+        for (int k = 0; k < d_.nprim; ++k) {
+          if (rootsfound[d_.nprim + k] == 0) continue;
           ++sol_.stats.extremum_roots;
+          const int i = d_.slot[k];
           if (!(g[i] < 0.0)) continue;
           // Above-gap re-contact guard only counts above the gap.
           if (i == 3 && d_.mode.contact == ContactMode::Free && y[1] < p.gap) continue;
-          sunrealtype tcur = tret, hlast = 0.0;
-          CVodeGetCurrentTime(mem, &tcur);
-          CVodeGetLastStep(mem, &hlast);
-          const double t_lo = std::max(t_, static_cast<double>(tcur - hlast));
+          const double t_lo = std::max(t_, stepper.current_time() - stepper.last_step());
           const double tc = locate_crossing(i, t_lo, tret);
           if (missed < 0 || tc < t_missed) missed = i, t_missed = tc;
         }
@@ -531,8 +485,15 @@ Solution Run::run() {
           fired[missed] = any = recovered = true;
         }
       }
+    } else if (d_.step_end && d_.nprim > 0) {
+      // The paper's Simulink test (section 4.1): the guards' signs at the step end only; a guard that has
+      // fallen below zero switches the mode here, at the end of the step, without locating the crossing.
+      double g[kBitGuards + kContactGuards], dg[kBitGuards + kContactGuards];
+      d_.eval_guards(y, g, dg);
+      for (int k = 0; k < d_.nprim; ++k)
+        if (g[d_.slot[k]] < 0.0) fired[d_.slot[k]] = any = true;
     }
-    if (!any && d_.mode.bit != BitMode::Stick) {
+    if (!any && d_.model.has_bit_guards() && d_.mode.bit != BitMode::Stick) {
       // Safety net: a slide whose velocity has the wrong sign at a step end has lost its exit crossing (it
       // can only happen through rounding at a tangency); treat it as the stop it must have been, here.
       const double u = y[2] + d_.model.params().v;
@@ -546,10 +507,13 @@ Solution Run::run() {
       emit_samples_until(t_event, true, y);  // a sample exactly at an event carries the new mode
       if (changed || recovered) reinit(t_event);
     }
-    if (flag == CV_TSTOP_RETURN || t_ >= t_end_) break;
+    // Without bit modes (regularised or sign friction) the mode only labels the time spent, from the sign of
+    // the bit velocity at the step end.
+    if (!d_.model.has_bit_guards()) d_.mode = d_.model.reported_mode(y, d_.mode);
+    if (outcome == detail::StepOutcome::StopTime || t_ >= t_end_) break;
   }
   emit_samples_until(t_end_, true, y);
-  accumulate_counters();
+  stepper.add_counters(sol_.stats);
   for (int i = 0; i < 4; ++i) sol_.y_end[i] = y[i];
   sol_.mode_end = d_.mode;
   if (d_.opt.energy) {

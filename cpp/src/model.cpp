@@ -1,6 +1,8 @@
 #include "vibrodrill/model.hpp"
 
 #include <cmath>
+#include <stdexcept>
+#include <string>
 
 namespace vibrodrill {
 
@@ -29,18 +31,58 @@ Model::Model(const Params& p)
   p_.validate();
 }
 
+Model::Model(const Params& p, Friction friction, double epsilon) : Model(p) {
+  law_ = friction;
+  if (friction == Friction::Regularised) {
+    if (!(std::isfinite(epsilon) && epsilon > 0.0))
+      throw std::invalid_argument("epsilon = " + std::to_string(epsilon) +
+                                  " is out of range: must be finite and > 0 with Regularised friction");
+    inv_eps_ = 1.0 / epsilon;
+  }
+}
+
+double Model::friction_sign(double u) const {
+  if (law_ == Friction::Regularised) return std::tanh(u * inv_eps_);
+  return u > 0.0 ? 1.0 : (u < 0.0 ? -1.0 : 0.0);  // sgn(0) = 0
+}
+
+// The contact force of eq 6 in mode m: by the contact mode (event-driven), or pointwise with Sign friction
+// (x2 >= gap and a compressive formula: no modes at all).
+double Model::contact_now(double formula, double x2, const Mode& m) const {
+  if (law_ == Friction::Sign) return (x2 >= p_.gap && formula > 0.0) ? formula : 0.0;
+  return m.contact == ContactMode::Touching ? formula : 0.0;
+}
+
+Mode Model::reported_mode(const double* y, const Mode& m) const {
+  if (law_ == Friction::Switched) return m;
+  Mode r = m;
+  const double u = y[2] + p_.v;
+  r.bit = u > 0.0 ? BitMode::SlipForward : (u < 0.0 ? BitMode::SlipBackward : BitMode::Stick);
+  if (law_ == Friction::Sign && p_.impact) {
+    const double formula = p_.k0 * (y[1] - p_.gap) + p_.c0 * y[3];
+    r.contact = contact_now(formula, y[1], m) > 0.0 ? ContactMode::Touching : ContactMode::Free;
+  }
+  return r;
+}
+
 Forces Model::forces(const double* y, const Mode& m) const {
   Forces f{};
   const double x1 = y[0], x2 = y[1], v1 = y[2], v2 = y[3];
   if (p_.impact) {
     f.contact_formula = p_.k0 * (x2 - p_.gap) + p_.c0 * v2;  // eq 6
-    f.contact = m.contact == ContactMode::Touching ? f.contact_formula : 0.0;
+    f.contact = contact_now(f.contact_formula, x2, m);
   }
   // eq 2: spring forces on the bit; eq 4 literal: +Phi = +mu I is an applied force.
   f.applied = -k12_ * x1 + p_.k2 * x2 + (literal_ ? p_.mu * f.contact : 0.0);
   // eq 4 normal-force reading: the blow adds I to the normal force m1 g.
   f.threshold = p_.mu * (normal0_ + (literal_ ? 0.0 : f.contact));
   const double u = v1 + p_.v;  // absolute bit velocity
+  if (law_ != Friction::Switched) {
+    // One field for every bit mode: mu N shape(|u|) times tanh(u/eps) or sgn(u) (eq 3's slip branch, smoothed
+    // or with sgn(0) = 0). Never a stick branch: where eq 3 would hold the bit, it creeps (or chatters).
+    f.friction = f.threshold * shape(std::fabs(u)) * friction_sign(u);
+    return f;
+  }
   switch (m.bit) {
     case BitMode::Stick: f.friction = f.applied; break;  // eq 3 stick branch: balances A (|A| <= threshold)
     case BitMode::SlipForward: f.friction = f.threshold * shape(u); break;
@@ -53,7 +95,8 @@ void Model::rhs(const double* y, const Mode& m, double* dydt) const {
   const Forces f = forces(y, m);
   dydt[0] = y[2];
   dydt[1] = y[3];
-  dydt[2] = m.bit == BitMode::Stick ? 0.0 : (f.applied - f.friction) * inv_m1_;
+  const bool held = law_ == Friction::Switched && m.bit == BitMode::Stick;  // eq 3 stick branch: no acceleration
+  dydt[2] = held ? 0.0 : (f.applied - f.friction) * inv_m1_;
   dydt[3] = (-p_.c2 * y[3] - p_.k2 * (y[1] - y[0]) - f.contact) * inv_m2_;
 }
 
@@ -61,12 +104,29 @@ void Model::jacobian(const double* y, const Mode& m, double* J) const {
   for (int i = 0; i < 16; ++i) J[i] = 0.0;
   J[0 * 4 + 2] = 1.0;
   J[1 * 4 + 3] = 1.0;
-  const bool touching = p_.impact && m.contact == ContactMode::Touching;
+  const double formula = p_.impact ? p_.k0 * (y[1] - p_.gap) + p_.c0 * y[3] : 0.0;
+  const bool touching = p_.impact && (law_ == Friction::Sign ? contact_now(formula, y[1], m) > 0.0
+                                                             : m.contact == ContactMode::Touching);
   const double dI_dx2 = touching ? p_.k0 : 0.0, dI_dv2 = touching ? p_.c0 : 0.0;
   // striker row
   J[3 * 4 + 0] = p_.k2 * inv_m2_;
   J[3 * 4 + 1] = (-p_.k2 - dI_dx2) * inv_m2_;
   J[3 * 4 + 3] = (-p_.c2 - dI_dv2) * inv_m2_;
+  if (law_ != Friction::Switched) {
+    // F = mu N shape(|u|) s(u), s = tanh(u/eps) or sgn(u): dF/du = mu N (shape'(|u|) sgn(u) s(u) + shape(|u|) s'(u)),
+    // where sgn(u) s(u) = |s(u)|; dF/dI = mu shape(|u|) s(u) in the normal-force reading.
+    const double u = y[2] + p_.v, au = std::fabs(u), su = friction_sign(u);
+    const double dsu = law_ == Friction::Regularised ? (1.0 - su * su) * inv_eps_ : 0.0;
+    const double normal = normal0_ + (literal_ || !touching ? 0.0 : formula);
+    const double dF_du = p_.mu * normal * (shape_slope(au) * std::fabs(su) + shape(au) * dsu);
+    const double dA_dI = literal_ ? p_.mu : 0.0;
+    const double dF_dI = literal_ ? 0.0 : p_.mu * shape(au) * su;
+    J[2 * 4 + 0] = -k12_ * inv_m1_;
+    J[2 * 4 + 1] = (p_.k2 + (dA_dI - dF_dI) * dI_dx2) * inv_m1_;
+    J[2 * 4 + 2] = -dF_du * inv_m1_;
+    J[2 * 4 + 3] = ((dA_dI - dF_dI) * dI_dv2) * inv_m1_;
+    return;
+  }
   if (m.bit == BitMode::Stick) return;
   // bit row: a1 = (A - sgn * mu N shape(|u|)) / m1
   const double u = y[2] + p_.v;
@@ -88,7 +148,9 @@ void Model::guards(const double* y, const double* f, const Mode& m, double* out,
   const double dcontact = touching ? dformula : 0.0;
   const double dA = -k12_ * f[0] + p_.k2 * f[1] + (literal_ ? p_.mu * dcontact : 0.0);
   const double dFs = literal_ ? 0.0 : p_.mu * dcontact;
-  switch (m.bit) {
+  if (law_ != Friction::Switched) {  // no bit modes: the bit guards are inactive
+    out[0] = out[1] = 1.0, dout[0] = dout[1] = 0.0;
+  } else switch (m.bit) {
     case BitMode::SlipForward:  // leave when u = x1' + v falls to 0
       out[0] = y[2] + p_.v, dout[0] = f[2];
       out[1] = 1.0, dout[1] = 0.0;
@@ -103,6 +165,10 @@ void Model::guards(const double* y, const double* f, const Mode& m, double* out,
       break;
   }
   if (!p_.impact) return;
+  if (law_ == Friction::Sign) {  // pointwise contact: no contact guards
+    out[2] = out[3] = 1.0, dout[2] = dout[3] = 0.0;
+    return;
+  }
   if (touching) {  // contact ends when the force of eq 6 would turn tensile
     out[2] = F.contact_formula, dout[2] = dformula;
     out[3] = 1.0, dout[3] = 0.0;
@@ -116,16 +182,20 @@ double Model::stored_energy(const double* y, const Mode& m) const {
   const double x1 = y[0], x2 = y[1], v1 = y[2], v2 = y[3];
   double e = 0.5 * p_.m1 * v1 * v1 + 0.5 * p_.m2 * v2 * v2 + 0.5 * p_.k1 * x1 * x1 +
              0.5 * p_.k2 * (x1 - x2) * (x1 - x2);
-  if (p_.impact && m.contact == ContactMode::Touching) e += 0.5 * p_.k0 * (x2 - p_.gap) * (x2 - p_.gap);
+  const double formula = p_.impact ? p_.k0 * (x2 - p_.gap) + p_.c0 * v2 : 0.0;
+  const bool touching = p_.impact && (law_ == Friction::Sign ? contact_now(formula, x2, m) > 0.0
+                                                             : m.contact == ContactMode::Touching);
+  if (touching) e += 0.5 * p_.k0 * (x2 - p_.gap) * (x2 - p_.gap);
   return e;
 }
 
 void Model::power(const double* y, const Mode& m, double* out5) const {
   const Forces F = forces(y, m);
   const double u = y[2] + p_.v;
-  const bool touching = p_.impact && m.contact == ContactMode::Touching;
-  out5[0] = p_.v * F.friction;                              // drive input: the surface moves at -v in the drive frame
-  out5[1] = m.bit == BitMode::Stick ? 0.0 : F.friction * u;  // friction dissipation (>= 0)
+  const bool touching = p_.impact && (law_ == Friction::Sign ? F.contact > 0.0 : m.contact == ContactMode::Touching);
+  const bool held = law_ == Friction::Switched && m.bit == BitMode::Stick;
+  out5[0] = p_.v * F.friction;                   // drive input: the surface moves at -v in the drive frame
+  out5[1] = held ? 0.0 : F.friction * u;         // friction dissipation (>= 0)
   out5[2] = p_.c2 * y[3] * y[3];                            // dashpot 8
   out5[3] = touching ? p_.c0 * y[3] * y[3] : 0.0;           // contact damping of eq 6
   out5[4] = literal_ ? p_.mu * F.contact * y[2] : 0.0;      // power of the literal +Phi force
@@ -138,6 +208,7 @@ Mode Model::initial_mode(const double* y) const {
     m.contact = (y[1] >= p_.gap && formula > 0.0) ? ContactMode::Touching : ContactMode::Free;
   }
   const double u = y[2] + p_.v;
+  if (law_ != Friction::Switched) return reported_mode(y, m);  // no stick branch: the sign of u only
   if (u > 0.0) {
     m.bit = BitMode::SlipForward;
   } else if (u < 0.0) {

@@ -49,9 +49,26 @@ void Options::validate() const {
   if (max_events < 1) reject("max_events", static_cast<double>(max_events), "must be >= 1");
   if (zeno_events < 2) reject("zeno_events", static_cast<double>(zeno_events), "must be >= 2");
   require_nonnegative("zeno_dt", zeno_dt);
-  if (method != Method::Bdf && method != Method::Adams)
-    reject("method", static_cast<double>(method), "must be Bdf (0) or Adams (1)");
+  if (method != Method::Bdf && method != Method::Adams && method != Method::DormandPrince && method != Method::Verner)
+    reject("method", static_cast<double>(method), "must be Bdf (0), Adams (1), DormandPrince (2) or Verner (3)");
   if (rtol < 1e-15) reject("rtol", rtol, "must be >= 1e-15 (below double precision)");
+  if (friction != Friction::Switched && friction != Friction::Regularised && friction != Friction::Sign)
+    reject("friction", static_cast<double>(friction), "must be Switched (0), Regularised (1) or Sign (2)");
+  if (event_location != EventLocation::Roots && event_location != EventLocation::StepEnd)
+    reject("event_location", static_cast<double>(event_location), "must be Roots (0) or StepEnd (1)");
+  require_nonnegative("epsilon", epsilon);
+  if (friction == Friction::Regularised && !(epsilon > 0.0))
+    reject("epsilon", epsilon, "must be > 0 with friction Regularised (the width of tanh(x'/epsilon) [m/s])");
+  if (friction != Friction::Regularised && epsilon != 0.0)
+    reject("epsilon", epsilon, "must be 0 unless friction is Regularised");
+  require_nonnegative("fixed_step", fixed_step);
+  if (fixed_step > 0.0 && !is_explicit(method))
+    reject("fixed_step", fixed_step, "must be 0 with Bdf or Adams (a fixed step needs DormandPrince or Verner)");
+  if (friction == Friction::Sign && !(fixed_step > 0.0))
+    reject("fixed_step", fixed_step, "must be > 0 with friction Sign (no event location: only a fixed step)");
+  if (friction == Friction::Sign && event_location != EventLocation::Roots)
+    reject("event_location", static_cast<double>(event_location),
+           "must be Roots (0) with friction Sign (which has no guards to check at step ends)");
 }
 
 }  // namespace vibrodrill

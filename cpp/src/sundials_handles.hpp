@@ -1,5 +1,6 @@
 #pragma once
 // RAII owners of the SUNDIALS objects one integrator uses (one SUNContext per integrator). Private header.
+#include <arkode/arkode_erkstep.h>
 #include <cvode/cvode.h>
 #include <nvector/nvector_serial.h>
 #include <sundials/sundials_context.h>
@@ -31,11 +32,16 @@ struct CVodeDeleter {
   void operator()(void* mem) const { CVodeFree(&mem); }
 };
 
+struct ERKStepDeleter {
+  void operator()(void* mem) const { ERKStepFree(&mem); }
+};
+
 using ContextPtr = std::unique_ptr<std::remove_pointer_t<SUNContext>, ContextDeleter>;
 using VectorPtr = std::unique_ptr<std::remove_pointer_t<N_Vector>, VectorDeleter>;
 using MatrixPtr = std::unique_ptr<std::remove_pointer_t<SUNMatrix>, MatrixDeleter>;
 using LinearSolverPtr = std::unique_ptr<std::remove_pointer_t<SUNLinearSolver>, LinearSolverDeleter>;
 using NonlinearSolverPtr = std::unique_ptr<std::remove_pointer_t<SUNNonlinearSolver>, NonlinearSolverDeleter>;
 using CVodePtr = std::unique_ptr<void, CVodeDeleter>;
+using ERKStepPtr = std::unique_ptr<void, ERKStepDeleter>;
 
 }  // namespace vibrodrill::detail

@@ -10,7 +10,18 @@ void bind_params(py::module_& m) {
   py::enum_<AddedFriction>(m, "AddedFriction")
       .value("NormalForce", AddedFriction::NormalForce)
       .value("Literal", AddedFriction::Literal);
-  py::enum_<Method>(m, "Method").value("Bdf", Method::Bdf).value("Adams", Method::Adams);
+  py::enum_<Method>(m, "Method")
+      .value("Bdf", Method::Bdf)
+      .value("Adams", Method::Adams)
+      .value("DormandPrince", Method::DormandPrince)
+      .value("Verner", Method::Verner);
+  py::enum_<Friction>(m, "Friction")
+      .value("Switched", Friction::Switched)
+      .value("Regularised", Friction::Regularised)
+      .value("Sign", Friction::Sign);
+  py::enum_<EventLocation>(m, "EventLocation")
+      .value("Roots", EventLocation::Roots)
+      .value("StepEnd", EventLocation::StepEnd);
 
   py::class_<Params>(m, "Params")
       .def(py::init<>())
@@ -43,6 +54,10 @@ void bind_params(py::module_& m) {
       .def_readwrite("zeno_dt", &Options::zeno_dt)
       .def_readwrite("detect_grazing", &Options::detect_grazing)
       .def_readwrite("energy", &Options::energy)
+      .def_readwrite("friction", &Options::friction)
+      .def_readwrite("epsilon", &Options::epsilon)
+      .def_readwrite("event_location", &Options::event_location)
+      .def_readwrite("fixed_step", &Options::fixed_step)
       .def("validate", &Options::validate);
 }
 

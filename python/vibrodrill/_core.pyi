@@ -27,6 +27,17 @@ class AddedFriction(Enum):
 class Method(Enum):
     Bdf = 0
     Adams = 1
+    DormandPrince = 2
+    Verner = 3
+
+class Friction(Enum):
+    Switched = 0
+    Regularised = 1
+    Sign = 2
+
+class EventLocation(Enum):
+    Roots = 0
+    StepEnd = 1
 
 class Params:
     m1: float
@@ -58,6 +69,10 @@ class Options:
     zeno_dt: float
     detect_grazing: bool
     energy: bool
+    friction: Friction
+    epsilon: float
+    event_location: EventLocation
+    fixed_step: float
     def __init__(self) -> None: ...
     def validate(self) -> None: ...
 

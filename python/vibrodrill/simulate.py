@@ -3,16 +3,37 @@
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 from dataclasses import dataclass, field
-from typing import Any, Literal, Sequence
+from typing import Any, Literal
 
 import numpy as np
 
 from . import _core
 from .params import Params
 
-MethodName = Literal["bdf", "adams"]
-_METHODS = {"bdf": _core.Method.Bdf, "adams": _core.Method.Adams}
+MethodName = Literal["bdf", "adams", "dopri5", "verner"]
+FrictionName = Literal["switched", "regularised", "sign"]
+EventLocationName = Literal["roots", "step_end"]
+_METHODS = {
+    "bdf": _core.Method.Bdf,
+    "adams": _core.Method.Adams,
+    "dopri5": _core.Method.DormandPrince,
+    "verner": _core.Method.Verner,
+}
+_EXPLICIT = ("dopri5", "verner")
+_FRICTIONS = {
+    "switched": _core.Friction.Switched,
+    "regularised": _core.Friction.Regularised,
+    "sign": _core.Friction.Sign,
+}
+_EVENT_LOCATIONS = {"roots": _core.EventLocation.Roots, "step_end": _core.EventLocation.StepEnd}
+#: What replaces the exact switching of eq 3 in each friction formulation (recorded in ``Result.settings``).
+SMOOTHING = {
+    "switched": None,
+    "regularised": "tanh(x'/epsilon)",
+    "sign": "sign(x'), sign(0) = 0; contact of eq 6 evaluated pointwise",
+}
 
 #: Bit mode codes used in ``Result.mode`` and ``Events.mode``.
 STICK, SLIP_FORWARD, SLIP_BACKWARD = 0, 1, 2
@@ -164,12 +185,48 @@ def make_options(
     max_events: int | None = None,
     detect_grazing: bool = True,
     energy: bool = False,
+    friction: FrictionName = "switched",
+    epsilon: float | None = None,
+    event_location: EventLocationName = "roots",
+    fixed_step: float | None = None,
 ) -> _core.Options:
     """The C++ solver options, validated (``ValueError`` naming the bad argument)."""
     if method not in _METHODS:
         raise ValueError(f"method = {method!r} is out of range: must be one of {sorted(_METHODS)}")
+    if friction not in _FRICTIONS:
+        raise ValueError(f"friction = {friction!r} is out of range: must be one of {sorted(_FRICTIONS)}")
+    if event_location not in _EVENT_LOCATIONS:
+        raise ValueError(
+            f"event_location = {event_location!r} is out of range: must be one of {sorted(_EVENT_LOCATIONS)}"
+        )
     o = _core.Options()
     o.method = _METHODS[method]
+    o.friction = _FRICTIONS[friction]
+    o.event_location = _EVENT_LOCATIONS[event_location]
+    if friction == "regularised":
+        if epsilon is None:
+            raise ValueError("epsilon = None is out of range: friction='regularised' needs a width epsilon > 0 [m/s]")
+        o.epsilon = _check_finite_real("epsilon", epsilon, 0.0)
+    elif epsilon is not None:
+        raise ValueError(f"epsilon = {epsilon!r} is out of range: must be None unless friction='regularised'")
+    if fixed_step is not None:
+        o.fixed_step = _check_finite_real("fixed_step", fixed_step, 0.0)
+        if method not in _EXPLICIT:
+            raise ValueError(
+                f"fixed_step = {fixed_step!r} is out of range: must be None with method={method!r} "
+                f"(a fixed step needs an explicit method, one of {list(_EXPLICIT)})"
+            )
+    if friction == "sign":
+        if fixed_step is None:
+            raise ValueError(
+                "fixed_step = None is out of range: friction='sign' has no event location and needs a fixed "
+                f"step h > 0 [s] with method in {list(_EXPLICIT)}"
+            )
+        if event_location != "roots":
+            raise ValueError(
+                f"event_location = {event_location!r} is out of range: friction='sign' has no guards, so it "
+                "must be 'roots' (the default)"
+            )
     o.rtol = _check_finite_real("rtol", rtol, 0.0)
     o.atol = _check_finite_real("atol", atol, 0.0)
     if max_step is not None:
@@ -198,6 +255,10 @@ def simulate(
     max_events: int | None = None,
     detect_grazing: bool = True,
     energy: bool = False,
+    friction: FrictionName = "switched",
+    epsilon: float | None = None,
+    event_location: EventLocationName = "roots",
+    fixed_step: float | None = None,
 ) -> Result:
     """Simulate the drill (eqs 2, 3, 4, 6) from ``t = 0`` to ``t_end``.
 
@@ -214,9 +275,11 @@ def simulate(
         Sample times [s], strictly increasing inside ``[0, t_end]``, taken from CVODE's interpolant (no
         re-integration). ``None``: every ``DEFAULT_SAMPLE_INTERVAL`` (1 ms). An empty array: events only
         (no samples; the cheapest run).
-    method : {"bdf", "adams"}
-        CVODE's linear multistep family: BDF with Newton and the analytic Jacobian, or Adams-Moulton with
-        fixed-point iteration.
+    method : {"bdf", "adams", "dopri5", "verner"}
+        ``"bdf"``, ``"adams"``: CVODE's linear multistep families (BDF with Newton and the analytic Jacobian,
+        Adams-Moulton with fixed-point iteration). ``"dopri5"``: ARKODE's explicit Dormand-Prince 5(4)
+        (Simulink's ode45, which the paper used); ``"verner"``: ARKODE's explicit Verner 6(5) pair. All
+        locate events by root finding on their dense output.
     rtol, atol : float
         Relative and absolute tolerances (> 0); ``atol`` in state units [m, m/s].
     max_step : float, optional
@@ -228,6 +291,21 @@ def simulate(
         grazing contact, a very short stick) is found. On by default; off only to measure its cost.
     energy : bool
         Integrate the energy accounting (drive work and dissipations) alongside the state.
+    friction : {"switched", "regularised", "sign"}
+        ``"switched"`` (default): exact stick / forward / backward slip modes, switched at located events.
+        ``"regularised"``: ``sgn(x')`` replaced by ``tanh(x'/epsilon)`` in one smooth field, no bit modes
+        (the bit creeps at ``|x'| ~ epsilon`` instead of sticking); contact stays event-driven.
+        ``"sign"``: plain ``sgn(x')`` with ``sgn(0) = 0`` and the contact of eq 6 evaluated pointwise, no
+        modes and no event location; needs ``fixed_step`` and an explicit method. Without bit modes
+        ``Result.mode`` is the sign of ``x'`` (``STICK`` only where ``x' == 0`` exactly).
+    epsilon : float, optional
+        Regularisation width [m/s] (> 0), required with ``friction="regularised"`` and only there.
+    event_location : {"roots", "step_end"}
+        ``"roots"`` (default): crossings located by root finding. ``"step_end"``: the paper's Simulink-style
+        test (section 4.1), the guards' signs checked only at step ends and the mode switched at the first
+        step end past the crossing (event times err by up to one step; no grazing detection).
+    fixed_step : float, optional
+        A fixed step [s] (> 0) for ``"dopri5"`` or ``"verner"`` (no error control); default adaptive.
 
     Returns
     -------
@@ -273,12 +351,16 @@ def simulate(
         max_events=max_events,
         detect_grazing=detect_grazing,
         energy=energy,
+        friction=friction,
+        epsilon=epsilon,
+        event_location=event_location,
+        fixed_step=fixed_step,
     )
     sol = _core.simulate(p.to_core(), options, t_end_f, y0_arr.tolist(), t_eval_arr.tolist())
-    return _wrap(sol, p, method)
+    return _wrap(sol, p, method, friction, event_location)
 
 
-def _wrap(sol: Any, p: Params, method: str) -> Result:
+def _wrap(sol: Any, p: Params, method: str, friction: str = "switched", event_location: str = "roots") -> Result:
     kinds = np.asarray(EVENT_KINDS, dtype="<U11")
     events = Events(
         t=sol.event_t,
@@ -296,11 +378,17 @@ def _wrap(sol: Any, p: Params, method: str) -> Result:
         "max_step": o.max_step if o.max_step > 0 else math.inf,
         "max_steps": o.max_steps,
         "max_events": o.max_events,
-        "detect_grazing": o.detect_grazing,
+        # the extremum companions exist only where guards exist and roots are located
+        "detect_grazing": bool(o.detect_grazing and event_location == "roots"
+                               and (friction == "switched" or (friction == "regularised" and p.impact))),
         "energy": o.energy,
-        "contact_guards": p.impact,
+        "contact_guards": p.impact and friction != "sign",
         "added_friction": p.added_friction,
-        "smoothing": None,  # the friction law is switched exactly, never regularised
+        "friction": friction,
+        "smoothing": SMOOTHING[friction],
+        "epsilon": o.epsilon if friction == "regularised" else None,
+        "event_location": event_location if friction != "sign" else None,
+        "fixed_step": o.fixed_step if o.fixed_step > 0 else None,
         "t_end": sol.t_end,
     }
     energy = energy_end = None

@@ -1,7 +1,7 @@
 find_package(GTest CONFIG REQUIRED)
 include(GoogleTest)
 
-add_executable(vibrodrill_tests test_model.cpp test_integrator.cpp test_analysis.cpp)
+add_executable(vibrodrill_tests test_model.cpp test_integrator.cpp test_analysis.cpp test_methods.cpp)
 target_include_directories(vibrodrill_tests PRIVATE ${PROJECT_SOURCE_DIR}/tests)
 target_link_libraries(vibrodrill_tests PRIVATE vibrodrill_core GTest::gtest_main)
 target_compile_options(vibrodrill_tests PRIVATE

@@ -7,6 +7,10 @@
 ///   m2 x2'' = -c2 x2' - k2 (x2 - x1) - I
 /// F is the friction force (positive when it opposes forward sliding): in slip mu N shape(|u|) sgn(u),
 /// in stick F = A (the bit does not accelerate) while |A| <= mu N; N = m1 g (+ I in the normal-force reading).
+///
+/// Alternative formulations (Options::friction): Regularised replaces sgn(u) by tanh(u / epsilon) in one smooth
+/// field for every bit mode (the bit mode is then ignored); Sign uses sgn(u) with sgn(0) = 0 and evaluates the
+/// one-sided contact of eq 6 pointwise (both modes ignored).
 #include <array>
 #include <cstdint>
 #include <string>
@@ -52,6 +56,12 @@ struct Forces {
 class Model {
  public:
   explicit Model(const Params& p);
+  /// The model with a friction formulation; epsilon [m/s] is the tanh width (Regularised only).
+  Model(const Params& p, Friction friction, double epsilon);
+
+  Friction friction_law() const { return law_; }
+  /// Smoothed sign of the friction law: sgn(u) (Switched uses the mode instead), tanh(u/eps) or sgn(u).
+  double friction_sign(double u) const;
 
   const Params& params() const { return p_; }
 
@@ -68,7 +78,8 @@ class Model {
   void jacobian(const double* y, const Mode& m, double* J) const;
 
   /// Primary guards of mode m: each positive inside the mode, the mode is left when one falls through 0.
-  /// out[0..1]: bit guards; out[2..3]: contact guards (only if impact is on). Inactive slots are 1.
+  /// out[0..1]: bit guards; out[2..3]: contact guards (only if impact is on). Inactive slots are 1 (the bit
+  /// guards with Regularised or Sign friction, the contact guards with Sign).
   /// dout: their time derivatives along the flow f = rhs(y).
   void guards(const double* y, const double* f, const Mode& m, double* out, double* dout) const;
 
@@ -78,15 +89,27 @@ class Model {
   /// contact dissipation c0 x2'^2 (touching), external power of the literal +Phi term.
   void power(const double* y, const Mode& m, double* out5) const;
 
+  /// The mode a sample reports: m itself with Switched friction; otherwise the bit mode from the sign of u
+  /// (Stick only at u == 0 exactly) and, with Sign friction, the contact from the pointwise force.
+  Mode reported_mode(const double* y, const Mode& m) const;
+
   /// The mode consistent with a state at rest or sliding (used for the initial state).
   Mode initial_mode(const double* y) const;
 
   int num_primary_guards() const { return p_.impact ? kBitGuards + kContactGuards : kBitGuards; }
+  /// Whether the bit guards (slots 0, 1) exist: only with Switched friction.
+  bool has_bit_guards() const { return law_ == Friction::Switched; }
+  /// Whether the contact guards (slots 2, 3) exist: with impact, unless friction is Sign (pointwise contact).
+  bool has_contact_guards() const { return p_.impact && law_ != Friction::Sign; }
 
  private:
+  double contact_now(double formula, double x2, const Mode& m) const;
+
   Params p_;
   double inv_m1_, inv_m2_, k12_, inv_vcr_, inv_3vcr3_, normal0_;
   bool literal_;
+  Friction law_ = Friction::Switched;
+  double inv_eps_ = 0.0;
 };
 
 }  // namespace vibrodrill

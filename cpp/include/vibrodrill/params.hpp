@@ -1,7 +1,6 @@
 #pragma once
 /// Physical parameters of the percussive-rotary drill model (paper section 3.2, eqs 1-6) and solver options.
 #include <string>
-#include <vector>
 
 namespace vibrodrill {
 
@@ -39,8 +38,36 @@ struct Params {
   double static_friction() const { return mu * m1 * g; }
 };
 
-/// Linear multistep family used by CVODE.
-enum class Method : int { Bdf = 0, Adams = 1 };
+/// The integration method: CVODE's linear multistep families or ARKODE ERKStep's explicit Runge-Kutta pairs.
+enum class Method : int {
+  Bdf = 0,            ///< CVODE BDF (orders 1-5), Newton with the analytic Jacobian: stiff scenes
+  Adams = 1,          ///< CVODE Adams-Moulton (orders 1-12), fixed-point iteration: non-stiff scenes
+  DormandPrince = 2,  ///< ARKODE ERK Dormand-Prince 5(4), 7 stages FSAL (Simulink's ode45, which the paper used)
+  Verner = 3,         ///< ARKODE ERK Verner 6(5), 8 stages (ARKODE_VERNER_8_5_6)
+};
+/// True for the explicit Runge-Kutta methods (ARKODE ERKStep).
+inline bool is_explicit(Method m) { return m == Method::DormandPrince || m == Method::Verner; }
+
+/// How the dry friction of eq 3 is formulated.
+enum class Friction : int {
+  /// Exact hybrid switching between stick, forward and backward slip, found by event location (default).
+  Switched = 0,
+  /// sgn(x') replaced by tanh(x' / epsilon): one smooth vector field, no bit modes, no stick (the bit creeps
+  /// at |x'| ~ epsilon where eq 3 would hold it). Contact (eq 6) stays event-driven.
+  Regularised = 1,
+  /// Plain sgn(x') with sgn(0) = 0 and the one-sided contact of eq 6 evaluated pointwise: no modes and no
+  /// event location at all. Only with a fixed step (Options::fixed_step), the way a naive scheme integrates it.
+  Sign = 2,
+};
+
+/// Where the guards are checked.
+enum class EventLocation : int {
+  /// Root finding on the step's interpolant (exact switching times; the default).
+  Roots = 0,
+  /// The paper's Simulink-style test (section 4.1): guards checked only at step ends, the mode switched at the
+  /// first step end where a guard has changed sign. No root location: the switching time errs by up to a step.
+  StepEnd = 1,
+};
 
 /// Everything that controls one integration. Every approximation is recorded in the result.
 struct Options {
@@ -58,6 +85,11 @@ struct Options {
   /// inside one internal step (a grazing contact, a very short stick) is still found.
   bool detect_grazing = true;
   bool energy = false;           ///< integrate the energy accounting (drive work and dissipations)
+  Friction friction = Friction::Switched;             ///< formulation of eq 3's dry friction
+  double epsilon = 0.0;          ///< regularisation width of tanh(x'/epsilon) [m/s]; > 0 iff Regularised
+  EventLocation event_location = EventLocation::Roots;  ///< how guards are located
+  double fixed_step = 0.0;       ///< fixed step [s] of an explicit method; 0 = adaptive (error-controlled)
+  /// Throws std::invalid_argument naming the field, its value and the valid range (including combinations).
   void validate() const;
 };
 

@@ -1,0 +1,112 @@
+"""The methods and formulations of vd.simulate against closed-form problems (issue 4, speed against accuracy)."""
+
+import math
+
+import numpy as np
+import pytest
+import vibrodrill as vd
+
+# 1-DOF Coulomb block (tests/reference/problems.hpp, coulomb_block()): striker decoupled, constant friction.
+M1, K1, MU, G = 1.0, 100.0, 0.5, 9.81
+FS = MU * M1 * G
+W = math.sqrt(K1 / M1)
+V = 0.5 * FS * W / K1
+T_STOP = math.asin(V * K1 / (FS * W)) / W
+T_STICK = (FS / K1) * math.cos(W * T_STOP) / V
+BLOCK = vd.Params(m1=M1, k1=K1, k2=1e-9, m2=1.0, c2=0.0, mu=MU, g=G, v_cr=1e9, v=V, impact=False)
+
+# Striker in free flight to the gap (free_flight(c0 = 0.1)): contact at (gap - x20)/V, Kelvin-Voigt release.
+FLIGHT = vd.Params(k2=1e-9, c2=0.0, m2=100.0, k0=9e6, c0=0.1, gap=0.02)
+FLIGHT_Y0 = [0.0, -0.01, 0.0, 1.0]
+T_ON = 0.03
+_A = 0.1 / 200.0
+_WD = math.sqrt(9e6 / 100.0 - _A * _A)
+T_OFF = T_ON + (math.pi - math.atan(0.1 * _WD / (9e6 - 0.1 * _A))) / _WD
+
+ADAPTIVE = ["bdf", "adams", "dopri5", "verner"]
+
+
+@pytest.mark.parametrize("method", ADAPTIVE)
+def test_each_method_reproduces_coulomb_stick_and_slip_times(method):
+    r = vd.simulate(BLOCK, t_end=1.0, t_eval=[], method=method, rtol=1e-10, atol=1e-12)
+    stick, slip = r.events.of_kind("stick"), r.events.of_kind("slip")
+    assert stick[0] == pytest.approx(T_STOP, abs=5e-9)
+    assert slip[0] - stick[0] == pytest.approx(T_STICK, abs=5e-9)
+    assert r.settings["method"] == method
+
+
+@pytest.mark.parametrize("method", ADAPTIVE)
+def test_each_method_reproduces_free_flight_contact_times(method):
+    r = vd.simulate(FLIGHT, t_end=0.1, y0=FLIGHT_Y0, t_eval=[], method=method, rtol=1e-10, atol=1e-12)
+    assert list(r.events.kind) == ["contact_on", "contact_off"]
+    assert r.events.t[0] == pytest.approx(T_ON, abs=1e-9)
+    assert r.events.t[1] == pytest.approx(T_OFF, abs=1e-8)
+
+
+@pytest.mark.parametrize("method", ["bdf", "dopri5"])
+def test_regularised_friction_converges_to_switched_as_epsilon_shrinks(method):
+    t_end = T_STOP + T_STICK + 0.05
+    exact = vd.simulate(BLOCK, t_end=t_end, t_eval=[], rtol=1e-11, atol=1e-13).y_end
+    errors = []
+    for eps in (1e-2, 1e-3, 1e-4):
+        r = vd.simulate(BLOCK, t_end=t_end, t_eval=[], method=method, friction="regularised", epsilon=eps,
+                        rtol=1e-10, atol=1e-12)
+        assert len(r.events) == 0  # no bit modes
+        assert r.settings["smoothing"] == "tanh(x'/epsilon)" and r.settings["epsilon"] == eps
+        errors.append(np.max(np.abs(r.y_end - exact)))
+    assert errors[1] < 0.3 * errors[0] and errors[2] < 0.3 * errors[1], errors
+
+
+def test_step_end_event_time_error_scales_with_the_step():
+    errors = []
+    for h in (1e-3, 1e-4, 1e-5):
+        r = vd.simulate(BLOCK, t_end=1.0, t_eval=[], method="dopri5", event_location="step_end", fixed_step=h)
+        e = r.events.of_kind("stick")[0] - T_STOP
+        assert 0.0 <= e <= h * (1 + 1e-9)  # switched at the first step end past the crossing
+        errors.append(e)
+        assert r.settings["event_location"] == "step_end" and r.settings["fixed_step"] == h
+        assert r.settings["detect_grazing"] is False
+    assert errors[2] < errors[0]
+
+
+def test_sign_friction_fixed_step_holds_the_block_near_rest():
+    h = 1e-5
+    t = np.arange(0.0, 1.0, 1e-4)
+    r = vd.simulate(BLOCK, t_end=1.0, t_eval=t, method="dopri5", friction="sign", fixed_step=h)
+    assert len(r.events) == 0
+    u = r.y[:, 2] + V
+    in_stick = (t > T_STOP + 0.01) & (t < T_STOP + T_STICK - 0.01)
+    assert np.max(np.abs(u[in_stick])) < 10 * h * FS / M1  # chatter of a few h Fs/m1
+    assert r.settings["friction"] == "sign" and r.settings["event_location"] is None
+
+
+def test_defaults_are_unchanged():
+    r = vd.simulate(BLOCK, t_end=0.5, t_eval=[])
+    s = r.settings
+    assert (s["method"], s["friction"], s["event_location"], s["fixed_step"], s["epsilon"], s["smoothing"]) == (
+        "bdf", "switched", "roots", None, None, None)
+    assert s["detect_grazing"] is True
+
+
+@pytest.mark.parametrize(
+    "kwargs, name",
+    [
+        (dict(method="rk4"), "method"),
+        (dict(friction="smooth"), "friction"),
+        (dict(event_location="never"), "event_location"),
+        (dict(friction="regularised"), "epsilon"),
+        (dict(friction="regularised", epsilon=0.0), "epsilon"),
+        (dict(friction="regularised", epsilon=-1e-3), "epsilon"),
+        (dict(epsilon=1e-3), "epsilon"),
+        (dict(fixed_step=1e-4), "fixed_step"),
+        (dict(method="adams", fixed_step=1e-4), "fixed_step"),
+        (dict(method="dopri5", fixed_step=0.0), "fixed_step"),
+        (dict(method="dopri5", fixed_step=float("nan")), "fixed_step"),
+        (dict(method="dopri5", friction="sign"), "fixed_step"),
+        (dict(method="bdf", friction="sign"), "fixed_step"),
+        (dict(method="dopri5", friction="sign", fixed_step=1e-4, event_location="step_end"), "event_location"),
+    ],
+)
+def test_bad_option_combinations_raise_value_error_naming_the_argument(kwargs, name):
+    with pytest.raises(ValueError, match=rf"^{name} = .* is out of range"):
+        vd.simulate(BLOCK, t_end=0.1, t_eval=[], **kwargs)
