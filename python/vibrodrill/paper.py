@@ -60,9 +60,15 @@ class _Progress:
             print(f"[{self.done:3d}/{self.total}] {el:5.1f} s  {what}", file=sys.stderr, flush=True)
 
 
-def _run(name: str, p: Params, t_end: float = T_RUN, dt: float = 1e-3) -> Scene:
-    r = simulate(p, t_end=t_end, t_eval=np.arange(int(round(t_end / dt)) + 1) * dt)
+def _run(name: str, p: Params, t_end: float | None = None, dt: float = 1e-3, **solver: Any) -> Scene:
+    t_end = T_RUN if t_end is None else t_end
+    r = simulate(p, t_end=t_end, t_eval=np.arange(int(round(t_end / dt)) + 1) * dt, **solver)
     return Scene(name, p, r, summarize(r, t_from=min(T_TAIL, 0.5 * t_end)))
+
+
+#: The paper's Simulink model (section 4.1): ode45 (Dormand-Prince), the bit velocity compared with zero at each
+#: step, no event location; Simulink's default relative tolerance is 1e-3.
+SIMULINK = {"method": "dopri5", "event_location": "step_end", "atol": 1e-6}
 
 
 def beta_params(base: Params, beta: float, hold: str) -> Params:
@@ -413,11 +419,13 @@ def _reproduce(out: Path, progress: bool, vcr_grid: Sequence[float], gap_grid: S
         ("impact_c0_ratio", base.replace(c0=c0_ratio)),
     ]
     kept += [(f"beta{b}_{h}", beta_params(base, b, h)) for h in ("ratio", "k2") for b in BETAS]
+    simulink = [(f"simulink_{'impact' if imp else 'no_impact'}_{rtol:g}", base.replace(impact=imp), rtol)
+                for imp in (False, True) for rtol in (1e-3, 1e-6)]
     summaries_only = [(f"vcr{v}", base.replace(impact=False, v_cr=v)) for v in vcr_grid]
     summaries_only += [(f"gap{g}", base.replace(gap=g)) for g in gap_grid]
     summaries_only += [(f"map_{b}_{r}", base.with_ratios(beta=b, frequency_ratio=r)) for b in map_b for r in map_r]
     n_fig = 6
-    prog = _Progress(len(kept) + len(summaries_only) + n_fig + 1, progress)
+    prog = _Progress(len(kept) + len(simulink) + len(summaries_only) + n_fig + 1, progress)
 
     def run_kept(item: tuple[str, Params]) -> Scene:
         return _run(*item)
@@ -429,7 +437,15 @@ def _reproduce(out: Path, progress: bool, vcr_grid: Sequence[float], gap_grid: S
             return failed_summary(T_TAIL)
 
     scenes = dict(zip([n for n, _ in kept], _map(run_kept, kept, prog, lambda it: it[0])))
-    sums = dict(zip([n for n, _ in summaries_only], _map(run_summary, summaries_only, prog, lambda it: it[0])))
+
+    def run_simulink(item: tuple[str, Params, float]) -> Summary:
+        try:
+            return _run(item[0], item[1], rtol=item[2], **SIMULINK).summary
+        except IntegrationError:
+            return failed_summary(T_TAIL)
+
+    sums = dict(zip([n for n, _, _ in simulink], _map(run_simulink, simulink, prog, lambda it: it[0])))
+    sums.update(zip([n for n, _ in summaries_only], _map(run_summary, summaries_only, prog, lambda it: it[0])))
 
     written: list[Path] = []
     figures_no_impact(scenes["no_impact"], out, written)
@@ -550,6 +566,20 @@ def _rows(base: Params, scenes: dict[str, Scene], sums: dict[str, Summary], vcr_
         f"{s0.frequency:.2f} rad/s without impact, {s1.frequency:.2f} with",
         abs(s1.frequency - nf.omega_bit_partial) < 0.3 or abs(s0.frequency - nf.omega_bit_partial) < 0.3,
         "the paper's own section 4.2.1 reports 29.29 rad/s, the coupled mode, not 27.67 rad/s")
+    sim = {k: v for k, v in sums.items() if k.startswith("simulink_")}
+    if sim:
+        si3, si6 = sums["simulink_impact_0.001"], sums["simulink_impact_1e-06"]
+        sn3 = sums["simulink_no_impact_0.001"]
+        lowered = [x.frequency for x in (si3, si6) if math.isfinite(x.frequency) and x.frequency < s0.frequency - 1]
+        add("could the paper's per-step 'velocity equals zero' test (section 4.1) produce its impact numbers?",
+            "27.45 rad/s, swing ~4 m/s",
+            f"Simulink-style (dopri5, guards checked at step ends): without impact {sn3.frequency:.2f} rad/s at rtol "
+            f"1e-3; with impact {si3.frequency:.2f} rad/s, swing {si3.striker_velocity_swing:.3g} m/s at rtol 1e-3 "
+            f"and {si6.frequency:.2f} rad/s, swing {si6.striker_velocity_swing:.3g} m/s at rtol 1e-6",
+            None if lowered else False,
+            "a contact noticed only at a step end has already penetrated deep into the 9e6 N/m contact, so each "
+            "late blow injects energy: the impact regime's frequency moves and the striker swing grows without "
+            "bound, an artefact of the step-end test, not physics; without impact the test is harmless")
     add("calibrated v_cr", "not given", f"{v_best:g} m/s (package default {base.v_cr:g})",
         "calibrated" if v_best == base.v_cr else "default differs from calibration", v_why)
     add("calibrated gap", "not given", f"{g_best:g} m (package default {base.gap:g})",
@@ -581,6 +611,14 @@ def _report(base: Params, rows: list, scenes: dict[str, Scene], sums: dict[str, 
         s = scenes[name].summary
         lines.append(f"| {label} | {s.frequency:.2f} | {s.stick_fraction:.3f} | {s.impacts_per_cycle:.2f} | "
                      f"{s.striker_velocity_swing:.2f} | {s.regime} |")
+    lines += ["", "## The paper's Simulink-style test (dopri5, guards at step ends only)", "",
+              "| scene | rtol | frequency [rad/s] | stick fraction | impacts/cycle | striker swing [m/s] | regime |",
+              "|---|---|---|---|---|---|---|"]
+    for name, s in sums.items():
+        if name.startswith("simulink_"):
+            scene, rtol = name[len("simulink_"):].rsplit("_", 1)
+            lines.append(f"| {scene} | {rtol} | {s.frequency:.2f} | {s.stick_fraction:.3f} | "
+                         f"{s.impacts_per_cycle:.2f} | {s.striker_velocity_swing:.3g} | {s.regime} |")
     lines += ["", "## Calibration sweeps", "", "v_cr (no impact):", "",
               "| v_cr [m/s] | frequency | stick fraction | reversals/cycle | striker swing |", "|---|---|---|---|---|"]
     lines += [f"| {v:g} | {s.frequency:.3f} | {s.stick_fraction:.3f} | {s.reversals_per_cycle:.2f} | "
