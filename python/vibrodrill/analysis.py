@@ -207,12 +207,14 @@ def impacts(result: Result, t_from: float = 0.0, t_to: float | None = None, peri
     t_off = np.where(j < offs.size, offs[np.minimum(j, max(offs.size - 1, 0))] if offs.size else np.nan, np.nan)
     impulse = np.full(t_on.size, np.nan)
     if result.t.size:
+        lo = np.searchsorted(result.t, t_on, side="right")  # samples strictly inside each contact
+        hi = np.searchsorted(result.t, np.nan_to_num(t_off, nan=-np.inf), side="left")
         for i, (a, b) in enumerate(zip(t_on, t_off)):
             if not np.isfinite(b):
                 continue
-            w = (result.t > a) & (result.t < b)
-            tt = np.concatenate(([a], result.t[w], [b]))
-            ff = np.concatenate(([0.0], result.contact_force[w], [0.0]))
+            k = slice(lo[i], max(lo[i], hi[i]))
+            tt = np.concatenate(([a], result.t[k], [b]))
+            ff = np.concatenate(([0.0], result.contact_force[k], [0.0]))
             impulse[i] = float(np.sum(0.5 * (ff[1:] + ff[:-1]) * np.diff(tt)))
     phase = np.full(t_on.size, np.nan)
     if result.t.size and t_on.size:

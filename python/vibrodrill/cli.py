@@ -6,37 +6,19 @@ import argparse
 import json
 import sys
 import time
-from dataclasses import asdict, fields
+from collections.abc import Sequence
+from dataclasses import asdict
 from pathlib import Path
-from typing import Sequence
 
 from . import __version__
 from .analysis import natural_frequencies, summarize
-from .params import Params
+from .params import Params, parse_assignments
 from .simulate import simulate
-
-_PARAM_FIELDS = {f.name for f in fields(Params)}
-
-
-def _parse_set(items: Sequence[str]) -> dict[str, object]:
-    out: dict[str, object] = {}
-    for item in items:
-        if "=" not in item:
-            raise SystemExit(f"--set {item!r}: expected NAME=VALUE")
-        name, value = item.split("=", 1)
-        if name not in _PARAM_FIELDS:
-            raise SystemExit(f"--set {item!r}: unknown parameter {name!r}; one of {sorted(_PARAM_FIELDS)}")
-        if name == "impact":
-            out[name] = value.lower() in ("1", "true", "yes", "on")
-        elif name == "added_friction":
-            out[name] = value
-        else:
-            out[name] = float(value)
-    return out
+from .sweep_cli import register as register_sweep
 
 
 def cmd_run(args: argparse.Namespace) -> int:
-    p = Params().replace(**_parse_set(args.set))
+    p = Params().replace(**parse_assignments(args.set))
     if args.no_impact:
         p = p.replace(impact=False)
     out = Path(args.out)
@@ -113,6 +95,7 @@ def build_parser() -> argparse.ArgumentParser:
     paper.add_argument("--quick", action="store_true", help="12-s scenes and coarse sweeps (a smoke test)")
     paper.add_argument("--quiet", action="store_true", help="no progress lines")
     paper.set_defaults(func=cmd_paper)
+    register_sweep(sub)
     return ap
 
 

@@ -1,0 +1,136 @@
+"""Throughput of ``vibrodrill.sweep`` (not a test): points per second with 1 and 2 threads.
+
+1. A 1000-point grid (striker mass m2 x gap) of 60-s runs of the paper's case, swept with one thread and
+   with two, side by side, and the speed-up ratio (the two tables are also checked to be identical). The
+   grid is cut into chunks run alternately with 1 and 2 threads, so that load from other users of the
+   machine, which drifts over minutes, falls on both alike.
+2. A 400-point bifurcation over the mass ratio beta = m2/m1 at the paper's frequency ratio 0.75, with all
+   cores, drawn to ``OUT/bifurcation_beta.png``.
+
+    .venv/bin/python bench/sweep_bench.py [--out DIR] [--points-m2 40 --points-gap 25] [--t-end 60]
+
+The machine may be shared: the load average at the start and the CPU time this process got ("cores busy"
+= CPU time / wall time; 2.0 would be both cores all the time) are printed next to the timings.
+"""
+
+from __future__ import annotations
+
+import argparse
+import itertools
+import os
+import time
+from pathlib import Path
+
+import numpy as np
+
+import vibrodrill as vd
+from vibrodrill.sweep import REGIMES, SweepResult, sweep
+
+
+def _same(a: SweepResult, b: SweepResult) -> bool:
+    return all(
+        np.array_equal(a.table[k], b.table[k], equal_nan=a.table[k].dtype.kind == "f") for k in a.table
+    ) and all(np.array_equal(x, y) for name in a.sections for x, y in zip(a.sections[name], b.sections[name]))
+
+
+def _line(label: str, n: int, wall: float, cpu: float, ok: int) -> str:
+    return (
+        f"{label:<14} {n:>5} points  {wall:8.2f} s wall  {n / wall:7.2f} points/s  "
+        f"CPU {cpu:7.1f} s = {cpu / wall:4.2f} cores busy  ({ok} ok, {n - ok} failed)"
+    )
+
+
+def main() -> int:
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--out", default="/tmp/vibrodrill_sweep_bench", help="folder for the figure")
+    ap.add_argument("--t-end", type=float, default=60.0, help="simulated time per point [s]")
+    ap.add_argument("--points-m2", type=int, default=40, help="m2 values of the grid (default 40)")
+    ap.add_argument("--points-gap", type=int, default=25, help="gap values of the grid (default 25)")
+    ap.add_argument("--chunks", type=int, default=10, help="alternating 1/2-thread chunks (default 10)")
+    ap.add_argument("--points-beta", type=int, default=400, help="beta values of the bifurcation")
+    ap.add_argument("--progress", action="store_true", help="show the progress bars")
+    args = ap.parse_args()
+    out = Path(args.out)
+    out.mkdir(parents=True, exist_ok=True)
+
+    base = vd.Params()
+    m2s = np.linspace(75.0, 150.0, args.points_m2)
+    gaps = np.linspace(0.010, 0.040, args.points_gap)
+    points = [{"m2": m2, "gap": gap} for m2, gap in itertools.product(m2s, gaps)]
+    n = len(points)
+    print(
+        f"vibrodrill {vd.__version__}: {os.cpu_count()} cores, load average at start "
+        f"{' '.join(f'{x:.2f}' for x in os.getloadavg())}"
+    )
+    print(
+        f"1) grid m2 [75, 150] kg x gap [10, 40] mm, {n} points of {args.t_end:g}-s runs (tail from "
+        f"{args.t_end / 2:g} s sampled every 2 ms), {args.chunks} chunks alternating 1 and 2 threads"
+    )
+    t0 = time.perf_counter()
+    wall = {1: 0.0, 2: 0.0}
+    cpu = {1: 0.0, 2: 0.0}
+    ok = {1: 0, 2: 0}
+    identical = True
+    regimes = dict.fromkeys(REGIMES, 0)
+    for chunk in np.array_split(np.arange(n), args.chunks):
+        results = {}
+        for workers in (1, 2):
+            c0 = time.process_time()  # user + system time of every thread of this process [s]
+            r = sweep(
+                base,
+                points=[points[i] for i in chunk],
+                t_end=args.t_end,
+                workers=workers,
+                progress=args.progress,
+            )
+            cpu[workers] += time.process_time() - c0
+            wall[workers] += r.wall_time
+            ok[workers] += int(np.sum(r.ok))
+            results[workers] = r
+        identical &= _same(results[1], results[2])
+        for k in regimes:
+            regimes[k] += int(np.sum(results[1].column("regime") == k))
+    print(_line("   1 thread", n, wall[1], cpu[1], ok[1]))
+    print(_line("   2 threads", n, wall[2], cpu[2], ok[2]))
+    print(f"   speed-up 2 vs 1 thread: {wall[1] / wall[2]:.2f}x; tables identical: {identical}")
+    print(f"   regimes: {regimes}")
+
+    betas = np.linspace(0.1, 1.5, args.points_beta)
+    print(
+        f"2) bifurcation over beta [0.1, 1.5] at frequency ratio 0.75, {args.points_beta} points, all cores"
+    )
+    c0 = time.process_time()
+    bif = sweep(
+        base, grid={"beta": betas, "frequency_ratio": [0.75]}, t_end=args.t_end, progress=args.progress
+    )
+    print(
+        _line(
+            f"   {bif.settings['workers']} threads",
+            len(bif),
+            bif.wall_time,
+            time.process_time() - c0,
+            int(np.sum(bif.ok)),
+        )
+    )
+    from vibrodrill.plot_sweep import plot_bifurcation
+    from vibrodrill.plotting import _plt
+
+    plt = _plt()
+    fig, axs = plt.subplots(2, 1, figsize=(9, 7.6), sharex=True, constrained_layout=True)
+    plot_bifurcation(bif, "beta", "impact_velocity", ax=axs[0])
+    plot_bifurcation(bif, "beta", "stick_x1", ax=axs[1])
+    axs[0].set_xlabel("")
+    fig.suptitle("paper's case, frequency ratio 0.75: bifurcation over the mass ratio", fontsize=11)
+    path = out / "bifurcation_beta.png"
+    fig.savefig(path, dpi=130)
+    plt.close(fig)
+    print(f"   figure: {path}")
+    print(
+        f"total {time.perf_counter() - t0:.1f} s, load average at the end "
+        f"{' '.join(f'{x:.2f}' for x in os.getloadavg())}"
+    )
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
