@@ -9,10 +9,12 @@
 #include <vector>
 
 #include "reference/problems.hpp"
+#include "reference/solution_helpers.hpp"
 #include "vibrodrill/integrator.hpp"
 
 using namespace vibrodrill;
 namespace ref = vibrodrill::reference;
+using ref::events_of;
 
 namespace {
 
@@ -22,13 +24,6 @@ Options with(Method method, double rtol, double atol) {
   o.rtol = rtol;
   o.atol = atol;
   return o;
-}
-
-std::vector<double> events_of(const Solution& s, EventKind k) {
-  std::vector<double> t;
-  for (std::size_t i = 0; i < s.events.size(); ++i)
-    if (s.events.kind[i] == static_cast<std::int8_t>(k)) t.push_back(s.events.t[i]);
-  return t;
 }
 
 std::vector<double> grid(double t0, double t1, double dt) {
