@@ -46,6 +46,7 @@ def cmd_run(args: argparse.Namespace) -> int:
         f"partial frequencies: omega1 = {nf.omega1:.2f}, omega2 = {nf.omega2:.2f} rad/s, "
         f"ratio {nf.ratio:.3f} (paper's rule 0.75-0.8)",
         f"steady cycle frequency (t >= {s.t_from:g} s, {s.cycles} cycles): {s.frequency:.2f} rad/s",
+        f"regime: {s.regime} (Poincare section period {s.period_n}; 0 = none found)",
         f"stick fraction: {s.stick_fraction:.3f}",
         f"impacts per cycle: {s.impacts_per_cycle:.2f}",
         f"striker velocity swing: {s.striker_velocity_swing:.2f} m/s",
