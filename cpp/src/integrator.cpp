@@ -43,7 +43,8 @@ struct Driver {
   int nprim = 0;   // active primary guards
   int slot[kBitGuards + kContactGuards] = {};  // guard index (0-1 bit, 2-3 contact) of each active primary
   int nroot = 0;   // root functions: primaries + extremum companions; 0 when guards are checked at step ends
-  int nstate = 4;  // 4, or 4 + kEnergyStates with energy accounting
+  int nstate = 4;  // 4, + kEnergyStates with energy accounting, + 16 with the variational equations
+  int phi0 = -1;   // offset of the state-transition matrix in the state vector (-1: not integrated)
   bool step_end = false;  // the paper's Simulink-style test: guards checked at step ends only
   std::exception_ptr pending;
   std::string sundials_message;
@@ -58,6 +59,7 @@ struct Driver {
     step_end = opt.event_location == EventLocation::StepEnd;
     nroot = step_end ? 0 : (opt.detect_grazing ? 2 * nprim : nprim);
     nstate = opt.energy ? 4 + kEnergyStates : 4;
+    if (opt.variational) phi0 = nstate, nstate += 16;
   }
 
   // Primary guards and their time derivatives at y (4 states), in the current mode.
@@ -76,7 +78,16 @@ int rhs_cb(sunrealtype, N_Vector yv, N_Vector ydotv, void* data) {
     for (int i = 0; i < 4; ++i)
       if (!std::isfinite(y[i])) return 1;  // recoverable: CVODE retries with a smaller step
     d->model.rhs(y, d->mode, dy);
-    if (d->nstate > 4) d->model.power(y, d->mode, dy + 4);
+    if (d->opt.energy) d->model.power(y, d->mode, dy + 4);
+    if (d->phi0 >= 0) {  // variational equations: Phi' = J(y) Phi in the current mode
+      double J[16];
+      d->model.jacobian(y, d->mode, J);
+      const double* P = y + d->phi0;
+      double* dP = dy + d->phi0;
+      for (int i = 0; i < 4; ++i)
+        for (int j = 0; j < 4; ++j)
+          dP[i * 4 + j] = J[i * 4] * P[j] + J[i * 4 + 1] * P[4 + j] + J[i * 4 + 2] * P[8 + j] + J[i * 4 + 3] * P[12 + j];
+    }
     for (int i = 0; i < 4; ++i)
       if (!std::isfinite(dy[i])) return 1;  // overflow: never hand CVODE a NaN
     return 0;
@@ -95,6 +106,12 @@ int jac_cb(sunrealtype, N_Vector yv, N_Vector, SUNMatrix J, void* data, N_Vector
     for (int i = 0; i < 4; ++i)
       for (int j = 0; j < 4; ++j) SM_ELEMENT_D(J, i, j) = a[i * 4 + j];
     // Energy rows are left zero: those states never feed back into the dynamics, so Newton still converges.
+    // Variational block: d(J Phi)/dPhi is J on each column of Phi; the second-derivative terms d(J Phi)/dy are
+    // left out (an inexact Newton matrix, which only slows convergence).
+    if (d->phi0 >= 0)
+      for (int col = 0; col < 4; ++col)
+        for (int i = 0; i < 4; ++i)
+          for (int k = 0; k < 4; ++k) SM_ELEMENT_D(J, d->phi0 + i * 4 + col, d->phi0 + k * 4 + col) = a[i * 4 + k];
     return 0;
   } catch (...) {
     d->pending = std::current_exception();
@@ -172,6 +189,7 @@ class Run {
   void push_sample(double t, const double* y);
   double locate_crossing(int guard, double t_lo, double t_hi);
   bool apply_events(double t, double* y, const bool* fired, bool recovered);
+  void apply_saltation(const double* y_before, const Mode& before, double* y, const bool* fired);
   BitMode mode_at_rest(const double* y) const;
   void record_event(EventKind kind, double t, const double* y, bool recovered);
   void add_mode_time(double dt);
@@ -206,8 +224,11 @@ void Run::setup(const State& y0) {
   double* y = N_VGetArrayPointer(y_.get());
   double* at = N_VGetArrayPointer(atol_.get());
   for (int i = 0; i < d_.nstate; ++i) y[i] = i < 4 ? y0[i] : 0.0;
+  if (d_.phi0 >= 0)
+    for (int i = 0; i < 4; ++i) y[d_.phi0 + i * 5] = 1.0;  // Phi(0) = identity
   // Energy states are in J: scale the state tolerance by the static friction force (J per m of state).
-  for (int i = 0; i < d_.nstate; ++i) at[i] = i < 4 ? d_.opt.atol : d_.opt.atol * d_.model.params().static_friction();
+  for (int i = 0; i < d_.nstate; ++i)
+    at[i] = (i < 4 || (d_.phi0 >= 0 && i >= d_.phi0)) ? d_.opt.atol : d_.opt.atol * d_.model.params().static_friction();
   d_.mode = d_.model.initial_mode(y);
   if (d_.mode.bit == BitMode::Stick) y[2] = -d_.model.params().v;  // exactly at rest
 
@@ -321,6 +342,10 @@ void Run::record_event(EventKind kind, double t, const double* y, bool recovered
   e.bit_mode.push_back(static_cast<std::int8_t>(d_.mode.bit));
   e.contact.push_back(static_cast<std::int8_t>(d_.mode.contact));
   e.recovered.push_back(recovered ? 1 : 0);
+  if (d_.phi0 >= 0) {
+    const double* P = N_VGetArrayPointer(y_.get()) + d_.phi0;
+    e.phi.insert(e.phi.end(), P, P + 16);
+  }
   ++sol_.stats.events;
   if (recovered) ++sol_.stats.recovered_events;
   close_events_ = (t - last_event_t_ < d_.opt.zeno_dt) ? close_events_ + 1 : 0;
@@ -356,6 +381,47 @@ BitMode Run::mode_at_rest(const double* y) const {
   if (ahead0 < 0.0 && ahead0 <= ahead1) return BitMode::SlipForward;
   if (ahead1 < 0.0) return BitMode::SlipBackward;
   return BitMode::Stick;
+}
+
+// The saltation matrix of the switch just applied (y_before in mode `before` -> y in the current mode), applied to
+// the state-transition matrix: S = R + (f+ - R f-) grad(g)^T / (grad(g) . f-), with g the guard that fired and R the
+// Jacobian of the reset (sticking fixes x1' = -v, so it zeroes that row). Guards are affine in the state, so their
+// gradient by central differences is exact to rounding. Simultaneous switches use the first guard that fired.
+void Run::apply_saltation(const double* y_before, const Mode& before, double* y, const bool* fired) {
+  int guard = -1;
+  for (int i = 0; i < kBitGuards + kContactGuards && guard < 0; ++i)
+    if (fired[i]) guard = i;
+  if (guard < 0) return;
+  double fm[4], fp[4], grad[4], g[kBitGuards + kContactGuards], dg[kBitGuards + kContactGuards];
+  d_.model.rhs(y_before, before, fm);
+  d_.model.rhs(y, d_.mode, fp);
+  for (int j = 0; j < 4; ++j) {
+    double yp[4] = {y_before[0], y_before[1], y_before[2], y_before[3]}, ym[4];
+    std::copy(yp, yp + 4, ym);
+    const double h = 1e-6 * std::max(1.0, std::fabs(y_before[j]));
+    yp[j] += h, ym[j] -= h;
+    d_.model.guards(yp, fm, before, g, dg);
+    const double gp = g[guard];
+    d_.model.guards(ym, fm, before, g, dg);
+    grad[j] = (gp - g[guard]) / (2 * h);
+  }
+  double R[16] = {1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1};
+  if (d_.mode.bit == BitMode::Stick && before.bit != BitMode::Stick) R[10] = 0.0;  // x1' := -v
+  double rate = 0.0, Rfm[4];
+  for (int i = 0; i < 4; ++i) rate += grad[i] * fm[i];
+  for (int i = 0; i < 4; ++i) Rfm[i] = R[i * 4] * fm[0] + R[i * 4 + 1] * fm[1] + R[i * 4 + 2] * fm[2] + R[i * 4 + 3] * fm[3];
+  double S[16];
+  const bool tangent = !(std::fabs(rate) > 1e-12 * (std::fabs(grad[0] * fm[0]) + std::fabs(grad[1] * fm[1]) +
+                                                   std::fabs(grad[2] * fm[2]) + std::fabs(grad[3] * fm[3]) + 1e-300));
+  if (tangent) ++sol_.stats.grazing_saltations;
+  for (int i = 0; i < 4; ++i)
+    for (int j = 0; j < 4; ++j) S[i * 4 + j] = R[i * 4 + j] + (tangent ? 0.0 : (fp[i] - Rfm[i]) * grad[j] / rate);
+  double* P = y + d_.phi0;
+  double out[16];
+  for (int i = 0; i < 4; ++i)
+    for (int j = 0; j < 4; ++j)
+      out[i * 4 + j] = S[i * 4] * P[j] + S[i * 4 + 1] * P[4 + j] + S[i * 4 + 2] * P[8 + j] + S[i * 4 + 3] * P[12 + j];
+  std::copy(out, out + 16, P);
 }
 
 // The reset map. Contact first (it changes the friction threshold), then the bit, then a consistency pass
@@ -503,7 +569,15 @@ Solution Run::run() {
     add_mode_time(t_event - t_);
     t_ = t_event;
     if (any) {
+      double y_before[4] = {y[0], y[1], y[2], y[3]};
+      const Mode mode_before = d_.mode;
+      const std::size_t n_events_before = sol_.events.size();
       const bool changed = apply_events(t_event, y, fired, recovered);
+      if (d_.phi0 >= 0 && changed) {
+        apply_saltation(y_before, mode_before, y, fired);
+        for (std::size_t k = n_events_before; k < sol_.events.size(); ++k)  // the matrix after the reset
+          std::copy(y + d_.phi0, y + d_.phi0 + 16, sol_.events.phi.begin() + static_cast<std::ptrdiff_t>(16 * k));
+      }
       emit_samples_until(t_event, true, y);  // a sample exactly at an event carries the new mode
       if (changed || recovered) reinit(t_event);
     }
@@ -516,6 +590,7 @@ Solution Run::run() {
   stepper.add_counters(sol_.stats);
   for (int i = 0; i < 4; ++i) sol_.y_end[i] = y[i];
   sol_.mode_end = d_.mode;
+  if (d_.phi0 >= 0) std::copy(y + d_.phi0, y + d_.phi0 + 16, sol_.phi_end.begin());
   if (d_.opt.energy) {
     const double* q = y + 4;
     const double stored = d_.model.stored_energy(y, d_.mode);

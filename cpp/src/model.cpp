@@ -205,7 +205,8 @@ Mode Model::initial_mode(const double* y) const {
   Mode m;
   if (p_.impact) {
     const double formula = p_.k0 * (y[1] - p_.gap) + p_.c0 * y[3];
-    m.contact = (y[1] >= p_.gap && formula > 0.0) ? ContactMode::Touching : ContactMode::Free;
+    // On the gap exactly and moving in (a state on the contact section) counts as touching.
+    m.contact = (y[1] >= p_.gap && (formula > 0.0 || y[3] > 0.0)) ? ContactMode::Touching : ContactMode::Free;
   }
   const double u = y[2] + p_.v;
   if (law_ != Friction::Switched) return reported_mode(y, m);  // no stick branch: the sign of u only

@@ -61,6 +61,8 @@ void Options::validate() const {
     reject("epsilon", epsilon, "must be > 0 with friction Regularised (the width of tanh(x'/epsilon) [m/s])");
   if (friction != Friction::Regularised && epsilon != 0.0)
     reject("epsilon", epsilon, "must be 0 unless friction is Regularised");
+  if (variational && (friction != Friction::Switched || event_location != EventLocation::Roots))
+    reject("variational", 1.0, "needs friction Switched and event_location Roots (saltation at located events)");
   require_nonnegative("fixed_step", fixed_step);
   if (fixed_step > 0.0 && !is_explicit(method))
     reject("fixed_step", fixed_step, "must be 0 with Bdf or Adams (a fixed step needs DormandPrince or Verner)");

@@ -2,6 +2,7 @@
 
 #include "binders.hpp"
 #include "vibrodrill/analysis.hpp"
+#include "vibrodrill/model.hpp"
 
 namespace py = pybind11;
 
@@ -20,6 +21,19 @@ void bind_analysis(py::module_& m) {
       .def_readonly("sliding_frequency", &LinearAnalysis::sliding_frequency)
       .def_readonly("friction_slope", &LinearAnalysis::friction_slope);
   m.def("linear_analysis", &linear_analysis, py::arg("params"));
+  m.def(
+      "vector_field",
+      [](const Params& p, const std::array<double, 4>& y, int bit_mode, bool touching) {
+        if (bit_mode < 0 || bit_mode > 2)
+          throw std::invalid_argument("bit_mode = " + std::to_string(bit_mode) + " is out of range: must be 0, 1 or 2");
+        const Model model(p);
+        std::array<double, 4> f{};
+        model.rhs(y.data(), Mode{static_cast<BitMode>(bit_mode), touching ? ContactMode::Touching : ContactMode::Free},
+                  f.data());
+        return f;
+      },
+      py::arg("params"), py::arg("y"), py::arg("bit_mode"), py::arg("touching"),
+      "dy/dt of eqs 2-6 in one discrete mode (switched friction).");
 }
 
 }  // namespace vibrodrill::python

@@ -54,6 +54,7 @@ void bind_params(py::module_& m) {
       .def_readwrite("zeno_dt", &Options::zeno_dt)
       .def_readwrite("detect_grazing", &Options::detect_grazing)
       .def_readwrite("energy", &Options::energy)
+      .def_readwrite("variational", &Options::variational)
       .def_readwrite("friction", &Options::friction)
       .def_readwrite("epsilon", &Options::epsilon)
       .def_readwrite("event_location", &Options::event_location)

@@ -33,6 +33,7 @@ py::dict stats_dict(const Stats& s) {
   d["recovered_events"] = s.recovered_events;
   d["extremum_roots"] = s.extremum_roots;
   d["root_restarts"] = s.root_restarts;
+  d["grazing_saltations"] = s.grazing_saltations;
   d["time_stick"] = s.time_stick;
   d["time_slip_forward"] = s.time_slip_forward;
   d["time_slip_backward"] = s.time_slip_backward;
@@ -73,6 +74,8 @@ void bind_solution(py::module_& m) {
       .def_property_readonly("contact_end", [](const Solution& s) { return static_cast<int>(s.mode_end.contact); })
       .def_readonly("t_end", &Solution::t_end)
       .def_readonly("energy_end", &Solution::energy_end)
+      .def_readonly("phi_end", &Solution::phi_end)
+      .def_property_readonly("event_phi", [](py::object self) { return view(self.cast<Solution&>().events.phi, 16, self); })
       .def_readonly("params", &Solution::params)
       .def_readonly("options", &Solution::options);
 

@@ -69,6 +69,7 @@ class Options:
     zeno_dt: float
     detect_grazing: bool
     energy: bool
+    variational: bool
     friction: Friction
     epsilon: float
     event_location: EventLocation
@@ -97,6 +98,8 @@ class Solution:
     contact_end: int
     t_end: float
     energy_end: list[float]
+    phi_end: list[float]
+    event_phi: np.ndarray
     params: Params
     options: Options
 
@@ -114,3 +117,4 @@ class LinearAnalysis:
 
 def simulate(params: Params, options: Options, t_end: float, y0: list[float], t_eval: list[float]) -> Solution: ...
 def linear_analysis(params: Params) -> LinearAnalysis: ...
+def vector_field(params: Params, y: list[float], bit_mode: int, touching: bool) -> list[float]: ...

@@ -72,6 +72,7 @@ class Events:
     mode: np.ndarray
     contact: np.ndarray
     recovered: np.ndarray
+    phi: np.ndarray | None = None
 
     def __len__(self) -> int:
         return int(self.t.size)
@@ -140,6 +141,7 @@ class Result:
     y_end: np.ndarray
     settings: dict[str, Any]
     params: Params
+    phi_end: np.ndarray | None = None
     _core_solution: Any = field(repr=False, compare=False, default=None)
 
     @property
@@ -185,6 +187,7 @@ def make_options(
     max_events: int | None = None,
     detect_grazing: bool = True,
     energy: bool = False,
+    variational: bool = False,
     friction: FrictionName = "switched",
     epsilon: float | None = None,
     event_location: EventLocationName = "roots",
@@ -237,6 +240,7 @@ def make_options(
         o.max_events = int(_check_finite_real("max_events", max_events, 1.0, lo_inclusive=True))
     o.detect_grazing = bool(detect_grazing)
     o.energy = bool(energy)
+    o.variational = bool(variational)
     o.validate()
     return o
 
@@ -255,6 +259,7 @@ def simulate(
     max_events: int | None = None,
     detect_grazing: bool = True,
     energy: bool = False,
+    variational: bool = False,
     friction: FrictionName = "switched",
     epsilon: float | None = None,
     event_location: EventLocationName = "roots",
@@ -291,6 +296,10 @@ def simulate(
         grazing contact, a very short stick) is found. On by default; off only to measure its cost.
     energy : bool
         Integrate the energy accounting (drive work and dissipations) alongside the state.
+    variational : bool
+        Integrate the variational equations with the saltation matrix at every event: ``events.phi`` and
+        ``phi_end`` then hold the hybrid flow's state-transition matrix from ``t = 0`` (switched friction,
+        located events only). Used by :mod:`vibrodrill.limit_cycle` for Floquet multipliers.
     friction : {"switched", "regularised", "sign"}
         ``"switched"`` (default): exact stick / forward / backward slip modes, switched at located events.
         ``"regularised"``: ``sgn(x')`` replaced by ``tanh(x'/epsilon)`` in one smooth field, no bit modes
@@ -351,6 +360,7 @@ def simulate(
         max_events=max_events,
         detect_grazing=detect_grazing,
         energy=energy,
+        variational=variational,
         friction=friction,
         epsilon=epsilon,
         event_location=event_location,
@@ -362,6 +372,7 @@ def simulate(
 
 def _wrap(sol: Any, p: Params, method: str, friction: str = "switched", event_location: str = "roots") -> Result:
     kinds = np.asarray(EVENT_KINDS, dtype="<U11")
+    o_var = bool(sol.options.variational)
     events = Events(
         t=sol.event_t,
         kind=kinds[sol.event_kind] if len(sol.event_kind) else np.empty(0, dtype="<U11"),
@@ -369,6 +380,7 @@ def _wrap(sol: Any, p: Params, method: str, friction: str = "switched", event_lo
         mode=sol.event_bit_mode,
         contact=sol.event_contact.astype(bool),
         recovered=sol.event_recovered.astype(bool),
+        phi=sol.event_phi.reshape(-1, 4, 4) if o_var else None,
     )
     o = sol.options
     settings = {
@@ -382,6 +394,7 @@ def _wrap(sol: Any, p: Params, method: str, friction: str = "switched", event_lo
         "detect_grazing": bool(o.detect_grazing and event_location == "roots"
                                and (friction == "switched" or (friction == "regularised" and p.impact))),
         "energy": o.energy,
+        "variational": o.variational,
         "contact_guards": p.impact and friction != "sign",
         "added_friction": p.added_friction,
         "friction": friction,
@@ -411,5 +424,6 @@ def _wrap(sol: Any, p: Params, method: str, friction: str = "switched", event_lo
         y_end=np.asarray(sol.y_end),
         settings=settings,
         params=p,
+        phi_end=np.asarray(sol.phi_end).reshape(4, 4) if o_var else None,
         _core_solution=sol,
     )

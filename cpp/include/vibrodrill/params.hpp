@@ -85,6 +85,9 @@ struct Options {
   /// inside one internal step (a grazing contact, a very short stick) is still found.
   bool detect_grazing = true;
   bool energy = false;           ///< integrate the energy accounting (drive work and dissipations)
+  /// Integrate the variational equations Phi' = J Phi along the run, with the saltation matrix applied at
+  /// every event (switched friction, located events only): the state-transition matrix of the hybrid flow.
+  bool variational = false;
   Friction friction = Friction::Switched;             ///< formulation of eq 3's dry friction
   double epsilon = 0.0;          ///< regularisation width of tanh(x'/epsilon) [m/s]; > 0 iff Regularised
   EventLocation event_location = EventLocation::Roots;  ///< how guards are located

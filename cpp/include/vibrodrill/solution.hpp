@@ -22,6 +22,7 @@ struct EventLog {
   std::vector<std::int8_t> bit_mode;   ///< bit mode after the event
   std::vector<std::int8_t> contact;    ///< contact mode after the event
   std::vector<std::int8_t> recovered;  ///< 1 if located by the fallback search after a guard's extremum
+  std::vector<double> phi;  ///< with Options::variational: (n x 16) row-major state-transition matrix after each event
   std::size_t size() const { return t.size(); }
 };
 
@@ -31,6 +32,7 @@ struct Stats {
        nonlinear_convergence_failures = 0, error_test_failures = 0, linear_setups = 0;
   long reinits = 0, events = 0, recovered_events = 0, extremum_roots = 0;
   long root_restarts = 0;  ///< restarts after CVODE found a guard exactly zero at and just after a root
+  long grazing_saltations = 0;  ///< events met tangentially (guard rate ~ 0): saltation undefined, not applied
   double time_stick = 0, time_slip_forward = 0, time_slip_backward = 0, time_touching = 0;  ///< [s]
 };
 
@@ -53,6 +55,7 @@ struct Solution {
   Mode mode_end;
   double t_end = 0;
   std::array<double, kEnergyColumns> energy_end{};  ///< energy columns at t_end (when Options::energy)
+  std::array<double, 16> phi_end{};  ///< state-transition matrix from t = 0 to t_end, row-major (Options::variational)
   Params params;                     ///< the parameters used
   Options options;                   ///< the approximations used
 };

@@ -1,0 +1,268 @@
+"""Periodic vibro-impact orbits by shooting, and their Floquet multipliers.
+
+The Poincare section is the striker's first touch of the bit, ``x2 = gap`` with ``x2' > 0`` (a ``contact_on``
+event). A point of the section is ``z = (x1, x1', x2')`` [m, m/s, m/s]; the Poincare map ``P`` follows the hybrid
+flow to the ``n``-th next first touch. Its Jacobian comes from the core's variational equations with the saltation
+matrix applied at every event in between (``simulate(..., variational=True)``), so Newton's method on
+``P(z) - z = 0`` converges quadratically, and the eigenvalues of ``DP`` are the orbit's nontrivial Floquet
+multipliers. ``finite_difference_jacobian`` checks them independently.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import Sequence
+
+import numpy as np
+
+from . import _core
+from ._core import IntegrationError
+from .params import Params
+from .simulate import simulate
+
+_SECTION_AXES = (0, 2, 3)  # x1, x1', x2' (x2 = gap on the section)
+
+
+@dataclass(frozen=True)
+class PeriodicOrbit:
+    """A periodic orbit through the contact section and its stability.
+
+    Attributes
+    ----------
+    params : Params
+    z : ndarray, shape (3,)
+        Section point ``(x1, x1', x2')`` at first touch [m, m/s, m/s].
+    period : float
+        Time between the section crossings [s] (``n_impacts`` contacts per period).
+    n_impacts : int
+        Number of first touches per period (1: period-1 vibro-impact).
+    jacobian : ndarray, shape (3, 3)
+        ``DP`` from the variational equations and saltation matrices.
+    multipliers : ndarray of complex, shape (3,)
+        Nontrivial Floquet multipliers (eigenvalues of ``DP``), by decreasing modulus.
+    stable : bool
+        All multipliers inside the unit circle.
+    residual : float
+        ``|P(z) - z|`` (infinity norm) at the returned point.
+    iterations : int
+        Newton iterations taken.
+    events : tuple of str
+        The event kinds along one period.
+    """
+
+    params: Params
+    z: np.ndarray
+    period: float
+    n_impacts: int
+    jacobian: np.ndarray
+    multipliers: np.ndarray
+    stable: bool
+    residual: float
+    iterations: int
+    events: tuple[str, ...]
+
+    @property
+    def state(self) -> np.ndarray:
+        """The full state ``(x1, x2, x1', x2')`` at the section point."""
+        return _embed(self.params, self.z)
+
+
+def _first_touches(r, p: Params) -> np.ndarray:
+    """Indices of the contact_on events on the section (x2 reaching the gap moving in), not re-contacts above it."""
+    ev = r.events
+    on_gap = np.abs(ev.state[:, 1] - p.gap) <= 1e-9 * max(1.0, p.gap) if len(ev) else np.zeros(0, bool)
+    return np.nonzero((ev.kind == "contact_on") & on_gap & (ev.state[:, 3] > 0))[0]
+
+
+def _embed(p: Params, z: np.ndarray) -> np.ndarray:
+    return np.array([z[0], p.gap, z[1], z[2]], dtype=float)
+
+
+def poincare_map(
+    params: Params, z: Sequence[float] | np.ndarray, n_impacts: int = 1, t_max: float = 5.0,
+    rtol: float = 1e-11, atol: float = 1e-13, variational: bool = True,
+) -> tuple[np.ndarray, float, np.ndarray | None, tuple[str, ...]]:
+    """One application of the Poincare map from the contact section.
+
+    Returns
+    -------
+    z_next : ndarray (3,)
+        The section point at the ``n_impacts``-th next first touch.
+    time : float
+        Flight time [s].
+    jacobian : ndarray (3, 3) or None
+        ``DP`` (with ``variational=True``).
+    kinds : tuple of str
+        Event kinds along the way.
+    """
+    p = params
+    if not p.impact:
+        raise ValueError("params.impact = False is out of range: the contact section needs impact=True")
+    zz = np.asarray(z, dtype=float)
+    if zz.shape != (3,) or not np.all(np.isfinite(zz)):
+        raise ValueError(f"z = {z!r} is out of range: must be 3 finite numbers (x1, x1', x2')")
+    if not zz[2] > 0:
+        raise ValueError(f"z[2] = x2' = {zz[2]} is out of range: the striker must move into the bit (> 0)")
+    r = simulate(p, t_end=t_max, y0=_embed(p, zz), t_eval=[], rtol=rtol, atol=atol, variational=variational)
+    on = _first_touches(r, p)
+    if on.size < n_impacts:
+        raise ValueError(f"t_max = {t_max} is out of range: only {on.size} of {n_impacts} returns to the section")
+    k = on[n_impacts - 1]
+    y = r.events.state[k]
+    jac = None
+    if variational:
+        # events.phi maps a perturbation at t = 0 to one at the nominal event time, just after the switch; the
+        # perturbed orbit meets the section dt = -dx2 / x2' later, so project along the flow onto x2 = gap.
+        f = np.asarray(_core.vector_field(p.to_core(), y.tolist(), int(r.events.mode[k]), bool(r.events.contact[k])))
+        proj = np.eye(4) - np.outer(f, np.eye(4)[1]) / f[1]
+        jac = (proj @ r.events.phi[k])[np.ix_(_SECTION_AXES, _SECTION_AXES)]
+    return y[list(_SECTION_AXES)], float(r.events.t[k]), jac, tuple(str(s) for s in r.events.kind[: k + 1])
+
+
+def finite_difference_jacobian(
+    params: Params, z: np.ndarray, n_impacts: int = 1, delta: float = 1e-6, t_max: float = 5.0,
+    rtol: float = 1e-12, atol: float = 1e-14,
+) -> np.ndarray:
+    """``DP`` by central differences of the Poincare map (an independent check of the variational one)."""
+    z = np.asarray(z, dtype=float)
+    J = np.empty((3, 3))
+    for j in range(3):
+        h = delta * max(1.0, abs(z[j]))
+        e = np.zeros(3)
+        e[j] = h
+        zp = poincare_map(params, z + e, n_impacts, t_max, rtol, atol, variational=False)[0]
+        zm = poincare_map(params, z - e, n_impacts, t_max, rtol, atol, variational=False)[0]
+        J[:, j] = (zp - zm) / (2 * h)
+    return J
+
+
+def _sorted_eigs(J: np.ndarray) -> np.ndarray:
+    ev = np.linalg.eigvals(J)
+    return ev[np.argsort(-np.abs(ev))]
+
+
+def find_periodic_orbit(
+    params: Params,
+    z0: Sequence[float] | np.ndarray | None = None,
+    n_impacts: int = 1,
+    t_approach: float = 60.0,
+    tol: float = 1e-10,
+    max_iter: int = 30,
+    rtol: float = 1e-11,
+    atol: float = 1e-13,
+) -> PeriodicOrbit:
+    """A periodic orbit through the contact section by Newton shooting on ``P^n(z) = z``.
+
+    Parameters
+    ----------
+    params : Params
+        With ``impact=True``.
+    z0 : array_like (3,), optional
+        Starting section point; default: the last first touch of a ``t_approach``-second run from the
+        paper's launch (the simulated approach to the attractor).
+    n_impacts : int
+        First touches per period (1 for a period-1 vibro-impact cycle, n for period n).
+    tol : float
+        Convergence on ``|P(z) - z|`` (infinity norm, SI units).
+
+    Raises
+    ------
+    ValueError
+        Bad input, no impacts in the approach, or no convergence within ``max_iter`` (the message says how far).
+    """
+    p = params
+    if z0 is None:
+        r = simulate(p, t_end=t_approach, t_eval=[])
+        on = _first_touches(r, p)
+        if on.size == 0:
+            raise ValueError(f"params give no impact in t_approach = {t_approach} s: no periodic vibro-impact orbit")
+        z = r.events.state[on[-1]][list(_SECTION_AXES)].copy()
+    else:
+        z = np.asarray(z0, dtype=float).copy()
+    period = math.nan
+    best = math.inf
+    for it in range(1, max_iter + 1):
+        zn, period, jac, kinds = poincare_map(p, z, n_impacts, t_max=max(5.0, 10 * n_impacts), rtol=rtol, atol=atol)
+        f = zn - z
+        res = float(np.max(np.abs(f)))
+        best = min(best, res)
+        if res < tol:
+            ev = _sorted_eigs(jac)
+            return PeriodicOrbit(p, z, period, n_impacts, jac, ev, bool(np.all(np.abs(ev) < 1)), res, it - 1, kinds)
+        step = np.linalg.solve(jac - np.eye(3), -f)
+        # damp steps that would leave the section's physical side (x2' > 0)
+        lam = 1.0
+        while z[2] + lam * step[2] <= 0 and lam > 1e-3:
+            lam *= 0.5
+        z = z + lam * step
+    raise ValueError(f"max_iter = {max_iter} is out of range: Newton shooting did not converge (best |P(z) - z| = "
+                     f"{best:.3g}, tol = {tol:g})")
+
+
+@dataclass(frozen=True)
+class Branch:
+    """Periodic orbits followed in one parameter (natural-parameter continuation).
+
+    Attributes
+    ----------
+    axis : str
+        The varied ``Params`` field (or ``beta`` / ``frequency_ratio``).
+    values : ndarray
+        Parameter values [SI].
+    orbits : list of PeriodicOrbit or None
+        The orbit at each value (None where shooting failed).
+    max_multiplier : ndarray
+        Largest multiplier modulus at each value (NaN where no orbit).
+    bifurcations : list of (float, str)
+        Where a multiplier leaves the unit circle between consecutive values: ``"period_doubling"`` (through
+        -1), ``"fold"`` (through +1) or ``"neimark_sacker"`` (a complex pair), at the midpoint.
+    """
+
+    axis: str
+    values: np.ndarray
+    orbits: list
+    max_multiplier: np.ndarray
+    bifurcations: list
+
+
+def _with(p: Params, axis: str, value: float) -> Params:
+    if axis == "beta":
+        return p.with_ratios(beta=value, frequency_ratio=p.frequency_ratio)
+    if axis == "frequency_ratio":
+        return p.with_ratios(frequency_ratio=value)
+    return p.replace(**{axis: value})
+
+
+def continue_orbit(
+    params: Params, axis: str, values: Sequence[float], z0: np.ndarray | None = None, n_impacts: int = 1,
+    **shooting: float,
+) -> Branch:
+    """Follow a periodic orbit in ``axis`` over ``values``, each solve started from the previous orbit.
+
+    Both stable and unstable orbits are found (Newton does not care about stability), so the branch can be
+    drawn through a loss of stability; ``Branch.bifurcations`` names where a multiplier crosses the unit circle.
+    """
+    vals = np.asarray(values, dtype=float)
+    if vals.ndim != 1 or vals.size < 1:
+        raise ValueError(f"values = {values!r} is out of range: must be a non-empty 1-D sequence")
+    orbits: list = []
+    z = None if z0 is None else np.asarray(z0, dtype=float)
+    for v in vals:
+        p = _with(params, axis, float(v))
+        try:
+            orb = find_periodic_orbit(p, z, n_impacts, **shooting)
+            z = orb.z
+        except (ValueError, IntegrationError):
+            orb = None
+        orbits.append(orb)
+    mm = np.array([np.max(np.abs(o.multipliers)) if o else np.nan for o in orbits])
+    bif: list = []
+    for i in range(1, len(orbits)):
+        a, b = orbits[i - 1], orbits[i]
+        if a is None or b is None or (a.stable == b.stable):
+            continue
+        lead = b.multipliers[0] if not b.stable else a.multipliers[0]
+        kind = "neimark_sacker" if abs(lead.imag) > 1e-9 else ("period_doubling" if lead.real < 0 else "fold")
+        bif.append((0.5 * (vals[i - 1] + vals[i]), kind))
+    return Branch(axis, vals, orbits, mm, bif)
