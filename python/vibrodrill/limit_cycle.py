@@ -11,6 +11,7 @@ multipliers. ``finite_difference_jacobian`` checks them independently.
 from __future__ import annotations
 
 import math
+import sys
 from dataclasses import dataclass
 from typing import Sequence
 
@@ -81,7 +82,7 @@ def _embed(p: Params, z: np.ndarray) -> np.ndarray:
 
 def poincare_map(
     params: Params, z: Sequence[float] | np.ndarray, n_impacts: int = 1, t_max: float = 5.0,
-    rtol: float = 1e-11, atol: float = 1e-13, variational: bool = True,
+    rtol: float = 1e-11, atol: float = 1e-13, variational: bool = True, guess_period: float | None = None,
 ) -> tuple[np.ndarray, float, np.ndarray | None, tuple[str, ...]]:
     """One application of the Poincare map from the contact section.
 
@@ -104,8 +105,14 @@ def poincare_map(
         raise ValueError(f"z = {z!r} is out of range: must be 3 finite numbers (x1, x1', x2')")
     if not zz[2] > 0:
         raise ValueError(f"z[2] = x2' = {zz[2]} is out of range: the striker must move into the bit (> 0)")
-    r = simulate(p, t_end=t_max, y0=_embed(p, zz), t_eval=[], rtol=rtol, atol=atol, variational=variational)
-    on = _first_touches(r, p)
+    # Integrate over a short window first (t_max is only the limit): a return is usually within ~1.5 periods.
+    horizon = min(t_max, 0.5 * n_impacts) if guess_period is None else min(t_max, 1.5 * guess_period)
+    while True:
+        r = simulate(p, t_end=horizon, y0=_embed(p, zz), t_eval=[], rtol=rtol, atol=atol, variational=variational)
+        on = _first_touches(r, p)
+        if on.size >= n_impacts or horizon >= t_max:
+            break
+        horizon = min(t_max, 2.0 * horizon)
     if on.size < n_impacts:
         raise ValueError(f"t_max = {t_max} is out of range: only {on.size} of {n_impacts} returns to the section")
     k = on[n_impacts - 1]
@@ -183,7 +190,8 @@ def find_periodic_orbit(
     period = math.nan
     best = math.inf
     for it in range(1, max_iter + 1):
-        zn, period, jac, kinds = poincare_map(p, z, n_impacts, t_max=max(5.0, 10 * n_impacts), rtol=rtol, atol=atol)
+        zn, period, jac, kinds = poincare_map(p, z, n_impacts, t_max=max(5.0, 10 * n_impacts), rtol=rtol, atol=atol,
+                                              guess_period=None if math.isnan(period) else period)
         f = zn - z
         res = float(np.max(np.abs(f)))
         best = min(best, res)
@@ -216,7 +224,8 @@ class Branch:
         Largest multiplier modulus at each value (NaN where no orbit).
     bifurcations : list of (float, str)
         Where a multiplier leaves the unit circle between consecutive values: ``"period_doubling"`` (through
-        -1), ``"fold"`` (through +1) or ``"neimark_sacker"`` (a complex pair), at the midpoint.
+        -1), ``"fold"`` (through +1) or ``"neimark_sacker"`` (a complex pair), and ``"grazing"`` where the
+        sequence of switches along the orbit changes; each at the midpoint of the two values.
     """
 
     axis: str
@@ -236,7 +245,7 @@ def _with(p: Params, axis: str, value: float) -> Params:
 
 def continue_orbit(
     params: Params, axis: str, values: Sequence[float], z0: np.ndarray | None = None, n_impacts: int = 1,
-    **shooting: float,
+    progress: bool = False, **shooting: float,
 ) -> Branch:
     """Follow a periodic orbit in ``axis`` over ``values``, each solve started from the previous orbit.
 
@@ -248,7 +257,9 @@ def continue_orbit(
         raise ValueError(f"values = {values!r} is out of range: must be a non-empty 1-D sequence")
     orbits: list = []
     z = None if z0 is None else np.asarray(z0, dtype=float)
-    for v in vals:
+    for i, v in enumerate(vals):
+        if progress:
+            print(f"\rcontinuation {i + 1}/{vals.size}: {axis} = {v:.6g}", end="", file=sys.stderr, flush=True)
         p = _with(params, axis, float(v))
         try:
             orb = find_periodic_orbit(p, z, n_impacts, **shooting)
@@ -256,11 +267,18 @@ def continue_orbit(
         except (ValueError, IntegrationError):
             orb = None
         orbits.append(orb)
+    if progress:
+        print(file=sys.stderr)
     mm = np.array([np.max(np.abs(o.multipliers)) if o else np.nan for o in orbits])
     bif: list = []
     for i in range(1, len(orbits)):
         a, b = orbits[i - 1], orbits[i]
-        if a is None or b is None or (a.stable == b.stable):
+        if a is None or b is None:
+            continue
+        if a.events != b.events:
+            # the switching sequence changed: the orbit crossed a switching surface tangentially in between
+            bif.append((0.5 * (vals[i - 1] + vals[i]), "grazing"))
+        if a.stable == b.stable:
             continue
         lead = b.multipliers[0] if not b.stable else a.multipliers[0]
         kind = "neimark_sacker" if abs(lead.imag) > 1e-9 else ("period_doubling" if lead.real < 0 else "fold")

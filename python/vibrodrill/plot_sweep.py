@@ -241,3 +241,37 @@ def plot_regime_map(sweep_result: SweepResult, x_axis: str, y_axis: str, ax: Any
     ax.set_xlabel(xlabel)
     ax.set_ylabel(ylabel)
     return ax
+
+
+def plot_branch(branch: Any, ax: Any = None, sweep_result: SweepResult | None = None) -> Any:
+    """A continued periodic-orbit branch on a bifurcation diagram: the bit velocity at first touch against the
+    parameter, solid where the orbit is stable, dashed where unstable, with the detected bifurcations marked; a
+    brute-force ``sweep_result`` over the same axis is drawn underneath as dots (its impact section).
+    """
+    plt = _plt()
+    if ax is None:
+        _, ax = plt.subplots(figsize=(8, 4.5), constrained_layout=True)
+    label, scale = AXIS_LABELS[branch.axis]
+    if sweep_result is not None:
+        xs, ys = [], []
+        for x, sec in zip(sweep_result.column(branch.axis), sweep_result.sections["impact_velocity"]):
+            xs += [scale * x] * len(sec)
+            ys += list(sec)
+        ax.plot(xs, ys, ",", color="0.55", label="simulated (sweep): bit velocity at each impact")
+    x = scale * branch.values
+    y = np.array([o.z[1] + o.params.v if o is not None else np.nan for o in branch.orbits])
+    stable = np.array([bool(o.stable) if o is not None else False for o in branch.orbits])
+    ys = np.where(stable, y, np.nan)
+    yu = np.where(~stable & np.isfinite(y), y, np.nan)
+    ax.plot(x, ys, "-", color="tab:blue", lw=1.8, label="periodic orbit, stable")
+    ax.plot(x, yu, "--", color="tab:red", lw=1.4, label="periodic orbit, unstable")
+    marks = {"period_doubling": "v", "fold": "s", "neimark_sacker": "D", "grazing": "x"}
+    for v, kind in branch.bifurcations:
+        ax.plot(scale * v, np.interp(v, branch.values, np.nan_to_num(y, nan=np.nanmean(y))), marks[kind], color="k",
+                ms=7, label=kind.replace("_", " "))
+    ax.set_xlabel(label)
+    ax.set_ylabel("bit velocity $\\dot x$ at first touch [m/s]")
+    handles, labels = ax.get_legend_handles_labels()
+    uniq = dict(zip(labels, handles))
+    ax.legend(uniq.values(), uniq.keys(), fontsize=8, loc="best")
+    return ax

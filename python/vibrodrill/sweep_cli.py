@@ -98,6 +98,45 @@ def cmd_sweep(args: argparse.Namespace) -> int:
     return 130 if r.interrupted else 0
 
 
+def cmd_continue(args: argparse.Namespace) -> int:
+    """``vibrodrill continue PARAM START STOP --n N``: follow a periodic vibro-impact orbit, with its stability."""
+    from .limit_cycle import continue_orbit
+
+    if args.n < 2:
+        raise ValueError(f"--n = {args.n} is out of range: must be >= 2")
+    base = Params().replace(**parse_assignments(args.set))
+    values = np.linspace(args.start, args.stop, args.n)
+    branch = continue_orbit(base, args.param, values, progress=not args.no_progress)
+    found = sum(o is not None for o in branch.orbits)
+    stable = sum(bool(o is not None and o.stable) for o in branch.orbits)
+    print(f"continuation of {args.param} over [{args.start:g}, {args.stop:g}]: {found}/{args.n} orbits found, "
+          f"{stable} stable")
+    for v, kind in branch.bifurcations:
+        print(f"  {kind} near {args.param} = {v:.6g}")
+    if args.csv:
+        with open(args.csv, "w", newline="") as fh:
+            w = csv.writer(fh)
+            w.writerow([args.param, "period", "stable", "max_multiplier", "x1", "v1", "v2"])
+            for v, o in zip(values, branch.orbits):
+                w.writerow([v] + ([o.period, o.stable, float(np.max(np.abs(o.multipliers))), *o.z] if o else
+                                  ["", "", "", "", "", ""]))
+        print(f"table: {args.csv}")
+    if args.plot:
+        from .plot_sweep import plot_branch
+        from .plotting import _plt
+
+        sw = None
+        if args.with_sweep:
+            sw = sweep(base, grid={args.param: values}, t_end=args.t_end, workers=args.workers,
+                       progress=not args.no_progress)
+        ax = plot_branch(branch, sweep_result=sw)
+        ax.set_title(f"periodic vibro-impact orbit continued in {args.param}", fontsize=10)
+        ax.figure.savefig(args.plot, dpi=120)
+        _plt().close(ax.figure)
+        print(f"figure: {args.plot}")
+    return 0
+
+
 def cmd_regime_map(args: argparse.Namespace) -> int:
     """``vibrodrill regime-map``: regime over mass ratio x frequency ratio."""
     nb, nr = args.n
@@ -179,7 +218,7 @@ def _regime_figure(r: SweepResult) -> Any:
 
 
 def register(subparsers: Any) -> None:
-    """Add the ``sweep`` and ``regime-map`` sub-commands to ``vibrodrill``'s sub-parsers."""
+    """Add the ``sweep``, ``regime-map`` and ``continue`` sub-commands to ``vibrodrill``'s sub-parsers."""
     sw = subparsers.add_parser(
         "sweep",
         help="sweep one parameter; bifurcation diagram and table",
@@ -231,6 +270,20 @@ def register(subparsers: Any) -> None:
     )
     _common(rm)
     rm.set_defaults(func=cmd_regime_map)
+
+    co = subparsers.add_parser(
+        "continue",
+        help="follow a periodic vibro-impact orbit in one parameter, with its Floquet stability",
+        description="Shoot the periodic orbit through the contact section at START (from a simulated approach) "
+        "and follow it to STOP, marking stable and unstable parts and bifurcations.",
+    )
+    co.add_argument("param", choices=AXES, metavar="PARAM", help=f"parameter, one of {', '.join(AXES)}")
+    co.add_argument("start", type=float, metavar="START", help="first value (SI units)")
+    co.add_argument("stop", type=float, metavar="STOP", help="last value (SI units)")
+    co.add_argument("--n", type=int, default=50, help="number of values (default 50)")
+    co.add_argument("--with-sweep", action="store_true", help="draw a brute-force sweep underneath")
+    _common(co)
+    co.set_defaults(func=cmd_continue)
 
 
 def main(argv: Sequence[str] | None = None) -> int:

@@ -85,3 +85,32 @@ def test_bad_inputs():
         vd.simulate(vd.Params(), t_end=1.0, variational=True, friction="regularised", epsilon=1e-3)
     with pytest.raises(ValueError, match="values"):
         continue_orbit(SLIP_CYCLE, "gap", [])
+
+
+def test_period_doubling_predicted_by_floquet_is_seen_by_simulation():
+    # Continuation flags a multiplier leaving the unit circle through -1 between gap = 22.5 and 24.2 mm. Below it
+    # the simulated motion settles on the period-1 orbit; above it simulation leaves the (still existing, now
+    # unstable) orbit, which only shooting can find.
+    b = continue_orbit(STICK_CYCLE, "gap", np.linspace(0.0225, 0.0242, 6))
+    (where, kind), = [bf for bf in b.bifurcations if bf[1] != "grazing"]
+    assert kind == "period_doubling" and 0.0225 < where < 0.0242
+    assert b.orbits[0].stable and not b.orbits[-1].stable
+    lead = b.orbits[-1].multipliers[0]
+    assert lead.real < -1 and abs(lead.imag) < 1e-9
+    r = vd.sweep(STICK_CYCLE, grid={"gap": [0.0225, 0.0242]}, t_end=80.0, progress=False)
+    before, after = r.sections["impact_velocity"]
+    assert np.ptp(before) < 1e-3  # one value per impact: period 1, on the orbit
+    assert before[-1] == pytest.approx(b.orbits[0].z[1] + STICK_CYCLE.v, abs=1e-3)
+    assert np.ptp(after) > 0.1  # the simulated motion is no longer period 1
+
+
+def test_continue_cli_writes_table_and_figure(tmp_path):
+    from vibrodrill.cli import main
+
+    png, csv = tmp_path / "branch.png", tmp_path / "branch.csv"
+    args = ["continue", "gap", "0.022", "0.024", "--n", "5", "--set", "v_cr=3", "--set", "m2=150",
+            "--set", "k2=52734.375", "--plot", str(png), "--csv", str(csv), "--no-progress"]
+    assert main(args) == 0
+    assert png.read_bytes()[:4] == b"\x89PNG"
+    rows = csv.read_text().splitlines()
+    assert rows[0].startswith("gap,period,stable") and len(rows) == 6
