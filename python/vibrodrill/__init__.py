@@ -29,6 +29,7 @@ from .analysis import (
     summarize,
     upward_crossings,
 )
+from .design import Design, design
 from .limit_cycle import (
     Branch,
     PeriodicOrbit,
@@ -61,6 +62,7 @@ __all__ = [
     "STICK",
     "Branch",
     "BudgetError",
+    "Design",
     "Events",
     "Impacts",
     "IntegrationError",
@@ -74,6 +76,7 @@ __all__ = [
     "ZenoError",
     "__version__",
     "continue_orbit",
+    "design",
     "detect_period",
     "fft_frequency",
     "find_periodic_orbit",

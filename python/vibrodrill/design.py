@@ -1,0 +1,136 @@
+"""Design helper: the parameters inside given bounds that maximise an objective, subject to a stable periodic
+vibro-impact cycle.
+
+A coarse grid over the bounds (``vd.sweep``, all cores), then ``refine`` finer grids around the best feasible
+point; feasible means the simulated motion settled on a periodic vibro-impact cycle (regime
+``"periodic_vibro_impact"``); the winner is then confirmed by shooting its periodic orbit and checking its Floquet
+multipliers (``limit_cycle.find_periodic_orbit``).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import Any, Callable, Mapping
+
+import numpy as np
+
+from .limit_cycle import PeriodicOrbit, find_periodic_orbit
+from .params import Params
+from .sweep import SweepResult, point_params, sweep
+
+
+def impact_power(table: Mapping[str, np.ndarray]) -> np.ndarray:
+    """Blow energy delivered per second [W]: mean blow energy x impacts per cycle x cycles per second."""
+    return table["impact_energy"] * table["impacts_per_cycle"] * table["frequency"] / (2 * np.pi)
+
+
+OBJECTIVES: dict[str, Callable[[Mapping[str, np.ndarray]], np.ndarray]] = {"impact_power": impact_power}
+
+
+@dataclass(frozen=True)
+class Design:
+    """The outcome of :func:`design`.
+
+    Attributes
+    ----------
+    params : Params
+        The best feasible design.
+    values : dict
+        Its coordinates on the design axes.
+    objective : float
+        Its objective value (``impact_power`` in W unless a callable was given).
+    orbit : PeriodicOrbit or None
+        Its periodic orbit by shooting (None if shooting did not converge).
+    stable : bool
+        The orbit's Floquet multipliers are all inside the unit circle.
+    rounds : list of SweepResult
+        The coarse grid and each refinement.
+    feasible_points : int
+        Feasible points seen over all rounds.
+    """
+
+    params: Params
+    values: dict[str, float]
+    objective: float
+    orbit: PeriodicOrbit | None
+    stable: bool
+    rounds: list[SweepResult]
+    feasible_points: int
+
+
+def design(
+    base: Params,
+    bounds: Mapping[str, tuple[float, float]],
+    objective: str | Callable[[Mapping[str, np.ndarray]], np.ndarray] = "impact_power",
+    n: int = 7,
+    refine: int = 1,
+    t_end: float = 60.0,
+    progress: bool = True,
+    **sweep_kwargs: Any,
+) -> Design:
+    """Maximise ``objective`` over ``bounds`` subject to a periodic vibro-impact cycle.
+
+    Parameters
+    ----------
+    base : Params
+        Everything not in ``bounds``.
+    bounds : dict axis -> (low, high)
+        Any sweep axis (a ``Params`` field, ``beta`` or ``frequency_ratio``), SI units.
+    objective : str or callable
+        ``"impact_power"`` (blow energy per second, W), or a function of the sweep table (dict of columns) that
+        returns one value per point, larger is better.
+    n : int
+        Values per axis in each grid (>= 2).
+    refine : int
+        Refinement rounds: each a grid of ``n`` values per axis over one coarse cell around the best point.
+    t_end : float
+        Simulated time per point [s].
+
+    Raises
+    ------
+    ValueError
+        Bad bounds or objective, or no feasible point in the coarse grid.
+    """
+    if not bounds:
+        raise ValueError("bounds = {} is out of range: give at least one axis with (low, high)")
+    for ax, lh in bounds.items():
+        if len(lh) != 2 or not (math.isfinite(lh[0]) and math.isfinite(lh[1]) and lh[0] < lh[1]):
+            raise ValueError(f"bounds[{ax!r}] = {lh!r} is out of range: must be (low, high) with low < high")
+    if n < 2:
+        raise ValueError(f"n = {n} is out of range: must be >= 2")
+    if refine < 0:
+        raise ValueError(f"refine = {refine} is out of range: must be >= 0")
+    f = OBJECTIVES.get(objective) if isinstance(objective, str) else objective
+    if f is None:
+        raise ValueError(f"objective = {objective!r} is out of range: must be one of {sorted(OBJECTIVES)} or a callable")
+    lo = {ax: float(lh[0]) for ax, lh in bounds.items()}
+    hi = {ax: float(lh[1]) for ax, lh in bounds.items()}
+    rounds: list[SweepResult] = []
+    best: tuple[float, dict[str, float]] | None = None
+    feasible = 0
+    for _ in range(refine + 1):
+        grid = {ax: np.linspace(lo[ax], hi[ax], n) for ax in bounds}
+        res = sweep(base, grid=grid, t_end=t_end, progress=progress, **sweep_kwargs)
+        rounds.append(res)
+        ok = res.ok & (res.column("regime") == "periodic_vibro_impact")
+        vals = np.asarray(f(res.table), dtype=float)
+        ok &= np.isfinite(vals)
+        feasible += int(ok.sum())
+        if ok.any():
+            k = int(np.argmax(np.where(ok, vals, -np.inf)))
+            if best is None or vals[k] > best[0]:
+                best = (float(vals[k]), {ax: float(res.column(ax)[k]) for ax in bounds})
+        if best is None:
+            raise ValueError("bounds give no periodic vibro-impact cycle on the coarse grid: widen them or raise n")
+        for ax in bounds:  # the next grid spans one cell of this one around the best point
+            cell = (hi[ax] - lo[ax]) / (n - 1)
+            c = best[1][ax]
+            lo[ax], hi[ax] = max(float(bounds[ax][0]), c - cell), min(float(bounds[ax][1]), c + cell)
+    assert best is not None
+    p = point_params(base, best[1])
+    try:
+        orbit = find_periodic_orbit(p)
+    except Exception:  # shooting is a confirmation only; the design stands on the simulation
+        orbit = None
+    return Design(p, best[1], best[0], orbit, bool(orbit is not None and orbit.stable), rounds, feasible)
