@@ -9,9 +9,7 @@ from __future__ import annotations
 
 import argparse
 import csv
-import sys
 from collections import Counter
-from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
 
@@ -284,19 +282,3 @@ def register(subparsers: Any) -> None:
     co.add_argument("--with-sweep", action="store_true", help="draw a brute-force sweep underneath")
     _common(co)
     co.set_defaults(func=cmd_continue)
-
-
-def main(argv: Sequence[str] | None = None) -> int:
-    """Run ``sweep`` or ``regime-map`` without the main ``vibrodrill`` parser (returns the exit code)."""
-    ap = argparse.ArgumentParser(prog="vibrodrill", description=__doc__)
-    register(ap.add_subparsers(dest="command", required=True))
-    args = ap.parse_args(argv)
-    try:
-        return int(args.func(args))
-    except ValueError as e:
-        print(f"vibrodrill: error: {e}", file=sys.stderr)
-        return 2
-
-
-if __name__ == "__main__":
-    sys.exit(main())

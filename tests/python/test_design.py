@@ -2,7 +2,6 @@
 
 import numpy as np
 import pytest
-
 import vibrodrill as vd
 from vibrodrill.design import design, impact_power
 

@@ -2,10 +2,14 @@
 
 import numpy as np
 import pytest
-from scipy.linalg import expm
-
 import vibrodrill as vd
-from vibrodrill.limit_cycle import continue_orbit, find_periodic_orbit, finite_difference_jacobian, poincare_map
+from scipy.linalg import expm
+from vibrodrill.limit_cycle import (
+    continue_orbit,
+    find_periodic_orbit,
+    finite_difference_jacobian,
+    poincare_map,
+)
 
 # A period-1 vibro-impact cycle with an inelastic contact (c0 read as damping ratio ~0.5): slip only.
 SLIP_CYCLE = vd.Params(gap=0.01, c0=60000.0)

@@ -1,10 +1,8 @@
 """Analysis of a run on signals with known answers, and `vibrodrill paper` end to end."""
 
-import json
 
 import numpy as np
 import pytest
-
 import vibrodrill as vd
 from vibrodrill.analysis import classify, failed_summary
 from vibrodrill.cli import main

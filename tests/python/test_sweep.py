@@ -13,11 +13,10 @@ from concurrent.futures import ProcessPoolExecutor
 
 import numpy as np
 import pytest
-
 import vibrodrill as vd
+from vibrodrill.cli import main as sweep_main
 from vibrodrill.plot_sweep import plot_bifurcation, plot_regime_map
 from vibrodrill.sweep import SweepResult, _Progress, _section_period, point_params, sweep
-from vibrodrill.sweep_cli import main as sweep_main
 from vibrodrill.sweep_cli import register
 
 KICK = [0.0, -0.06, 0.0, 0.0]  # striker pulled back: oscillation and impacts within a second or two
