@@ -12,7 +12,7 @@ import numpy as np
 from . import _core
 from .params import Params
 
-MethodName = Literal["bdf", "adams", "dopri5", "verner"]
+MethodName = Literal["bdf", "adams", "dopri5", "verner", "auto"]
 FrictionName = Literal["switched", "regularised", "sign"]
 EventLocationName = Literal["roots", "step_end"]
 _METHODS = {
@@ -22,6 +22,31 @@ _METHODS = {
     "verner": _core.Method.Verner,
 }
 _EXPLICIT = ("dopri5", "verner")
+
+#: Below this regularisation width [m/s] the tanh friction is stiff for an explicit pair (docs/performance.md,
+#: section 6: Dormand-Prince's cost grows like 1/epsilon below 1e-5 m/s).
+AUTO_STIFF_EPSILON = 1e-5
+#: Contact damping above this multiple of critical makes the contact's fast real eigenvalue stiff.
+AUTO_STIFF_CONTACT_DAMPING = 10.0
+
+
+def choose_method(params: Params, friction: str = "switched", epsilon: float | None = None) -> tuple[str, str]:
+    """The method ``method="auto"`` picks for a scene, and why.
+
+    Measured in ``docs/performance.md``: Dormand-Prince is the cheapest method at every accuracy on the
+    paper's scenes, with and without impact, and its cost does not depend on the contact stiffness ``k0``
+    (a blow's half period must be resolved anyway). Only a stiff formulation calls for BDF: regularised friction
+    narrower than ``AUTO_STIFF_EPSILON``, or an overdamped contact (``c0`` above ``AUTO_STIFF_CONTACT_DAMPING``
+    times critical, ``2 sqrt(k0 m2)``), whose fast real eigenvalue ``c0/m2`` an explicit pair cannot step over.
+    """
+    if friction == "regularised" and epsilon is not None and epsilon < AUTO_STIFF_EPSILON:
+        return "bdf", f"regularised friction with epsilon = {epsilon:g} m/s < {AUTO_STIFF_EPSILON:g} is stiff"
+    critical = 2.0 * math.sqrt(params.k0 * params.m2)
+    if params.impact and params.c0 > AUTO_STIFF_CONTACT_DAMPING * critical:
+        return "bdf", (f"contact damping c0 = {params.c0:g} N s/m > {AUTO_STIFF_CONTACT_DAMPING:g} x critical "
+                       f"({critical:.3g}) is stiff")
+    return "dopri5", "non-stiff scene: the explicit Dormand-Prince pair is the cheapest at every accuracy"
+
 _FRICTIONS = {
     "switched": _core.Friction.Switched,
     "regularised": _core.Friction.Regularised,
@@ -195,7 +220,7 @@ def make_options(
 ) -> _core.Options:
     """The C++ solver options, validated (``ValueError`` naming the bad argument)."""
     if method not in _METHODS:
-        raise ValueError(f"method = {method!r} is out of range: must be one of {sorted(_METHODS)}")
+        raise ValueError(f"method = {method!r} is out of range: must be one of {sorted(_METHODS) + ['auto']}")
     if friction not in _FRICTIONS:
         raise ValueError(f"friction = {friction!r} is out of range: must be one of {sorted(_FRICTIONS)}")
     if event_location not in _EVENT_LOCATIONS:
@@ -280,11 +305,13 @@ def simulate(
         Sample times [s], strictly increasing inside ``[0, t_end]``, taken from CVODE's interpolant (no
         re-integration). ``None``: every ``DEFAULT_SAMPLE_INTERVAL`` (1 ms). An empty array: events only
         (no samples; the cheapest run).
-    method : {"bdf", "adams", "dopri5", "verner"}
+    method : {"bdf", "adams", "dopri5", "verner", "auto"}
         ``"bdf"``, ``"adams"``: CVODE's linear multistep families (BDF with Newton and the analytic Jacobian,
         Adams-Moulton with fixed-point iteration). ``"dopri5"``: ARKODE's explicit Dormand-Prince 5(4)
         (Simulink's ode45, which the paper used); ``"verner"``: ARKODE's explicit Verner 6(5) pair. All
-        locate events by root finding on their dense output.
+        locate events by root finding on their dense output. ``"auto"``: the cheapest for the scene
+        (:func:`choose_method`: Dormand-Prince unless the formulation is stiff); the choice and its reason are
+        recorded in ``settings["method"]`` and ``settings["method_choice"]``.
     rtol, atol : float
         Relative and absolute tolerances (> 0); ``atol`` in state units [m, m/s].
     max_step : float, optional
@@ -351,6 +378,12 @@ def simulate(
             if np.any(np.diff(t_eval_arr) <= 0):
                 k = int(np.argmax(np.diff(t_eval_arr) <= 0)) + 1
                 raise ValueError(f"t_eval[{k}] = {t_eval_arr[k]} is out of range: t_eval must be strictly increasing")
+    choice = None
+    if method == "auto":
+        if friction == "sign":
+            method, choice = "dopri5", "plain sign friction needs an explicit fixed-step method"
+        else:
+            method, choice = choose_method(p, friction, epsilon)
     options = make_options(
         method,
         rtol,
@@ -367,7 +400,9 @@ def simulate(
         fixed_step=fixed_step,
     )
     sol = _core.simulate(p.to_core(), options, t_end_f, y0_arr.tolist(), t_eval_arr.tolist())
-    return _wrap(sol, p, method, friction, event_location)
+    res = _wrap(sol, p, method, friction, event_location)
+    res.settings["method_choice"] = choice  # None unless method="auto"
+    return res
 
 
 def _wrap(sol: Any, p: Params, method: str, friction: str = "switched", event_location: str = "roots") -> Result:

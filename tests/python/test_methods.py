@@ -110,3 +110,24 @@ def test_defaults_are_unchanged():
 def test_bad_option_combinations_raise_value_error_naming_the_argument(kwargs, name):
     with pytest.raises(ValueError, match=rf"^{name} = .* is out of range"):
         vd.simulate(BLOCK, t_end=0.1, t_eval=[], **kwargs)
+
+
+def test_auto_picks_the_cheapest_method_for_the_scene_and_records_why():
+    r = vd.simulate(vd.Params(), t_end=0.5, t_eval=[], method="auto")
+    assert r.settings["method"] == "dopri5" and "non-stiff" in r.settings["method_choice"]
+    r = vd.simulate(vd.Params(impact=False), t_end=0.5, t_eval=[], method="auto", friction="regularised",
+                    epsilon=1e-6)
+    assert r.settings["method"] == "bdf" and "epsilon" in r.settings["method_choice"]
+    stiff_contact = vd.Params(c0=20 * 2 * (9e6 * 100.0) ** 0.5)  # 20 x critical: overdamped contact
+    assert vd.simulate(stiff_contact, t_end=0.2, t_eval=[], method="auto").settings["method"] == "bdf"
+    assert vd.simulate(vd.Params(), t_end=0.2, t_eval=[]).settings["method_choice"] is None  # not asked
+
+
+def test_auto_agrees_with_bdf_at_tight_tolerance():
+    # Fact: a different method, the same hybrid solution (event sequence and state, 2 s with impacts).
+    p, y0 = vd.Params(gap=0.025), [0.0, -0.06, 0.0, 0.0]
+    a = vd.simulate(p, t_end=2.0, y0=y0, t_eval=[], method="auto", rtol=1e-11, atol=1e-13)
+    b = vd.simulate(p, t_end=2.0, y0=y0, t_eval=[], method="bdf", rtol=1e-11, atol=1e-13)
+    assert list(a.events.kind) == list(b.events.kind) and len(a.events) >= 2
+    np.testing.assert_allclose(a.events.t, b.events.t, atol=1e-8)
+    np.testing.assert_allclose(a.y_end, b.y_end, atol=1e-6)
