@@ -14,6 +14,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "fast_kernels.hpp"
 #include "stepper.hpp"
 #include "sundials_handles.hpp"
 
@@ -70,11 +71,13 @@ struct Driver {
   }
 };
 
+// The callbacks read the serial vectors' data directly (NV_DATA_S): the generic N_VGetArrayPointer is a
+// dispatch through the unoptimised library.
 int rhs_cb(sunrealtype, N_Vector yv, N_Vector ydotv, void* data) {
   auto* d = static_cast<Driver*>(data);
   try {
-    const double* y = N_VGetArrayPointer(yv);
-    double* dy = N_VGetArrayPointer(ydotv);
+    const double* y = NV_DATA_S(yv);
+    double* dy = NV_DATA_S(ydotv);
     for (int i = 0; i < 4; ++i)
       if (!std::isfinite(y[i])) return 1;  // recoverable: CVODE retries with a smaller step
     d->model.rhs(y, d->mode, dy);
@@ -101,7 +104,7 @@ int jac_cb(sunrealtype, N_Vector yv, N_Vector, SUNMatrix J, void* data, N_Vector
   auto* d = static_cast<Driver*>(data);
   try {
     double a[16];
-    d->model.jacobian(N_VGetArrayPointer(yv), d->mode, a);
+    d->model.jacobian(NV_DATA_S(yv), d->mode, a);
     SUNMatZero(J);
     for (int i = 0; i < 4; ++i)
       for (int j = 0; j < 4; ++j) SM_ELEMENT_D(J, i, j) = a[i * 4 + j];
@@ -125,7 +128,7 @@ int root_cb(sunrealtype, N_Vector yv, sunrealtype* gout, void* data) {
   auto* d = static_cast<Driver*>(data);
   try {
     double g[kBitGuards + kContactGuards], dg[kBitGuards + kContactGuards];
-    d->eval_guards(N_VGetArrayPointer(yv), g, dg);
+    d->eval_guards(NV_DATA_S(yv), g, dg);
     for (int k = 0; k < d->nprim; ++k) gout[k] = g[d->slot[k]];
     if (d->nroot > d->nprim)
       for (int k = 0; k < d->nprim; ++k) {
@@ -221,6 +224,9 @@ void Run::setup(const State& y0) {
   work_.reset(N_VNew_Serial(d_.nstate, ctx));
   atol_.reset(N_VNew_Serial(d_.nstate, ctx));
   if (!y_ || !work_ || !atol_) throw SolverError("N_VNew_Serial failed", 0, "", "N_VNew_Serial", "");
+  // Optimised kernels under the library (Debian builds SUNDIALS at -O0, see fast_kernels.hpp); every vector
+  // the solvers clone from y_ inherits them.
+  for (N_Vector v : {y_.get(), work_.get(), atol_.get()}) detail::use_fast_vector_ops(v);
   double* y = N_VGetArrayPointer(y_.get());
   double* at = N_VGetArrayPointer(atol_.get());
   for (int i = 0; i < d_.nstate; ++i) y[i] = i < 4 ? y0[i] : 0.0;

@@ -12,6 +12,7 @@
 #include <cstdlib>
 #include <vector>
 
+#include "fast_kernels.hpp"
 #include "stepper.hpp"
 #include "sundials_handles.hpp"
 #include "vibrodrill/errors.hpp"
@@ -35,6 +36,9 @@ class CvodeStepper final : public Stepper {
     if (bdf) {
       A_.reset(SUNDenseMatrix(n, n, c.ctx));
       ls_.reset(SUNLinSol_Dense(c.y0, A_.get(), c.ctx));
+      if (!A_ || !ls_) throw SolverError("dense matrix or solver creation failed", c.t0, "", "SUNLinSol_Dense", "");
+      use_fast_matrix_ops(A_.get());
+      use_fast_dense_solver(ls_.get());
       nls_.reset(SUNNonlinSol_Newton(c.y0, c.ctx));
       check(CVodeSetNonlinearSolver(mem, nls_.get()), "CVodeSetNonlinearSolver");
       check(CVodeSetLinearSolver(mem, ls_.get(), A_.get()), "CVodeSetLinearSolver");
