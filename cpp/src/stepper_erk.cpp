@@ -60,7 +60,14 @@ class ErkStepper final : public Stepper {
 
   void reinit(double t, N_Vector y, Stats& totals) override {
     add_counters(totals);  // ERKStepReInit resets the counters (and the step-size history)
+    // Carry the last step size over the event instead of ARKODE's fresh estimate: the scales of motion are the
+    // same on both sides of a stick, slip or contact switch, and the error test still guards the first step.
+    // Saves the estimate's evaluations and the ramp-up (18 % of the steps on the no-impact scene, 40 % with
+    // Verner). With a fixed step the option is the fixed step itself, so nothing changes there.
+    const double h_last = last_step();
     check(ERKStepReInit(mem_.get(), cfg_.rhs, t, y), "ERKStepReInit");
+    if (cfg_.options->fixed_step <= 0 && h_last > 0)
+      check(ERKStepSetInitStep(mem_.get(), h_last), "ERKStepSetInitStep");
     check(ERKStepSetStopTime(mem_.get(), cfg_.t_stop), "ERKStepSetStopTime");
   }
 

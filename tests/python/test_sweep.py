@@ -211,7 +211,9 @@ def test_ctrl_c_signal_returns_a_partial_result_instead_of_raising(workers):
         )
     assert r.interrupted and len(r) == 60
     assert set(r.column("error")[~r.ok]) == {"interrupted"}
-    assert r.ok[:2].all() and not r.ok[-1]
+    # Point 2 starts only once a worker is free: with one worker after points 0 and 1, with two after at least
+    # one of them (the other may still be running when the interrupt lands, and is then marked interrupted).
+    assert (r.ok[:2].all() if workers == 1 else r.ok[:2].any()) and not r.ok[-1]
 
 
 def test_progress_bar_redraws_in_place_on_a_terminal():
