@@ -160,6 +160,22 @@ class Run {
       os << "t_end = " << t_end << " is out of range: must be finite and > 0";
       throw std::invalid_argument(os.str());
     }
+    if (p.impact) {
+      // A blow lasts about half a contact period, pi sqrt(m2/k0). Double-precision time near t_end resolves
+      // about 2.2e-16 t_end; below a million of those per blow the located contact times and the reset states
+      // become rounding noise (at k0 = 1e30 an explicit pair returned rebounds with restitution above 1).
+      const double half_period = 3.141592653589793 * std::sqrt(p.m2 / p.k0);
+      const double resolvable = 1e6 * 2.220446049250313e-16 * std::max(1.0, t_end);
+      if (half_period < resolvable) {
+        std::ostringstream os;
+        os.precision(6);
+        os << "k0 = " << p.k0 << " is out of range: the contact half-period pi sqrt(m2/k0) = " << half_period
+           << " s is below the " << resolvable << " s that double-precision time resolves over t_end = " << t_end
+           << " s; must be <= " << p.m2 * (3.141592653589793 / resolvable) * (3.141592653589793 / resolvable)
+           << " N/m for this m2 and t_end";
+        throw std::invalid_argument(os.str());
+      }
+    }
     for (int i = 0; i < 4; ++i)
       if (!std::isfinite(y0[i])) {
         std::ostringstream os;
@@ -258,13 +274,19 @@ void Run::setup(const State& y0) {
 }
 
 void Run::reinit(double t) {
-  stepper_->reinit(t, y_.get(), sol_.stats);  // adds the counters first: the libraries reset theirs
+  // adds the counters first: the libraries reset theirs
+  stepper_->reinit(t, y_.get(), sol_.stats, 1.0 / d_.model.fastest_rate(d_.mode));
   ++sol_.stats.reinits;
 }
 
 void Run::interpolate(double t, N_Vector out) { stepper_->dky(t, out); }
 
-void Run::push_sample(double t, const double* y) {
+void Run::push_sample(double t, const double* y_full) {
+  // In stick the bit moves with the drive exactly (x1' = -v, eq 3's stick branch) and every stepper keeps that
+  // state exactly; an explicit pair's Hermite interpolant reproduces the constant only to rounding (its basis
+  // weights sum to 1 within an ulp), so the sample restores it.
+  double y[4] = {y_full[0], y_full[1], y_full[2], y_full[3]};
+  if (d_.model.friction_law() == Friction::Switched && d_.mode.bit == BitMode::Stick) y[2] = -d_.model.params().v;
   sol_.t.push_back(t);
   sol_.y.insert(sol_.y.end(), y, y + 4);
   const Forces f = d_.model.forces(y, d_.mode);
@@ -275,7 +297,7 @@ void Run::push_sample(double t, const double* y) {
   sol_.bit_mode.push_back(static_cast<std::int8_t>(shown.bit));
   sol_.contact.push_back(static_cast<std::int8_t>(shown.contact));
   if (d_.opt.energy) {
-    const double* q = y + 4;
+    const double* q = y_full + 4;
     const double stored = d_.model.stored_energy(y, d_.mode);
     sol_.energy.insert(sol_.energy.end(), q, q + kEnergyStates);
     sol_.energy.push_back(stored);

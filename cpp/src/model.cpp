@@ -1,5 +1,6 @@
 #include "vibrodrill/model.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 #include <string>
@@ -89,6 +90,15 @@ Forces Model::forces(const double* y, const Mode& m) const {
     case BitMode::SlipBackward: f.friction = -f.threshold * shape(-u); break;
   }
   return f;
+}
+
+double Model::fastest_rate(const Mode& m) const {
+  const bool touching = p_.impact && m.contact == ContactMode::Touching;
+  const double k = p_.k2 + (touching ? p_.k0 : 0.0), c = p_.c2 + (touching ? p_.c0 : 0.0);
+  double rate = std::max(std::sqrt(k * inv_m2_), c * inv_m2_);
+  if (!(law_ == Friction::Switched && m.bit == BitMode::Stick)) rate = std::max(rate, std::sqrt(k12_ * inv_m1_));
+  if (law_ == Friction::Regularised) rate = std::max(rate, p_.mu * normal0_ * inv_eps_ * inv_m1_);
+  return rate;
 }
 
 void Model::rhs(const double* y, const Mode& m, double* dydt) const {

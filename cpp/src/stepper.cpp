@@ -22,7 +22,10 @@ void Stepper::check(int flag, const char* call) {
 bool Stepper::is_close_roots(int flag, int ill_input) const {
   if (flag != ill_input || (cfg_.pending && *cfg_.pending) || !cfg_.message) return false;
   const std::string& m = *cfg_.message;
-  return m.rfind("cvRcheck2", 0) == 0 || m.rfind("arkRootCheck2", 0) == 0;
+  // CVODE reports it from cvRcheck2; ARKODE from arkRootCheck2 or, on the call after a root return, from
+  // arkStopTests ("Root found at and very near t = ...").
+  return m.rfind("cvRcheck2", 0) == 0 || m.rfind("arkRootCheck2", 0) == 0 ||
+         m.rfind("arkStopTests: Root found at and very near", 0) == 0;
 }
 
 void Stepper::fail_close_roots() {

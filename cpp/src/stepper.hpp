@@ -61,8 +61,8 @@ class Stepper {
   /// The state at t from the interpolant of the last step.
   virtual void dky(double t, N_Vector out) = 0;
   /// Restart at (t, y) after a reset (adds the counters to the run's first: the libraries reset them), with
-  /// the stop time set again.
-  virtual void reinit(double t, N_Vector y, Stats& totals) = 0;
+  /// the stop time set again. h_safe [s]: a first step that the new mode's fastest rate admits (1 / rate).
+  virtual void reinit(double t, N_Vector y, Stats& totals, double h_safe) = 0;
   /// Add the counters since the last (re)initialisation to totals.
   virtual void add_counters(Stats& totals) = 0;
   /// Steps since the last (re)initialisation.

@@ -77,7 +77,7 @@ class CvodeStepper final : public Stepper {
   void root_info(int* found) override { check(CVodeGetRootInfo(mem_.get(), found), "CVodeGetRootInfo"); }
   void dky(double t, N_Vector out) override { check(CVodeGetDky(mem_.get(), t, 0, out), "CVodeGetDky"); }
 
-  void reinit(double t, N_Vector y, Stats& totals) override {
+  void reinit(double t, N_Vector y, Stats& totals, double /*h_safe*/) override {  // CVODE restarts at order 1
     add_counters(totals);  // CVodeReInit resets CVODE's counters
     check(CVodeReInit(mem_.get(), t, y), "CVodeReInit");
     check(CVodeSetStopTime(mem_.get(), cfg_.t_stop), "CVodeSetStopTime");

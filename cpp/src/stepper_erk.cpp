@@ -3,6 +3,7 @@
 #include <arkode/arkode.h>
 #include <arkode/arkode_erkstep.h>
 
+#include <algorithm>
 #include <cstdlib>
 #include <vector>
 
@@ -58,16 +59,17 @@ class ErkStepper final : public Stepper {
   void root_info(int* found) override { check(ERKStepGetRootInfo(mem_.get(), found), "ERKStepGetRootInfo"); }
   void dky(double t, N_Vector out) override { check(ERKStepGetDky(mem_.get(), t, 0, out), "ERKStepGetDky"); }
 
-  void reinit(double t, N_Vector y, Stats& totals) override {
+  void reinit(double t, N_Vector y, Stats& totals, double h_safe) override {
     add_counters(totals);  // ERKStepReInit resets the counters (and the step-size history)
-    // Carry the last step size over the event instead of ARKODE's fresh estimate: the scales of motion are the
-    // same on both sides of a stick, slip or contact switch, and the error test still guards the first step.
-    // Saves the estimate's evaluations and the ramp-up (18 % of the steps on the no-impact scene, 40 % with
-    // Verner). With a fixed step the option is the fixed step itself, so nothing changes there.
+    // Carry the last step size over the event instead of ARKODE's fresh estimate, capped by the new mode's
+    // fastest time scale (a contact switching on can be orders of magnitude stiffer than the free flight before
+    // it, and an explicit first step past its stability limit overflows, which ERKStep cannot retry). Saves the
+    // estimate's evaluations and the ramp-up: 18 % of the steps on the no-impact scene, 40 % with Verner; the
+    // error test still guards the first step. With a fixed step the option is the fixed step itself.
     const double h_last = last_step();
     check(ERKStepReInit(mem_.get(), cfg_.rhs, t, y), "ERKStepReInit");
     if (cfg_.options->fixed_step <= 0 && h_last > 0)
-      check(ERKStepSetInitStep(mem_.get(), h_last), "ERKStepSetInitStep");
+      check(ERKStepSetInitStep(mem_.get(), std::min(h_last, h_safe)), "ERKStepSetInitStep");
     check(ERKStepSetStopTime(mem_.get(), cfg_.t_stop), "ERKStepSetStopTime");
   }
 

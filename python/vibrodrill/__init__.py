@@ -12,7 +12,7 @@ parameters, runs, analyses and plots.
 
 from __future__ import annotations
 
-__version__ = "0.1.0"
+__version__ = "0.2.0"
 
 from ._core import BudgetError, IntegrationError, SolverError, ZenoError
 from .analysis import (

@@ -83,7 +83,8 @@ def build_parser() -> argparse.ArgumentParser:
     run = sub.add_parser("run", help="simulate the paper's case; write summary.txt/json and run.png")
     run.add_argument("--t-end", type=float, default=60.0, help="simulated time [s] (default 60)")
     run.add_argument("--out", default="results", help="output folder (default ./results)")
-    run.add_argument("--method", choices=("bdf", "adams"), default="bdf")
+    run.add_argument("--method", choices=("auto", "bdf", "adams", "dopri5", "verner"), default="auto",
+                     help="integration method (default auto: the cheapest for the scene, recorded in the summary)")
     run.add_argument("--rtol", type=float, default=1e-8)
     run.add_argument("--atol", type=float, default=1e-10)
     run.add_argument("--no-impact", action="store_true", help="the no-impact system of eq 5")

@@ -275,7 +275,7 @@ def simulate(
     t_end: float = 60.0,
     y0: Sequence[float] | np.ndarray | None = None,
     t_eval: Sequence[float] | np.ndarray | None = None,
-    method: MethodName = "bdf",
+    method: MethodName = "auto",
     rtol: float = 1e-8,
     atol: float = 1e-10,
     *,
@@ -309,9 +309,11 @@ def simulate(
         ``"bdf"``, ``"adams"``: CVODE's linear multistep families (BDF with Newton and the analytic Jacobian,
         Adams-Moulton with fixed-point iteration). ``"dopri5"``: ARKODE's explicit Dormand-Prince 5(4)
         (Simulink's ode45, which the paper used); ``"verner"``: ARKODE's explicit Verner 6(5) pair. All
-        locate events by root finding on their dense output. ``"auto"``: the cheapest for the scene
-        (:func:`choose_method`: Dormand-Prince unless the formulation is stiff); the choice and its reason are
-        recorded in ``settings["method"]`` and ``settings["method_choice"]``.
+        locate events by root finding on their dense output. ``"auto"`` (the default): the cheapest for the
+        scene (:func:`choose_method`: Dormand-Prince unless the formulation is stiff; an explicit pair whenever
+        ``fixed_step`` is given); the choice and its reason are recorded in ``settings["method"]`` and
+        ``settings["method_choice"]``. Pass a method by name to pin it (``"bdf"`` was the default before
+        0.2; it is the one to pin for results comparable with earlier runs).
     rtol, atol : float
         Relative and absolute tolerances (> 0); ``atol`` in state units [m, m/s].
     max_step : float, optional
@@ -382,6 +384,8 @@ def simulate(
     if method == "auto":
         if friction == "sign":
             method, choice = "dopri5", "plain sign friction needs an explicit fixed-step method"
+        elif fixed_step is not None:
+            method, choice = "dopri5", "a fixed step needs an explicit method"
         else:
             method, choice = choose_method(p, friction, epsilon)
     options = make_options(

@@ -80,11 +80,14 @@ def test_sign_friction_fixed_step_holds_the_block_near_rest():
     assert r.settings["friction"] == "sign" and r.settings["event_location"] is None
 
 
-def test_defaults_are_unchanged():
+def test_defaults_are_auto_with_exact_switching():
+    # The default method is "auto" (Dormand-Prince on this non-stiff scene, the choice recorded); everything
+    # else is the exact formulation: switched friction, located events, extremum companions.
     r = vd.simulate(BLOCK, t_end=0.5, t_eval=[])
     s = r.settings
     assert (s["method"], s["friction"], s["event_location"], s["fixed_step"], s["epsilon"], s["smoothing"]) == (
-        "bdf", "switched", "roots", None, None, None)
+        "dopri5", "switched", "roots", None, None, None)
+    assert "non-stiff" in s["method_choice"]
     assert s["detect_grazing"] is True
 
 
@@ -98,7 +101,7 @@ def test_defaults_are_unchanged():
         (dict(friction="regularised", epsilon=0.0), "epsilon"),
         (dict(friction="regularised", epsilon=-1e-3), "epsilon"),
         (dict(epsilon=1e-3), "epsilon"),
-        (dict(fixed_step=1e-4), "fixed_step"),
+        (dict(method="bdf", fixed_step=1e-4), "fixed_step"),
         (dict(method="adams", fixed_step=1e-4), "fixed_step"),
         (dict(method="dopri5", fixed_step=0.0), "fixed_step"),
         (dict(method="dopri5", fixed_step=float("nan")), "fixed_step"),
@@ -120,7 +123,9 @@ def test_auto_picks_the_cheapest_method_for_the_scene_and_records_why():
     assert r.settings["method"] == "bdf" and "epsilon" in r.settings["method_choice"]
     stiff_contact = vd.Params(c0=20 * 2 * (9e6 * 100.0) ** 0.5)  # 20 x critical: overdamped contact
     assert vd.simulate(stiff_contact, t_end=0.2, t_eval=[], method="auto").settings["method"] == "bdf"
-    assert vd.simulate(vd.Params(), t_end=0.2, t_eval=[]).settings["method_choice"] is None  # not asked
+    assert vd.simulate(vd.Params(), t_end=0.2, t_eval=[], method="bdf").settings["method_choice"] is None  # pinned
+    r = vd.simulate(BLOCK, t_end=0.2, t_eval=[], fixed_step=1e-4)  # a fixed step needs an explicit pair
+    assert r.settings["method"] == "dopri5" and "fixed step" in r.settings["method_choice"]
 
 
 def test_auto_agrees_with_bdf_at_tight_tolerance():

@@ -57,7 +57,7 @@ def test_energy_balance_closes(paper_run):
 
 def test_settings_record_every_approximation(paper_run):
     s = paper_run.settings
-    assert s["method"] == "bdf" and s["rtol"] == 1e-8 and s["atol"] == 1e-10
+    assert s["method"] == "dopri5" and s["rtol"] == 1e-8 and s["atol"] == 1e-10  # method="auto" by default
     assert s["detect_grazing"] and s["contact_guards"] and s["smoothing"] is None
 
 
@@ -116,18 +116,38 @@ def test_budget_error_is_typed_with_time_and_mode():
     assert isinstance(e.value, vd.IntegrationError) and isinstance(e.value, RuntimeError)
 
 
-def test_solver_failure_is_a_typed_solver_error():
-    # A state so large that the spring force overflows: the right-hand side refuses it, CVODE gives up.
+@pytest.mark.parametrize("method, call, flag", [("bdf", "CVode", "CV_FIRST_RHSFUNC_ERR"),
+                                                ("auto", "ERKStepEvolve", "ARK_RHSFUNC_FAIL")])
+def test_solver_failure_is_a_typed_solver_error(method, call, flag):
+    # A state so large that the spring force overflows: the right-hand side refuses it, the solver gives up.
     with pytest.raises(vd.SolverError) as e:
-        vd.simulate(vd.Params(), t_end=1.0, y0=[1e306, 0.0, 0.0, 0.0])
-    assert e.value.call == "CVode" and e.value.flag == "CV_FIRST_RHSFUNC_ERR"
+        vd.simulate(vd.Params(), t_end=1.0, y0=[1e306, 0.0, 0.0, 0.0], method=method)
+    assert e.value.call == call and e.value.flag == flag
     assert e.value.mode == "slip_forward/free" and e.value.t == 0.0
     assert "t = 0" in str(e.value)
 
 
-def test_stiff_contact_hits_the_step_budget_not_a_hang():
-    with pytest.raises(vd.BudgetError, match="max_steps"):
-        vd.simulate(vd.Params(k0=1e30, gap=0.025), t_end=1.0, y0=[0.0, -0.06, 0.0, 0.0], t_eval=[], max_steps=20000)
+@pytest.mark.parametrize("method", ["bdf", "auto"])
+def test_stiff_contact_tends_to_the_rigid_elastic_impact_at_flat_cost(method):
+    # Fact: as k0 grows with c0 fixed, the contact's damping ratio c0 / (2 sqrt(k0 m2)) -> 0, so a blow tends
+    # to an elastic impact: the striker leaves with its arrival speed reversed. The blow lasts pi sqrt(m2/k0)
+    # (3e-8 s at 1e18 N/m) and the error control resolves it in a few steps, so the cost stays flat in k0.
+    runs = {k0: vd.simulate(vd.Params(k0=k0, gap=0.025), t_end=1.0, y0=[0.0, -0.06, 0.0, 0.0], t_eval=[],
+                            method=method, rtol=1e-10, atol=1e-12) for k0 in (1e12, 1e18)}
+    for k0, r in runs.items():
+        ev = r.events
+        assert list(ev.kind[:2]) == ["contact_on", "contact_off"]
+        v_in, v_out = ev.state[0, 3], ev.state[1, 3]
+        assert v_in > 0 and abs(v_out / v_in + 1.0) < 1e-4, (k0, v_in, v_out)
+    assert runs[1e18].stats["steps"] < 1.5 * runs[1e12].stats["steps"]
+
+
+def test_contact_too_stiff_for_double_precision_time_is_rejected_naming_k0():
+    # pi sqrt(m2/k0) = 3e-14 s at k0 = 1e30: below what double-precision time resolves over the run (an
+    # explicit pair would return rebounds with restitution above 1); the valid bound scales with t_end.
+    with pytest.raises(ValueError, match=r"^k0 = 1e\+30 is out of range: .* must be <= "):
+        vd.simulate(vd.Params(k0=1e30), t_end=1.0)
+    vd.simulate(vd.Params(k0=1e18), t_end=0.01, t_eval=[])  # 3e-8 s blows over 0.01 s: fine
 
 
 def test_stable_sliding_converges_to_its_equilibrium_without_solver_error():

@@ -83,6 +83,11 @@ class Model {
   /// dout: their time derivatives along the flow f = rhs(y).
   void guards(const double* y, const double* f, const Mode& m, double* out, double* dout) const;
 
+  /// The fastest rate of the linear part of mode m [1/s]: the largest natural frequency or damping rate among
+  /// the bit's spring (unless stuck), the striker's spring and damper plus the contact's (when touching) and
+  /// the slope of regularised friction. 1 / rate bounds a safe first step after an event.
+  double fastest_rate(const Mode& m) const;
+
   /// Energy stored in the springs, the contact and the masses (drive frame) [J].
   double stored_energy(const double* y, const Mode& m) const;
   /// Power flows [W]: drive input v F, friction dissipation F u, damper c2 x2'^2,
