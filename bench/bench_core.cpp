@@ -51,6 +51,40 @@ void paper_run(benchmark::State& state, bool impact, Method method, double rtol,
 }
 
 void BM_PaperImpact_Bdf(benchmark::State& s) { paper_run(s, true, Method::Bdf, 1e-8, false); }
+// The same runs on SUNDIALS' own kernels (Debian's -O0 build) instead of the ones compiled here: identical
+// results, so the ratio is the saving of Options::optimised_kernels.
+Options library_kernels(Method m) {
+  Options o;
+  o.method = m, o.rtol = 1e-8, o.atol = 1e-10, o.optimised_kernels = false;
+  return o;
+}
+void BM_PaperNoImpact_Bdf_LibraryKernels(benchmark::State& s) {
+  paper_run_with(s, false, library_kernels(Method::Bdf), false);
+}
+void BM_PaperNoImpact_Dopri5_LibraryKernels(benchmark::State& s) {
+  paper_run_with(s, false, library_kernels(Method::DormandPrince), false);
+}
+// "No more model than the scene needs": the no-impact scene run with impact on but a gap of 10 m that the striker
+// never reaches, i.e. with the contact guards and their companions evaluated for nothing. Against
+// BM_PaperNoImpact_* (impact off, no contact guards) this is their cost.
+void unreachable_gap_run(benchmark::State& state, Method m) {
+  Params p = ref::paper(true);
+  p.gap = 10.0;
+  Options o;
+  o.method = m, o.rtol = 1e-8, o.atol = 1e-10;
+  const State y0 = attractor(false);
+  long events = 0;
+  for (auto _ : state) {
+    Solution s = simulate(p, o, 10.0, y0, {});
+    benchmark::DoNotOptimize(s.y_end);
+    events = s.stats.events;
+  }
+  state.counters["events"] = static_cast<double>(events);
+}
+void BM_PaperNoImpact_Bdf_UnreachableGapGuards(benchmark::State& s) { unreachable_gap_run(s, Method::Bdf); }
+void BM_PaperNoImpact_Dopri5_UnreachableGapGuards(benchmark::State& s) {
+  unreachable_gap_run(s, Method::DormandPrince);
+}
 void BM_PaperNoImpact_Bdf(benchmark::State& s) { paper_run(s, false, Method::Bdf, 1e-8, false); }
 void BM_PaperImpact_Adams(benchmark::State& s) { paper_run(s, true, Method::Adams, 1e-8, false); }
 void BM_PaperNoImpact_Adams(benchmark::State& s) { paper_run(s, false, Method::Adams, 1e-8, false); }
@@ -126,6 +160,10 @@ BENCHMARK(BM_PaperNoImpact_SignFixedStep_h1e4)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_PaperNoImpact_StepEndDopri5)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_PaperImpact_Bdf_Sampled1ms)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_PaperImpact_Bdf_NoGrazingGuards)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_PaperNoImpact_Bdf_LibraryKernels)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_PaperNoImpact_Dopri5_LibraryKernels)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_PaperNoImpact_Bdf_UnreachableGapGuards)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_PaperNoImpact_Dopri5_UnreachableGapGuards)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Rhs);
 BENCHMARK(BM_Guards);
 BENCHMARK_MAIN();

@@ -242,7 +242,8 @@ void Run::setup(const State& y0) {
   if (!y_ || !work_ || !atol_) throw SolverError("N_VNew_Serial failed", 0, "", "N_VNew_Serial", "");
   // Optimised kernels under the library (Debian builds SUNDIALS at -O0, see fast_kernels.hpp); every vector
   // the solvers clone from y_ inherits them.
-  for (N_Vector v : {y_.get(), work_.get(), atol_.get()}) detail::use_fast_vector_ops(v);
+  if (d_.opt.optimised_kernels)
+    for (N_Vector v : {y_.get(), work_.get(), atol_.get()}) detail::use_fast_vector_ops(v);
   double* y = N_VGetArrayPointer(y_.get());
   double* at = N_VGetArrayPointer(atol_.get());
   for (int i = 0; i < d_.nstate; ++i) y[i] = i < 4 ? y0[i] : 0.0;

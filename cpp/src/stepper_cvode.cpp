@@ -37,8 +37,7 @@ class CvodeStepper final : public Stepper {
       A_.reset(SUNDenseMatrix(n, n, c.ctx));
       ls_.reset(SUNLinSol_Dense(c.y0, A_.get(), c.ctx));
       if (!A_ || !ls_) throw SolverError("dense matrix or solver creation failed", c.t0, "", "SUNLinSol_Dense", "");
-      use_fast_matrix_ops(A_.get());
-      use_fast_dense_solver(ls_.get());
+      if (o.optimised_kernels) use_fast_matrix_ops(A_.get()), use_fast_dense_solver(ls_.get());
       nls_.reset(SUNNonlinSol_Newton(c.y0, c.ctx));
       check(CVodeSetNonlinearSolver(mem, nls_.get()), "CVodeSetNonlinearSolver");
       check(CVodeSetLinearSolver(mem, ls_.get(), A_.get()), "CVodeSetLinearSolver");

@@ -13,6 +13,8 @@
 #include <vector>
 
 #include "fast_kernels.hpp"
+#include "reference/problems.hpp"
+#include "vibrodrill/integrator.hpp"
 
 namespace {
 
@@ -219,6 +221,26 @@ TEST(FastKernels, DenseMatrixAndLuSolveMatchTheLibrary) {
       SUNMatDestroy(A[k]), SUNMatDestroy(B[k]);
       N_VDestroy(x[k]), N_VDestroy(b[k]);
     }
+  }
+}
+
+// Whole runs: the optimised kernels change nothing but the time (BDF with its dense LU, and Dormand-Prince),
+// sampled, with impact, over 5 s from the paper's launch.
+TEST(FastKernels, WholeRunsAreBitwiseThoseOfTheLibraryKernels) {
+  using namespace vibrodrill;
+  std::vector<double> t_eval;
+  for (int i = 0; i <= 500; ++i) t_eval.push_back(0.01 * i);
+  for (Method m : {Method::Bdf, Method::DormandPrince}) {
+    Options o;
+    o.method = m;
+    Solution fast = simulate(reference::paper(true), o, 5.0, State{0, 0, 0, 0}, t_eval);
+    o.optimised_kernels = false;
+    Solution lib = simulate(reference::paper(true), o, 5.0, State{0, 0, 0, 0}, t_eval);
+    ASSERT_EQ(fast.y.size(), lib.y.size());
+    EXPECT_EQ(0, std::memcmp(fast.y.data(), lib.y.data(), fast.y.size() * sizeof(double)));
+    EXPECT_EQ(0, std::memcmp(fast.y_end.data(), lib.y_end.data(), 4 * sizeof(double)));
+    EXPECT_EQ(fast.stats.steps, lib.stats.steps);
+    EXPECT_EQ(fast.events.size(), lib.events.size());
   }
 }
 

@@ -92,6 +92,9 @@ struct Options {
   double epsilon = 0.0;          ///< regularisation width of tanh(x'/epsilon) [m/s]; > 0 iff Regularised
   EventLocation event_location = EventLocation::Roots;  ///< how guards are located
   double fixed_step = 0.0;       ///< fixed step [s] of an explicit method; 0 = adaptive (error-controlled)
+  /// Run SUNDIALS' vector, dense-matrix and dense-LU kernels as compiled here (bitwise the same results; Debian
+  /// builds the library at -O0). False only to measure the difference (bench_core).
+  bool optimised_kernels = true;
   /// Throws std::invalid_argument naming the field, its value and the valid range (including combinations).
   void validate() const;
 };
