@@ -63,6 +63,21 @@ struct Driver {
     if (opt.variational) phi0 = nstate, nstate += 16;
   }
 
+  // Rounding noise of primary guard i at y: a value within it of zero is zero. A slide starts with u = x1' + v
+  // = 0 and u' ~ 0, and an interpolated x1' one ulp off makes u = -7e-16 m/s; read as "past zero", that restarted
+  // the slide at the same t forever (found by a sweep point). 64 ulps of the terms that make up the guard.
+  double guard_noise(int i, const double* y) const {
+    constexpr double e = 64 * 2.220446049250313e-16;
+    const Params& p = model.params();
+    if (i < kBitGuards) {
+      if (mode.bit != BitMode::Stick) return e * (std::fabs(y[2]) + p.v);  // u = x1' + v
+      const Forces f = model.forces(y, mode);
+      return e * (std::fabs(f.threshold) + std::fabs(f.applied));            // threshold -+ A
+    }
+    const double reach = std::max(p.gap, std::fabs(y[1]));
+    return i == kBitGuards ? e * reach : e * (p.k0 * reach + p.c0 * std::fabs(y[3]));  // gap - x2; k0(x2-gap)+c0 x2'
+  }
+
   // Primary guards and their time derivatives at y (4 states), in the current mode.
   void eval_guards(const double* y, double* g, double* dg) const {
     double f[4];
@@ -406,9 +421,14 @@ BitMode Run::mode_at_rest(const double* y) const {
   d_.model.guards(y, f, stick, g, dg);  // g[0] = threshold - A, g[1] = threshold + A
   // Look ahead by kRestLookahead: a slide that would turn back within it never reaches a bit velocity that
   // x1' = u - v can even represent (u stays below ~1e-12 m/s next to v), so it is merged into the stick.
+  // The other way round, a force that will exceed the threshold within the window but is still inside it now
+  // (beyond rounding) means a stick first: a slide started now would decelerate, dip below u = 0 and be stopped
+  // at once, the same decision again at the same t, forever (found by a sweep point: the step budget ran out at
+  // a constant t). The stick's exit is its force guard, which leaves zero at a rate, and fires within the window.
   const double ahead0 = g[0] + kRestLookahead * dg[0], ahead1 = g[1] + kRestLookahead * dg[1];
-  if (ahead0 < 0.0 && ahead0 <= ahead1) return BitMode::SlipForward;
-  if (ahead1 < 0.0) return BitMode::SlipBackward;
+  const double noise = 64 * 2.220446049250313e-16 * (std::fabs(g[0]) + std::fabs(g[1]));  // ~ threshold + |A|
+  if (ahead0 < 0.0 && ahead0 <= ahead1) return g[0] > noise ? BitMode::Stick : BitMode::SlipForward;
+  if (ahead1 < 0.0) return g[1] > noise ? BitMode::Stick : BitMode::SlipBackward;
   return BitMode::Stick;
 }
 
@@ -564,7 +584,7 @@ Solution Run::run() {
           if (rootsfound[d_.nprim + k] == 0) continue;
           ++sol_.stats.extremum_roots;
           const int i = d_.slot[k];
-          if (!(g[i] < 0.0)) continue;
+          if (!(g[i] < -d_.guard_noise(i, y))) continue;
           // Above-gap re-contact guard only counts above the gap.
           if (i == 3 && d_.mode.contact == ContactMode::Free && y[1] < p.gap) continue;
           const double t_lo = std::max(t_, stepper.current_time() - stepper.last_step());
