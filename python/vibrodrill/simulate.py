@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import math
+import warnings
 from collections.abc import Sequence
 from dataclasses import dataclass, field
 from typing import Any, Literal
@@ -26,6 +27,10 @@ _EXPLICIT = ("dopri5", "verner")
 #: Below this regularisation width [m/s] the tanh friction is stiff for an explicit pair (docs/performance.md,
 #: section 6: Dormand-Prince's cost grows like 1/epsilon below 1e-5 m/s).
 AUTO_STIFF_EPSILON = 1e-5
+#: Below this regularisation width [m/s], BDF needs rtol <= ``BDF_NARROW_RTOL`` (docs/performance.md, section 6:
+#: at epsilon = 1e-7 and rtol 1e-8 its answer is wrong by 1.6e-2 against 4e-7 at rtol 1e-10); a warning says so.
+BDF_NARROW_EPSILON = 1e-6
+BDF_NARROW_RTOL = 1e-10
 #: Contact damping above this multiple of critical makes the contact's fast real eigenvalue stiff.
 AUTO_STIFF_CONTACT_DAMPING = 10.0
 
@@ -388,6 +393,15 @@ def simulate(
             method, choice = "dopri5", "a fixed step needs an explicit method"
         else:
             method, choice = choose_method(p, friction, epsilon)
+    if (method == "bdf" and friction == "regularised" and epsilon is not None and 0 < epsilon < BDF_NARROW_EPSILON
+            and rtol > BDF_NARROW_RTOL):
+        warnings.warn(
+            f"BDF with regularised friction epsilon = {epsilon:g} m/s < {BDF_NARROW_EPSILON:g} at rtol = {rtol:g}: "
+            f"measured wrong by 1.6e-2 at epsilon 1e-7, rtol 1e-8 (docs/performance.md, section 6); use "
+            f"rtol <= {BDF_NARROW_RTOL:g}",
+            RuntimeWarning,
+            stacklevel=2,
+        )
     options = make_options(
         method,
         rtol,

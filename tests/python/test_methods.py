@@ -1,6 +1,7 @@
 """The methods and formulations of vd.simulate against closed-form problems (issue 4, speed against accuracy)."""
 
 import math
+import warnings
 
 import numpy as np
 import pytest
@@ -136,3 +137,19 @@ def test_auto_agrees_with_bdf_at_tight_tolerance():
     assert list(a.events.kind) == list(b.events.kind) and len(a.events) >= 2
     np.testing.assert_allclose(a.events.t, b.events.t, atol=1e-8)
     np.testing.assert_allclose(a.y_end, b.y_end, atol=1e-6)
+
+
+def test_narrow_regularisation_with_bdf_warns_unless_rtol_is_tight():
+    # Measured failure (docs/performance.md, section 6): at epsilon = 1e-7 m/s BDF's answer at rtol 1e-8 is far
+    # from the switched solution, at rtol 1e-10 it is within the O(epsilon) bias. The loose run must warn.
+    p = vd.Params(impact=False)
+    y0 = vd.simulate(p, t_end=40.0, t_eval=[]).y_end
+    switched = vd.simulate(p, t_end=1.0, y0=y0, t_eval=[], rtol=1e-12, atol=1e-14)
+    with pytest.warns(RuntimeWarning, match="rtol <= 1e-10"):
+        loose = vd.simulate(p, t_end=1.0, y0=y0, t_eval=[], method="auto", friction="regularised", epsilon=1e-7)
+    assert loose.settings["method"] == "bdf"
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        tight = vd.simulate(p, t_end=1.0, y0=y0, t_eval=[], method="bdf", friction="regularised", epsilon=1e-7,
+                            rtol=1e-10, atol=1e-12)
+    assert np.abs(tight.y_end - switched.y_end).max() < 1e-6
