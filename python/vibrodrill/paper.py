@@ -439,10 +439,13 @@ def _reproduce(out: Path, progress: bool, vcr_grid: Sequence[float], gap_grid: S
 
     scenes = dict(zip([n for n, _ in kept], _map(run_kept, kept, prog, lambda it: it[0])))
 
+    failures: dict[str, str] = {}  # why a Simulink-style run failed (each thread writes its own key)
+
     def run_simulink(item: tuple[str, Params, float]) -> Summary:
         try:
             return _run(item[0], item[1], rtol=item[2], **SIMULINK).summary
-        except IntegrationError:
+        except IntegrationError as e:
+            failures[item[0]] = f"{type(e).__name__} at t = {e.t:.1f} s in {e.mode}"
             return failed_summary(T_TAIL)
 
     sums = dict(zip([n for n, _, _ in simulink], _map(run_simulink, simulink, prog, lambda it: it[0])))
@@ -467,7 +470,7 @@ def _reproduce(out: Path, progress: bool, vcr_grid: Sequence[float], gap_grid: S
     figure_design_map(np.array(map_b), np.array(map_r), regimes, out, written)
     prog.step("design map")
 
-    rows = _rows(base, scenes, sums, vcr_rows, gap_rows, v_best, v_why, g_best, regimes, map_b, map_r)
+    rows = _rows(base, scenes, sums, vcr_rows, gap_rows, v_best, v_why, g_best, regimes, map_b, map_r, failures)
     report = out / "REPRODUCTION.md"
     report.write_text(_report(base, rows, scenes, sums, vcr_rows, gap_rows, v_best, v_why, g_best, written, out))
     prog.step("REPRODUCTION.md")
@@ -482,7 +485,7 @@ def _reproduce(out: Path, progress: bool, vcr_grid: Sequence[float], gap_grid: S
 
 def _rows(base: Params, scenes: dict[str, Scene], sums: dict[str, Summary], vcr_rows: list, gap_rows: list,
           v_best: float, v_why: str, g_best: float, regimes: np.ndarray, map_b: Sequence[float],
-          map_r: Sequence[float]) -> list[tuple[str, str, str, str, str]]:
+          map_r: Sequence[float], failures: dict[str, str] | None = None) -> list[tuple[str, str, str, str, str]]:
     nf = natural_frequencies(base)
     s0, s1 = scenes["no_impact"].summary, scenes["impact"].summary
     lit, c0r = scenes["impact_literal"].summary, scenes["impact_c0_ratio"].summary
@@ -572,11 +575,18 @@ def _rows(base: Params, scenes: dict[str, Scene], sums: dict[str, Summary], vcr_
         si3, si6 = sums["simulink_impact_0.001"], sums["simulink_impact_1e-06"]
         sn3 = sums["simulink_no_impact_0.001"]
         lowered = [x.frequency for x in (si3, si6) if math.isfinite(x.frequency) and x.frequency < s0.frequency - 1]
+        failures = failures or {}
+
+        def at(name: str, s: Summary, rtol: str) -> str:
+            if name in failures:  # the late blows pumped energy until the state overflowed
+                return f"the run fails at rtol {rtol} ({failures[name]})"
+            return f"{s.frequency:.2f} rad/s, swing {s.striker_velocity_swing:.3g} m/s at rtol {rtol}"
+
         add("could the paper's per-step 'velocity equals zero' test (section 4.1) produce its impact numbers?",
             "27.45 rad/s, swing ~4 m/s",
             f"Simulink-style (dopri5, guards checked at step ends): without impact {sn3.frequency:.2f} rad/s at rtol "
-            f"1e-3; with impact {si3.frequency:.2f} rad/s, swing {si3.striker_velocity_swing:.3g} m/s at rtol 1e-3 "
-            f"and {si6.frequency:.2f} rad/s, swing {si6.striker_velocity_swing:.3g} m/s at rtol 1e-6",
+            f"1e-3; with impact {at('simulink_impact_0.001', si3, '1e-3')} and "
+            f"{at('simulink_impact_1e-06', si6, '1e-6')}",
             None if lowered else False,
             "a contact noticed only at a step end has already penetrated deep into the 9e6 N/m contact, so each "
             "late blow injects energy: the impact regime's frequency moves and the striker swing grows without "
