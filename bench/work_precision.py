@@ -265,7 +265,8 @@ def methods(quick: bool) -> list[Method]:
     eps = [1e-2, 1e-3, 1e-4] if quick else [1e-2, 1e-3, 1e-4, 1e-5]
     hs = [1e-3, 1e-4] if quick else [1e-3, 3e-4, 1e-4, 3e-5, 1e-5]
     return [
-        Method("bdf (default)", "vibrodrill", tols, vd_runner(method="bdf")),
+        Method("auto (default)", "vibrodrill", tols, vd_runner(method="auto")),  # picks dopri5 on these scenes
+        Method("bdf", "vibrodrill", tols, vd_runner(method="bdf")),
         Method("adams", "vibrodrill", tols, vd_runner(method="adams")),
         Method("dopri5", "vibrodrill", tols, vd_runner(method="dopri5")),
         Method("verner", "vibrodrill", tols, vd_runner(method="verner")),
@@ -420,7 +421,7 @@ def interp_cpu_at(rows: list[dict[str, Any]], scene: str, method: str, target: f
 def targets(rows: list[dict[str, Any]], rhs_ns: float | None) -> dict[str, Any]:
     t: dict[str, Any] = {"a_default_vs_best_scipy_at_1e-8": {}, "b_overhead_over_rhs": {}, "c_default_events": {}}
     for scene in ("impact", "impact_1s", "no_impact"):
-        d = interp_cpu_at(rows, scene, "bdf (default)", 1e-8)
+        d = interp_cpu_at(rows, scene, "auto (default)", 1e-8)
         sc = {m: interp_cpu_at(rows, scene, m, 1e-8) for m in ("scipy LSODA", "scipy DOP853", "scipy Radau")}
         ok = {m: c for m, c in sc.items() if c is not None}
         best = min(ok, key=ok.get) if ok else None
@@ -428,7 +429,7 @@ def targets(rows: list[dict[str, Any]], rhs_ns: float | None) -> dict[str, Any]:
             "default_cpu_s": d, "scipy_cpu_s": sc, "best_scipy": best,
             "speedup": (ok[best] / d) if (best and d) else None,
             "best_vibrodrill": min(((m, interp_cpu_at(rows, scene, m, 1e-8)) for m in
-                                    ("bdf (default)", "adams", "dopri5", "verner")),
+                                    ("auto (default)", "bdf", "adams", "dopri5", "verner")),
                                    key=lambda mc: mc[1] if mc[1] is not None else math.inf),
         }
         if rhs_ns:
@@ -438,7 +439,7 @@ def targets(rows: list[dict[str, Any]], rhs_ns: float | None) -> dict[str, Any]:
                     over[r["method"]] = r["cpu"] / (r["rhs_evals"] * rhs_ns * 1e-9)
             t["b_overhead_over_rhs"][scene] = over
         ev = [(r["value"], r["event_sequence"], r.get("missed_on_own_trajectory")) for r in rows
-              if r["scene"] == scene and r["method"] == "bdf (default)"]
+              if r["scene"] == scene and r["method"] == "auto (default)"]
         t["c_default_events"][scene] = {
             "all_same_sequence": all(s == "same" for _, s, _ in ev),
             "none_missed_on_own_trajectory": all(m == 0 for _, _, m in ev),
@@ -452,7 +453,8 @@ def targets(rows: list[dict[str, Any]], rhs_ns: float | None) -> dict[str, Any]:
 
 
 STYLE = {
-    "bdf (default)": dict(color="k", marker="o", lw=2.2),
+    "auto (default)": dict(color="k", marker="o", lw=2.2, mfc="none"),
+    "bdf": dict(color="tab:gray", marker="o"),
     "adams": dict(color="tab:blue", marker="s"),
     "dopri5": dict(color="tab:orange", marker="^"),
     "verner": dict(color="tab:green", marker="v"),

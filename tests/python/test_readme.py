@@ -1,0 +1,50 @@
+"""The README's Python examples run as printed, in order, and their commented results are what they give."""
+
+import contextlib
+import io
+import re
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+README = Path(__file__).resolve().parents[2] / "README.md"
+
+
+@pytest.fixture(scope="module")
+def namespace() -> dict:
+    blocks = re.findall(r"```python\n(.*?)```", README.read_text(), flags=re.S)
+    assert len(blocks) >= 4, "README lost its examples"
+    ns: dict = {}
+    with contextlib.redirect_stdout(io.StringIO()), contextlib.redirect_stderr(io.StringIO()):
+        for code in blocks:
+            exec(compile(code, str(README), "exec"), ns)  # noqa: S102 (our own README)
+    return ns
+
+
+def test_first_example_runs_with_the_documented_method_and_frequencies(namespace):
+    r, vd = namespace["r"], namespace["vd"]
+    assert r.settings["method"] == "dopri5" and r.settings["method_choice"]  # "# dopri5, and why"
+    np.testing.assert_allclose(vd.natural_frequencies(vd.Params()).undamped, (29.37, 15.96), atol=0.005)
+    assert namespace["q"].t.size == 0 and namespace["e"]["drive_work"] > 0
+
+
+def test_sweep_example_has_one_row_per_point(namespace):
+    res = namespace["res"]
+    assert len(res) == 25 * 3 and res.ok.all()
+
+
+def test_limit_cycle_example_gives_the_documented_orbit(namespace):
+    orb = namespace["orb"]
+    assert orb.period == pytest.approx(0.199, abs=5e-4) and orb.stable  # "# 0.199 s; |multipliers| 0.18, 0.18, ~0"
+    m = np.sort(np.abs(orb.multipliers))
+    assert m[0] < 1e-6 and m[1:] == pytest.approx([0.18, 0.18], abs=0.005)
+
+
+def test_design_example_gives_the_documented_optimum(namespace):
+    d = namespace["d"]
+    # "# {'gap': 0.005, 'beta': 0.704} (k2 kept), 601 W, True" and "# |0.63|, |0.63|, ~0"
+    assert d.values["gap"] == pytest.approx(0.005) and d.values["beta"] == pytest.approx(0.704, abs=5e-4)
+    assert d.objective == pytest.approx(601.0, abs=1.0) and d.stable
+    m = np.sort(np.abs(d.orbit.multipliers))
+    assert m[0] < 1e-6 and m[1:] == pytest.approx([0.63, 0.63], abs=0.005)
