@@ -15,5 +15,5 @@ target_compile_options(vibrodrill_core PRIVATE
   $<$<CXX_COMPILER_ID:GNU,Clang>:-Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion>
   $<$<BOOL:${VIBRODRILL_WERROR}>:-Werror>)
 # The kernels under SUNDIALS must round exactly as the library's own (fast_kernels.hpp): no contraction to FMA.
-set_source_files_properties(src/fast_kernels.cpp PROPERTIES COMPILE_OPTIONS "$<$<CXX_COMPILER_ID:GNU,Clang>:-ffp-contract=off>")
+set_source_files_properties(src/fast_kernels.cpp PROPERTIES COMPILE_OPTIONS "$<$<CXX_COMPILER_ID:GNU,Clang,AppleClang>:-ffp-contract=off>")
 add_library(vibrodrill::core ALIAS vibrodrill_core)

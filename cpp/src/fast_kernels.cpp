@@ -333,7 +333,7 @@ int mat_scale_add_identity(sunrealtype c, SUNMatrix A) {  // A = c A + I
 int mat_vec(SUNMatrix A, N_Vector x, N_Vector y) {  // y = A x
   const sunrealtype* xd = dat(x);
   sunrealtype* yd = dat(y);
-  if (len(x) != SM_COLUMNS_D(A) || len(y) != SM_ROWS_D(A)) return SUNMAT_ILL_INPUT;
+  if (x == y || len(x) != SM_COLUMNS_D(A) || len(y) != SM_ROWS_D(A)) return SUNMAT_ILL_INPUT;
   for (sunindextype i = 0; i < SM_ROWS_D(A); ++i) yd[i] = 0.0;
   for (sunindextype j = 0; j < SM_COLUMNS_D(A); ++j) {
     const sunrealtype* col = SM_COLUMN_D(A, j);

@@ -69,11 +69,8 @@ struct Driver {
   double guard_noise(int i, const double* y) const {
     constexpr double e = 64 * 2.220446049250313e-16;
     const Params& p = model.params();
-    if (i < kBitGuards) {
-      if (mode.bit != BitMode::Stick) return e * (std::fabs(y[2]) + p.v);  // u = x1' + v
-      const Forces f = model.forces(y, mode);
-      return e * (std::fabs(f.threshold) + std::fabs(f.applied));            // threshold -+ A
-    }
+    if (i < kBitGuards)  // u = x1' + v in a slide; threshold -+ A in stick
+      return mode.bit != BitMode::Stick ? e * (std::fabs(y[2]) + p.v) : model.force_noise(y, mode);
     const double reach = std::max(p.gap, std::fabs(y[1]));
     return i == kBitGuards ? e * reach : e * (p.k0 * reach + p.c0 * std::fabs(y[3]));  // gap - x2; k0(x2-gap)+c0 x2'
   }
@@ -291,7 +288,7 @@ void Run::setup(const State& y0) {
 
 void Run::reinit(double t) {
   // adds the counters first: the libraries reset theirs
-  stepper_->reinit(t, y_.get(), sol_.stats, 1.0 / d_.model.fastest_rate(d_.mode));
+  stepper_->reinit(t, y_.get(), sol_.stats, 1.0 / d_.model.fastest_rate(N_VGetArrayPointer(y_.get()), d_.mode));
   ++sol_.stats.reinits;
 }
 
@@ -426,9 +423,11 @@ BitMode Run::mode_at_rest(const double* y) const {
   // at once, the same decision again at the same t, forever (found by a sweep point: the step budget ran out at
   // a constant t). The stick's exit is its force guard, which leaves zero at a rate, and fires within the window.
   const double ahead0 = g[0] + kRestLookahead * dg[0], ahead1 = g[1] + kRestLookahead * dg[1];
-  const double noise = 64 * 2.220446049250313e-16 * (std::fabs(g[0]) + std::fabs(g[1]));  // ~ threshold + |A|
-  if (ahead0 < 0.0 && ahead0 <= ahead1) return g[0] > noise ? BitMode::Stick : BitMode::SlipForward;
-  if (ahead1 < 0.0) return g[1] > noise ? BitMode::Stick : BitMode::SlipBackward;
+  // Both guards must be inside beyond rounding for that stick (it must start with both exits ahead of it).
+  const double noise = d_.model.force_noise(y, stick);
+  const bool inside = g[0] > noise && g[1] > noise;
+  if (ahead0 < 0.0 && ahead0 <= ahead1) return inside ? BitMode::Stick : BitMode::SlipForward;
+  if (ahead1 < 0.0) return inside ? BitMode::Stick : BitMode::SlipBackward;
   return BitMode::Stick;
 }
 

@@ -92,13 +92,23 @@ Forces Model::forces(const double* y, const Mode& m) const {
   return f;
 }
 
-double Model::fastest_rate(const Mode& m) const {
+double Model::fastest_rate(const double* y, const Mode& m) const {
   const bool touching = p_.impact && m.contact == ContactMode::Touching;
   const double k = p_.k2 + (touching ? p_.k0 : 0.0), c = p_.c2 + (touching ? p_.c0 : 0.0);
-  double rate = std::max(std::sqrt(k * inv_m2_), c * inv_m2_);
-  if (!(law_ == Friction::Switched && m.bit == BitMode::Stick)) rate = std::max(rate, std::sqrt(k12_ * inv_m1_));
-  if (law_ == Friction::Regularised) rate = std::max(rate, p_.mu * normal0_ * inv_eps_ * inv_m1_);
+  const bool stuck = law_ == Friction::Switched && m.bit == BitMode::Stick;
+  double rate = std::max(std::sqrt(k * inv_m2_ + (stuck ? 0.0 : k12_ * inv_m1_)), c * inv_m2_);
+  if (law_ == Friction::Regularised) {
+    const Forces f = forces(y, m);
+    rate = std::max(rate, std::fabs(f.threshold) * inv_eps_ * inv_m1_);  // mu N / (eps m1), N with the blow
+  }
   return rate;
+}
+
+double Model::force_noise(const double* y, const Mode& m) const {
+  const Forces f = forces(y, m);
+  const double terms = std::fabs(f.threshold) + k12_ * std::fabs(y[0]) + p_.k2 * std::fabs(y[1]) +
+                       (literal_ ? p_.mu * std::fabs(f.contact) : 0.0);
+  return 64 * 2.220446049250313e-16 * terms;
 }
 
 void Model::rhs(const double* y, const Mode& m, double* dydt) const {

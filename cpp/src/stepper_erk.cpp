@@ -68,8 +68,9 @@ class ErkStepper final : public Stepper {
     // error test still guards the first step. With a fixed step the option is the fixed step itself.
     const double h_last = last_step();
     check(ERKStepReInit(mem_.get(), cfg_.rhs, t, y), "ERKStepReInit");
-    if (cfg_.options->fixed_step <= 0 && h_last > 0)
-      check(ERKStepSetInitStep(mem_.get(), std::min(h_last, h_safe)), "ERKStepSetInitStep");
+    // (0 = ARKODE's own estimate: ReInit keeps an initial step set before, which must not outlive its event.)
+    if (cfg_.options->fixed_step <= 0)
+      check(ERKStepSetInitStep(mem_.get(), h_last > 0 ? std::min(h_last, h_safe) : 0.0), "ERKStepSetInitStep");
     check(ERKStepSetStopTime(mem_.get(), cfg_.t_stop), "ERKStepSetStopTime");
   }
 

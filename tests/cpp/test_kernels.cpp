@@ -69,7 +69,13 @@ TEST(FastKernels, ClonesInheritTheOptimisedOps) {
   use_fast_vector_ops(v);
   N_Vector w = N_VClone(v);
   EXPECT_EQ(v->ops->nvlinearsum, w->ops->nvlinearsum);
-  EXPECT_NE(v->ops->nvlinearcombination, nullptr);  // the library leaves the fused ops unset
+  // The equivalence rests on this: a library vector leaves the fused ops unset, so the library runs the generic
+  // fallbacks, which the optimised fused ops reproduce (not the library's own fused kernels, which differ).
+  N_Vector plain = N_VNew_Serial(kN, c.ctx);
+  EXPECT_EQ(plain->ops->nvlinearcombination, nullptr);
+  EXPECT_EQ(plain->ops->nvscaleaddmulti, nullptr);
+  EXPECT_EQ(plain->ops->nvlinearsumvectorarray, nullptr);
+  N_VDestroy(plain);
   N_VDestroy(w);
   N_VDestroy(v);
 }
@@ -173,7 +179,8 @@ TEST(FastKernels, FusedOperationsEqualTheLibraryFallbacksEvenWhenAliased) {
   for (int i = 0; i < 4; ++i) EXPECT_TRUE(same_bits(n_lib[i], n_fast[i]));
 }
 
-// Dense matrix ops and the LU solve of a system like CVODE's Newton matrix I - gamma J, and a singular one.
+// Dense matrix ops and the LU solve of a system like CVODE's Newton matrix I - gamma J with a large gamma (rows
+// swap under partial pivoting), and one made singular by a zero column.
 TEST(FastKernels, DenseMatrixAndLuSolveMatchTheLibrary) {
   Ctx c;
   std::mt19937 gen(21);
@@ -191,18 +198,16 @@ TEST(FastKernels, DenseMatrixAndLuSolveMatchTheLibrary) {
     use_fast_dense_solver(S[1]);
     use_fast_vector_ops(x[1]), use_fast_vector_ops(b[1]);
     for (sunindextype j = 0; j < kN; ++j)
-      for (sunindextype i = 0; i < kN; ++i) {
-        const double v = singular && j == 3 ? 0.0 : u(gen);
-        SM_ELEMENT_D(A[0], i, j) = SM_ELEMENT_D(A[1], i, j) = v;
-      }
+      for (sunindextype i = 0; i < kN; ++i) SM_ELEMENT_D(A[0], i, j) = SM_ELEMENT_D(A[1], i, j) = u(gen);
     for (sunindextype i = 0; i < kN; ++i) NV_Ith_S(b[0], i) = NV_Ith_S(b[1], i) = u(gen);
     int setup[2], solve[2];
     for (int k = 0; k < 2; ++k) {
       B[k] = SUNMatClone(A[k]);
       SUNMatCopy(A[k], B[k]);
       SUNMatMatvec(B[k], b[k], x[k]);  // x = A b
-      SUNMatScaleAddI(-0.05, A[k]);    // A = I - 0.05 A (singular case: column 3 becomes e_3)
-      if (singular) SUNMatZero(A[k]);
+      SUNMatScaleAddI(-50.0, A[k]);    // A = I - 50 A: not diagonally dominant, so pivoting swaps rows
+      if (singular)
+        for (sunindextype i = 0; i < kN; ++i) SM_ELEMENT_D(A[k], i, 3) = 0.0;
       setup[k] = SUNLinSolSetup(S[k], A[k]);
       solve[k] = singular ? 0 : SUNLinSolSolve(S[k], A[k], x[k], b[k], 0.0);
     }
@@ -211,7 +216,16 @@ TEST(FastKernels, DenseMatrixAndLuSolveMatchTheLibrary) {
     EXPECT_EQ(SUNLinSolLastFlag(S[0]), SUNLinSolLastFlag(S[1]));
     if (singular) {
       EXPECT_EQ(setup[1], SUNLS_LUFACT_FAIL);
+      EXPECT_EQ(SUNLinSolLastFlag(S[1]), 4);  // the zero pivot in column 3 (1-based 4)
     }
+    const auto* p0 = static_cast<SUNLinearSolverContent_Dense>(S[0]->content)->pivots;
+    const auto* p1 = static_cast<SUNLinearSolverContent_Dense>(S[1]->content)->pivots;
+    bool swapped = false;
+    for (sunindextype k = 0; k < (singular ? 3 : kN); ++k) {
+      EXPECT_EQ(p0[k], p1[k]) << "pivot " << k;
+      swapped = swapped || p1[k] != k;
+    }
+    EXPECT_TRUE(swapped) << "the test matrix must exercise row swaps";
     EXPECT_EQ(0, std::memcmp(SM_DATA_D(A[0]), SM_DATA_D(A[1]), kN * kN * sizeof(double)));
     EXPECT_EQ(0, std::memcmp(SM_DATA_D(B[0]), SM_DATA_D(B[1]), kN * kN * sizeof(double)));
     EXPECT_EQ(0, std::memcmp(NV_DATA_S(x[0]), NV_DATA_S(x[1]), kN * sizeof(double)));

@@ -83,10 +83,14 @@ class Model {
   /// dout: their time derivatives along the flow f = rhs(y).
   void guards(const double* y, const double* f, const Mode& m, double* out, double* dout) const;
 
-  /// The fastest rate of the linear part of mode m [1/s]: the largest natural frequency or damping rate among
-  /// the bit's spring (unless stuck), the striker's spring and damper plus the contact's (when touching) and
-  /// the slope of regularised friction. 1 / rate bounds a safe first step after an event.
-  double fastest_rate(const Mode& m) const;
+  /// An upper bound of the fastest rate of mode m at state y [1/s]: the undamped frequencies through the trace
+  /// bound omega_max^2 <= k12/m1 (unless stuck) + (k2 + k0 when touching)/m2, the striker's damping rate
+  /// (c2 + c0 when touching)/m2, and the slope of regularised friction mu N/(eps m1) with the current normal
+  /// force. 1 / rate bounds a safe first step after an event.
+  double fastest_rate(const double* y, const Mode& m) const;
+  /// Rounding scale of the bit's force balance at y [N]: 64 ulps of the threshold plus the magnitudes of the
+  /// terms of the applied force (so that cancellation in threshold -+ A is covered).
+  double force_noise(const double* y, const Mode& m) const;
 
   /// Energy stored in the springs, the contact and the masses (drive frame) [J].
   double stored_energy(const double* y, const Mode& m) const;
