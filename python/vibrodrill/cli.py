@@ -51,6 +51,8 @@ def cmd_run(args: argparse.Namespace) -> int:
         f"impacts per cycle: {s.impacts_per_cycle:.2f}",
         f"striker velocity swing: {s.striker_velocity_swing:.2f} m/s",
         f"events: {r.stats['events']}, steps: {r.stats['steps']}, wall time {wall * 1e3:.0f} ms",
+        f"method: {r.settings['method']}"
+        + (f" (auto: {r.settings['method_choice']})" if r.settings.get("method_choice") else ""),
     ]
     (out / "summary.txt").write_text("\n".join(lines) + "\n")
     print("\n".join(lines))

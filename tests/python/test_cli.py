@@ -13,7 +13,8 @@ def test_run_writes_summary_and_figure(tmp_path):
     s = json.loads((out / "summary.json").read_text())
     assert s["natural_frequencies_rad_s"]["undamped"][0] > 29
     assert s["settings"]["method"] == "dopri5" and "non-stiff" in s["settings"]["method_choice"]  # auto
-    assert (out / "summary.txt").read_text().startswith("natural frequencies")
+    text = (out / "summary.txt").read_text()
+    assert text.startswith("natural frequencies") and "method: dopri5 (auto: non-stiff" in text
     png = (out / "run.png").read_bytes()
     assert png[:8] == b"\x89PNG\r\n\x1a\n" and len(png) > 10000
 
