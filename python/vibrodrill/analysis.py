@@ -101,11 +101,26 @@ def local_maxima(t: np.ndarray, x: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     return t[k] + off * dt, b - 0.25 * (a - c) * off
 
 
+def _smooth_length_at_most(n: int) -> int:
+    """The largest m <= n whose prime factors are 2, 3 and 5 only (an FFT of that length is fast; numpy's FFT
+    of a length with a large prime factor falls back to Bluestein's algorithm, about 10x slower)."""
+    for m in range(n, 0, -1):
+        r = m
+        for f in (2, 3, 5):
+            while r % f == 0:
+                r //= f
+        if r == 1:
+            return m
+    return 1
+
+
 def fft_frequency(t: np.ndarray, x: np.ndarray) -> float:
     """Dominant angular frequency [rad/s] of a uniformly sampled signal.
 
     Hann window, mean removed, the largest spectral peak refined by Gaussian (log-parabolic) interpolation
-    over its two neighbours: for a pure sinusoid the error is a small fraction of the bin width.
+    over its two neighbours: for a pure sinusoid the error is a small fraction of the bin width. The transform
+    runs over the last ``m`` samples, ``m`` the largest length with prime factors 2, 3, 5 only (at most a few
+    samples fewer for the lengths a sweep uses, e.g. 15000 of 15001).
     """
     t = np.asarray(t, dtype=float)
     x = np.asarray(x, dtype=float)
@@ -114,6 +129,7 @@ def fft_frequency(t: np.ndarray, x: np.ndarray) -> float:
     dt = np.diff(t)
     if not np.allclose(dt, dt[0], rtol=1e-6, atol=0):
         raise ValueError("t is not uniformly sampled: fft_frequency needs uniform samples")
+    x = x[x.size - _smooth_length_at_most(x.size) :]
     w = np.hanning(x.size)
     spec = np.abs(np.fft.rfft((x - x.mean()) * w))
     k = int(np.argmax(spec[1:])) + 1
@@ -207,15 +223,18 @@ def impacts(result: Result, t_from: float = 0.0, t_to: float | None = None, peri
     t_off = np.where(j < offs.size, offs[np.minimum(j, max(offs.size - 1, 0))] if offs.size else np.nan, np.nan)
     impulse = np.full(t_on.size, np.nan)
     if result.t.size:
-        lo = np.searchsorted(result.t, t_on, side="right")  # samples strictly inside each contact
-        hi = np.searchsorted(result.t, np.nan_to_num(t_off, nan=-np.inf), side="left")
-        for i, (a, b) in enumerate(zip(t_on, t_off)):
-            if not np.isfinite(b):
-                continue
-            k = slice(lo[i], max(lo[i], hi[i]))
-            tt = np.concatenate(([a], result.t[k], [b]))
-            ff = np.concatenate(([0.0], result.contact_force[k], [0.0]))
-            impulse[i] = float(np.sum(0.5 * (ff[1:] + ff[:-1]) * np.diff(tt)))
+        # Trapezoidal int I dt over [t_on, t_off], with I = 0 at both ends and the samples strictly inside:
+        # the end pieces plus a difference of one cumulative integral (vectorised over the impacts).
+        t, f = result.t, result.contact_force
+        lo = np.searchsorted(t, t_on, side="right")  # samples strictly inside each contact
+        hi = np.searchsorted(t, np.nan_to_num(t_off, nan=-np.inf), side="left")
+        cum = np.concatenate(([0.0], np.cumsum(0.5 * (f[1:] + f[:-1]) * np.diff(t))))
+        done = np.isfinite(t_off)
+        inside = done & (hi > lo)
+        impulse[done & ~inside] = 0.0  # no sample inside: I = 0 at both ends
+        i, a, b = lo[inside], hi[inside] - 1, t_off[inside]
+        impulse[inside] = (0.5 * f[i] * (t[i] - t_on[inside]) + (cum[a] - cum[i])
+                           + 0.5 * f[a] * (b - t[a]))
     phase = np.full(t_on.size, np.nan)
     if result.t.size and t_on.size:
         tm, _ = local_maxima(result.t, result.bit_velocity)

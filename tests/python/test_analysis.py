@@ -35,3 +35,15 @@ def test_summary_of_no_impact_stick_slip():
     assert s.impacts_per_cycle == 0
     with pytest.raises(ValueError, match="t_from"):
         vd.summarize(r, t_from=100.0)
+
+
+def test_fft_frequency_on_a_prime_length_uses_a_fast_length_and_stays_accurate():
+    # 15001 samples (= 7 x 2143) would send numpy's FFT to Bluestein's algorithm; the estimate runs over the last
+    # 15000 (2^3 3 5^4) and still finds a 29.3 rad/s tone to a small fraction of the bin width (2 pi / 30 s).
+    from vibrodrill.analysis import _smooth_length_at_most
+
+    assert _smooth_length_at_most(15001) == 15000 and _smooth_length_at_most(7) == 6
+    assert _smooth_length_at_most(1 << 14) == 1 << 14
+    t = 30.0 + 0.002 * np.arange(15001)
+    w = vd.fft_frequency(t, np.sin(29.3 * t + 0.4))
+    assert abs(w - 29.3) < 0.01 * 2 * np.pi / 30.0
