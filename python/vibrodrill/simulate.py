@@ -225,7 +225,9 @@ def make_options(
 ) -> _core.Options:
     """The C++ solver options, validated (``ValueError`` naming the bad argument)."""
     if method not in _METHODS:
-        raise ValueError(f"method = {method!r} is out of range: must be one of {sorted(_METHODS) + ['auto']}")
+        # "auto" is resolved by simulate (choose_method needs the parameters); the options need the method itself
+        raise ValueError(f"method = {method!r} is out of range: make_options needs one of {sorted(_METHODS)} "
+                         "(simulate also takes 'auto')")
     if friction not in _FRICTIONS:
         raise ValueError(f"friction = {friction!r} is out of range: must be one of {sorted(_FRICTIONS)}")
     if event_location not in _EVENT_LOCATIONS:

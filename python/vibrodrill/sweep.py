@@ -32,7 +32,7 @@ import numpy as np
 from ._core import IntegrationError
 from .analysis import REGIMES, classify, summarize
 from .params import Params
-from .simulate import Result, make_options, simulate
+from .simulate import Result, choose_method, make_options, simulate
 
 #: Axes that are not ``Params`` fields: ``beta = m2/m1`` sets ``m2``; ``frequency_ratio = omega2/omega1``
 #: sets ``k2`` (``Params.with_ratios``). Applied after the plain fields, ``beta`` before ``frequency_ratio``.
@@ -638,7 +638,12 @@ def sweep(
     for key in solver_d:
         if key not in _SOLVER_KEYS:
             raise ValueError(f"solver key {key!r} is out of range: must be one of {list(_SOLVER_KEYS)}")
-    make_options(**solver_d)  # validates values; a bad one raises ValueError naming it
+    # Validate the values (a bad one raises ValueError naming it); "auto" is resolved per point by simulate, so
+    # it is checked here as the method it picks for the base parameters.
+    check = dict(solver_d)
+    if check.get("method", "auto") == "auto":
+        check["method"] = choose_method(base)[0]
+    make_options(**check)
     user = dict(metrics or {})
     if metrics is not None and not isinstance(metrics, Mapping):
         raise ValueError(

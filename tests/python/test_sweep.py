@@ -471,3 +471,12 @@ def test_cli_sweep_and_regime_map_write_csv_and_figure(tmp_path, capsys):
     assert (tmp_path / "m.png").stat().st_size > 5000
     assert sweep_main(["sweep", "m2", "90", "110", "--n", "2", "--t-end", "-1", "--no-progress"]) == 2
     assert "t_end = -1.0 is out of range" in capsys.readouterr().err
+
+
+def test_solver_options_take_the_auto_method_and_reject_a_bad_one():
+    # method="auto" (the default) may also be given explicitly; it is resolved per point, as in simulate.
+    r = sweep(vd.Params(), grid={"m2": [90.0, 110.0]}, t_end=2.0, y0=KICK, progress=False,
+              solver={"method": "auto", "rtol": 1e-7})
+    assert r.ok.all()
+    with pytest.raises(ValueError, match=r"^method = 'rk4' is out of range"):
+        sweep(vd.Params(), grid={"m2": [90.0]}, t_end=2.0, progress=False, solver={"method": "rk4"})
