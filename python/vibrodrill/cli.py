@@ -87,8 +87,8 @@ def build_parser() -> argparse.ArgumentParser:
     run.add_argument("--out", default="results", help="output folder (default ./results)")
     run.add_argument("--method", choices=("auto", "bdf", "adams", "dopri5", "verner"), default="auto",
                      help="integration method (default auto: the cheapest for the scene, recorded in the summary)")
-    run.add_argument("--rtol", type=float, default=1e-8)
-    run.add_argument("--atol", type=float, default=1e-10)
+    run.add_argument("--rtol", type=float, default=1e-8, help="relative tolerance (default 1e-8)")
+    run.add_argument("--atol", type=float, default=1e-10, help="absolute tolerance [m, m/s] (default 1e-10)")
     run.add_argument("--no-impact", action="store_true", help="the no-impact system of eq 5")
     run.add_argument("--set", action="append", default=[], metavar="NAME=VALUE",
                      help="override a parameter, e.g. --set m2=75 --set gap=0.02")

@@ -38,8 +38,8 @@ AUTO_STIFF_CONTACT_DAMPING = 10.0
 def choose_method(params: Params, friction: str = "switched", epsilon: float | None = None) -> tuple[str, str]:
     """The method ``method="auto"`` picks for a scene, and why.
 
-    Measured in ``docs/performance.md``: Dormand-Prince is the cheapest method at every accuracy on the
-    paper's scenes, with and without impact, and its cost does not depend on the contact stiffness ``k0``
+    Measured in ``docs/performance.md``: Dormand-Prince is the cheapest method at the default and looser
+    tolerances on the paper's scenes, with and without impact (Adams wins below about 1e-10), and its cost does not depend on the contact stiffness ``k0``
     (a blow's half period must be resolved anyway). Only a stiff formulation calls for BDF: regularised friction
     narrower than ``AUTO_STIFF_EPSILON``, or an overdamped contact (``c0`` above ``AUTO_STIFF_CONTACT_DAMPING``
     times critical, ``2 sqrt(k0 m2)``), whose fast real eigenvalue ``c0/m2`` an explicit pair cannot step over.
@@ -50,7 +50,8 @@ def choose_method(params: Params, friction: str = "switched", epsilon: float | N
     if params.impact and params.c0 > AUTO_STIFF_CONTACT_DAMPING * critical:
         return "bdf", (f"contact damping c0 = {params.c0:g} N s/m > {AUTO_STIFF_CONTACT_DAMPING:g} x critical "
                        f"({critical:.3g}) is stiff")
-    return "dopri5", "non-stiff scene: the explicit Dormand-Prince pair is the cheapest at every accuracy"
+    return "dopri5", ("non-stiff scene: the explicit Dormand-Prince pair, the cheapest at the default and looser "
+                      "tolerances")
 
 _FRICTIONS = {
     "switched": _core.Friction.Switched,
@@ -309,8 +310,8 @@ def simulate(
         Initial ``(x1, x2, x1', x2')`` relative to the drive [m, m, m/s, m/s]. Default zeros: the paper's
         launch, the bit sliding with the drive (absolute velocity ``v``) with unstretched springs.
     t_eval : array_like, optional
-        Sample times [s], strictly increasing inside ``[0, t_end]``, taken from CVODE's interpolant (no
-        re-integration). ``None``: every ``DEFAULT_SAMPLE_INTERVAL`` (1 ms). An empty array: events only
+        Sample times [s], strictly increasing inside ``[0, t_end]``, taken from the solver's dense output
+        (CVODE's or ARKODE's interpolant; no re-integration). ``None``: every ``DEFAULT_SAMPLE_INTERVAL`` (1 ms). An empty array: events only
         (no samples; the cheapest run).
     method : {"bdf", "adams", "dopri5", "verner", "auto"}
         ``"bdf"``, ``"adams"``: CVODE's linear multistep families (BDF with Newton and the analytic Jacobian,
@@ -362,6 +363,12 @@ def simulate(
         For a parameter or argument out of range (the message names it, its value and the valid range).
     SolverError, ZenoError, BudgetError
         On a solver failure, accumulating events, or an exhausted budget (with ``t`` and ``mode``).
+
+    Warns
+    -----
+    RuntimeWarning
+        When BDF (chosen or picked by ``"auto"``) runs regularised friction with ``epsilon < 1e-6`` m/s at
+        ``rtol > 1e-10``: measured wrong there (docs/performance.md, section 6).
     """
     p = Params() if params is None else params
     if not isinstance(p, Params):
