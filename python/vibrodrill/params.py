@@ -5,6 +5,7 @@ from __future__ import annotations
 import dataclasses
 import math
 from dataclasses import dataclass
+from collections.abc import Mapping
 from typing import Any, Literal
 
 from . import _core
@@ -15,6 +16,33 @@ _ADDED_FRICTION = {
     "literal": _core.AddedFriction.Literal,
 }
 _FLOAT_FIELDS = ("m1", "m2", "k1", "k2", "c2", "v", "mu", "g", "v_cr", "gap", "k0", "c0")
+
+#: What a change of the mass ratio ``beta`` alone keeps fixed (``Params.with_ratios``): the spring ``k2``
+#: (so ``omega2 = sqrt(k2/m2)`` moves with ``m2``) or the frequency ratio ``omega2/omega1``.
+Hold = Literal["k2", "frequency_ratio"]
+HOLDS: tuple[str, ...] = ("k2", "frequency_ratio")
+#: The one default, used by every sweep, continuation, design search and CLI command: beta sets ``m2`` and
+#: nothing else, like any other parameter (README, "Modelling decisions").
+DEFAULT_HOLD: Hold = "k2"
+#: Axes that are not ``Params`` fields: ``beta = m2/m1`` sets ``m2``; ``frequency_ratio = omega2/omega1``
+#: sets ``k2``. Applied after the plain fields, ``beta`` before ``frequency_ratio``.
+DERIVED_AXES: tuple[str, ...] = ("beta", "frequency_ratio")
+#: Every name accepted as an axis: the float fields, then the derived ones.
+AXES: tuple[str, ...] = _FLOAT_FIELDS + DERIVED_AXES
+_CONFLICTS = {"beta": "m2", "frequency_ratio": "k2"}
+
+
+def check_axis_names(names: tuple[str, ...] | list[str], arg: str) -> None:
+    """Refuse unknown axis names and the conflicting pairs ``beta``/``m2``, ``frequency_ratio``/``k2``."""
+    for name in names:
+        if name not in AXES:
+            raise ValueError(f"{arg} axis {name!r} is out of range: must be one of {list(AXES)}")
+    for derived, field_name in _CONFLICTS.items():
+        if derived in names and field_name in names:
+            raise ValueError(
+                f"{arg} axes {derived!r} and {field_name!r} are out of range together: {derived!r} sets "
+                f"{field_name!r}; sweep one of them"
+            )
 
 
 @dataclass(frozen=True)
@@ -94,18 +122,28 @@ class Params:
         """A copy with some fields changed (validated again)."""
         return dataclasses.replace(self, **changes)
 
-    def with_ratios(self, beta: float | None = None, frequency_ratio: float | None = None) -> Params:
-        """A copy with the mass ratio and/or the frequency ratio set.
+    def with_ratios(
+        self, beta: float | None = None, frequency_ratio: float | None = None, hold: Hold = DEFAULT_HOLD
+    ) -> Params:
+        """A copy with the mass ratio and/or the frequency ratio set: the one beta / frequency-ratio rule.
 
         Parameters
         ----------
         beta : float, optional
-            Mass ratio ``m2 / m1`` (> 0); sets ``m2``.
+            Mass ratio ``beta = m2 / m1`` [-] (> 0); sets ``m2 = beta m1``.
         frequency_ratio : float, optional
-            ``omega2 / omega1`` (> 0); sets ``k2 = (ratio * omega1)^2 m2``. Without it, ``k2`` is kept.
+            ``omega2 / omega1`` [-] (> 0); sets ``k2 = (ratio * omega1)^2 m2`` from the new ``m2``.
+        hold : {"k2", "frequency_ratio"}
+            What a change of ``beta`` alone keeps (README, "Modelling decisions"): ``"k2"`` (the default,
+            ``DEFAULT_HOLD``) keeps the spring, so ``omega2`` changes with ``m2``; ``"frequency_ratio"`` keeps
+            ``omega2 / omega1`` by scaling ``k2`` with ``m2``. Ignored when ``frequency_ratio`` is given.
         """
+        if hold not in HOLDS:
+            raise ValueError(f"hold = {hold!r} is out of range: must be one of {list(HOLDS)}")
         p = self
         if beta is not None:
+            if frequency_ratio is None and hold == "frequency_ratio":
+                frequency_ratio = self.frequency_ratio
             if not (math.isfinite(beta) and beta > 0):
                 raise ValueError(f"beta = {beta!r} is out of range: must be finite and > 0")
             p = p.replace(m2=beta * p.m1)
@@ -113,6 +151,26 @@ class Params:
             if not (math.isfinite(frequency_ratio) and frequency_ratio > 0):
                 raise ValueError(f"frequency_ratio = {frequency_ratio!r} is out of range: must be finite and > 0")
             p = p.replace(k2=(frequency_ratio * p.omega1) ** 2 * p.m2)
+        return p
+
+    def with_axes(self, values: Mapping[str, float], hold: Hold = DEFAULT_HOLD) -> Params:
+        """A copy with any axes set: ``Params`` fields, ``beta`` and ``frequency_ratio`` (``AXES``).
+
+        Plain fields apply first, then ``beta`` (sets ``m2``; what else is kept follows ``hold``, as in
+        :meth:`with_ratios`), then ``frequency_ratio`` (sets ``k2`` from the point's ``m2`` and ``omega1``).
+        ``beta`` together with ``m2``, or ``frequency_ratio`` with ``k2``, is refused. This is the rule every
+        sweep, continuation, design search, paper scene and CLI command uses.
+
+        Raises
+        ------
+        ValueError
+            For an unknown axis, a conflicting pair, or a value out of its parameter's range.
+        """
+        check_axis_names(tuple(values), "axes")
+        plain = {k: v for k, v in values.items() if k not in DERIVED_AXES}
+        p = self.replace(**plain) if plain else self
+        if "beta" in values or "frequency_ratio" in values:
+            p = p.with_ratios(beta=values.get("beta"), frequency_ratio=values.get("frequency_ratio"), hold=hold)
         return p
 
     @property
