@@ -1,8 +1,46 @@
 #!/usr/bin/env bash
-# Every test: the C++ suite through CTest (plain CMake dev tree in build/dev), then pytest on the installed package.
+# Every test and gate, in order: the C++ suite through CTest (plain CMake dev tree in build/dev), pytest on the
+# installed package, ruff, mypy, stubtest of the compiled module against its stub, the documentation site with
+# warnings as errors, and the C++ suite again under AddressSanitizer + UBSan (CMake preset "asan", build/asan).
+# Each gate prints a "=== gate:" header; the first failure stops the script and is named on the last line.
 set -euo pipefail
 cd "$(dirname "$0")/.."
+PY=.venv/bin/python
+gate="setup"
+trap 'rc=$?; if [ "$rc" -ne 0 ]; then echo "=== FAILED gate: $gate (exit status $rc)" >&2; fi' EXIT
+step() {
+  gate="$1"
+  echo
+  echo "=== gate: $1"
+}
+
+step "C++ tests (CTest, build/dev)"
 cmake -S . -B build/dev -G Ninja -DCMAKE_BUILD_TYPE=Release -DVIBRODRILL_WERROR=ON >/dev/null
 cmake --build build/dev --parallel 2
 ctest --test-dir build/dev --output-on-failure --parallel 2
-.venv/bin/python -m pytest -q
+
+step "Python tests (pytest)"
+"$PY" -m pytest -q
+
+step "ruff (python tests bench)"
+"$PY" -m ruff check python tests bench
+
+step "mypy (the package)"
+"$PY" -m mypy
+
+step "stubtest (vibrodrill._core against _core.pyi)"
+allowlist=python/vibrodrill/_core.stubtest-allowlist
+if [ -f "$allowlist" ]; then
+  "$PY" -m mypy.stubtest vibrodrill._core --allowlist "$allowlist"
+else
+  "$PY" -m mypy.stubtest vibrodrill._core
+fi
+
+step "docs (Sphinx, warnings are errors)"
+"$PY" -m sphinx -W --keep-going -q -b html docs docs/_build/html
+
+step "C++ tests under ASan + UBSan (CMake preset asan, build/asan)"
+cmake --workflow --preset asan
+
+echo
+echo "=== all gates passed"
