@@ -148,8 +148,10 @@ def _skip_reexported(app: Any, what: str, name: str, obj: Any, skip: bool, optio
 
 
 def _listed_modules() -> list[str]:
-    """The modules in api.rst's toctree, the one list of the API reference."""
-    return re.findall(r"^   api/(vibrodrill[\w.]*)\s*$", API_LIST.read_text(encoding="utf-8"), flags=re.MULTILINE)
+    """The modules in api.rst's toctree (its indented block), the one list of the API reference."""
+    text = API_LIST.read_text(encoding="utf-8")
+    block = re.search(r"^\.\. toctree::\n((?:[ \t]+.*\n|\n)*)", text, flags=re.MULTILINE)
+    return re.findall(r"^\s+api/(vibrodrill[\w.]*)\s*$", block.group(1) if block else "", flags=re.MULTILINE)
 
 
 def _write_api_pages(app: Any) -> None:
