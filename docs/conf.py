@@ -195,4 +195,5 @@ html_theme_options = {
     "fixed_sidebar": True,
     "page_width": "1240px",  # the code examples are written 110-120 columns wide
     "sidebar_width": "230px",
+    "body_max_width": "none",
 }
