@@ -478,7 +478,7 @@ bool Run::apply_events(double t, double* y, const bool* fired, bool recovered) {
   const Params& p = d_.model.params();
   bool changed = false;
   if (p.impact) {
-    const double formula = p.k0 * (y[1] - p.gap) + p.c0 * y[3];
+    const double formula = d_.model.contact_law(y);
     if (d_.mode.contact == ContactMode::Free) {
       // x2 reached the gap moving in, or (above the gap) the force of eq 6 turned compressive.
       const bool on = (fired[2] && y[3] > 0.0) || (fired[3] && y[1] >= p.gap && formula >= 0.0);

@@ -47,11 +47,10 @@ double Model::friction_sign(double u) const {
   return u > 0.0 ? 1.0 : (u < 0.0 ? -1.0 : 0.0);  // sgn(0) = 0
 }
 
-// The contact force of eq 6 in mode m: by the contact mode (event-driven), or pointwise with Sign friction
-// (x2 >= gap and a compressive formula: no modes at all).
-double Model::contact_now(double formula, double x2, const Mode& m) const {
-  if (law_ == Friction::Sign) return (x2 >= p_.gap && formula > 0.0) ? formula : 0.0;
-  return m.contact == ContactMode::Touching ? formula : 0.0;
+bool Model::contact_acts(double law, double x2, const Mode& m) const {
+  if (!p_.impact) return false;
+  if (law_ == Friction::Sign) return x2 >= p_.gap && law > 0.0;
+  return m.contact == ContactMode::Touching;
 }
 
 Mode Model::reported_mode(const double* y, const Mode& m) const {
@@ -59,19 +58,17 @@ Mode Model::reported_mode(const double* y, const Mode& m) const {
   Mode r = m;
   const double u = y[2] + p_.v;
   r.bit = u > 0.0 ? BitMode::SlipForward : (u < 0.0 ? BitMode::SlipBackward : BitMode::Stick);
-  if (law_ == Friction::Sign && p_.impact) {
-    const double formula = p_.k0 * (y[1] - p_.gap) + p_.c0 * y[3];
-    r.contact = contact_now(formula, y[1], m) > 0.0 ? ContactMode::Touching : ContactMode::Free;
-  }
+  if (law_ == Friction::Sign && p_.impact)
+    r.contact = contact_acts(contact_law(y), y[1], m) ? ContactMode::Touching : ContactMode::Free;
   return r;
 }
 
 Forces Model::forces(const double* y, const Mode& m) const {
   Forces f{};
-  const double x1 = y[0], x2 = y[1], v1 = y[2], v2 = y[3];
+  const double x1 = y[0], x2 = y[1], v1 = y[2];
   if (p_.impact) {
-    f.contact_formula = p_.k0 * (x2 - p_.gap) + p_.c0 * v2;  // eq 6
-    f.contact = contact_now(f.contact_formula, x2, m);
+    f.contact_formula = contact_law(y);  // eq 6
+    f.contact = contact_acts(f.contact_formula, x2, m) ? f.contact_formula : 0.0;
   }
   // eq 2: spring forces on the bit; eq 4 literal: +Phi = +mu I is an applied force.
   f.applied = -k12_ * x1 + p_.k2 * x2 + (literal_ ? p_.mu * f.contact : 0.0);
@@ -124,10 +121,9 @@ void Model::jacobian(const double* y, const Mode& m, double* J) const {
   for (int i = 0; i < 16; ++i) J[i] = 0.0;
   J[0 * 4 + 2] = 1.0;
   J[1 * 4 + 3] = 1.0;
-  const double formula = p_.impact ? p_.k0 * (y[1] - p_.gap) + p_.c0 * y[3] : 0.0;
-  const bool touching = p_.impact && (law_ == Friction::Sign ? contact_now(formula, y[1], m) > 0.0
-                                                             : m.contact == ContactMode::Touching);
-  const double dI_dx2 = touching ? p_.k0 : 0.0, dI_dv2 = touching ? p_.c0 : 0.0;
+  const double law = p_.impact ? contact_law(y) : 0.0;
+  const bool on = contact_acts(law, y[1], m);
+  const double dI_dx2 = on ? p_.k0 : 0.0, dI_dv2 = on ? p_.c0 : 0.0;
   // striker row
   J[3 * 4 + 0] = p_.k2 * inv_m2_;
   J[3 * 4 + 1] = (-p_.k2 - dI_dx2) * inv_m2_;
@@ -137,7 +133,7 @@ void Model::jacobian(const double* y, const Mode& m, double* J) const {
     // where sgn(u) s(u) = |s(u)|; dF/dI = mu shape(|u|) s(u) in the normal-force reading.
     const double u = y[2] + p_.v, au = std::fabs(u), su = friction_sign(u);
     const double dsu = law_ == Friction::Regularised ? (1.0 - su * su) * inv_eps_ : 0.0;
-    const double normal = normal0_ + (literal_ || !touching ? 0.0 : formula);
+    const double normal = normal0_ + (literal_ || !on ? 0.0 : law);
     const double dF_du = p_.mu * normal * (shape_slope(au) * std::fabs(su) + shape(au) * dsu);
     const double dA_dI = literal_ ? p_.mu : 0.0;
     const double dF_dI = literal_ ? 0.0 : p_.mu * shape(au) * su;
@@ -152,7 +148,7 @@ void Model::jacobian(const double* y, const Mode& m, double* J) const {
   const double u = y[2] + p_.v;
   const double sgn = m.bit == BitMode::SlipForward ? 1.0 : -1.0;
   const double s = shape(sgn * u), ds = shape_slope(sgn * u);  // d shape(sgn u)/du = sgn ds
-  const double normal = normal0_ + (literal_ ? 0.0 : (touching ? p_.k0 * (y[1] - p_.gap) + p_.c0 * y[3] : 0.0));
+  const double normal = normal0_ + (literal_ ? 0.0 : (on ? law : 0.0));
   const double dA_dI = literal_ ? p_.mu : 0.0;
   const double dFr_dI = literal_ ? 0.0 : sgn * p_.mu * s;  // friction = sgn mu N s
   J[2 * 4 + 0] = -k12_ * inv_m1_;
@@ -202,31 +198,27 @@ double Model::stored_energy(const double* y, const Mode& m) const {
   const double x1 = y[0], x2 = y[1], v1 = y[2], v2 = y[3];
   double e = 0.5 * p_.m1 * v1 * v1 + 0.5 * p_.m2 * v2 * v2 + 0.5 * p_.k1 * x1 * x1 +
              0.5 * p_.k2 * (x1 - x2) * (x1 - x2);
-  const double formula = p_.impact ? p_.k0 * (x2 - p_.gap) + p_.c0 * v2 : 0.0;
-  const bool touching = p_.impact && (law_ == Friction::Sign ? contact_now(formula, x2, m) > 0.0
-                                                             : m.contact == ContactMode::Touching);
-  if (touching) e += 0.5 * p_.k0 * (x2 - p_.gap) * (x2 - p_.gap);
+  if (contact_acts(p_.impact ? contact_law(y) : 0.0, x2, m)) e += 0.5 * p_.k0 * (x2 - p_.gap) * (x2 - p_.gap);
   return e;
 }
 
 void Model::power(const double* y, const Mode& m, double* out5) const {
   const Forces F = forces(y, m);
   const double u = y[2] + p_.v;
-  const bool touching = p_.impact && (law_ == Friction::Sign ? F.contact > 0.0 : m.contact == ContactMode::Touching);
+  const bool on = contact_acts(F.contact_formula, y[1], m);
   const bool held = law_ == Friction::Switched && m.bit == BitMode::Stick;
-  out5[0] = p_.v * F.friction;                   // drive input: the surface moves at -v in the drive frame
-  out5[1] = held ? 0.0 : F.friction * u;         // friction dissipation (>= 0)
-  out5[2] = p_.c2 * y[3] * y[3];                            // dashpot 8
-  out5[3] = touching ? p_.c0 * y[3] * y[3] : 0.0;           // contact damping of eq 6
-  out5[4] = literal_ ? p_.mu * F.contact * y[2] : 0.0;      // power of the literal +Phi force
+  out5[0] = p_.v * F.friction;                         // drive input: the surface moves at -v in the drive frame
+  out5[1] = held ? 0.0 : F.friction * u;               // friction dissipation (>= 0)
+  out5[2] = p_.c2 * y[3] * y[3];                       // dashpot 8
+  out5[3] = on ? p_.c0 * y[3] * y[3] : 0.0;            // contact damping of eq 6
+  out5[4] = literal_ ? p_.mu * F.contact * y[2] : 0.0;  // power of the literal +Phi force
 }
 
 Mode Model::initial_mode(const double* y) const {
   Mode m;
   if (p_.impact) {
-    const double formula = p_.k0 * (y[1] - p_.gap) + p_.c0 * y[3];
     // On the gap exactly and moving in (a state on the contact section) counts as touching.
-    m.contact = (y[1] >= p_.gap && (formula > 0.0 || y[3] > 0.0)) ? ContactMode::Touching : ContactMode::Free;
+    m.contact = (y[1] >= p_.gap && (contact_law(y) > 0.0 || y[3] > 0.0)) ? ContactMode::Touching : ContactMode::Free;
   }
   const double u = y[2] + p_.v;
   if (law_ != Friction::Switched) return reported_mode(y, m);  // no stick branch: the sign of u only

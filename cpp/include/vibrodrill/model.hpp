@@ -39,9 +39,21 @@ std::string mode_name(const Mode& m);
 
 using State = std::array<double, 4>;
 
-/// Number of primary guards per subsystem slot group.
+/// The slots of the primary guards (the arrays of Model::guards); what a slot watches depends on the mode.
+enum class Guard : int {
+  Bit = 0,              ///< a slide stops (u reaches 0); a stick slips forward (A reaches +threshold)
+  BitBackward = 1,      ///< a stick slips backward (A reaches -threshold); inactive (1) in a slide
+  Contact = 2,          ///< free: x2 reaches the gap; touching: the force of eq 6 turns tensile (contact off)
+  ContactAboveGap = 3,  ///< free above the gap: the force of eq 6 turns compressive; inactive (1) when touching
+};
+/// Guard slots of the bit (Bit, BitBackward) and of the contact (Contact, ContactAboveGap).
 constexpr int kBitGuards = 2;
 constexpr int kContactGuards = 2;
+constexpr int kGuards = kBitGuards + kContactGuards;  ///< all primary guard slots
+/// The index of a guard slot in the arrays of Model::guards.
+constexpr int slot(Guard g) { return static_cast<int>(g); }
+/// Whether a slot belongs to the bit (its rounding scale is a velocity or a force balance, not a contact's).
+constexpr bool is_bit_guard(Guard g) { return slot(g) < kBitGuards; }
 
 /// Forces at one state in one mode, all in N.
 struct Forces {
@@ -70,6 +82,9 @@ class Model {
   /// d shape / ds.
   double shape_slope(double s) const { return -inv_vcr_ + s * s * 3.0 * inv_3vcr3_; }
 
+  /// The contact law of eq 6 before its one-sided cut, k0 (x2 - gap) + c0 x2' [N]: compressive when positive.
+  double contact_law(const double* y) const { return p_.k0 * (y[1] - p_.gap) + p_.c0 * y[3]; }
+
   /// All forces at state y in mode m.
   Forces forces(const double* y, const Mode& m) const;
   /// dy/dt in mode m (4 components).
@@ -77,9 +92,9 @@ class Model {
   /// d(rhs)/dy, row-major 4x4.
   void jacobian(const double* y, const Mode& m, double* J) const;
 
-  /// Primary guards of mode m: each positive inside the mode, the mode is left when one falls through 0.
-  /// out[0..1]: bit guards; out[2..3]: contact guards (only if impact is on). Inactive slots are 1 (the bit
-  /// guards with Regularised or Sign friction, the contact guards with Sign).
+  /// Primary guards of mode m, indexed by slot(Guard): each positive inside the mode, the mode is left when one
+  /// falls through 0. The contact slots are written only if impact is on. Inactive slots are 1 (the bit guards
+  /// with Regularised or Sign friction, the contact guards with Sign).
   /// dout: their time derivatives along the flow f = rhs(y).
   void guards(const double* y, const double* f, const Mode& m, double* out, double* dout) const;
 
@@ -105,14 +120,17 @@ class Model {
   /// The mode consistent with a state at rest or sliding (used for the initial state).
   Mode initial_mode(const double* y) const;
 
-  int num_primary_guards() const { return p_.impact ? kBitGuards + kContactGuards : kBitGuards; }
-  /// Whether the bit guards (slots 0, 1) exist: only with Switched friction.
+  /// The guard slots Model::guards writes: the bit's, and the contact's with impact on.
+  int num_primary_guards() const { return p_.impact ? kGuards : kBitGuards; }
+  /// Whether the bit guards (Bit, BitBackward) exist: only with Switched friction.
   bool has_bit_guards() const { return law_ == Friction::Switched; }
-  /// Whether the contact guards (slots 2, 3) exist: with impact, unless friction is Sign (pointwise contact).
+  /// Whether the contact guards (Contact, ContactAboveGap) exist: with impact, unless friction is Sign (pointwise).
   bool has_contact_guards() const { return p_.impact && law_ != Friction::Sign; }
 
  private:
-  double contact_now(double formula, double x2, const Mode& m) const;
+  /// Whether the contact acts, given the law's value at x2: by the contact mode (event-driven), or pointwise
+  /// with Sign friction (x2 >= gap and a compressive law: no modes at all).
+  bool contact_acts(double law, double x2, const Mode& m) const;
 
   Params p_;
   double inv_m1_, inv_m2_, k12_, inv_vcr_, inv_3vcr3_, normal0_;
