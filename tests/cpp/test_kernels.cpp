@@ -1,4 +1,4 @@
-// The optimised kernels under SUNDIALS (cpp/src/fast_kernels.hpp) against the library's own: every vector,
+// The optimised kernels under SUNDIALS (cpp/src/sundials/fast_kernels.hpp) against the library's own: every vector,
 // fused, matrix and dense-LU operation the solvers use gives bitwise the library's result, including the special
 // coefficients (+-1, 0, a = +-b) of N_VLinearSum and outputs that alias inputs.
 #include <gtest/gtest.h>
@@ -12,7 +12,7 @@
 #include <random>
 #include <vector>
 
-#include "fast_kernels.hpp"
+#include "sundials/fast_kernels.hpp"
 #include "reference/problems.hpp"
 #include "vibrodrill/integrator.hpp"
 

@@ -1,6 +1,7 @@
 // The kernels of fast_kernels.hpp: SUNDIALS 6.4's serial vector, dense matrix and dense LU algorithms, operation
-// for operation (so the results are bitwise the library's), compiled with the project's optimisation flags.
-#include "fast_kernels.hpp"
+// for operation (so the results are bitwise the library's), compiled with the project's optimisation flags and
+// without floating-point contraction (-ffp-contract=off, cpp/CMakeLists.txt).
+#include "sundials/fast_kernels.hpp"
 
 #include <sundials/sundials_math.h>
 #include <sunlinsol/sunlinsol_dense.h>

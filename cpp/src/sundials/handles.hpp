@@ -1,5 +1,5 @@
 #pragma once
-// RAII owners of the SUNDIALS objects one integrator uses (one SUNContext per integrator). Private header.
+// RAII owners of the SUNDIALS objects one run uses (one SUNContext per run). Private header.
 #include <arkode/arkode_erkstep.h>
 #include <cvode/cvode.h>
 #include <nvector/nvector_serial.h>
@@ -9,7 +9,7 @@
 #include <sundials/sundials_nonlinearsolver.h>
 
 #include <memory>
-#include <utility>
+#include <type_traits>
 
 namespace vibrodrill::detail {
 
@@ -31,7 +31,6 @@ struct NonlinearSolverDeleter {
 struct CVodeDeleter {
   void operator()(void* mem) const { CVodeFree(&mem); }
 };
-
 struct ERKStepDeleter {
   void operator()(void* mem) const { ERKStepFree(&mem); }
 };

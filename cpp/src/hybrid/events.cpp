@@ -1,0 +1,177 @@
+#include "hybrid/events.hpp"
+
+#include <sundials/sundials_math.h>
+
+#include <algorithm>
+#include <cmath>
+
+namespace vibrodrill::detail {
+namespace {
+
+// The time in [t_lo, t_hi] where guard g falls through zero, on the interpolant of the last step (Illinois false
+// position). Returns the exit side of the bracket, where the guard is <= 0.
+double locate_crossing(const CallbackContext& ctx, Guard guard, double t_lo, double t_hi, Interpolant& dense) {
+  double g[kGuards], dg[kGuards];
+  auto eval = [&](double t) {
+    ctx.eval_guards(dense.at(t), g, dg);
+    return g[slot(guard)];
+  };
+  double a = t_lo, b = t_hi, ga = eval(a), gb = eval(b);
+  if (ga <= 0.0) return a;
+  int side = 0;
+  const double tol = 4.0 * SUN_UNIT_ROUNDOFF * std::max(1.0, std::fabs(t_hi));
+  for (int it = 0; it < 200 && b - a > tol; ++it) {
+    double c = b - gb * (b - a) / (gb - ga);
+    if (!(c > a && c < b)) c = 0.5 * (a + b);
+    const double gc = eval(c);
+    if (gc <= 0.0) {
+      b = c, gb = gc;
+      if (side == -1) ga *= 0.5;
+      side = -1;
+    } else {
+      a = c, ga = gc;
+      if (side == +1) gb *= 0.5;
+      side = +1;
+    }
+  }
+  return b;
+}
+
+// Which way the bit goes from rest (u = 0) at state y: the force balance a moment ahead, so that a tangency (A
+// touching -threshold and turning back) sticks instead of starting a slide whose exit guard would sit on zero and
+// then leave it on the wrong side unseen.
+constexpr double kRestLookahead = 1e-6;  // [s]
+
+BitMode mode_at_rest(const Model& model, ContactMode contact, const double* y) {
+  const Mode stick{BitMode::Stick, contact};
+  double f[4], g[kGuards], dg[kGuards];
+  model.rhs(y, stick, f);
+  model.guards(y, f, stick, g, dg);  // Bit: threshold - A, BitBackward: threshold + A
+  const int fwd = slot(Guard::Bit), back = slot(Guard::BitBackward);
+  // Look ahead by kRestLookahead: a slide that would turn back within it never reaches a bit velocity that
+  // x1' = u - v can even represent (u stays below ~1e-12 m/s next to v), so it is merged into the stick.
+  // The other way round, a force that will exceed the threshold within the window but is still inside it now
+  // (beyond rounding) means a stick first: a slide started now would decelerate, dip below u = 0 and be stopped
+  // at once, the same decision again at the same t, forever (found by a sweep point: the step budget ran out at
+  // a constant t). The stick's exit is its force guard, which leaves zero at a rate, and fires within the window.
+  const double ahead0 = g[fwd] + kRestLookahead * dg[fwd], ahead1 = g[back] + kRestLookahead * dg[back];
+  // Both guards must be inside beyond rounding for that stick (it must start with both exits ahead of it).
+  const double noise = model.force_noise(y, stick);
+  const bool inside = g[fwd] > noise && g[back] > noise;
+  if (ahead0 < 0.0 && ahead0 <= ahead1) return inside ? BitMode::Stick : BitMode::SlipForward;
+  if (ahead1 < 0.0) return inside ? BitMode::Stick : BitMode::SlipBackward;
+  return BitMode::Stick;
+}
+
+}  // namespace
+
+FiredGuards primaries_found(const CallbackContext& ctx, const int* found) {
+  FiredGuards fired;
+  for (int k = 0; k < ctx.num_primary; ++k)
+    if (found[k] != 0) fired.set(ctx.primary[k]);
+  return fired;
+}
+
+FiredGuards guards_below_zero(const CallbackContext& ctx, const double* y) {
+  double g[kGuards], dg[kGuards];
+  ctx.eval_guards(y, g, dg);
+  FiredGuards fired;
+  for (int k = 0; k < ctx.num_primary; ++k)
+    if (g[slot(ctx.primary[k])] < 0.0) fired.set(ctx.primary[k]);
+  return fired;
+}
+
+bool slide_overshot(const CallbackContext& ctx, const double* y) {
+  if (!ctx.model.has_bit_guards() || ctx.mode.bit == BitMode::Stick) return false;
+  const double u = y[2] + ctx.model.params().v;
+  return ctx.mode.bit == BitMode::SlipForward ? u < -ctx.opt.atol : u > ctx.opt.atol;
+}
+
+// An extremum of a guard lies inside any excursion of that guard through zero, so the companion's sign change makes
+// the root search (which watches every function while it narrows in on a root) land in the excursion and report
+// the primary crossing itself. Should the search still stop at the extremum with the guard already past zero, the
+// crossing is located here on the step's interpolant.
+std::optional<Crossing> crossing_past_extremum(const CallbackContext& ctx, const int* found, const double* y,
+                                               double t_lo, double t_hi, Interpolant& dense, Stats& stats) {
+  double g[kGuards], dg[kGuards];
+  ctx.eval_guards(y, g, dg);
+  std::optional<Crossing> earliest;
+  for (int k = 0; k < ctx.num_primary; ++k) {
+    if (found[ctx.num_primary + k] == 0) continue;
+    ++stats.extremum_roots;
+    const Guard guard = ctx.primary[k];
+    if (!(g[slot(guard)] < -ctx.guard_noise(guard, y))) continue;
+    // The above-gap re-contact guard only counts above the gap.
+    if (guard == Guard::ContactAboveGap && ctx.mode.contact == ContactMode::Free && y[1] < ctx.model.params().gap)
+      continue;
+    const double tc = locate_crossing(ctx, guard, t_lo, t_hi, dense);
+    if (!earliest || tc < earliest->t) earliest = Crossing{guard, tc};
+  }
+  return earliest;
+}
+
+// Contact first (it changes the friction threshold), then the bit, then a consistency pass so that the new mode is
+// valid at the state.
+bool apply_reset(CallbackContext& ctx, double t, double* y, const FiredGuards& fired, bool recovered, Recorder& rec) {
+  const Params& p = ctx.model.params();
+  Mode& mode = ctx.mode;
+  bool changed = false;
+  if (p.impact) {
+    if (mode.contact == ContactMode::Free) {
+      // x2 reached the gap moving in, or (above the gap) the force of eq 6 turned compressive.
+      const bool on = (fired[Guard::Contact] && y[3] > 0.0) ||
+                      (fired[Guard::ContactAboveGap] && y[1] >= p.gap && ctx.model.contact_law(y) >= 0.0);
+      if (on) {
+        mode.contact = ContactMode::Touching;
+        rec.event(EventKind::ContactOn, t, y, recovered);
+        changed = true;
+      }
+    } else if (fired[Guard::Contact]) {
+      mode.contact = ContactMode::Free;
+      rec.event(EventKind::ContactOff, t, y, recovered);
+      changed = true;
+    }
+  }
+  const double v1_before = y[2];
+  switch (mode.bit) {
+    case BitMode::SlipForward:
+    case BitMode::SlipBackward:
+      if (fired[Guard::Bit]) {
+        y[2] = -p.v;  // project onto u = 0 exactly
+        const BitMode next = mode_at_rest(ctx.model, mode.contact, y);
+        if (next == BitMode::Stick) {
+          mode.bit = BitMode::Stick;
+          rec.event(EventKind::Stick, t, y, recovered);
+          changed = true;
+        } else if (next != mode.bit) {
+          mode.bit = next;
+          rec.event(EventKind::Reversal, t, y, recovered);
+          changed = true;
+        } else {
+          y[2] = v1_before;  // tangency: the applied force carries the bit on in the same direction
+        }
+      }
+      break;
+    case BitMode::Stick:
+      if (fired[Guard::Bit] || fired[Guard::BitBackward]) {
+        mode.bit = fired[Guard::Bit] ? BitMode::SlipForward : BitMode::SlipBackward;
+        rec.event(EventKind::Slip, t, y, recovered);
+        changed = true;
+      }
+      break;
+  }
+  if (mode.bit == BitMode::Stick) {
+    // Consistency: a stick whose threshold is exceeded, or is being reached (e.g. the contact just changed the
+    // threshold), slips at once; a guard that starts on zero is inactive in the library, so that crossing would
+    // be lost.
+    const BitMode next = mode_at_rest(ctx.model, mode.contact, y);
+    if (next != BitMode::Stick) {
+      mode.bit = next;
+      rec.event(EventKind::Slip, t, y, recovered);
+      changed = true;
+    }
+  }
+  return changed;
+}
+
+}  // namespace vibrodrill::detail

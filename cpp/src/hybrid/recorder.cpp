@@ -1,0 +1,128 @@
+#include "hybrid/recorder.hpp"
+
+#include <algorithm>
+#include <cstdint>
+#include <iterator>
+#include <sstream>
+#include <utility>
+
+#include "vibrodrill/errors.hpp"
+
+namespace vibrodrill::detail {
+
+Recorder::Recorder(const CallbackContext& ctx, double t_end, const std::vector<double>& t_eval)
+    : ctx_(ctx), t_eval_(t_eval), max_returns_(ctx.opt.max_steps + 4 * ctx.opt.max_events + 16) {
+  sol_.params = ctx.model.params();
+  sol_.options = ctx.opt;
+  sol_.t_end = t_end;
+}
+
+void Recorder::start(const double* y) { stored0_ = ctx_.model.stored_energy(y, ctx_.mode); }
+
+bool Recorder::next_sample(double t_limit, bool inclusive, double* tk) {
+  if (next_sample_ >= t_eval_.size()) return false;
+  const double t = t_eval_[next_sample_];
+  if (t > t_limit || (!inclusive && t == t_limit)) return false;
+  *tk = t;
+  ++next_sample_;
+  return true;
+}
+
+void Recorder::sample(double t, const double* y_full) {
+  const Model& model = ctx_.model;
+  const Mode& mode = ctx_.mode;
+  // In stick the bit moves with the drive exactly (x1' = -v, eq 3's stick branch) and every stepper keeps that
+  // state exactly; an explicit pair's Hermite interpolant reproduces the constant only to rounding (its basis
+  // weights sum to 1 within an ulp), so the sample restores it.
+  double y[4] = {y_full[0], y_full[1], y_full[2], y_full[3]};
+  if (model.friction_law() == Friction::Switched && mode.bit == BitMode::Stick) y[2] = -model.params().v;
+  sol_.t.push_back(t);
+  sol_.y.insert(sol_.y.end(), y, y + 4);
+  const Forces f = model.forces(y, mode);
+  sol_.x_abs.push_back(y[0] + model.params().v * t);
+  sol_.friction.push_back(f.friction);
+  sol_.contact_force.push_back(std::max(0.0, f.contact));
+  const Mode shown = model.reported_mode(y, mode);  // the mode itself with switched friction
+  sol_.bit_mode.push_back(static_cast<std::int8_t>(shown.bit));
+  sol_.contact.push_back(static_cast<std::int8_t>(shown.contact));
+  if (ctx_.opt.energy) {
+    double row[kEnergyColumns];
+    energy_columns(y_full + 4, model.stored_energy(y, mode), row);
+    sol_.energy.insert(sol_.energy.end(), row, row + kEnergyColumns);
+  }
+}
+
+void Recorder::energy_columns(const double* q, double stored, double* out) const {
+  std::copy(q, q + kEnergyStates, out);
+  out[5] = stored;
+  const double balance = q[0] - q[1] - q[2] - q[3] + q[4];  // drive work - dissipation + external work
+  out[6] = stored - stored0_ - balance;
+}
+
+void Recorder::event(EventKind kind, double t, const double* y, bool recovered) {
+  const Mode& mode = ctx_.mode;
+  EventLog& e = sol_.events;
+  e.t.push_back(t);
+  e.kind.push_back(static_cast<std::int8_t>(kind));
+  e.state.insert(e.state.end(), y, y + 4);
+  e.bit_mode.push_back(static_cast<std::int8_t>(mode.bit));
+  e.contact.push_back(static_cast<std::int8_t>(mode.contact));
+  e.recovered.push_back(recovered ? 1 : 0);
+  if (ctx_.phi0 >= 0) e.phi.insert(e.phi.end(), y + ctx_.phi0, y + ctx_.phi0 + 16);
+  ++sol_.stats.events;
+  if (recovered) ++sol_.stats.recovered_events;
+  close_events_ = (t - last_event_t_ < ctx_.opt.zeno_dt) ? close_events_ + 1 : 0;
+  last_event_t_ = t;
+  if (close_events_ >= ctx_.opt.zeno_events) {
+    std::ostringstream os;
+    os.precision(12);
+    os << "Zeno behaviour: " << close_events_ << " events within " << ctx_.opt.zeno_dt << " s of each other at t = "
+       << t << " s in mode " << mode_name(mode) << " (last event " << event_kind_name(kind) << ")";
+    throw ZenoError(os.str(), t, mode_name(mode));
+  }
+  if (sol_.stats.events > ctx_.opt.max_events) {
+    std::ostringstream os;
+    os << "event budget max_events = " << ctx_.opt.max_events << " exhausted at t = " << t << " s in mode "
+       << mode_name(mode);
+    fail_budget(os.str(), t);
+  }
+}
+
+void Recorder::set_event_phi(std::size_t first, const double* phi) {
+  for (std::size_t k = first; k < sol_.events.size(); ++k)
+    std::copy(phi, phi + 16, sol_.events.phi.begin() + static_cast<std::ptrdiff_t>(16 * k));
+}
+
+void Recorder::add_mode_time(double dt) {
+  Stats& s = sol_.stats;
+  switch (ctx_.mode.bit) {
+    case BitMode::Stick: s.time_stick += dt; break;
+    case BitMode::SlipForward: s.time_slip_forward += dt; break;
+    case BitMode::SlipBackward: s.time_slip_backward += dt; break;
+  }
+  if (ctx_.mode.contact == ContactMode::Touching) s.time_touching += dt;
+}
+
+void Recorder::check_steps(long steps_since_reinit, double t) const {
+  if (sol_.stats.steps + steps_since_reinit <= ctx_.opt.max_steps) return;
+  std::ostringstream os;
+  os << "step budget max_steps = " << ctx_.opt.max_steps << " exhausted at t = " << t << " s in mode "
+     << mode_name(ctx_.mode);
+  fail_budget(os.str(), t);
+}
+
+void Recorder::check_returns(long returns, double t) const {
+  if (returns > max_returns_) fail_budget("too many solver returns without progress", t);
+}
+
+void Recorder::fail_budget(const std::string& what, double t) const { throw BudgetError(what, t, mode_name(ctx_.mode)); }
+
+Solution Recorder::finish(const double* y) {
+  for (int i = 0; i < 4; ++i) sol_.y_end[i] = y[i];
+  sol_.mode_end = ctx_.mode;
+  if (ctx_.phi0 >= 0) std::copy(y + ctx_.phi0, y + ctx_.phi0 + 16, sol_.phi_end.begin());
+  if (ctx_.opt.energy) energy_columns(y + 4, ctx_.model.stored_energy(y, ctx_.mode), sol_.energy_end.data());
+  return std::move(sol_);
+}
+
+}  // namespace vibrodrill::detail
