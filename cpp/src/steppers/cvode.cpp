@@ -11,35 +11,9 @@
 namespace vibrodrill::detail {
 namespace {
 
-StepperApi cvode_api() {
-  StepperApi a;
-  a.set_err_handler = VIBRODRILL_NAMED(CVodeSetErrHandlerFn);
-  a.set_user_data = VIBRODRILL_NAMED(CVodeSetUserData);
-  a.sv_tolerances = VIBRODRILL_NAMED(CVodeSVtolerances);
-  a.set_max_step = VIBRODRILL_NAMED(CVodeSetMaxStep);
-  a.set_stop_time = VIBRODRILL_NAMED(CVodeSetStopTime);
-  a.set_max_num_steps = VIBRODRILL_NAMED(CVodeSetMaxNumSteps);
-  a.root_init = VIBRODRILL_NAMED(CVodeRootInit);
-  a.set_root_direction = VIBRODRILL_NAMED(CVodeSetRootDirection);
-  a.get_root_info = VIBRODRILL_NAMED(CVodeGetRootInfo);
-  a.set_no_inactive_root_warn = VIBRODRILL_NAMED(CVodeSetNoInactiveRootWarn);
-  a.evolve = VIBRODRILL_NAMED(CVode);
-  a.get_dky = VIBRODRILL_NAMED(CVodeGetDky);
-  a.get_num_steps = VIBRODRILL_NAMED(CVodeGetNumSteps);
-  a.get_num_rhs_evals = VIBRODRILL_NAMED(CVodeGetNumRhsEvals);
-  a.get_num_g_evals = VIBRODRILL_NAMED(CVodeGetNumGEvals);
-  a.get_num_err_test_fails = VIBRODRILL_NAMED(CVodeGetNumErrTestFails);
-  a.get_current_time = VIBRODRILL_NAMED(CVodeGetCurrentTime);
-  a.get_last_step = VIBRODRILL_NAMED(CVodeGetLastStep);
-  a.get_return_flag_name = CVodeGetReturnFlagName;
-  a.one_step = CV_ONE_STEP, a.root_return = CV_ROOT_RETURN, a.tstop_return = CV_TSTOP_RETURN;
-  a.ill_input = CV_ILL_INPUT;
-  return a;
-}
-
 class CvodeStepper final : public Stepper {
  public:
-  explicit CvodeStepper(const StepperConfig& c) : Stepper(c, cvode_api()) {
+  explicit CvodeStepper(const StepperConfig& c) : Stepper(c, VIBRODRILL_STEPPER_API(CVode, CV_, CVode)) {
     const bool bdf = c.options->method == Method::Bdf;
     cvode_.reset(CVodeCreate(bdf ? CV_BDF : CV_ADAMS, c.library->context()));
     attach(cvode_.get(), "CVodeCreate");
@@ -65,12 +39,11 @@ class CvodeStepper final : public Stepper {
   void restart(double t, N_Vector y, double /*h_safe*/) override { check(CVodeReInit(mem_, t, y), "CVodeReInit"); }
 
   void add_own_counters(Stats& s) override {
-    long n = 0;  // reset before each query: a failing query leaves it unchanged
-    n = 0, CVodeGetNumNonlinSolvIters(mem_, &n), s.nonlinear_iterations += n;
-    n = 0, CVodeGetNumNonlinSolvConvFails(mem_, &n), s.nonlinear_convergence_failures += n;
+    s.nonlinear_iterations += query(CVodeGetNumNonlinSolvIters);
+    s.nonlinear_convergence_failures += query(CVodeGetNumNonlinSolvConvFails);
     if (cfg_.options->method == Method::Bdf) {
-      n = 0, CVodeGetNumJacEvals(mem_, &n), s.jac_evals += n;
-      n = 0, CVodeGetNumLinSolvSetups(mem_, &n), s.linear_setups += n;
+      s.jac_evals += query(CVodeGetNumJacEvals);
+      s.linear_setups += query(CVodeGetNumLinSolvSetups);
       // CVODE's rhs count excludes the evaluations of its difference-quotient Jacobian; ours is analytic.
     }
   }

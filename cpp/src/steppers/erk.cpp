@@ -11,35 +11,9 @@
 namespace vibrodrill::detail {
 namespace {
 
-StepperApi erk_api() {
-  StepperApi a;
-  a.set_err_handler = VIBRODRILL_NAMED(ERKStepSetErrHandlerFn);
-  a.set_user_data = VIBRODRILL_NAMED(ERKStepSetUserData);
-  a.sv_tolerances = VIBRODRILL_NAMED(ERKStepSVtolerances);
-  a.set_max_step = VIBRODRILL_NAMED(ERKStepSetMaxStep);
-  a.set_stop_time = VIBRODRILL_NAMED(ERKStepSetStopTime);
-  a.set_max_num_steps = VIBRODRILL_NAMED(ERKStepSetMaxNumSteps);
-  a.root_init = VIBRODRILL_NAMED(ERKStepRootInit);
-  a.set_root_direction = VIBRODRILL_NAMED(ERKStepSetRootDirection);
-  a.get_root_info = VIBRODRILL_NAMED(ERKStepGetRootInfo);
-  a.set_no_inactive_root_warn = VIBRODRILL_NAMED(ERKStepSetNoInactiveRootWarn);
-  a.evolve = VIBRODRILL_NAMED(ERKStepEvolve);
-  a.get_dky = VIBRODRILL_NAMED(ERKStepGetDky);
-  a.get_num_steps = VIBRODRILL_NAMED(ERKStepGetNumSteps);
-  a.get_num_rhs_evals = VIBRODRILL_NAMED(ERKStepGetNumRhsEvals);
-  a.get_num_g_evals = VIBRODRILL_NAMED(ERKStepGetNumGEvals);
-  a.get_num_err_test_fails = VIBRODRILL_NAMED(ERKStepGetNumErrTestFails);
-  a.get_current_time = VIBRODRILL_NAMED(ERKStepGetCurrentTime);
-  a.get_last_step = VIBRODRILL_NAMED(ERKStepGetLastStep);
-  a.get_return_flag_name = ERKStepGetReturnFlagName;
-  a.one_step = ARK_ONE_STEP, a.root_return = ARK_ROOT_RETURN, a.tstop_return = ARK_TSTOP_RETURN;
-  a.ill_input = ARK_ILL_INPUT;
-  return a;
-}
-
 class ErkStepper final : public Stepper {
  public:
-  explicit ErkStepper(const StepperConfig& c) : Stepper(c, erk_api()) {
+  explicit ErkStepper(const StepperConfig& c) : Stepper(c, VIBRODRILL_STEPPER_API(ERKStep, ARK_, ERKStepEvolve)) {
     const Options& o = *c.options;
     erk_.reset(ERKStepCreate(c.rhs, c.t0, c.y0, c.library->context()));
     attach(erk_.get(), "ERKStepCreate");

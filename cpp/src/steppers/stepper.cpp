@@ -57,31 +57,18 @@ void Stepper::reinit(double t, N_Vector y, Stats& totals, double h_safe) {
 }
 
 void Stepper::add_counters(Stats& s) {
-  long n = 0;  // reset before each query: a failing query leaves it unchanged
-  n = 0, api_.get_num_steps.fn(mem_, &n), s.steps += n;
-  n = 0, api_.get_num_rhs_evals.fn(mem_, &n), s.rhs_evals += n;
-  if (cfg_.nroot > 0) n = 0, api_.get_num_g_evals.fn(mem_, &n), s.root_evals += n;
-  n = 0, api_.get_num_err_test_fails.fn(mem_, &n), s.error_test_failures += n;
+  s.steps += query(api_.get_num_steps.fn);
+  s.rhs_evals += query(api_.get_num_rhs_evals.fn);
+  if (cfg_.nroot > 0) s.root_evals += query(api_.get_num_g_evals.fn);
+  s.error_test_failures += query(api_.get_num_err_test_fails.fn);
   add_own_counters(s);
 }
 
-long Stepper::steps() {
-  long n = 0;
-  api_.get_num_steps.fn(mem_, &n);
-  return n;
-}
+long Stepper::steps() { return query(api_.get_num_steps.fn); }
 
-double Stepper::current_time() {
-  sunrealtype t = 0;
-  api_.get_current_time.fn(mem_, &t);
-  return t;
-}
+double Stepper::current_time() { return query(api_.get_current_time.fn); }
 
-double Stepper::last_step() {
-  sunrealtype h = 0;
-  api_.get_last_step.fn(mem_, &h);
-  return h;
-}
+double Stepper::last_step() { return query(api_.get_last_step.fn); }
 
 void Stepper::check(int flag, const char* call) {
   if (cfg_.pending && *cfg_.pending) std::rethrow_exception(*cfg_.pending);

@@ -57,6 +57,35 @@ struct StepperApi {
   int one_step = 0, root_return = 0, tstop_return = 0, ill_input = 0;  ///< the package's constants
 };
 
+/// The StepperApi of a package whose functions are named <prefix>SetUserData, ... and whose constants are named
+/// <constants>ONE_STEP, ... (CVode / CV_, ERKStep / ARK_), with `evolve` its one-step call (CVode, ERKStepEvolve).
+#define VIBRODRILL_STEPPER_API(prefix, constants, evolve_fn)                       \
+  [] {                                                                             \
+    ::vibrodrill::detail::StepperApi a;                                            \
+    a.set_err_handler = VIBRODRILL_NAMED(prefix##SetErrHandlerFn);                 \
+    a.set_user_data = VIBRODRILL_NAMED(prefix##SetUserData);                       \
+    a.sv_tolerances = VIBRODRILL_NAMED(prefix##SVtolerances);                      \
+    a.set_max_step = VIBRODRILL_NAMED(prefix##SetMaxStep);                         \
+    a.set_stop_time = VIBRODRILL_NAMED(prefix##SetStopTime);                       \
+    a.set_max_num_steps = VIBRODRILL_NAMED(prefix##SetMaxNumSteps);                \
+    a.root_init = VIBRODRILL_NAMED(prefix##RootInit);                              \
+    a.set_root_direction = VIBRODRILL_NAMED(prefix##SetRootDirection);             \
+    a.get_root_info = VIBRODRILL_NAMED(prefix##GetRootInfo);                       \
+    a.set_no_inactive_root_warn = VIBRODRILL_NAMED(prefix##SetNoInactiveRootWarn); \
+    a.evolve = VIBRODRILL_NAMED(evolve_fn);                                        \
+    a.get_dky = VIBRODRILL_NAMED(prefix##GetDky);                                  \
+    a.get_num_steps = VIBRODRILL_NAMED(prefix##GetNumSteps);                       \
+    a.get_num_rhs_evals = VIBRODRILL_NAMED(prefix##GetNumRhsEvals);                \
+    a.get_num_g_evals = VIBRODRILL_NAMED(prefix##GetNumGEvals);                    \
+    a.get_num_err_test_fails = VIBRODRILL_NAMED(prefix##GetNumErrTestFails);       \
+    a.get_current_time = VIBRODRILL_NAMED(prefix##GetCurrentTime);                 \
+    a.get_last_step = VIBRODRILL_NAMED(prefix##GetLastStep);                       \
+    a.get_return_flag_name = prefix##GetReturnFlagName;                            \
+    a.one_step = constants##ONE_STEP, a.root_return = constants##ROOT_RETURN;      \
+    a.tstop_return = constants##TSTOP_RETURN, a.ill_input = constants##ILL_INPUT;  \
+    return a;                                                                      \
+  }()
+
 /// What a stepper needs from the run; the pointers stay owned by the run and outlive the stepper.
 struct StepperConfig {
   const Options* options = nullptr;
@@ -118,6 +147,13 @@ class Stepper {
   template <class Fn, class... Args>
   void call(const Named<Fn>& f, Args... args) {
     check(f.fn(mem_, args...), f.name);
+  }
+  /// The value a getter f(mem, &value) gives, or 0 if it fails (a counter of a failed query adds nothing).
+  template <class T>
+  T query(int (*f)(void*, T*)) const {
+    T value = 0;
+    f(mem_, &value);
+    return value;
   }
   /// Rethrow a callback's exception; throw SolverError for a negative flag.
   void check(int flag, const char* call);

@@ -10,6 +10,24 @@
 #endif
 
 namespace vibrodrill::detail {
+namespace {
+
+template <class Ptr>
+Ptr made(Ptr object, const char* what, const char* call) {
+  if (!object) throw SolverError(what, 0, "", call, "");
+  return object;
+}
+
+#if VIBRODRILL_FAST_KERNELS
+void install_fast_kernels(N_Vector v) { use_fast_vector_ops(v); }
+void install_fast_kernels(SUNMatrix A) { use_fast_matrix_ops(A); }
+void install_fast_kernels(SUNLinearSolver S) { use_fast_dense_solver(S); }
+#else
+template <class Object>
+void install_fast_kernels(Object) {}  // not built: the library's own kernels
+#endif
+
+}  // namespace
 
 Library::Library(bool fast_kernels) : fast_(VIBRODRILL_FAST_KERNELS && fast_kernels) {
   SUNContext ctx = nullptr;
@@ -19,29 +37,22 @@ Library::Library(bool fast_kernels) : fast_(VIBRODRILL_FAST_KERNELS && fast_kern
 }
 
 VectorPtr Library::vector(sunindextype n) const {
-  VectorPtr v(N_VNew_Serial(n, ctx_.get()));
-  if (!v) throw SolverError("N_VNew_Serial failed", 0, "", "N_VNew_Serial", "");
-#if VIBRODRILL_FAST_KERNELS
-  if (fast_) use_fast_vector_ops(v.get());
-#endif
+  VectorPtr v = made(VectorPtr(N_VNew_Serial(n, ctx_.get())), "N_VNew_Serial failed", "N_VNew_Serial");
+  if (fast_) install_fast_kernels(v.get());
   return v;
 }
 
 MatrixPtr Library::dense_matrix(sunindextype n) const {
-  MatrixPtr A(SUNDenseMatrix(n, n, ctx_.get()));
-  if (!A) throw SolverError("dense matrix or solver creation failed", 0, "", "SUNDenseMatrix", "");
-#if VIBRODRILL_FAST_KERNELS
-  if (fast_) use_fast_matrix_ops(A.get());
-#endif
+  MatrixPtr A = made(MatrixPtr(SUNDenseMatrix(n, n, ctx_.get())), "dense matrix or solver creation failed",
+                     "SUNDenseMatrix");
+  if (fast_) install_fast_kernels(A.get());
   return A;
 }
 
 LinearSolverPtr Library::dense_solver(N_Vector y, SUNMatrix A) const {
-  LinearSolverPtr S(SUNLinSol_Dense(y, A, ctx_.get()));
-  if (!S) throw SolverError("dense matrix or solver creation failed", 0, "", "SUNLinSol_Dense", "");
-#if VIBRODRILL_FAST_KERNELS
-  if (fast_) use_fast_dense_solver(S.get());
-#endif
+  LinearSolverPtr S = made(LinearSolverPtr(SUNLinSol_Dense(y, A, ctx_.get())),
+                           "dense matrix or solver creation failed", "SUNLinSol_Dense");
+  if (fast_) install_fast_kernels(S.get());
   return S;
 }
 
