@@ -16,7 +16,8 @@ set(_vibrodrill_warnings
 if(VIBRODRILL_FAST_KERNELS)
   add_library(vibrodrill_fast_kernels STATIC src/sundials/fast_kernels.cpp)
   target_include_directories(vibrodrill_fast_kernels PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
-  target_link_libraries(vibrodrill_fast_kernels PUBLIC SUNDIALS::nvecserial SUNDIALS::sunmatrixdense SUNDIALS::sunlinsoldense)
+  target_link_libraries(vibrodrill_fast_kernels
+    PUBLIC SUNDIALS::nvecserial SUNDIALS::sunmatrixdense SUNDIALS::sunlinsoldense)
   # The kernels must round exactly as the library's own: no contraction to FMA.
   target_compile_options(vibrodrill_fast_kernels PRIVATE ${_vibrodrill_warnings}
     $<$<CXX_COMPILER_ID:GNU,Clang,AppleClang>:-ffp-contract=off>)

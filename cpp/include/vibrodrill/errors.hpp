@@ -10,7 +10,9 @@ class IntegrationError : public std::runtime_error {
  public:
   IntegrationError(const std::string& what, double t, std::string mode)
       : std::runtime_error(what), t_(t), mode_(std::move(mode)) {}
+  /// The time of the failure [s].
   double t() const noexcept { return t_; }
+  /// The discrete mode at the failure (mode_name), empty before the first mode is set.
   const std::string& mode() const noexcept { return mode_; }
 
  private:
@@ -23,7 +25,9 @@ class SolverError : public IntegrationError {
  public:
   SolverError(const std::string& what, double t, std::string mode, std::string call, std::string flag)
       : IntegrationError(what, t, std::move(mode)), call_(std::move(call)), flag_(std::move(flag)) {}
+  /// The SUNDIALS function that failed, e.g. "CVode".
   const std::string& call() const noexcept { return call_; }
+  /// The library's name of its return flag, e.g. "CV_TOO_MUCH_WORK" (empty when it returned no flag).
   const std::string& flag() const noexcept { return flag_; }
 
  private:

@@ -26,8 +26,8 @@ enum class ContactMode : std::int8_t { Free = 0, Touching = 1 };
 
 /// Discrete state of the hybrid system.
 struct Mode {
-  BitMode bit = BitMode::SlipForward;
-  ContactMode contact = ContactMode::Free;
+  BitMode bit = BitMode::SlipForward;       ///< dry-friction state of the bit
+  ContactMode contact = ContactMode::Free;  ///< striker-bit contact state
   bool operator==(const Mode& o) const { return bit == o.bit && contact == o.contact; }
   bool operator!=(const Mode& o) const { return !(*this == o); }
 };
@@ -37,6 +37,7 @@ const char* bit_mode_name(BitMode m);
 /// "stick/free", "slip_forward/touching", ...
 std::string mode_name(const Mode& m);
 
+/// State relative to the drive: x1, x2 [m], x1', x2' [m/s].
 using State = std::array<double, 4>;
 
 /// The slots of the primary guards (the arrays of Model::guards); what a slot watches depends on the mode.
@@ -71,10 +72,12 @@ class Model {
   /// The model with a friction formulation; epsilon [m/s] is the tanh width (Regularised only).
   Model(const Params& p, Friction friction, double epsilon);
 
+  /// The formulation of eq 3's dry friction.
   Friction friction_law() const { return law_; }
   /// Smoothed sign of the friction law: sgn(u) (Switched uses the mode instead), tanh(u/eps) or sgn(u).
   double friction_sign(double u) const;
 
+  /// The parameters (validated).
   const Params& params() const { return p_; }
 
   /// Friction shape of eq 1, 1 - s/v_cr + s^3/(3 v_cr^3), for s = |u| >= 0 (and continued analytically for s < 0).

@@ -16,22 +16,26 @@ const char* event_kind_name(EventKind k);
 
 /// Columnar event log; state is row-major (n x 4), the state right after the reset.
 struct EventLog {
-  std::vector<double> t;
-  std::vector<std::int8_t> kind;
-  std::vector<double> state;
+  std::vector<double> t;               ///< event times [s]
+  std::vector<std::int8_t> kind;       ///< EventKind of each event
+  std::vector<double> state;           ///< (n x 4) state right after the reset: x1, x2 [m], x1', x2' [m/s]
   std::vector<std::int8_t> bit_mode;   ///< bit mode after the event
   std::vector<std::int8_t> contact;    ///< contact mode after the event
   std::vector<std::int8_t> recovered;  ///< 1 if located by the fallback search after a guard's extremum
   std::vector<double> phi;  ///< with Options::variational: (n x 16) row-major state-transition matrix after each event
+  /// Number of events.
   std::size_t size() const { return t.size(); }
 };
 
-/// Counters accumulated over all CVODE (re)initialisations, and time spent per mode.
+/// Counters accumulated over all (re)initialisations of the stepper, and time spent per mode.
 struct Stats {
+  /// The stepper's own counters (the nonlinear and linear solver ones with CVODE only; Jacobian and linear
+  /// setups with BDF only).
   long steps = 0, rhs_evals = 0, jac_evals = 0, root_evals = 0, nonlinear_iterations = 0,
        nonlinear_convergence_failures = 0, error_test_failures = 0, linear_setups = 0;
+  /// The hybrid loop's: restarts at events, events, events found by a fallback search, extremum companions fired.
   long reinits = 0, events = 0, recovered_events = 0, extremum_roots = 0;
-  long root_restarts = 0;  ///< restarts after CVODE found a guard exactly zero at and just after a root
+  long root_restarts = 0;  ///< restarts after the stepper found a guard exactly zero at and just after a root
   long grazing_saltations = 0;  ///< events met tangentially (guard rate ~ 0): saltation undefined, not applied
   double time_stick = 0, time_slip_forward = 0, time_slip_backward = 0, time_touching = 0;  ///< [s]
 };
@@ -40,6 +44,7 @@ struct Stats {
 /// stored energy, and the balance residual, all [J].
 constexpr int kEnergyColumns = 7;
 
+/// One run's result.
 struct Solution {
   std::vector<double> t;             ///< sample times [s]
   std::vector<double> y;             ///< row-major (n x 4): x1, x2 [m], x1', x2' [m/s]

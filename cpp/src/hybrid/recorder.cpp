@@ -115,7 +115,9 @@ void Recorder::check_returns(long returns, double t) const {
   if (returns > max_returns_) fail_budget("too many solver returns without progress", t);
 }
 
-void Recorder::fail_budget(const std::string& what, double t) const { throw BudgetError(what, t, mode_name(ctx_.mode)); }
+void Recorder::fail_budget(const std::string& what, double t) const {
+  throw BudgetError(what, t, mode_name(ctx_.mode));
+}
 
 Solution Recorder::finish(const double* y) {
   for (int i = 0; i < 4; ++i) sol_.y_end[i] = y[i];
