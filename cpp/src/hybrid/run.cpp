@@ -81,6 +81,8 @@ class Run {
  private:
   double* state() { return N_VGetArrayPointer(y_.get()); }
   detail::Interpolant dense() { return detail::Interpolant(*stepper_, work_.get()); }
+  void set_initial_state(const State& y0);
+  detail::StepperConfig stepper_config();
 
   Switch find_switch(StepOutcome outcome, double t_step);
   void recover_crossing_past_extremum(const int* found, double t_step, Switch& sw);
@@ -104,18 +106,27 @@ Run::Run(const Params& p, const Options& o, double t_end, const State& y0, const
     : ctx_(p, o), t_end_(t_end), rec_(ctx_, t_end, t_eval), lib_(o.optimised_kernels) {
   const int n = ctx_.num_states;
   y_ = lib_.vector(n), work_ = lib_.vector(n), atol_ = lib_.vector(n);
+  set_initial_state(y0);
+  stepper_ = detail::make_stepper(stepper_config());
+}
+
+// The state vector and its tolerances at t = 0, and the mode consistent with the state.
+void Run::set_initial_state(const State& y0) {
+  const int n = ctx_.num_states;
   double* y = state();
   double* at = N_VGetArrayPointer(atol_.get());
   for (int i = 0; i < n; ++i) y[i] = i < 4 ? y0[i] : 0.0;
   if (ctx_.phi0 >= 0)
     for (int i = 0; i < 4; ++i) y[ctx_.phi0 + i * 5] = 1.0;  // Phi(0) = identity
   // Energy states are in J: scale the state tolerance by the static friction force (J per m of state).
-  const Params& params = ctx_.model.params();
-  for (int i = 0; i < n; ++i)
-    at[i] = (i < 4 || (ctx_.phi0 >= 0 && i >= ctx_.phi0)) ? o.atol : o.atol * params.static_friction();
+  const Params& p = ctx_.model.params();
+  const double atol = ctx_.opt.atol;
+  for (int i = 0; i < n; ++i) at[i] = (i < 4 || (ctx_.phi0 >= 0 && i >= ctx_.phi0)) ? atol : atol * p.static_friction();
   ctx_.mode = ctx_.model.initial_mode(y);
-  if (ctx_.mode.bit == BitMode::Stick) y[2] = -params.v;  // exactly at rest
+  if (ctx_.mode.bit == BitMode::Stick) y[2] = -p.v;  // exactly at rest
+}
 
+detail::StepperConfig Run::stepper_config() {
   detail::StepperConfig c;
   c.options = &ctx_.opt;
   c.library = &lib_;
@@ -132,7 +143,7 @@ Run::Run(const Params& p, const Options& o, double t_end, const State& y0, const
   c.mode = &ctx_.mode;
   c.pending = &ctx_.pending;
   c.message = &ctx_.sundials_message;
-  stepper_ = detail::make_stepper(c);
+  return c;
 }
 
 Solution Run::run() {
