@@ -26,8 +26,8 @@ enum class ContactMode : std::int8_t { Free = 0, Touching = 1 };
 
 /// Discrete state of the hybrid system.
 struct Mode {
-  BitMode bit = BitMode::SlipForward;
-  ContactMode contact = ContactMode::Free;
+  BitMode bit = BitMode::SlipForward;       ///< dry-friction state of the bit
+  ContactMode contact = ContactMode::Free;  ///< striker-bit contact state
   bool operator==(const Mode& o) const { return bit == o.bit && contact == o.contact; }
   bool operator!=(const Mode& o) const { return !(*this == o); }
 };
@@ -37,11 +37,24 @@ const char* bit_mode_name(BitMode m);
 /// "stick/free", "slip_forward/touching", ...
 std::string mode_name(const Mode& m);
 
+/// State relative to the drive: x1, x2 [m], x1', x2' [m/s].
 using State = std::array<double, 4>;
 
-/// Number of primary guards per subsystem slot group.
+/// The slots of the primary guards (the arrays of Model::guards); what a slot watches depends on the mode.
+enum class Guard : int {
+  Bit = 0,              ///< a slide stops (u reaches 0); a stick slips forward (A reaches +threshold)
+  BitBackward = 1,      ///< a stick slips backward (A reaches -threshold); inactive (1) in a slide
+  Contact = 2,          ///< free: x2 reaches the gap; touching: the force of eq 6 turns tensile (contact off)
+  ContactAboveGap = 3,  ///< free above the gap: the force of eq 6 turns compressive; inactive (1) when touching
+};
+/// Guard slots of the bit (Bit, BitBackward) and of the contact (Contact, ContactAboveGap).
 constexpr int kBitGuards = 2;
 constexpr int kContactGuards = 2;
+constexpr int kGuards = kBitGuards + kContactGuards;  ///< all primary guard slots
+/// The index of a guard slot in the arrays of Model::guards.
+constexpr int slot(Guard g) { return static_cast<int>(g); }
+/// Whether a slot belongs to the bit (its rounding scale is a velocity or a force balance, not a contact's).
+constexpr bool is_bit_guard(Guard g) { return slot(g) < kBitGuards; }
 
 /// Forces at one state in one mode, all in N.
 struct Forces {
@@ -59,16 +72,21 @@ class Model {
   /// The model with a friction formulation; epsilon [m/s] is the tanh width (Regularised only).
   Model(const Params& p, Friction friction, double epsilon);
 
+  /// The formulation of eq 3's dry friction.
   Friction friction_law() const { return law_; }
   /// Smoothed sign of the friction law: sgn(u) (Switched uses the mode instead), tanh(u/eps) or sgn(u).
   double friction_sign(double u) const;
 
+  /// The parameters (validated).
   const Params& params() const { return p_; }
 
   /// Friction shape of eq 1, 1 - s/v_cr + s^3/(3 v_cr^3), for s = |u| >= 0 (and continued analytically for s < 0).
   double shape(double s) const { return 1.0 - s * inv_vcr_ + s * s * s * inv_3vcr3_; }
   /// d shape / ds.
   double shape_slope(double s) const { return -inv_vcr_ + s * s * 3.0 * inv_3vcr3_; }
+
+  /// The contact law of eq 6 before its one-sided cut, k0 (x2 - gap) + c0 x2' [N]: compressive when positive.
+  double contact_law(const double* y) const { return p_.k0 * (y[1] - p_.gap) + p_.c0 * y[3]; }
 
   /// All forces at state y in mode m.
   Forces forces(const double* y, const Mode& m) const;
@@ -77,9 +95,9 @@ class Model {
   /// d(rhs)/dy, row-major 4x4.
   void jacobian(const double* y, const Mode& m, double* J) const;
 
-  /// Primary guards of mode m: each positive inside the mode, the mode is left when one falls through 0.
-  /// out[0..1]: bit guards; out[2..3]: contact guards (only if impact is on). Inactive slots are 1 (the bit
-  /// guards with Regularised or Sign friction, the contact guards with Sign).
+  /// Primary guards of mode m, indexed by slot(Guard): each positive inside the mode, the mode is left when one
+  /// falls through 0. The contact slots are written only if impact is on. Inactive slots are 1 (the bit guards
+  /// with Regularised or Sign friction, the contact guards with Sign).
   /// dout: their time derivatives along the flow f = rhs(y).
   void guards(const double* y, const double* f, const Mode& m, double* out, double* dout) const;
 
@@ -105,14 +123,17 @@ class Model {
   /// The mode consistent with a state at rest or sliding (used for the initial state).
   Mode initial_mode(const double* y) const;
 
-  int num_primary_guards() const { return p_.impact ? kBitGuards + kContactGuards : kBitGuards; }
-  /// Whether the bit guards (slots 0, 1) exist: only with Switched friction.
+  /// The guard slots Model::guards writes: the bit's, and the contact's with impact on.
+  int num_primary_guards() const { return p_.impact ? kGuards : kBitGuards; }
+  /// Whether the bit guards (Bit, BitBackward) exist: only with Switched friction.
   bool has_bit_guards() const { return law_ == Friction::Switched; }
-  /// Whether the contact guards (slots 2, 3) exist: with impact, unless friction is Sign (pointwise contact).
+  /// Whether the contact guards (Contact, ContactAboveGap) exist: with impact, unless friction is Sign (pointwise).
   bool has_contact_guards() const { return p_.impact && law_ != Friction::Sign; }
 
  private:
-  double contact_now(double formula, double x2, const Mode& m) const;
+  /// Whether the contact acts, given the law's value at x2: by the contact mode (event-driven), or pointwise
+  /// with Sign friction (x2 >= gap and a compressive law: no modes at all).
+  bool contact_acts(double law, double x2, const Mode& m) const;
 
   Params p_;
   double inv_m1_, inv_m2_, k12_, inv_vcr_, inv_3vcr3_, normal0_;
