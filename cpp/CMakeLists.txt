@@ -1,5 +1,7 @@
 add_library(vibrodrill_core STATIC
+  src/fields.cpp
   src/params.cpp
+  src/options.cpp
   src/model.cpp
   src/integrator.cpp
   src/stepper.cpp
