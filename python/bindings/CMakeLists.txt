@@ -4,6 +4,7 @@ find_package(pybind11 2.11 CONFIG REQUIRED)
 pybind11_add_module(_core
   module.cpp
   bind_errors.cpp
+  bind_fields.cpp
   bind_params.cpp
   bind_solution.cpp
   bind_analysis.cpp)

@@ -1,6 +1,7 @@
 #include <pybind11/stl.h>
 
 #include "binders.hpp"
+#include "fields_binder.hpp"
 #include "vibrodrill/analysis.hpp"
 #include "vibrodrill/model.hpp"
 
@@ -9,18 +10,10 @@ namespace py = pybind11;
 namespace vibrodrill::python {
 
 void bind_analysis(py::module_& m) {
-  py::class_<LinearAnalysis>(m, "LinearAnalysis")
-      .def_readonly("omega1", &LinearAnalysis::omega1)
-      .def_readonly("omega2", &LinearAnalysis::omega2)
-      .def_readonly("ratio", &LinearAnalysis::ratio)
-      .def_readonly("omega_bit_partial", &LinearAnalysis::omega_bit_partial)
-      .def_readonly("undamped", &LinearAnalysis::undamped)
-      .def_readonly("damped", &LinearAnalysis::damped)
-      .def_readonly("damping_ratio", &LinearAnalysis::damping_ratio)
-      .def_readonly("sliding_growth_rate", &LinearAnalysis::sliding_growth_rate)
-      .def_readonly("sliding_frequency", &LinearAnalysis::sliding_frequency)
-      .def_readonly("friction_slope", &LinearAnalysis::friction_slope);
-  m.def("linear_analysis", &linear_analysis, py::arg("params"));
+  py::class_<LinearAnalysis> analysis(m, "LinearAnalysis", "Linear eigen-analysis of the no-impact system (eq 5).");
+  def_fields<LinearAnalysis, false>(analysis);
+  m.def("linear_analysis", &linear_analysis, py::arg("params"),
+        "Natural frequencies of eq 5 and the linearisation about steady sliding (Eigen).");
   m.def(
       "vector_field",
       [](const Params& p, const std::array<double, 4>& y, int bit_mode, bool touching) {

@@ -4,6 +4,7 @@
 
 namespace vibrodrill::python {
 void bind_errors(pybind11::module_& m);
+void bind_fields(pybind11::module_& m);
 void bind_params(pybind11::module_& m);
 void bind_solution(pybind11::module_& m);
 void bind_analysis(pybind11::module_& m);

@@ -4,6 +4,7 @@
 PYBIND11_MODULE(_core, m) {
   m.doc() = "vibrodrill C++ core: hybrid stick-slip / vibro-impact integrator (private; use the vibrodrill package)";
   vibrodrill::python::bind_errors(m);    // IntegrationError, SolverError, ZenoError, BudgetError
+  vibrodrill::python::bind_fields(m);    // Field: a row of a struct's fields() table
   vibrodrill::python::bind_params(m);    // Params, Options, AddedFriction, Method, Friction, EventLocation
   vibrodrill::python::bind_solution(m);  // Solution and simulate() (GIL released while integrating)
   vibrodrill::python::bind_analysis(m);  // linear_analysis()

@@ -1,21 +1,26 @@
-"""Model parameters (paper section 3.2, eqs 1-6) as a frozen dataclass."""
+"""Model parameters (paper section 3.2, eqs 1-6) as a frozen dataclass over the core's ``Params``."""
 
 from __future__ import annotations
 
 import dataclasses
 import math
-from dataclasses import dataclass
 from collections.abc import Mapping
+from dataclasses import dataclass
 from typing import Any, Literal
 
-from . import _core
+from . import _core, _fields
 
 AddedFrictionName = Literal["normal_force", "literal"]
-_ADDED_FRICTION = {
+#: The Python names of the core's ``AddedFriction`` enumerators.
+ADDED_FRICTION: dict[str, _core.AddedFriction] = {
     "normal_force": _core.AddedFriction.NormalForce,
     "literal": _core.AddedFriction.Literal,
 }
-_FLOAT_FIELDS = ("m1", "m2", "k1", "k2", "c2", "v", "mu", "g", "v_cr", "gap", "k0", "c0")
+#: The core's field table of ``Params`` (name, kind, unit, doc, range): the one list of the fields.
+FIELDS: dict[str, _core.Field] = _fields.table(_core.Params)
+_CHOICES = {"added_friction": ADDED_FRICTION}
+_FLOAT_FIELDS = tuple(name for name, f in FIELDS.items() if f.kind == "real")
+_DEFAULT = _core.Params()  # the paper's case, as the core states it
 
 #: What a change of the mass ratio ``beta`` alone keeps fixed (``Params.with_ratios``): the spring ``k2``
 #: (so ``omega2 = sqrt(k2/m2)`` moves with ``m2``) or the frequency ratio ``omega2/omega1``.
@@ -88,35 +93,26 @@ class Params:
         ``"literal"``: eq 2 as printed, ``+Phi = +mu I`` is a force pushing the bit forward.
     """
 
-    m1: float = 250.0
-    m2: float = 100.0
-    k1: float = 156250.0
-    k2: float = 35156.0
-    c2: float = 250.0
-    v: float = 1.5
-    mu: float = 0.4
-    g: float = 9.81
-    v_cr: float = 2.0
-    gap: float = 0.03
-    k0: float = 9.0e6
-    c0: float = 0.1
-    impact: bool = True
-    added_friction: AddedFrictionName = "normal_force"
+    m1: float = _DEFAULT.m1
+    m2: float = _DEFAULT.m2
+    k1: float = _DEFAULT.k1
+    k2: float = _DEFAULT.k2
+    c2: float = _DEFAULT.c2
+    v: float = _DEFAULT.v
+    mu: float = _DEFAULT.mu
+    g: float = _DEFAULT.g
+    v_cr: float = _DEFAULT.v_cr
+    gap: float = _DEFAULT.gap
+    k0: float = _DEFAULT.k0
+    c0: float = _DEFAULT.c0
+    impact: bool = _DEFAULT.impact
+    added_friction: AddedFrictionName = "normal_force"  # the core's NormalForce (tests/python/test_boundary.py)
 
     def __post_init__(self) -> None:
-        for name in _FLOAT_FIELDS:
-            value = getattr(self, name)
-            if isinstance(value, bool) or not isinstance(value, (int, float)):
-                raise ValueError(f"{name} = {value!r} is out of range: must be a real number")
-            object.__setattr__(self, name, float(value))
-        if not isinstance(self.impact, bool):
-            raise ValueError(f"impact = {self.impact!r} is out of range: must be True or False")
-        if self.added_friction not in _ADDED_FRICTION:
-            raise ValueError(
-                f"added_friction = {self.added_friction!r} is out of range: "
-                f"must be one of {sorted(_ADDED_FRICTION)}"
-            )
-        self.to_core().validate()  # C++ checks ranges; std::invalid_argument arrives as ValueError
+        # Strict conversion into the core's types; every range is the core's (std::invalid_argument arrives as
+        # ValueError naming the field).
+        _fields.convert_fields(self, FIELDS, _CHOICES)
+        self.to_core().validate()
 
     def replace(self, **changes: Any) -> Params:
         """A copy with some fields changed (validated again)."""
@@ -200,12 +196,7 @@ class Params:
 
     def to_core(self) -> _core.Params:
         """The C++ parameter struct (names match one to one)."""
-        c = _core.Params()
-        for name in _FLOAT_FIELDS:
-            setattr(c, name, getattr(self, name))
-        c.impact = self.impact
-        c.added_friction = _ADDED_FRICTION[self.added_friction]
-        return c
+        return _fields.fill(_core.Params(), self, FIELDS, _CHOICES)
 
 
 def parse_assignments(items: list[str] | tuple[str, ...]) -> dict[str, Any]:

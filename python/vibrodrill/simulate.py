@@ -6,65 +6,54 @@ import math
 import warnings
 from collections.abc import Sequence
 from dataclasses import dataclass, field
-from typing import Any, Literal
+from typing import TYPE_CHECKING, Any, TypedDict
 
 import numpy as np
 
 from . import _core
+from ._fields import to_real
+from .options import (
+    AUTO_STIFF_CONTACT_DAMPING,
+    AUTO_STIFF_EPSILON,
+    BDF_NARROW_EPSILON,
+    BDF_NARROW_RTOL,
+    NAMES,
+    SMOOTHING,
+    EventLocationName,
+    FrictionName,
+    MethodName,
+    SolverOptions,
+    choose_method,
+)
 from .params import Params
 
-MethodName = Literal["bdf", "adams", "dopri5", "verner", "auto"]
-FrictionName = Literal["switched", "regularised", "sign"]
-EventLocationName = Literal["roots", "step_end"]
-_METHODS = {
-    "bdf": _core.Method.Bdf,
-    "adams": _core.Method.Adams,
-    "dopri5": _core.Method.DormandPrince,
-    "verner": _core.Method.Verner,
-}
-_EXPLICIT = ("dopri5", "verner")
+if TYPE_CHECKING:
+    from typing_extensions import Unpack
 
-#: Below this regularisation width [m/s] the tanh friction is stiff for an explicit pair (docs/performance.md,
-#: section 6: Dormand-Prince's cost grows like 1/epsilon below 1e-5 m/s).
-AUTO_STIFF_EPSILON = 1e-5
-#: Below this regularisation width [m/s], BDF needs rtol <= ``BDF_NARROW_RTOL`` (docs/performance.md, section 6:
-#: at epsilon = 1e-7 and rtol 1e-8 its answer is wrong by 1.6e-2 against 4e-7 at rtol 1e-10); a warning says so.
-BDF_NARROW_EPSILON = 1e-6
-BDF_NARROW_RTOL = 1e-10
-#: Contact damping above this multiple of critical makes the contact's fast real eigenvalue stiff.
-AUTO_STIFF_CONTACT_DAMPING = 10.0
-
-
-def choose_method(params: Params, friction: str = "switched", epsilon: float | None = None) -> tuple[str, str]:
-    """The method ``method="auto"`` picks for a scene, and why.
-
-    Measured in ``docs/performance.md``: Dormand-Prince is the cheapest method at the default and looser
-    tolerances on the paper's scenes, with and without impact (Adams wins below about 1e-10), and its cost does not depend on the contact stiffness ``k0``
-    (a blow's half period must be resolved anyway). Only a stiff formulation calls for BDF: regularised friction
-    narrower than ``AUTO_STIFF_EPSILON``, or an overdamped contact (``c0`` above ``AUTO_STIFF_CONTACT_DAMPING``
-    times critical, ``2 sqrt(k0 m2)``), whose fast real eigenvalue ``c0/m2`` an explicit pair cannot step over.
-    """
-    if friction == "regularised" and epsilon is not None and epsilon < AUTO_STIFF_EPSILON:
-        return "bdf", f"regularised friction with epsilon = {epsilon:g} m/s < {AUTO_STIFF_EPSILON:g} is stiff"
-    critical = 2.0 * math.sqrt(params.k0 * params.m2)
-    if params.impact and params.c0 > AUTO_STIFF_CONTACT_DAMPING * critical:
-        return "bdf", (f"contact damping c0 = {params.c0:g} N s/m > {AUTO_STIFF_CONTACT_DAMPING:g} x critical "
-                       f"({critical:.3g}) is stiff")
-    return "dopri5", ("non-stiff scene: the explicit Dormand-Prince pair, the cheapest at the default and looser "
-                      "tolerances")
-
-_FRICTIONS = {
-    "switched": _core.Friction.Switched,
-    "regularised": _core.Friction.Regularised,
-    "sign": _core.Friction.Sign,
-}
-_EVENT_LOCATIONS = {"roots": _core.EventLocation.Roots, "step_end": _core.EventLocation.StepEnd}
-#: What replaces the exact switching of eq 3 in each friction formulation (recorded in ``Result.settings``).
-SMOOTHING = {
-    "switched": None,
-    "regularised": "tanh(x'/epsilon)",
-    "sign": "sign(x'), sign(0) = 0; contact of eq 6 evaluated pointwise",
-}
+__all__ = [
+    "AUTO_STIFF_CONTACT_DAMPING",
+    "AUTO_STIFF_EPSILON",
+    "BDF_NARROW_EPSILON",
+    "BDF_NARROW_RTOL",
+    "BIT_MODES",
+    "DEFAULT_SAMPLE_INTERVAL",
+    "ENERGY_COLUMNS",
+    "EVENT_KINDS",
+    "SLIP_BACKWARD",
+    "SLIP_FORWARD",
+    "SMOOTHING",
+    "STICK",
+    "EventLocationName",
+    "Events",
+    "FrictionName",
+    "MethodName",
+    "Result",
+    "SolverOptions",
+    "SolverShortcuts",
+    "choose_method",
+    "make_options",
+    "simulate",
+]
 
 #: Bit mode codes used in ``Result.mode`` and ``Events.mode``.
 STICK, SLIP_FORWARD, SLIP_BACKWARD = 0, 1, 2
@@ -198,84 +187,30 @@ class Result:
         return np.where(self.mode == STICK, 0.0, u)
 
 
-def _check_finite_real(name: str, value: Any, lo: float, lo_inclusive: bool = False) -> float:
-    if isinstance(value, bool) or not isinstance(value, (int, float, np.floating, np.integer)):
-        raise ValueError(f"{name} = {value!r} is out of range: must be a real number")
-    x = float(value)
-    ok = math.isfinite(x) and (x >= lo if lo_inclusive else x > lo)
-    if not ok:
-        raise ValueError(f"{name} = {value!r} is out of range: must be finite and {'>=' if lo_inclusive else '>'} {lo}")
-    return x
+class SolverShortcuts(TypedDict, total=False):
+    """The keyword shortcuts of :func:`simulate`: the fields of :class:`SolverOptions`, for type checkers.
+
+    ``tests/python/test_boundary.py`` checks that the two list the same names with the same types.
+    """
+
+    method: MethodName
+    rtol: float
+    atol: float
+    max_step: float | None
+    max_steps: int
+    max_events: int
+    detect_grazing: bool
+    energy: bool
+    variational: bool
+    friction: FrictionName
+    epsilon: float | None
+    event_location: EventLocationName
+    fixed_step: float | None
 
 
-def make_options(
-    method: MethodName = "bdf",
-    rtol: float = 1e-8,
-    atol: float = 1e-10,
-    *,
-    max_step: float | None = None,
-    max_steps: int | None = None,
-    max_events: int | None = None,
-    detect_grazing: bool = True,
-    energy: bool = False,
-    variational: bool = False,
-    friction: FrictionName = "switched",
-    epsilon: float | None = None,
-    event_location: EventLocationName = "roots",
-    fixed_step: float | None = None,
-) -> _core.Options:
-    """The C++ solver options, validated (``ValueError`` naming the bad argument)."""
-    if method not in _METHODS:
-        # "auto" is resolved by simulate (choose_method needs the parameters); the options need the method itself
-        raise ValueError(f"method = {method!r} is out of range: make_options needs one of {sorted(_METHODS)} "
-                         "(simulate also takes 'auto')")
-    if friction not in _FRICTIONS:
-        raise ValueError(f"friction = {friction!r} is out of range: must be one of {sorted(_FRICTIONS)}")
-    if event_location not in _EVENT_LOCATIONS:
-        raise ValueError(
-            f"event_location = {event_location!r} is out of range: must be one of {sorted(_EVENT_LOCATIONS)}"
-        )
-    o = _core.Options()
-    o.method = _METHODS[method]
-    o.friction = _FRICTIONS[friction]
-    o.event_location = _EVENT_LOCATIONS[event_location]
-    if friction == "regularised":
-        if epsilon is None:
-            raise ValueError("epsilon = None is out of range: friction='regularised' needs a width epsilon > 0 [m/s]")
-        o.epsilon = _check_finite_real("epsilon", epsilon, 0.0)
-    elif epsilon is not None:
-        raise ValueError(f"epsilon = {epsilon!r} is out of range: must be None unless friction='regularised'")
-    if fixed_step is not None:
-        o.fixed_step = _check_finite_real("fixed_step", fixed_step, 0.0)
-        if method not in _EXPLICIT:
-            raise ValueError(
-                f"fixed_step = {fixed_step!r} is out of range: must be None with method={method!r} "
-                f"(a fixed step needs an explicit method, one of {list(_EXPLICIT)})"
-            )
-    if friction == "sign":
-        if fixed_step is None:
-            raise ValueError(
-                "fixed_step = None is out of range: friction='sign' has no event location and needs a fixed "
-                f"step h > 0 [s] with method in {list(_EXPLICIT)}"
-            )
-        if event_location != "roots":
-            raise ValueError(
-                f"event_location = {event_location!r} is out of range: friction='sign' has no guards, so it "
-                "must be 'roots' (the default)"
-            )
-    o.rtol = _check_finite_real("rtol", rtol, 0.0)
-    o.atol = _check_finite_real("atol", atol, 0.0)
-    if max_step is not None:
-        o.max_step = _check_finite_real("max_step", max_step, 0.0)
-    if max_steps is not None:
-        o.max_steps = int(_check_finite_real("max_steps", max_steps, 1.0, lo_inclusive=True))
-    if max_events is not None:
-        o.max_events = int(_check_finite_real("max_events", max_events, 1.0, lo_inclusive=True))
-    o.detect_grazing = bool(detect_grazing)
-    o.energy = bool(energy)
-    o.variational = bool(variational)
-    o.validate()
-    return o
+def make_options(**options: Any) -> _core.Options:
+    """The core's options for a concrete method: ``SolverOptions(**options).to_core()`` (validated by the core)."""
+    return SolverOptions(**options).to_core()
 
 
 def simulate(
@@ -283,20 +218,8 @@ def simulate(
     t_end: float = 60.0,
     y0: Sequence[float] | np.ndarray | None = None,
     t_eval: Sequence[float] | np.ndarray | None = None,
-    method: MethodName = "auto",
-    rtol: float = 1e-8,
-    atol: float = 1e-10,
-    *,
-    max_step: float | None = None,
-    max_steps: int | None = None,
-    max_events: int | None = None,
-    detect_grazing: bool = True,
-    energy: bool = False,
-    variational: bool = False,
-    friction: FrictionName = "switched",
-    epsilon: float | None = None,
-    event_location: EventLocationName = "roots",
-    fixed_step: float | None = None,
+    options: SolverOptions | None = None,
+    **shortcuts: Unpack[SolverShortcuts],
 ) -> Result:
     """Simulate the drill (eqs 2, 3, 4, 6) from ``t = 0`` to ``t_end``.
 
@@ -311,47 +234,15 @@ def simulate(
         launch, the bit sliding with the drive (absolute velocity ``v``) with unstretched springs.
     t_eval : array_like, optional
         Sample times [s], strictly increasing inside ``[0, t_end]``, taken from the solver's dense output
-        (CVODE's or ARKODE's interpolant; no re-integration). ``None``: every ``DEFAULT_SAMPLE_INTERVAL`` (1 ms). An empty array: events only
-        (no samples; the cheapest run).
-    method : {"bdf", "adams", "dopri5", "verner", "auto"}
-        ``"bdf"``, ``"adams"``: CVODE's linear multistep families (BDF with Newton and the analytic Jacobian,
-        Adams-Moulton with fixed-point iteration). ``"dopri5"``: ARKODE's explicit Dormand-Prince 5(4)
-        (Simulink's ode45, which the paper used); ``"verner"``: ARKODE's explicit Verner 6(5) pair. All
-        locate events by root finding on their dense output. ``"auto"`` (the default): the cheapest for the
-        scene (:func:`choose_method`: Dormand-Prince unless the formulation is stiff; an explicit pair whenever
-        ``fixed_step`` is given); the choice and its reason are recorded in ``settings["method"]`` and
-        ``settings["method_choice"]``. Pass a method by name to pin it (``"bdf"`` was the default before
-        0.2; it is the one to pin for results comparable with earlier runs).
-    rtol, atol : float
-        Relative and absolute tolerances (> 0); ``atol`` in state units [m, m/s].
-    max_step : float, optional
-        Largest internal step [s] (default unbounded).
-    max_steps, max_events : int, optional
-        Budgets over the whole run; exceeding one raises ``BudgetError``.
-    detect_grazing : bool
-        Also track each guard's extremum so that a crossing that starts and ends inside one step (a
-        grazing contact, a very short stick) is found. On by default; off only to measure its cost.
-    energy : bool
-        Integrate the energy accounting (drive work and dissipations) alongside the state.
-    variational : bool
-        Integrate the variational equations with the saltation matrix at every event: ``events.phi`` and
-        ``phi_end`` then hold the hybrid flow's state-transition matrix from ``t = 0`` (switched friction,
-        located events only). Used by :mod:`vibrodrill.limit_cycle` for Floquet multipliers.
-    friction : {"switched", "regularised", "sign"}
-        ``"switched"`` (default): exact stick / forward / backward slip modes, switched at located events.
-        ``"regularised"``: ``sgn(x')`` replaced by ``tanh(x'/epsilon)`` in one smooth field, no bit modes
-        (the bit creeps at ``|x'| ~ epsilon`` instead of sticking); contact stays event-driven.
-        ``"sign"``: plain ``sgn(x')`` with ``sgn(0) = 0`` and the contact of eq 6 evaluated pointwise, no
-        modes and no event location; needs ``fixed_step`` and an explicit method. Without bit modes
-        ``Result.mode`` is the sign of ``x'`` (``STICK`` only where ``x' == 0`` exactly).
-    epsilon : float, optional
-        Regularisation width [m/s] (> 0), required with ``friction="regularised"`` and only there.
-    event_location : {"roots", "step_end"}
-        ``"roots"`` (default): crossings located by root finding. ``"step_end"``: the paper's Simulink-style
-        test (section 4.1), the guards' signs checked only at step ends and the mode switched at the first
-        step end past the crossing (event times err by up to one step; no grazing detection).
-    fixed_step : float, optional
-        A fixed step [s] (> 0) for ``"dopri5"`` or ``"verner"`` (no error control); default adaptive.
+        (CVODE's or ARKODE's interpolant; no re-integration). ``None``: every ``DEFAULT_SAMPLE_INTERVAL`` (1 ms).
+        An empty array: events only (no samples; the cheapest run).
+    options : SolverOptions, optional
+        How to integrate: method, tolerances, budgets, formulation (default ``SolverOptions()``: method
+        ``"auto"``, rtol 1e-8, atol 1e-10, switched friction, located events).
+    **shortcuts
+        Any field of :class:`SolverOptions` by name (``method="bdf"``, ``rtol=1e-10``, ``energy=True``,
+        ``friction="regularised"``, ``epsilon=1e-4``...), applied over ``options``. With ``method="auto"`` the
+        method picked and the reason are recorded in ``settings["method"]`` and ``settings["method_choice"]``.
 
     Returns
     -------
@@ -361,6 +252,8 @@ def simulate(
     ------
     ValueError
         For a parameter or argument out of range (the message names it, its value and the valid range).
+    TypeError
+        For a keyword that is not a field of :class:`SolverOptions` (the message lists them).
     SolverError, ZenoError, BudgetError
         On a solver failure, accumulating events, or an exhausted budget (with ``t`` and ``mode``).
 
@@ -373,63 +266,55 @@ def simulate(
     p = Params() if params is None else params
     if not isinstance(p, Params):
         raise ValueError(f"params = {params!r} is out of range: must be a vibrodrill.Params")
-    t_end_f = _check_finite_real("t_end", t_end, 0.0)
+    if options is not None and not isinstance(options, SolverOptions):
+        raise ValueError(f"options = {options!r} is out of range: must be a vibrodrill.SolverOptions")
+    unknown = sorted(set(shortcuts) - set(NAMES))
+    if unknown:
+        raise TypeError(f"simulate() got an unexpected keyword argument {unknown[0]!r}: the solver options are "
+                        f"{list(NAMES)}")
+    given = options if options is not None else SolverOptions()
+    opts, choice = given.replace(**shortcuts).resolve(p)
+    _warn_if_bdf_is_measured_wrong(opts)
+    t_end_f = to_real("t_end", t_end)  # its range is the core's
+    sol = _core.simulate(p.to_core(), opts.to_core(), t_end_f, _state(y0), _sample_times(t_eval, t_end_f))
+    res = _wrap(sol, p, opts.method, opts.friction, opts.event_location)
+    res.settings["method_choice"] = choice  # None unless method="auto"
+    return res
+
+
+def _state(y0: Sequence[float] | np.ndarray | None) -> list[float]:
+    """``y0`` as the core's 4-state. Its values are the core's to check; the length is the one check kept here,
+    because the binding's ``std::array<double, 4>`` refuses any other length with a ``TypeError`` that names
+    nothing."""
     if y0 is None:
-        y0_arr = np.zeros(4)
-    else:
-        y0_arr = np.asarray(y0, dtype=float).reshape(-1)
-        if y0_arr.shape != (4,) or not np.all(np.isfinite(y0_arr)):
-            raise ValueError(f"y0 = {y0!r} is out of range: must be 4 finite numbers (x1, x2, x1', x2')")
-    if t_eval is None:
-        n = int(math.floor(t_end_f / DEFAULT_SAMPLE_INTERVAL + 1e-9)) + 1
-        t_eval_arr = np.arange(n) * DEFAULT_SAMPLE_INTERVAL
-    else:
-        t_eval_arr = np.asarray(t_eval, dtype=float).reshape(-1)
-        if t_eval_arr.size:
-            if not np.all(np.isfinite(t_eval_arr)) or t_eval_arr[0] < 0 or t_eval_arr[-1] > t_end_f:
-                raise ValueError(
-                    f"t_eval spans [{t_eval_arr.min()}, {t_eval_arr.max()}] which is out of range: "
-                    f"must lie inside [0, t_end = {t_end_f}]"
-                )
-            if np.any(np.diff(t_eval_arr) <= 0):
-                k = int(np.argmax(np.diff(t_eval_arr) <= 0)) + 1
-                raise ValueError(f"t_eval[{k}] = {t_eval_arr[k]} is out of range: t_eval must be strictly increasing")
-    choice = None
-    if method == "auto":
-        if friction == "sign":
-            method, choice = "dopri5", "plain sign friction needs an explicit fixed-step method"
-        elif fixed_step is not None:
-            method, choice = "dopri5", "a fixed step needs an explicit method"
-        else:
-            method, choice = choose_method(p, friction, epsilon)
-    if (method == "bdf" and friction == "regularised" and epsilon is not None and 0 < epsilon < BDF_NARROW_EPSILON
-            and rtol > BDF_NARROW_RTOL):
+        return [0.0, 0.0, 0.0, 0.0]
+    y = np.asarray(y0, dtype=float).reshape(-1)
+    if y.shape != (4,):
+        raise ValueError(f"y0 = {y0!r} is out of range: must be 4 finite numbers (x1, x2, x1', x2')")
+    return y.tolist()
+
+
+def _sample_times(t_eval: Sequence[float] | np.ndarray | None, t_end: float) -> list[float]:
+    """The sample times: ``t_eval`` as floats (the core checks them), or every ``DEFAULT_SAMPLE_INTERVAL``."""
+    if t_eval is not None:
+        return np.asarray(t_eval, dtype=float).reshape(-1).tolist()
+    if not (math.isfinite(t_end) and t_end > 0):
+        return []  # no default grid over a bad span: the core refuses t_end itself
+    n = math.floor(t_end / DEFAULT_SAMPLE_INTERVAL + 1e-9) + 1
+    return (np.arange(n) * DEFAULT_SAMPLE_INTERVAL).tolist()
+
+
+def _warn_if_bdf_is_measured_wrong(o: SolverOptions) -> None:
+    eps = o.epsilon
+    if (o.method == "bdf" and o.friction == "regularised" and eps is not None and 0 < eps < BDF_NARROW_EPSILON
+            and o.rtol > BDF_NARROW_RTOL):
         warnings.warn(
-            f"BDF with regularised friction epsilon = {epsilon:g} m/s < {BDF_NARROW_EPSILON:g} at rtol = {rtol:g}: "
+            f"BDF with regularised friction epsilon = {eps:g} m/s < {BDF_NARROW_EPSILON:g} at rtol = {o.rtol:g}: "
             f"measured wrong by 1.6e-2 at epsilon 1e-7, rtol 1e-8 (docs/performance.md, section 6); use "
             f"rtol <= {BDF_NARROW_RTOL:g}",
             RuntimeWarning,
-            stacklevel=2,
+            stacklevel=3,
         )
-    options = make_options(
-        method,
-        rtol,
-        atol,
-        max_step=max_step,
-        max_steps=max_steps,
-        max_events=max_events,
-        detect_grazing=detect_grazing,
-        energy=energy,
-        variational=variational,
-        friction=friction,
-        epsilon=epsilon,
-        event_location=event_location,
-        fixed_step=fixed_step,
-    )
-    sol = _core.simulate(p.to_core(), options, t_end_f, y0_arr.tolist(), t_eval_arr.tolist())
-    res = _wrap(sol, p, method, friction, event_location)
-    res.settings["method_choice"] = choice  # None unless method="auto"
-    return res
 
 
 def _wrap(sol: Any, p: Params, method: str, friction: str = "switched", event_location: str = "roots") -> Result:

@@ -55,6 +55,7 @@ struct FieldInfo {
   FieldKind kind;
   Range range;
   const char* choice;  ///< Choice: the enumeration's name (its EnumTable<E>::name); else nullptr
+  int size;            ///< how many values: 1, or N for a std::array<double, N> of a result struct
 
   /// "must be finite and > 0" (a set value's range; "" for flags and choices).
   std::string range_text() const;
@@ -83,6 +84,11 @@ struct Enumerator {
 
 namespace detail {
 template <class T>
+struct array_size : std::integral_constant<int, 1> {};
+template <std::size_t N>
+struct array_size<std::array<double, N>> : std::integral_constant<int, static_cast<int>(N)> {};
+
+template <class T>
 constexpr FieldKind kind_of() {
   if constexpr (std::is_same_v<T, bool>)
     return FieldKind::Flag;
@@ -105,10 +111,11 @@ constexpr const char* choice_of() {
 /// A row of a field table; the kind follows from the member's type.
 template <class S, class T>
 constexpr Field<S, T> field(const char* name, T S::*member, const char* unit, const char* doc, Range range = {}) {
+  constexpr int size = detail::array_size<T>::value;
   static_assert(std::is_same_v<T, double> || std::is_same_v<T, long> || std::is_same_v<T, bool> ||
-                    std::is_enum_v<T>,
-                "a table field is a double, a long, a bool or an enumeration");
-  return Field<S, T>{FieldInfo{name, unit, doc, detail::kind_of<T>(), range, detail::choice_of<T>()}, member};
+                    std::is_enum_v<T> || size > 1,
+                "a table field is a double, a long, a bool, an enumeration or (in a result) a std::array<double, N>");
+  return Field<S, T>{FieldInfo{name, unit, doc, detail::kind_of<T>(), range, detail::choice_of<T>(), size}, member};
 }
 
 /// The field table of a struct S: `static constexpr auto fields = std::make_tuple(field(...), ...);`, in the
@@ -160,7 +167,7 @@ void check_fields(const S& s) {
       for (const auto& v : EnumTable<T>::values)
         if (v.value == value) return;
       reject(row.info.name, enum_name(value), "must be " + enum_choices<T>());
-    } else if constexpr (!std::is_same_v<T, bool>) {
+    } else if constexpr (std::is_same_v<T, double> || std::is_same_v<T, long>) {
       row.info.check_stored(static_cast<double>(value));
     }
   });

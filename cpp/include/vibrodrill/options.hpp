@@ -108,7 +108,7 @@ struct FieldTable<Options> {
             "(switched friction, located events): the state-transition matrix of the hybrid flow"),
       field("friction", &Options::friction, "", "formulation of eq 3's dry friction (Friction)"),
       field("epsilon", &Options::epsilon, "m/s",
-            "regularisation width of tanh(x'/epsilon); > 0 exactly when friction is Regularised",
+            "width of the regularisation tanh(x'/epsilon), > 0 exactly when friction is Regularised",
             positive_or_zero_for("no regularisation")),
       field("event_location", &Options::event_location, "", "how guards are located (EventLocation)"),
       field("fixed_step", &Options::fixed_step, "s", "fixed step of an explicit method (no error control)",
