@@ -1,5 +1,8 @@
 cmake_minimum_required(VERSION 3.20)
-project(vibrodrill VERSION 0.1.0 LANGUAGES CXX)
+# The one version lives in the Python package (python/vibrodrill/_version.py); the wheel's metadata reads it too.
+file(STRINGS "${CMAKE_CURRENT_SOURCE_DIR}/python/vibrodrill/_version.py" _vibrodrill_version REGEX "^__version__ = ")
+string(REGEX REPLACE "^__version__ = \"([0-9]+(\\.[0-9]+)*)\".*$" "\\1" _vibrodrill_version "${_vibrodrill_version}")
+project(vibrodrill VERSION ${_vibrodrill_version} LANGUAGES CXX)
 
 # One project, two entry points: a wheel through scikit-build-core (SKBUILD) and a plain CMake dev tree.
 if(SKBUILD)

@@ -15,6 +15,7 @@ import numpy.typing as npt
 # pybind11's metaclass of every bound class (pybind11_builtins.pybind11_type, which cannot be imported).
 class _pybind11_type(type): ...
 
+__version__: str
 ENERGY_COLUMNS: tuple[str, ...]
 EVENT_KINDS: tuple[str, ...]
 BIT_MODES: tuple[str, ...]
