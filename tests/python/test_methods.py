@@ -5,6 +5,7 @@ import warnings
 
 import numpy as np
 import pytest
+
 import vibrodrill as vd
 
 # 1-DOF Coulomb block (tests/reference/problems.hpp, coulomb_block()): striker decoupled, constant friction.

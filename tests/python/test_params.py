@@ -3,6 +3,7 @@
 import math
 
 import pytest
+
 import vibrodrill as vd
 
 
@@ -20,7 +21,7 @@ def test_defaults_are_the_papers_section_4_2_1_case():
 
 def test_replace_is_frozen_and_validated():
     p = vd.Params()
-    with pytest.raises(Exception):
+    with pytest.raises(Exception):  # noqa: B017 (the frozen dataclass error type is not the point)
         p.m1 = 3.0  # frozen dataclass
     q = p.replace(m2=75.0, impact=False, added_friction="literal")
     assert (q.m2, q.impact, q.added_friction) == (75.0, False, "literal")
