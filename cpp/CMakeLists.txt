@@ -24,7 +24,9 @@ if(VIBRODRILL_FAST_KERNELS)
 endif()
 
 add_library(vibrodrill_core STATIC
+  src/fields.cpp
   src/params.cpp
+  src/options.cpp
   src/model.cpp
   src/solution.cpp
   src/analysis.cpp
