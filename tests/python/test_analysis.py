@@ -3,6 +3,7 @@
 import numpy as np
 import pytest
 import vibrodrill as vd
+from vibrodrill.analysis.signal import fft_frequency, upward_crossings
 
 
 def test_natural_frequencies_match_closed_form_and_paper():
@@ -20,7 +21,7 @@ def test_natural_frequencies_match_closed_form_and_paper():
 def test_upward_crossings_of_a_sinusoid():
     t = np.linspace(0, 10, 100001)
     x = np.sin(2 * np.pi * 1.3 * t - 0.4)
-    c = vd.upward_crossings(t, x)
+    c = upward_crossings(t, x)
     np.testing.assert_allclose(np.diff(c), 1 / 1.3, atol=1e-6)
     assert c[0] == pytest.approx(0.4 / (2 * np.pi * 1.3), abs=1e-6)
 
@@ -40,10 +41,10 @@ def test_summary_of_no_impact_stick_slip():
 def test_fft_frequency_on_a_prime_length_uses_a_fast_length_and_stays_accurate():
     # 15001 samples (= 7 x 2143) would send numpy's FFT to Bluestein's algorithm; the estimate runs over the last
     # 15000 (2^3 3 5^4) and still finds a 29.3 rad/s tone to a small fraction of the bin width (2 pi / 30 s).
-    from vibrodrill.analysis import _smooth_length_at_most
+    from vibrodrill.analysis.signal import _smooth_length_at_most
 
     assert _smooth_length_at_most(15001) == 15000 and _smooth_length_at_most(7) == 6
     assert _smooth_length_at_most(1 << 14) == 1 << 14
     t = 30.0 + 0.002 * np.arange(15001)
-    w = vd.fft_frequency(t, np.sin(29.3 * t + 0.4))
+    w = fft_frequency(t, np.sin(29.3 * t + 0.4))
     assert abs(w - 29.3) < 0.01 * 2 * np.pi / 30.0

@@ -5,35 +5,38 @@ import numpy as np
 import pytest
 import vibrodrill as vd
 from vibrodrill.analysis import classify, failed_summary
+from vibrodrill.analysis.measures import REGIMES
+from vibrodrill.analysis.signal import detect_period, fft_frequency, local_maxima, settling_index
 from vibrodrill.cli import main
+from vibrodrill.simulate import SLIP_FORWARD, STICK
 
 
 def test_fft_frequency_of_a_pure_sinusoid():
     # 40 s at 1 ms of sin(w t): the interpolated peak is within 3 % of one bin (0.157 rad/s)
     t = np.arange(40001) * 1e-3
     for w in (23.7, 29.29, 31.0):
-        assert vd.fft_frequency(t, 0.02 * np.sin(w * t + 0.3) + 0.5) == pytest.approx(w, abs=5e-3)
+        assert fft_frequency(t, 0.02 * np.sin(w * t + 0.3) + 0.5) == pytest.approx(w, abs=5e-3)
     with pytest.raises(ValueError, match="uniform"):
-        vd.fft_frequency(np.r_[t[:100], t[101:200]], np.sin(t[:199]))
+        fft_frequency(np.r_[t[:100], t[101:200]], np.sin(t[:199]))
 
 
 def test_detect_period_on_known_sequences():
-    assert vd.detect_period(np.full(30, 2.5)) == 1
-    assert vd.detect_period(np.tile([1.0, 2.0], 15)) == 2
-    assert vd.detect_period(np.tile([1.0, 1.5, 3.0], 10)) == 3
+    assert detect_period(np.full(30, 2.5)) == 1
+    assert detect_period(np.tile([1.0, 2.0], 15)) == 2
+    assert detect_period(np.tile([1.0, 1.5, 3.0], 10)) == 3
     rng = np.random.default_rng(1)
-    assert vd.detect_period(rng.uniform(1, 2, 60)) == 0  # irregular
-    assert vd.detect_period(np.tile([1.0, 1.0005], 15), rtol=1e-3) == 1  # within tolerance
+    assert detect_period(rng.uniform(1, 2, 60)) == 0  # irregular
+    assert detect_period(np.tile([1.0, 1.0005], 15), rtol=1e-3) == 1  # within tolerance
 
 
 def test_settling_index_of_a_decaying_sequence():
     v = 1.0 + 0.5 * 0.8 ** np.arange(100)  # converges to 1; 1 % of 1 reached after log(0.02)/log(0.8) = 17.5
-    assert vd.settling_index(v, rtol=0.01) == 18
+    assert settling_index(v, rtol=0.01) == 18
 
 
 def test_local_maxima_refined_by_parabola():
     t = np.arange(0, 10, 0.01)
-    tm, xm = vd.local_maxima(t, np.cos(2 * np.pi * t / 2.5))
+    tm, xm = local_maxima(t, np.cos(2 * np.pi * t / 2.5))
     np.testing.assert_allclose(tm, [2.5, 5.0, 7.5], atol=1e-4)
     np.testing.assert_allclose(xm, 1.0, atol=1e-4)
 
@@ -62,7 +65,7 @@ def test_classify_and_failed_summary():
     assert classify(0.0, 1.0, 1, True) == "weak_impact_extra_oscillation"
     assert classify(0.0, 0.5, 2, False) == "multi_cycle"
     assert classify(0.0, 0.7, 0, False) == "irregular"
-    assert failed_summary().regime == "failed" and set(vd.REGIMES) >= {"failed", "irregular"}
+    assert failed_summary().regime == "failed" and set(REGIMES) >= {"failed", "irregular"}
 
 
 def test_impacts_table_on_the_paper_case():
@@ -119,7 +122,7 @@ def test_summary_on_a_synthetic_signal_with_known_stick_fraction_and_frequency()
     ps = 2 * np.pi * 0.15  # the first 15 % of each cycle at rest, then one smooth slide
     u = np.where(phase < ps, 0.0, 3.0 * np.sin(np.pi * (phase - ps) / (2 * np.pi - ps)))
     v1 = u - p.v
-    mode = np.where(phase < ps, vd.STICK, vd.SLIP_FORWARD).astype(np.int8)
+    mode = np.where(phase < ps, STICK, SLIP_FORWARD).astype(np.int8)
     s = vd.summarize(_synthetic_result(t, v1, mode, p), t_from=5.0)
     assert s.frequency == pytest.approx(w, rel=1e-6)
     assert s.stick_fraction == pytest.approx(0.15, abs=1e-3)
