@@ -24,7 +24,8 @@ from pathlib import Path
 import numpy as np
 
 import vibrodrill as vd
-from vibrodrill.sweep import REGIMES, SweepResult, sweep
+from vibrodrill.analysis import REGIMES
+from vibrodrill.sweeps import SweepResult, sweep
 
 
 def _same(a: SweepResult, b: SweepResult) -> bool:

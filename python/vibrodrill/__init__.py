@@ -50,7 +50,7 @@ from .simulate import (
     Result,
     simulate,
 )
-from .sweep import SweepResult, sweep
+from .sweeps import SweepResult, sweep
 
 __all__ = [
     "BIT_MODES",

@@ -17,7 +17,7 @@ import numpy as np
 
 from .limit_cycle import PeriodicOrbit, find_periodic_orbit
 from .params import Params
-from .sweep import SweepResult, point_params, sweep
+from .sweeps import SweepResult, point_params, sweep
 
 
 def impact_power(table: Mapping[str, np.ndarray]) -> np.ndarray:

@@ -7,7 +7,7 @@ from typing import Any
 import numpy as np
 
 from .plotting import _plt
-from .sweep import REGIMES, SECTION_AT_SLIP, SECTIONS, SweepResult
+from .sweeps import REGIMES, SECTION_AT_SLIP, SECTIONS, SweepResult
 
 #: Axis label and display scale of every sweepable parameter (value shown = scale * SI value).
 AXIS_LABELS: dict[str, tuple[str, float]] = {

@@ -15,8 +15,8 @@ from typing import Any
 
 import numpy as np
 
-from .params import Params, parse_assignments
-from .sweep import AXES, SECTIONS, SweepResult, sweep
+from .params import AXES, Params, parse_assignments
+from .sweeps import SECTIONS, SweepResult, sweep
 
 
 def write_csv(result: SweepResult, path: str | Path) -> None:

@@ -14,9 +14,10 @@ from concurrent.futures import ProcessPoolExecutor
 import numpy as np
 import pytest
 import vibrodrill as vd
+from vibrodrill._parallel import Progress
 from vibrodrill.cli import main as sweep_main
 from vibrodrill.plot_sweep import plot_bifurcation, plot_regime_map
-from vibrodrill.sweep import SweepResult, _Progress, _section_period, point_params, sweep
+from vibrodrill.sweeps import SweepResult, _section_period, point_params, sweep
 from vibrodrill.sweep_cli import register
 
 KICK = [0.0, -0.06, 0.0, 0.0]  # striker pulled back: oscillation and impacts within a second or two
@@ -222,7 +223,7 @@ def test_progress_bar_redraws_in_place_on_a_terminal():
             return True
 
     out = Tty()
-    bar = _Progress(4, True, out)
+    bar = Progress(4, True, "sweep", "points", out)
     bar.update(0, 0)
     bar.update(4, 1, final=True)
     text = out.getvalue()

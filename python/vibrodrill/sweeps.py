@@ -1,0 +1,646 @@
+"""Parameter sweeps: many runs over a grid or a list of points, reduced to a tidy table of steady-state
+measures and Poincare-section samples for bifurcation diagrams.
+
+Each point is one ``simulate`` from the paper's launch (``y0 = 0`` unless given) to ``t_end``, sampled only
+over the settled tail ``[t_settle, t_end]`` on a coarse grid, and immediately reduced to a few numbers and at
+most ``n_section`` section values per section; the trajectory itself is dropped, so the result's size does
+not grow with ``t_end``. Points fan out through :func:`vibrodrill._parallel.parallel_map`: threads by default
+(the solver releases the GIL), or any ``concurrent.futures.Executor`` (a ``ProcessPoolExecutor``, a dask
+``Client.get_executor()``); the table is the same for any executor and any number of workers, bit for bit,
+because every point is computed by the same pure function of its parameters and results are stored by point
+index. The axes and what ``beta`` holds follow the one rule of :meth:`Params.with_axes`.
+
+>>> import vibrodrill as vd
+>>> s = vd.sweep(vd.Params(), grid={"beta": [0.2, 0.3, 0.4]}, t_end=30.0)   # doctest: +SKIP
+>>> s.column("regime"), s.column("frequency")                                # doctest: +SKIP
+"""
+
+from __future__ import annotations
+
+import csv
+import itertools
+import math
+import time
+import warnings
+from collections.abc import Callable, Mapping, Sequence
+from concurrent.futures import Executor
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from ._core import IntegrationError
+from ._optional import optional_import
+from ._parallel import Progress, ProgressArg, check_workers, parallel_map
+from .analysis.measures import REGIMES, classify, impacts, summarize
+from .analysis.signal import detect_period, values_at_upward_crossings
+from .params import AXES, DEFAULT_HOLD, HOLDS, Hold, Params, check_axis_names
+from .simulate import Result, choose_method, make_options, simulate
+
+#: Built-in metric columns, in table order. The first six come from ``summarize`` over the tail.
+METRICS: tuple[str, ...] = (
+    "frequency",
+    "stick_fraction",
+    "impacts_per_cycle",
+    "striker_velocity_swing",
+    "reversals_per_cycle",
+    "cycles",
+    "impact_energy",
+    "impact_impulse",
+    "section_period",
+)
+#: The integer ones among them (-1 where the point failed); the others are float (NaN where it failed).
+INT_METRICS: tuple[str, ...] = ("cycles", "section_period")
+FLOAT_METRICS: tuple[str, ...] = tuple(m for m in METRICS if m not in INT_METRICS)
+#: Bool column: True where the ``stick_x1`` section holds ``x1`` at ``slip`` events (the bit sticks in the
+#: tail), False where it holds ``x1`` at the upward zero crossings of ``x1'`` (or the point failed).
+SECTION_AT_SLIP = "section_at_slip"
+#: Poincare sections kept per point.
+SECTIONS: tuple[str, ...] = ("impact_velocity", "stick_x1")
+
+#: Longest Poincare period looked for [section samples].
+PERIOD_MAX = 8
+#: Periodicity is judged on the last this many section samples of the tail (a transient at the start of
+#: the tail does not count).
+PERIOD_WINDOW = 32
+#: Section samples count as repeating when they agree to this fraction of the scale ``v`` (velocities)
+#: or ``v / omega1`` (displacements).
+PERIOD_RTOL = 1e-4
+
+#: Default sample interval over the tail [s]: about 100 samples per stick-slip cycle of the paper's case.
+DEFAULT_SAMPLE_INTERVAL = 2e-3
+#: Default number of section values kept per point and section (the last ones of the tail).
+DEFAULT_N_SECTION = 100
+
+_SOLVER_KEYS = ("method", "rtol", "atol", "max_step", "max_steps", "max_events", "detect_grazing")
+_RESERVED = set(AXES) | set(METRICS) | {SECTION_AT_SLIP, "regime", "ok", "error"}
+_FAILURES = (ValueError, ArithmeticError, IntegrationError)
+
+MetricFn = Callable[[Result], float]
+
+
+@dataclass(frozen=True, eq=False, repr=False)
+class SweepResult:
+    """The outcome of ``sweep``: one row per point, in point order.
+
+    Attributes
+    ----------
+    axes : tuple of str
+        Swept parameter names (``Params`` fields, ``beta`` or ``frequency_ratio``).
+    table : dict of str to ndarray
+        Tidy table, every column of length ``len(self)``: the axis values; the metrics ``frequency``
+        [rad/s], ``stick_fraction`` [-], ``impacts_per_cycle`` [-], ``striker_velocity_swing`` [m/s],
+        ``reversals_per_cycle`` [-] (all from ``summarize`` over the tail), ``impact_energy`` [J] (mean
+        striker kinetic energy ``m2 x2'^2 / 2`` at first touch), ``impact_impulse`` [N s] (mean integral of
+        the contact force over one contact, ``analysis.contact_impulses``), ``cycles`` (int),
+        ``section_period`` (int: smallest ``q`` with the ``stick_x1`` section repeating every ``q`` samples, 0 if
+        none up to ``PERIOD_MAX``),
+        ``section_at_slip`` (bool: which definition the ``stick_x1`` section used), then the user
+        metrics; ``regime`` (str, one of ``REGIMES``); ``ok`` (bool); ``error`` (str, ``""`` when ok).
+        Float metrics are NaN, integer ones -1 and ``regime`` ``""`` where ``ok`` is False.
+    sections : dict of str to tuple of ndarray
+        Per point, the Poincare-section samples over the tail (at most ``n_section``, the last ones):
+        ``"impact_velocity"``, the absolute bit velocity ``x1' + v`` [m/s] at each ``contact_on`` event;
+        ``"stick_x1"``, the relative bit displacement ``x1`` [m] at each ``slip`` event (end of a stick) or,
+        when the tail has none, at each upward zero crossing of ``x1'``. Empty arrays where not ok.
+    params : tuple of Params or None
+        The parameters of each point (None where they were invalid).
+    shape : tuple of int or None
+        Grid shape (one entry per axis, last axis fastest) for a ``grid`` sweep; None for ``points``.
+    metric_names : tuple of str
+        Every metric column (built-in and user), in table order.
+    interrupted : bool
+        True when a ``KeyboardInterrupt`` stopped the sweep; the unfinished points then have
+        ``ok = False`` and ``error = "interrupted"``.
+    settings : dict
+        ``t_end``, ``t_settle``, ``sample_interval``, ``n_section``, ``y0``, the solver options, the base
+        parameters, what a ``beta`` axis holds (``hold``), the executor kind and the number of workers.
+    wall_time : float
+        Elapsed time of the sweep [s].
+    """
+
+    axes: tuple[str, ...]
+    table: dict[str, np.ndarray]
+    sections: dict[str, tuple[np.ndarray, ...]]
+    params: tuple[Params | None, ...]
+    shape: tuple[int, ...] | None
+    metric_names: tuple[str, ...]
+    interrupted: bool
+    settings: dict[str, Any]
+    wall_time: float
+
+    def __len__(self) -> int:
+        return len(self.params)
+
+    def __repr__(self) -> str:
+        return (
+            f"SweepResult(axes={self.axes}, points={len(self)}, ok={int(np.sum(self.table['ok']))}, "
+            f"shape={self.shape}, metrics={self.metric_names}, interrupted={self.interrupted}, "
+            f"wall_time={self.wall_time:.3g})"
+        )
+
+    def column(self, name: str) -> np.ndarray:
+        """One column of the table (read-only array of length ``len(self)``)."""
+        if name not in self.table:
+            raise ValueError(f"name = {name!r} is out of range: must be one of {list(self.table)}")
+        return self.table[name]
+
+    def section(self, name: str) -> tuple[np.ndarray, ...]:
+        """The per-point samples of one Poincare section (``"impact_velocity"`` or ``"stick_x1"``)."""
+        if name not in self.sections:
+            raise ValueError(f"section = {name!r} is out of range: must be one of {list(self.sections)}")
+        return self.sections[name]
+
+    def as_grid(self, name: str) -> np.ndarray:
+        """A column reshaped to the grid (``shape``), first axis slowest; only for ``grid`` sweeps."""
+        if self.shape is None:
+            raise ValueError("as_grid needs a grid sweep: this one was given explicit points (shape is None)")
+        return self.column(name).reshape(self.shape)
+
+    @property
+    def ok(self) -> np.ndarray:
+        """The ``ok`` column."""
+        return self.table["ok"]
+
+    def to_pandas(self) -> Any:
+        """The table as a ``pandas.DataFrame`` (one row per point; sections not included)."""
+        pd = optional_import("pandas", "SweepResult.to_pandas")
+        return pd.DataFrame({k: np.asarray(v) for k, v in self.table.items()})
+
+    def to_csv(self, path: str | Path) -> None:
+        """The table as CSV, one row per point (floats in full precision, bools as ``true``/``false``)."""
+        names = list(self.table)
+        with open(path, "w", newline="") as fh:
+            w = csv.writer(fh)
+            w.writerow(names)
+            for i in range(len(self)):
+                w.writerow([_csv_cell(self.table[n][i]) for n in names])
+
+
+def _csv_cell(x: Any) -> str:
+    if isinstance(x, (np.bool_, bool)):
+        return "true" if x else "false"
+    if isinstance(x, (np.floating, float)):
+        return repr(float(x))
+    return str(x)
+
+
+# --------------------------------------------------------------------------------------------------------
+# One point: a module-level pure function of a picklable task, so process pools and dask can run it.
+
+
+@dataclass(frozen=True)
+class _PointTask:
+    index: int
+    params: Params
+    t_end: float
+    t_settle: float
+    sample_interval: float
+    n_section: int
+    y0: tuple[float, ...] | None
+    solver: tuple[tuple[str, Any], ...]
+    metrics: tuple[tuple[str, MetricFn], ...]
+
+
+@dataclass(frozen=True)
+class _PointOutcome:
+    index: int
+    floats: dict[str, float]
+    ints: dict[str, int]
+    at_slip: bool
+    regime: str
+    sections: dict[str, np.ndarray]
+    error: str
+
+
+def _failed(index: int, error: str, metric_names: Sequence[str]) -> _PointOutcome:
+    return _PointOutcome(
+        index=index,
+        floats={name: math.nan for name in (*FLOAT_METRICS, *metric_names)},
+        ints={name: -1 for name in INT_METRICS},
+        at_slip=False,
+        regime="",
+        sections={name: np.empty(0) for name in SECTIONS},
+        error=error,
+    )
+
+
+def _error_text(e: BaseException) -> str:
+    return f"{type(e).__name__}: {e}"
+
+
+def _evaluate_point(task: _PointTask) -> _PointOutcome:
+    """Run one point and reduce it to metrics and sections (picklable in and out).
+
+    A ``ValueError``, an ``ArithmeticError`` or a ``vibrodrill.IntegrationError`` from the run or from a
+    metric is recorded as a failed point; anything else (a bug, ``KeyboardInterrupt``) propagates.
+    """
+    user_names = [name for name, _ in task.metrics]
+    try:
+        n = math.floor((task.t_end - task.t_settle) / task.sample_interval + 1e-9) + 1
+        t_eval = task.t_settle + task.sample_interval * np.arange(n)
+        t_eval = t_eval[t_eval <= task.t_end]
+        r = simulate(task.params, t_end=task.t_end, y0=task.y0, t_eval=t_eval, **dict(task.solver))
+        return _reduce(task, r)
+    except _FAILURES as e:
+        return _failed(task.index, _error_text(e), user_names)
+
+
+def _section_period(values: np.ndarray, atol: float) -> int:
+    """The sweep's reading of a section's period: ``analysis.detect_period`` to ``atol`` over the last
+    ``PERIOD_WINDOW`` samples, up to ``PERIOD_MAX``, with at least ``max(2 q, 4)`` comparisons for period q."""
+    return detect_period(
+        values, rtol=0.0, atol=atol, max_period=PERIOD_MAX, min_repeats=2, window=PERIOD_WINDOW, min_comparisons=4
+    )
+
+
+def _reduce(task: _PointTask, r: Result) -> _PointOutcome:
+    p = task.params
+    t0 = task.t_settle
+    s = summarize(r, t_from=t0)
+    ev = r.events
+    tail = ev.t >= t0
+    imp = impacts(r, t_from=t0)
+    impact_velocity = imp.bit_velocity
+    impulses = imp.impulse[np.isfinite(imp.t_off)]  # the contacts that ended before t_end
+    slip = tail & (ev.kind == "slip")
+    at_slip = bool(np.any(slip))
+    if at_slip:
+        stick_x1 = ev.state[slip, 0]
+    else:
+        w = r.t >= t0
+        stick_x1 = values_at_upward_crossings(r.t[w], r.x1[w], r.v1[w])
+    n_sec = task.n_section
+    impact_velocity = impact_velocity[impact_velocity.size - min(n_sec, impact_velocity.size) :]
+    stick_x1 = stick_x1[stick_x1.size - min(n_sec, stick_x1.size) :]
+
+    period_x1 = _section_period(stick_x1, PERIOD_RTOL * (p.v / p.omega1))
+    period_impact = _section_period(impact_velocity, PERIOD_RTOL * p.v) if impact_velocity.size else 1
+    period = 0 if (period_x1 == 0 or period_impact == 0) else max(period_x1, period_impact)
+    # Stick and impacts from the event log, so a stick shorter than a sample still counts.
+    has_stick = bool(np.any(tail & (ev.kind == "stick")))
+    regime = classify(has_stick, len(imp) > 0, period, s.striker_extra_oscillation, oscillating=s.cycles > 0)
+
+    floats = {
+        "frequency": s.frequency,
+        "stick_fraction": s.stick_fraction,
+        "impacts_per_cycle": s.impacts_per_cycle,
+        "striker_velocity_swing": s.striker_velocity_swing,
+        "reversals_per_cycle": s.reversals_per_cycle,
+        "impact_energy": float(np.mean(imp.energy)) if len(imp) else math.nan,
+        "impact_impulse": float(np.mean(impulses)) if impulses.size else math.nan,
+    }
+    for name, fn in task.metrics:
+        floats[name] = float(fn(r))
+    return _PointOutcome(
+        index=task.index,
+        floats=floats,
+        ints={"cycles": int(s.cycles), "section_period": int(period_x1)},
+        at_slip=at_slip,
+        regime=regime,
+        sections={"impact_velocity": np.array(impact_velocity), "stick_x1": np.array(stick_x1)},
+        error="",
+    )
+
+
+# --------------------------------------------------------------------------------------------------------
+# Input checking and the points of a sweep.
+
+
+def _real(name: str, value: Any) -> float:
+    if isinstance(value, (bool, np.bool_)) or not isinstance(value, (int, float, np.integer, np.floating)):
+        raise ValueError(f"{name} = {value!r} is out of range: must be a real number")
+    x = float(value)
+    if not math.isfinite(x):
+        raise ValueError(f"{name} = {value!r} is out of range: must be finite")
+    return x
+
+
+def _grid_points(grid: Mapping[str, Any]) -> tuple[tuple[str, ...], list[dict[str, float]], tuple[int, ...]]:
+    if not isinstance(grid, Mapping) or not grid:
+        raise ValueError(f"grid = {grid!r} is out of range: must be a non-empty dict axis name -> values")
+    names = tuple(grid)
+    check_axis_names(names, "grid")
+    columns: list[list[float]] = []
+    for name in names:
+        raw = grid[name]
+        if isinstance(raw, (str, bytes)) or np.ndim(raw) != 1:
+            raise ValueError(f"grid[{name!r}] = {raw!r} is out of range: must be a 1-D sequence of numbers")
+        values = [_real(f"grid[{name!r}][{i}]", v) for i, v in enumerate(raw)]
+        if not values:
+            raise ValueError(f"grid[{name!r}] = {raw!r} is out of range: must hold at least one value")
+        columns.append(values)
+    points = [dict(zip(names, combo)) for combo in itertools.product(*columns)]
+    return names, points, tuple(len(c) for c in columns)
+
+
+def _explicit_points(points: Sequence[Mapping[str, Any]]) -> tuple[tuple[str, ...], list[dict[str, float]]]:
+    if isinstance(points, (str, bytes, Mapping)) or not isinstance(points, Sequence) or len(points) == 0:
+        raise ValueError(f"points = {points!r} is out of range: must be a non-empty list of dicts")
+    first = points[0]
+    if not isinstance(first, Mapping) or not first:
+        raise ValueError(
+            f"points[0] = {first!r} is out of range: must be a non-empty dict axis name -> value"
+        )
+    names = tuple(first)
+    check_axis_names(names, "points")
+    out: list[dict[str, float]] = []
+    for i, pt in enumerate(points):
+        if not isinstance(pt, Mapping) or set(pt) != set(names):
+            raise ValueError(
+                f"points[{i}] = {pt!r} is out of range: must be a dict with exactly the keys {list(names)}"
+            )
+        out.append({name: _real(f"points[{i}][{name!r}]", pt[name]) for name in names})
+    return names, out
+
+
+def _check_times(t_end: float, t_settle: float | None, sample_interval: float) -> tuple[float, float, float]:
+    t_end_f = _real("t_end", t_end)
+    if t_end_f <= 0:
+        raise ValueError(f"t_end = {t_end!r} is out of range: must be finite and > 0")
+    dt = _real("sample_interval", sample_interval)
+    if dt <= 0:
+        raise ValueError(f"sample_interval = {sample_interval!r} is out of range: must be finite and > 0")
+    t_settle_f = 0.5 * t_end_f if t_settle is None else _real("t_settle", t_settle)
+    if not (0.0 <= t_settle_f < t_end_f):
+        raise ValueError(f"t_settle = {t_settle!r} is out of range: must lie in [0, t_end = {t_end_f:g})")
+    if t_end_f - t_settle_f < 2 * dt:
+        raise ValueError(
+            f"t_settle = {t_settle_f:g} is out of range: the tail [t_settle, t_end = {t_end_f:g}] must "
+            f"hold at least 3 samples of sample_interval = {dt:g} s, so t_settle <= {t_end_f - 2 * dt:g}"
+        )
+    return t_end_f, t_settle_f, dt
+
+
+def _check_y0(y0: Sequence[float] | np.ndarray | None) -> tuple[float, ...] | None:
+    # Checked up front so that a bad y0 raises once instead of failing every point.
+    if y0 is None:
+        return None
+    y0_arr = np.asarray(y0, dtype=float).reshape(-1)
+    if y0_arr.shape != (4,) or not np.all(np.isfinite(y0_arr)):
+        raise ValueError(f"y0 = {y0!r} is out of range: must be 4 finite numbers (x1, x2, x1', x2')")
+    return tuple(float(x) for x in y0_arr)
+
+
+def _check_solver(solver: Mapping[str, Any] | None, base: Params) -> dict[str, Any]:
+    """The solver options every point passes to ``simulate``, checked once here (a bad value raises
+    ``ValueError`` naming it). ``"auto"`` is resolved per point by ``simulate``, so it is checked as the method
+    it picks for the base parameters."""
+    solver_d = dict(solver or {})
+    for key in solver_d:
+        if key not in _SOLVER_KEYS:
+            raise ValueError(f"solver key {key!r} is out of range: must be one of {list(_SOLVER_KEYS)}")
+    check = dict(solver_d)
+    if check.get("method", "auto") == "auto":
+        check["method"] = choose_method(base)[0]
+    make_options(**check)
+    return solver_d
+
+
+def _check_metrics(metrics: Mapping[str, MetricFn] | None) -> dict[str, MetricFn]:
+    if metrics is not None and not isinstance(metrics, Mapping):
+        raise ValueError(
+            f"metrics = {metrics!r} is out of range: must be a dict name -> callable(Result) -> float"
+        )
+    user = dict(metrics or {})
+    for name, fn in user.items():
+        if not isinstance(name, str) or not name or name in _RESERVED:
+            raise ValueError(
+                f"metrics name {name!r} is out of range: must be a non-empty str other than the built-in "
+                f"columns {sorted(_RESERVED)}"
+            )
+        if not callable(fn):
+            raise ValueError(f"metrics[{name!r}] = {fn!r} is out of range: must be callable(Result) -> float")
+    return user
+
+
+def point_params(base: Params, values: Mapping[str, float], hold: Hold = DEFAULT_HOLD) -> Params:
+    """The parameters of one sweep point: ``base.with_axes(values, hold)`` (the one axis rule)."""
+    return base.with_axes(values, hold)
+
+
+def _table(
+    axes: tuple[str, ...], values: list[dict[str, float]], final: list[_PointOutcome], user_names: tuple[str, ...]
+) -> tuple[dict[str, np.ndarray], dict[str, tuple[np.ndarray, ...]], tuple[str, ...]]:
+    """The tidy table (read-only columns), the sections and the metric names, from the outcomes in point order."""
+    table: dict[str, np.ndarray] = {}
+    for name in axes:
+        table[name] = np.array([v[name] for v in values], dtype=float)
+    for name in METRICS:
+        if name in INT_METRICS:
+            table[name] = np.array([o.ints[name] for o in final], dtype=np.int64)
+        else:
+            table[name] = np.array([o.floats[name] for o in final], dtype=float)
+    table[SECTION_AT_SLIP] = np.array([o.at_slip for o in final], dtype=bool)
+    for name in user_names:
+        table[name] = np.array([o.floats[name] for o in final], dtype=float)
+    table["regime"] = np.array([o.regime for o in final], dtype="<U32")
+    table["ok"] = np.array([not o.error for o in final], dtype=bool)
+    table["error"] = np.array([o.error for o in final], dtype=str)
+    for col in table.values():
+        col.flags.writeable = False
+    sections = {name: tuple(o.sections[name] for o in final) for name in SECTIONS}
+    for arrays in sections.values():
+        for a in arrays:
+            a.flags.writeable = False
+    metric_names = tuple(k for k in table if k not in axes and k not in ("regime", "ok", "error"))
+    return table, sections, metric_names
+
+
+# --------------------------------------------------------------------------------------------------------
+# The sweep.
+
+
+def sweep(
+    base_params: Params | None = None,
+    grid: Mapping[str, Sequence[float] | np.ndarray] | None = None,
+    t_end: float = 60.0,
+    metrics: Mapping[str, MetricFn] | None = None,
+    points: Sequence[Mapping[str, float]] | None = None,
+    executor: Executor | None = None,
+    workers: int | None = None,
+    progress: ProgressArg = True,
+    t_settle: float | None = None,
+    n_section: int = DEFAULT_N_SECTION,
+    *,
+    sample_interval: float = DEFAULT_SAMPLE_INTERVAL,
+    y0: Sequence[float] | np.ndarray | None = None,
+    solver: Mapping[str, Any] | None = None,
+    hold: Hold = DEFAULT_HOLD,
+) -> SweepResult:
+    """Simulate many parameter points and reduce each to steady-state metrics and Poincare sections.
+
+    Parameters
+    ----------
+    base_params : Params, optional
+        Parameters shared by every point (default ``Params()``, the paper's case); each point overrides
+        its axes.
+    grid : dict of str to sequence of float, optional
+        Axis name -> values; the points are the full cartesian product, first axis slowest (like
+        ``itertools.product``). Names (``params.AXES``): any ``Params`` float field (``m1`` [kg], ``m2`` [kg],
+        ``k1`` [N/m], ``k2`` [N/m], ``c2`` [N s/m], ``v`` [m/s], ``mu`` [-], ``g`` [m/s^2], ``v_cr`` [m/s],
+        ``gap`` [m], ``k0`` [N/m], ``c0`` [N s/m]), ``beta = m2/m1`` [-] (sets ``m2``; what else it keeps
+        follows ``hold``) or ``frequency_ratio = omega2/omega1`` [-] (sets ``k2``), applied by
+        :meth:`Params.with_axes`: plain fields first, then ``beta``, then ``frequency_ratio``; ``beta`` with
+        ``m2`` (or ``frequency_ratio`` with ``k2``) is refused. Exactly one of ``grid`` and ``points`` is given.
+    t_end : float
+        Simulated time of every point [s] (> 0).
+    metrics : dict of str to callable, optional
+        Extra columns: name -> ``f(result) -> float``, called with each point's ``Result`` (samples over the
+        tail only, every ``sample_interval``; the full event log). With a process pool or dask the
+        callables must be picklable (module-level functions, not lambdas).
+    points : list of dict of str to float, optional
+        Explicit points instead of a grid, each a dict with the same axis names.
+    executor : concurrent.futures.Executor, optional
+        Where points run (not shut down here). Default: a ``ThreadPoolExecutor`` of ``workers`` threads,
+        or the calling thread alone when ``workers == 1``.
+    workers : int, optional
+        Threads of the default executor (>= 1; default ``os.cpu_count()``). Not with ``executor``.
+    progress : bool or callable
+        ``True``: a progress bar on stderr (tqdm); ``False``: none; a callable: ``progress(done, total)``
+        after every point.
+    t_settle : float, optional
+        Start of the settled tail over which everything is measured [s], in ``[0, t_end)``; default
+        ``t_end / 2``. The tail must hold at least 3 samples.
+    n_section : int
+        Most section values kept per point and section, the last of the tail (>= 0).
+    sample_interval : float
+        Sample spacing over the tail [s] (> 0); default 2 ms, about 100 samples per cycle of the paper's case.
+    y0 : array_like of 4 floats, optional
+        Initial state of every point, as in ``simulate`` (default the paper's launch, zeros).
+    solver : dict, optional
+        Options passed to ``simulate``: ``method``, ``rtol``, ``atol``, ``max_step``, ``max_steps``,
+        ``max_events``, ``detect_grazing``.
+    hold : {"k2", "frequency_ratio"}
+        What a ``beta`` axis keeps besides ``m1`` when ``frequency_ratio`` is not an axis too
+        (``Params.with_ratios``): the spring ``k2`` (the default, ``params.DEFAULT_HOLD``) or ``omega2/omega1``.
+
+    Returns
+    -------
+    SweepResult
+        One row per point, in point order, identical for any executor and number of workers.
+
+    Raises
+    ------
+    ValueError
+        For a bad argument (the message names it, its value and the valid range). A point whose parameter
+        value is out of range, or whose run raises a ``vibrodrill.IntegrationError``, does not raise: it is
+        recorded with ``ok = False`` and the error text.
+
+    Notes
+    -----
+    A ``KeyboardInterrupt`` (Ctrl-C, or raised by a metric) stops the sweep cleanly and is *not*
+    re-raised: pending points are cancelled, the points finished so far are kept, the others are marked
+    ``ok = False``, ``error = "interrupted"``, the returned result has ``interrupted = True`` and a
+    ``RuntimeWarning`` says how many points were done. Points already running in worker threads cannot be
+    stopped inside the solver; the default thread pool lets them finish in the background and drops their
+    results. Any other exception from a worker (a bug in a metric, say) cancels the pending points and
+    propagates.
+
+    The regime of each point is ``analysis.classify`` of its tail: stick and impacts from the event log (so a
+    stick shorter than a sample still counts); the period from the Poincare sections (``stick_x1``, and
+    ``impact_velocity`` if there are impacts), ``"irregular"`` when one does not repeat with a period of at most
+    ``PERIOD_MAX`` samples to ``PERIOD_RTOL`` over its last ``PERIOD_WINDOW`` samples -- chaotic,
+    quasi-periodic, or not yet settled (a longer ``t_end`` tells which); ``"slip_only"`` also for steady
+    sliding with no oscillation left.
+    """
+    wall_start = time.perf_counter()
+    # Check everything before the first run.
+    base = Params() if base_params is None else base_params
+    if not isinstance(base, Params):
+        raise ValueError(f"base_params = {base_params!r} is out of range: must be a vibrodrill.Params")
+    if (grid is None) == (points is None):
+        raise ValueError(
+            f"grid = {grid!r}, points = {points!r} are out of range: give exactly one of grid and points"
+        )
+    grid_shape: tuple[int, ...] | None = None
+    if grid is not None:
+        axes, values, grid_shape = _grid_points(grid)
+    else:
+        assert points is not None
+        axes, values = _explicit_points(points)
+    if hold not in HOLDS:
+        raise ValueError(f"hold = {hold!r} is out of range: must be one of {list(HOLDS)}")
+    t_end_f, t_settle_f, dt = _check_times(t_end, t_settle, sample_interval)
+    if isinstance(n_section, bool) or not isinstance(n_section, (int, np.integer)) or n_section < 0:
+        raise ValueError(f"n_section = {n_section!r} is out of range: must be an integer >= 0")
+    y0_t = _check_y0(y0)
+    solver_items = tuple(sorted(_check_solver(solver, base).items()))
+    user = _check_metrics(metrics)
+    check_workers(executor, workers)
+
+    # The tasks: a point whose parameters are out of range is recorded as failed and not run.
+    user_names = tuple(user)
+    n = len(values)
+    outcomes: list[_PointOutcome | None] = [None] * n
+    params_list: list[Params | None] = [None] * n
+    tasks: list[_PointTask] = []
+    for i, v in enumerate(values):
+        try:
+            p = base.with_axes(v, hold)
+        except ValueError as e:
+            outcomes[i] = _failed(i, _error_text(e), user_names)
+            continue
+        params_list[i] = p
+        tasks.append(
+            _PointTask(i, p, t_end_f, t_settle_f, dt, int(n_section), y0_t, solver_items, tuple(user.items()))
+        )
+
+    # The runs.
+    with Progress(n, progress, desc="sweep", unit="points") as bar:
+        bar.update(n - len(tasks), n - len(tasks))
+        mapped = parallel_map(
+            _evaluate_point, tasks, executor=executor, workers=workers, progress=bar, failed=lambda o: bool(o.error)
+        )
+    for task, o in zip(tasks, mapped.results):
+        outcomes[task.index] = o
+    if mapped.interrupted:
+        left = sum(1 for o in outcomes if o is None)
+        warnings.warn(
+            f"sweep interrupted: {n - left} of {n} points done, {left} marked ok=False, error='interrupted'",
+            RuntimeWarning,
+            stacklevel=2,
+        )
+    final = [_failed(i, "interrupted", user_names) if o is None else o for i, o in enumerate(outcomes)]
+
+    # The table.
+    table, sections, metric_names = _table(axes, values, final, user_names)
+    return SweepResult(
+        axes=axes,
+        table=table,
+        sections=sections,
+        params=tuple(params_list),
+        shape=grid_shape,
+        metric_names=metric_names,
+        interrupted=mapped.interrupted,
+        settings={
+            "t_end": t_end_f,
+            "t_settle": t_settle_f,
+            "sample_interval": dt,
+            "n_section": int(n_section),
+            "y0": y0_t,
+            "solver": dict(solver_items),
+            "base_params": base,
+            "hold": hold,
+            "executor": mapped.executor,
+            "workers": mapped.workers,
+            "period_max": PERIOD_MAX,
+            "period_window": PERIOD_WINDOW,
+            "period_rtol": PERIOD_RTOL,
+        },
+        wall_time=time.perf_counter() - wall_start,
+    )
+
+
+__all__ = [
+    "FLOAT_METRICS",
+    "INT_METRICS",
+    "METRICS",
+    "REGIMES",
+    "SECTIONS",
+    "SECTION_AT_SLIP",
+    "SweepResult",
+    "point_params",
+    "sweep",
+]
