@@ -28,10 +28,10 @@ def main() -> None:
     base = vd.Params(gap=0.02, v_cr=3.0)
     betas = np.linspace(0.6, 0.45, args.n)  # from a stable period-1 stick + impact cycle at beta = 0.6
     t0 = time.perf_counter()
-    branch = continue_orbit(base, "beta", betas, progress=True)
+    branch = continue_orbit(base, "beta", betas, progress=True, hold="frequency_ratio")
     t_cont = time.perf_counter() - t0
     t0 = time.perf_counter()
-    sw = vd.sweep(base, grid={"beta": betas}, t_end=60.0)
+    sw = vd.sweep(base, grid={"beta": betas}, t_end=60.0, hold="frequency_ratio")
     t_sweep = time.perf_counter() - t0
     found = sum(o is not None for o in branch.orbits)
     print(f"continuation: {args.n} values in {t_cont:.1f} s ({args.n / t_cont:.1f} points/s), {found} orbits found")

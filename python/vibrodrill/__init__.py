@@ -29,7 +29,7 @@ from .analysis import (
     summarize,
     upward_crossings,
 )
-from .design import Design, design
+from .design_search import Design, design
 from .limit_cycle import (
     Branch,
     PeriodicOrbit,

@@ -11,16 +11,17 @@ multipliers. ``finite_difference_jacobian`` checks them independently.
 from __future__ import annotations
 
 import math
-import sys
+from collections.abc import Sequence
 from dataclasses import dataclass
-from typing import Sequence
+from typing import Any
 
 import numpy as np
 
 from . import _core
 from ._core import IntegrationError
-from .params import Params
-from .simulate import simulate
+from ._parallel import Progress, ProgressArg
+from .params import DEFAULT_HOLD, Hold, Params, check_axis_names
+from .simulate import Result, simulate
 
 _SECTION_AXES = (0, 2, 3)  # x1, x1', x2' (x2 = gap on the section)
 
@@ -69,7 +70,7 @@ class PeriodicOrbit:
         return _embed(self.params, self.z)
 
 
-def _first_touches(r, p: Params) -> np.ndarray:
+def _first_touches(r: Result, p: Params) -> np.ndarray:
     """Indices of the contact_on events on the section (x2 reaching the gap moving in), not re-contacts above it."""
     ev = r.events
     on_gap = np.abs(ev.state[:, 1] - p.gap) <= 1e-9 * max(1.0, p.gap) if len(ev) else np.zeros(0, bool)
@@ -119,11 +120,13 @@ def poincare_map(
     y = r.events.state[k]
     jac = None
     if variational:
+        phi = r.events.phi
+        assert phi is not None  # simulate(variational=True) records it at every event
         # events.phi maps a perturbation at t = 0 to one at the nominal event time, just after the switch; the
         # perturbed orbit meets the section dt = -dx2 / x2' later, so project along the flow onto x2 = gap.
         f = np.asarray(_core.vector_field(p.to_core(), y.tolist(), int(r.events.mode[k]), bool(r.events.contact[k])))
         proj = np.eye(4) - np.outer(f, np.eye(4)[1]) / f[1]
-        jac = (proj @ r.events.phi[k])[np.ix_(_SECTION_AXES, _SECTION_AXES)]
+        jac = (proj @ phi[k])[np.ix_(_SECTION_AXES, _SECTION_AXES)]
     return y[list(_SECTION_AXES)], float(r.events.t[k]), jac, tuple(str(s) for s in r.events.kind[: k + 1])
 
 
@@ -192,6 +195,7 @@ def find_periodic_orbit(
     for it in range(1, max_iter + 1):
         zn, period, jac, kinds = poincare_map(p, z, n_impacts, t_max=max(5.0, 10 * n_impacts), rtol=rtol, atol=atol,
                                               guess_period=None if math.isnan(period) else period)
+        assert jac is not None  # poincare_map(variational=True)
         f = zn - z
         res = float(np.max(np.abs(f)))
         best = min(best, res)
@@ -215,7 +219,7 @@ class Branch:
     Attributes
     ----------
     axis : str
-        The varied ``Params`` field (or ``beta`` / ``frequency_ratio``).
+        The varied axis (a ``Params`` float field, ``beta`` or ``frequency_ratio``).
     values : ndarray
         Parameter values [SI].
     orbits : list of PeriodicOrbit or None
@@ -226,51 +230,73 @@ class Branch:
         Where a multiplier leaves the unit circle between consecutive values: ``"period_doubling"`` (through
         -1), ``"fold"`` (through +1) or ``"neimark_sacker"`` (a complex pair), and ``"grazing"`` where the
         sequence of switches along the orbit changes; each at the midpoint of the two values.
+    hold : str
+        What a ``beta`` axis kept besides ``m1`` (``"k2"`` or ``"frequency_ratio"``).
     """
 
     axis: str
     values: np.ndarray
-    orbits: list
+    orbits: list[PeriodicOrbit | None]
     max_multiplier: np.ndarray
-    bifurcations: list
-
-
-def _with(p: Params, axis: str, value: float) -> Params:
-    if axis == "beta":
-        return p.with_ratios(beta=value, frequency_ratio=p.frequency_ratio)
-    if axis == "frequency_ratio":
-        return p.with_ratios(frequency_ratio=value)
-    return p.replace(**{axis: value})
+    bifurcations: list[tuple[float, str]]
+    hold: str = DEFAULT_HOLD
 
 
 def continue_orbit(
-    params: Params, axis: str, values: Sequence[float], z0: np.ndarray | None = None, n_impacts: int = 1,
-    progress: bool = False, **shooting: float,
+    params: Params,
+    axis: str,
+    values: Sequence[float] | np.ndarray,
+    z0: np.ndarray | None = None,
+    n_impacts: int = 1,
+    progress: ProgressArg = False,
+    hold: Hold = DEFAULT_HOLD,
+    **shooting: Any,
 ) -> Branch:
     """Follow a periodic orbit in ``axis`` over ``values``, each solve started from the previous orbit.
 
     Both stable and unstable orbits are found (Newton does not care about stability), so the branch can be
     drawn through a loss of stability; ``Branch.bifurcations`` names where a multiplier crosses the unit circle.
+
+    Parameters
+    ----------
+    params : Params
+        Everything but ``axis``, with ``impact=True``.
+    axis : str
+        Any axis of ``params.AXES`` (a ``Params`` float field, ``beta`` or ``frequency_ratio``), set by
+        :meth:`Params.with_axes`.
+    values : sequence of float
+        The axis values, in the order they are followed [SI].
+    z0 : array_like (3,), optional
+        Section point to start the first solve from (default: a simulated approach, see
+        :func:`find_periodic_orbit`).
+    n_impacts : int
+        First touches per period.
+    progress : bool or callable
+        A progress bar on stderr (tqdm), nothing, or ``progress(done, total)`` after every value.
+    hold : {"k2", "frequency_ratio"}
+        What a ``beta`` axis keeps besides ``m1`` (default ``"k2"``, ``params.DEFAULT_HOLD``).
+    **shooting
+        Passed to :func:`find_periodic_orbit` (``tol``, ``max_iter``, ``rtol``, ``atol``, ``t_approach``).
     """
+    check_axis_names((axis,), "continuation")
     vals = np.asarray(values, dtype=float)
     if vals.ndim != 1 or vals.size < 1:
         raise ValueError(f"values = {values!r} is out of range: must be a non-empty 1-D sequence")
-    orbits: list = []
+    orbits: list[PeriodicOrbit | None] = []
     z = None if z0 is None else np.asarray(z0, dtype=float)
-    for i, v in enumerate(vals):
-        if progress:
-            print(f"\rcontinuation {i + 1}/{vals.size}: {axis} = {v:.6g}", end="", file=sys.stderr, flush=True)
-        p = _with(params, axis, float(v))
-        try:
-            orb = find_periodic_orbit(p, z, n_impacts, **shooting)
-            z = orb.z
-        except (ValueError, IntegrationError):
-            orb = None
-        orbits.append(orb)
-    if progress:
-        print(file=sys.stderr)
+    with Progress(vals.size, progress, desc="continuation", unit="orbits") as bar:
+        for v in vals:
+            p = params.with_axes({axis: float(v)}, hold)
+            orb: PeriodicOrbit | None
+            try:
+                orb = find_periodic_orbit(p, z, n_impacts, **shooting)
+                z = orb.z
+            except (ValueError, IntegrationError):
+                orb = None
+            orbits.append(orb)
+            bar.step(failed=orb is None)
     mm = np.array([np.max(np.abs(o.multipliers)) if o else np.nan for o in orbits])
-    bif: list = []
+    bif: list[tuple[float, str]] = []
     for i in range(1, len(orbits)):
         a, b = orbits[i - 1], orbits[i]
         if a is None or b is None:
@@ -283,4 +309,4 @@ def continue_orbit(
         lead = b.multipliers[0] if not b.stable else a.multipliers[0]
         kind = "neimark_sacker" if abs(lead.imag) > 1e-9 else ("period_doubling" if lead.real < 0 else "fold")
         bif.append((0.5 * (vals[i - 1] + vals[i]), kind))
-    return Branch(axis, vals, orbits, mm, bif)
+    return Branch(axis, vals, orbits, mm, bif, hold)

@@ -3,7 +3,7 @@
 import numpy as np
 import pytest
 import vibrodrill as vd
-from vibrodrill.design import design, impact_power
+from vibrodrill.design_search import design, impact_power
 
 BASE = vd.Params(v_cr=3.0).with_ratios(beta=0.6, frequency_ratio=0.75)
 BOUNDS = {"gap": (0.005, 0.03), "beta": (0.4, 0.8)}

@@ -1,4 +1,4 @@
-"""Design helper: the parameters inside given bounds that maximise an objective, subject to a stable periodic
+"""Design search: the parameters inside given bounds that maximise an objective, subject to a stable periodic
 vibro-impact cycle.
 
 A coarse grid over the bounds (``vd.sweep``, all cores), then ``refine`` finer grids around the best feasible
@@ -10,14 +10,16 @@ multipliers (``limit_cycle.find_periodic_orbit``).
 from __future__ import annotations
 
 import math
+from collections.abc import Callable, Mapping
 from dataclasses import dataclass
-from typing import Any, Callable, Mapping
+from typing import Any
 
 import numpy as np
 
+from ._parallel import ProgressArg
 from .limit_cycle import PeriodicOrbit, find_periodic_orbit
-from .params import Params
-from .sweeps import SweepResult, point_params, sweep
+from .params import DEFAULT_HOLD, Hold, Params
+from .sweeps import SweepResult, sweep
 
 
 def impact_power(table: Mapping[str, np.ndarray]) -> np.ndarray:
@@ -66,7 +68,8 @@ def design(
     n: int = 7,
     refine: int = 1,
     t_end: float = 60.0,
-    progress: bool = True,
+    progress: ProgressArg = True,
+    hold: Hold = DEFAULT_HOLD,
     **sweep_kwargs: Any,
 ) -> Design:
     """Maximise ``objective`` over ``bounds`` subject to a periodic vibro-impact cycle.
@@ -86,6 +89,13 @@ def design(
         Refinement rounds: each a grid of ``n`` values per axis over one coarse cell around the best point.
     t_end : float
         Simulated time per point [s].
+    progress : bool or callable
+        The sweeps' progress (see :func:`vibrodrill.sweep`).
+    hold : {"k2", "frequency_ratio"}
+        What a ``beta`` axis keeps besides ``m1`` (default ``"k2"``, ``params.DEFAULT_HOLD``), in the sweeps and
+        for the winner.
+    **sweep_kwargs
+        Passed to :func:`vibrodrill.sweep` (``workers``, ``executor``, ``solver``, ...).
 
     Raises
     ------
@@ -103,7 +113,9 @@ def design(
         raise ValueError(f"refine = {refine} is out of range: must be >= 0")
     f = OBJECTIVES.get(objective) if isinstance(objective, str) else objective
     if f is None:
-        raise ValueError(f"objective = {objective!r} is out of range: must be one of {sorted(OBJECTIVES)} or a callable")
+        raise ValueError(
+            f"objective = {objective!r} is out of range: must be one of {sorted(OBJECTIVES)} or a callable"
+        )
     lo = {ax: float(lh[0]) for ax, lh in bounds.items()}
     hi = {ax: float(lh[1]) for ax, lh in bounds.items()}
     rounds: list[SweepResult] = []
@@ -111,7 +123,7 @@ def design(
     feasible = 0
     for _ in range(refine + 1):
         grid = {ax: np.linspace(lo[ax], hi[ax], n) for ax in bounds}
-        res = sweep(base, grid=grid, t_end=t_end, progress=progress, **sweep_kwargs)
+        res = sweep(base, grid=grid, t_end=t_end, progress=progress, hold=hold, **sweep_kwargs)
         rounds.append(res)
         ok = res.ok & (res.column("regime") == "periodic_vibro_impact")
         vals = np.asarray(f(res.table), dtype=float)
@@ -128,7 +140,7 @@ def design(
             c = best[1][ax]
             lo[ax], hi[ax] = max(float(bounds[ax][0]), c - cell), min(float(bounds[ax][1]), c + cell)
     assert best is not None
-    p = point_params(base, best[1])
+    p = base.with_axes(best[1], hold)
     try:
         orbit = find_periodic_orbit(p)
     except Exception:  # shooting is a confirmation only; the design stands on the simulation
