@@ -14,8 +14,7 @@ import numpy as np
 
 import vibrodrill as vd
 from vibrodrill.limit_cycle import continue_orbit
-from vibrodrill.plot_sweep import plot_branch
-from vibrodrill.plotting import _plt
+from vibrodrill.plotting import plot_branch, save_figure
 
 
 def main() -> None:
@@ -40,8 +39,7 @@ def main() -> None:
         print(f"  {kind} near beta = {v:.4f}")
     ax = plot_branch(branch, sweep_result=sw)
     ax.set_title(f"beta continuation ({args.n} values, gap 20 mm, v_cr 3 m/s, omega2/omega1 kept)", fontsize=10)
-    ax.figure.savefig(out / "continuation_beta.png", dpi=120)
-    _plt().close(ax.figure)
+    save_figure(ax.figure, out / "continuation_beta.png", dpi=120)
     print(f"figure: {out / 'continuation_beta.png'}")
 
 

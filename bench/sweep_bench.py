@@ -113,10 +113,9 @@ def main() -> int:
             int(np.sum(bif.ok)),
         )
     )
-    from vibrodrill.plot_sweep import plot_bifurcation
-    from vibrodrill.plotting import _plt
+    from vibrodrill.plotting import plot_bifurcation, pyplot
 
-    plt = _plt()
+    plt = pyplot()
     fig, axs = plt.subplots(2, 1, figsize=(9, 7.6), sharex=True, constrained_layout=True)
     plot_bifurcation(bif, "beta", "impact_velocity", ax=axs[0])
     plot_bifurcation(bif, "beta", "stick_x1", ax=axs[1])

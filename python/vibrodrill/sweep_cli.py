@@ -120,8 +120,7 @@ def cmd_continue(args: argparse.Namespace) -> int:
                                   ["", "", "", "", "", ""]))
         print(f"table: {args.csv}")
     if args.plot:
-        from .plot_sweep import plot_branch
-        from .plotting import _plt
+        from .plotting import plot_branch, save_figure
 
         sw = None
         if args.with_sweep:
@@ -129,8 +128,7 @@ def cmd_continue(args: argparse.Namespace) -> int:
                        progress=not args.no_progress)
         ax = plot_branch(branch, sweep_result=sw)
         ax.set_title(f"periodic vibro-impact orbit continued in {args.param}", fontsize=10)
-        ax.figure.savefig(args.plot, dpi=120)
-        _plt().close(ax.figure)
+        save_figure(ax.figure, args.plot, dpi=120)
         print(f"figure: {args.plot}")
     return 0
 
@@ -164,55 +162,23 @@ def _write(r: SweepResult, args: argparse.Namespace, figure: Any) -> None:
         write_csv(r, args.csv)
         print(f"table: {args.csv}")
     if args.plot:
-        fig = figure()
-        fig.savefig(args.plot, dpi=130)
-        import matplotlib.pyplot as plt
+        from .plotting import save_figure
 
-        plt.close(fig)
+        save_figure(figure(), args.plot, dpi=130)
         print(f"figure: {args.plot}")
 
 
 def _bifurcation_figure(r: SweepResult, axis: str, section: str) -> Any:
-    from .plot_sweep import _plt, plot_bifurcation
+    from .plotting import bifurcation_figure
 
-    plt = _plt()
-    chosen = SECTIONS if section == "both" else (section,)
-    fig, axs = plt.subplots(
-        len(chosen),
-        1,
-        figsize=(9, 3.6 * len(chosen) + 0.4),
-        sharex=True,
-        constrained_layout=True,
-        squeeze=False,
-    )
-    for ax, name in zip(axs[:, 0], chosen):
-        plot_bifurcation(r, axis, name, ax=ax)
-    if len(chosen) > 1:
-        for ax in axs[:-1, 0]:
-            ax.set_xlabel("")
-    return fig
+    return bifurcation_figure(r, axis, section)
 
 
 def _regime_figure(r: SweepResult) -> Any:
-    from .plot_sweep import plot_regime_map
+    from .paper.scenes import PAPER_BANDS
+    from .plotting import plot_regime_map
 
-    ax = plot_regime_map(r, "beta", "frequency_ratio")
-    lo, hi = ax.get_ylim()
-    if lo < 0.8 and hi > 0.75:  # the paper's design rule for the frequency ratio (section 3.2.4)
-        for level in (0.75, 0.8):
-            ax.axhline(level, ls="--", lw=1.0, color="k")
-        ax.text(
-            0.99,
-            0.8,
-            "paper's rule 0.75-0.8",
-            transform=ax.get_yaxis_transform(),
-            ha="right",
-            va="bottom",
-            fontsize=8,
-            bbox={"facecolor": "white", "alpha": 0.8, "lw": 0, "pad": 1.5},
-        )
-        ax.set_ylim(lo, hi)
-    return ax.figure
+    return plot_regime_map(r, "beta", "frequency_ratio", bands=PAPER_BANDS).figure
 
 
 def register(subparsers: Any) -> None:

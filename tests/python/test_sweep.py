@@ -16,7 +16,7 @@ import pytest
 import vibrodrill as vd
 from vibrodrill._parallel import Progress
 from vibrodrill.cli import main as sweep_main
-from vibrodrill.plot_sweep import plot_bifurcation, plot_regime_map
+from vibrodrill.plotting import plot_bifurcation, plot_regime_map
 from vibrodrill.sweeps import SweepResult, _section_period, point_params, sweep
 from vibrodrill.sweep_cli import register
 

@@ -1,4 +1,4 @@
-"""Figures of a run. The only module that imports matplotlib (lazily, inside each function)."""
+"""Figures of one run: time history and phase portraits."""
 
 from __future__ import annotations
 
@@ -7,25 +7,13 @@ from typing import Any
 
 import numpy as np
 
-from .simulate import STICK, Result
-
-
-def _plt() -> Any:
-    import matplotlib
-
-    if matplotlib.get_backend().lower() not in ("agg", "module://matplotlib_inline.backend_inline"):
-        try:
-            matplotlib.use("Agg")
-        except Exception:  # a GUI backend already running: leave it
-            pass
-    import matplotlib.pyplot as plt
-
-    return plt
+from ..simulate import STICK, Result
+from ._mpl import pyplot, save_figure
 
 
 def plot_time_history(result: Result, ax: Any = None, t_from: float = 0.0) -> Any:
     """Bit relative displacement and absolute velocity against time, stick intervals shaded."""
-    plt = _plt()
+    plt = pyplot()
     if ax is None:
         _, ax = plt.subplots(figsize=(9, 3.5))
     w = result.t >= t_from
@@ -52,7 +40,7 @@ def plot_time_history(result: Result, ax: Any = None, t_from: float = 0.0) -> An
 
 def plot_phase(result: Result, ax: Any = None, body: str = "bit", t_from: float = 0.0) -> Any:
     """Phase portrait of the bit (``x1, x'``) or the striker (``x2, x2'``), coloured by time."""
-    plt = _plt()
+    plt = pyplot()
     if body not in ("bit", "striker"):
         raise ValueError(f"body = {body!r} is out of range: must be 'bit' or 'striker'")
     if ax is None:
@@ -74,7 +62,7 @@ def plot_phase(result: Result, ax: Any = None, body: str = "bit", t_from: float 
 
 def plot_run(result: Result, path: str | Path | None = None, title: str | None = None) -> Any:
     """The main job's figure: time history (whole run and the last second) and both phase portraits."""
-    plt = _plt()
+    plt = pyplot()
     fig = plt.figure(figsize=(12, 8), constrained_layout=True)
     gs = fig.add_gridspec(2, 3)
     plot_time_history(result, fig.add_subplot(gs[0, :2]))
@@ -86,6 +74,5 @@ def plot_run(result: Result, path: str | Path | None = None, title: str | None =
     if title:
         fig.suptitle(title)
     if path is not None:
-        fig.savefig(path, dpi=120)
-        plt.close(fig)
+        save_figure(fig, path, dpi=120)
     return fig

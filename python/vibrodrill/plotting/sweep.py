@@ -1,4 +1,4 @@
-"""Figures of a parameter sweep: bifurcation diagrams and regime maps (matplotlib imported lazily)."""
+"""Figures of sweeps and continuations: bifurcation diagrams and continued branches."""
 
 from __future__ import annotations
 
@@ -6,8 +6,9 @@ from typing import Any
 
 import numpy as np
 
-from .plotting import _plt
-from .sweeps import REGIMES, SECTION_AT_SLIP, SECTIONS, SweepResult
+from ..limit_cycle import Branch
+from ..sweeps import SECTION_AT_SLIP, SECTIONS, SweepResult
+from ._mpl import pyplot
 
 #: Axis label and display scale of every sweepable parameter (value shown = scale * SI value).
 AXIS_LABELS: dict[str, tuple[str, float]] = {
@@ -31,18 +32,6 @@ SECTION_LABELS: dict[str, tuple[str, float]] = {
     "impact_velocity": ("bit velocity $\\dot x$ at impact [m/s]", 1.0),
     "stick_x1": ("bit displacement $x_1$ [mm]", 1e3),
 }
-#: Colour of each regime in a regime map ("failed": a point with ok = False).
-REGIME_COLORS: dict[str, str] = {
-    "slip_only": "#9ecae1",
-    "stick_slip": "#3182bd",
-    "periodic_vibro_impact": "#31a354",
-    "weak_impact_extra_oscillation": "#a1d99b",
-    "multi_cycle": "#756bb1",
-    "irregular": "#fd8d3c",
-    "failed": "#bdbdbd",
-}
-
-
 def _axis(sweep_result: SweepResult, name: str, arg: str) -> tuple[np.ndarray, str]:
     if name not in sweep_result.axes:
         raise ValueError(
@@ -77,7 +66,7 @@ def plot_bifurcation(
         raise ValueError(f"section = {section!r} is out of range: must be one of {list(SECTIONS)}")
     x, xlabel = _axis(sweep_result, axis, "axis")
     ylabel, yscale = SECTION_LABELS[section]
-    plt = _plt()
+    plt = pyplot()
     if ax is None:
         _, ax = plt.subplots(figsize=(8, 4.5), constrained_layout=True)
     samples = sweep_result.section(section)
@@ -150,114 +139,22 @@ def plot_bifurcation(
     return ax
 
 
-def _edges(values: np.ndarray) -> np.ndarray:
-    """Cell edges half-way between sorted distinct values (one cell per value)."""
-    if values.size == 1:
-        h = 0.5 * abs(values[0]) if values[0] != 0 else 0.5
-        return np.array([values[0] - h, values[0] + h])
-    mid = 0.5 * (values[1:] + values[:-1])
-    return np.concatenate(([2 * values[0] - mid[0]], mid, [2 * values[-1] - mid[-1]]))
-
-
-def plot_regime_map(sweep_result: SweepResult, x_axis: str, y_axis: str, ax: Any = None) -> Any:
-    """Two-parameter map of the regime label, one coloured cell per point, with a legend.
-
-    Parameters
-    ----------
-    sweep_result : SweepResult
-        A sweep over exactly ``x_axis`` and ``y_axis`` (a grid, or points on one).
-    x_axis, y_axis : str
-        The swept parameters on the horizontal and vertical axes.
-    ax : matplotlib Axes, optional
-        Where to draw (a new figure otherwise).
-
-    Returns
-    -------
-    matplotlib Axes
-    """
-    if x_axis == y_axis:
-        raise ValueError(f"y_axis = {y_axis!r} is out of range: must differ from x_axis")
-    x, xlabel = _axis(sweep_result, x_axis, "x_axis")
-    y, ylabel = _axis(sweep_result, y_axis, "y_axis")
-    others = [a for a in sweep_result.axes if a not in (x_axis, y_axis)]
-    if others:
-        raise ValueError(
-            f"sweep_result axes {list(sweep_result.axes)} are out of range: a regime map needs a "
-            f"sweep over {x_axis!r} and {y_axis!r} only (also swept: {others})"
-        )
-    ux, ix = np.unique(x, return_inverse=True)
-    uy, iy = np.unique(y, return_inverse=True)
-    categories = (*REGIMES, "failed")
-    labels = [r if ok else "failed" for r, ok in zip(sweep_result.column("regime"), sweep_result.ok)]
-    code = np.full((uy.size, ux.size), np.nan)
-    seen = np.zeros((uy.size, ux.size), dtype=bool)
-    for k, lab in enumerate(labels):
-        if seen[iy[k], ix[k]]:
-            raise ValueError(
-                f"sweep_result is out of range: two points share the cell "
-                f"{x_axis} = {x[k]:g}, {y_axis} = {y[k]:g}"
-            )
-        seen[iy[k], ix[k]] = True
-        code[iy[k], ix[k]] = categories.index(lab)
-    plt = _plt()
-    from matplotlib.colors import BoundaryNorm, ListedColormap
-    from matplotlib.patches import Patch
-
-    if ax is None:
-        _, ax = plt.subplots(figsize=(7, 5.5), constrained_layout=True)
-    cmap = ListedColormap([REGIME_COLORS[c] for c in categories])
-    cmap = cmap.with_extremes(bad="white")  # grid cells with no point
-    norm = BoundaryNorm(np.arange(len(categories) + 1) - 0.5, len(categories))
-    ax.pcolormesh(
-        _edges(ux),
-        _edges(uy),
-        np.ma.masked_invalid(code),
-        cmap=cmap,
-        norm=norm,
-        edgecolors="white",
-        linewidth=0.3,
-    )
-    present = [c for c in categories if c in labels]
-    handles = [
-        Patch(
-            facecolor=REGIME_COLORS[c],
-            edgecolor="0.4",
-            lw=0.5,
-            label=f"{c.replace('_', ' ')} ({labels.count(c)})",
-        )
-        for c in present
-    ]
-    ax.legend(
-        handles=handles,
-        loc="lower left",
-        bbox_to_anchor=(0.0, 1.0),
-        fontsize=8,
-        ncol=len(handles),
-        frameon=False,
-        borderaxespad=0.2,
-        handlelength=1.2,
-        columnspacing=1.0,
-    )
-    ax.set_xlabel(xlabel)
-    ax.set_ylabel(ylabel)
-    return ax
-
-
-def plot_branch(branch: Any, ax: Any = None, sweep_result: SweepResult | None = None) -> Any:
+def plot_branch(branch: Branch, ax: Any = None, sweep_result: SweepResult | None = None) -> Any:
     """A continued periodic-orbit branch on a bifurcation diagram: the bit velocity at first touch against the
     parameter, solid where the orbit is stable, dashed where unstable, with the detected bifurcations marked; a
     brute-force ``sweep_result`` over the same axis is drawn underneath as dots (its impact section).
     """
-    plt = _plt()
+    plt = pyplot()
     if ax is None:
         _, ax = plt.subplots(figsize=(8, 4.5), constrained_layout=True)
     label, scale = AXIS_LABELS[branch.axis]
     if sweep_result is not None:
-        xs, ys = [], []
+        xs: list[float] = []
+        vs: list[float] = []
         for x, sec in zip(sweep_result.column(branch.axis), sweep_result.sections["impact_velocity"]):
             xs += [scale * x] * len(sec)
-            ys += list(sec)
-        ax.plot(xs, ys, ",", color="0.55", label="simulated (sweep): bit velocity at each impact")
+            vs += list(sec)
+        ax.plot(xs, vs, ",", color="0.55", label="simulated (sweep): bit velocity at each impact")
     x = scale * branch.values
     y = np.array([o.z[1] + o.params.v if o is not None else np.nan for o in branch.orbits])
     stable = np.array([bool(o.stable) if o is not None else False for o in branch.orbits])
@@ -275,3 +172,24 @@ def plot_branch(branch: Any, ax: Any = None, sweep_result: SweepResult | None = 
     uniq = dict(zip(labels, handles))
     ax.legend(uniq.values(), uniq.keys(), fontsize=8, loc="best")
     return ax
+
+
+def bifurcation_figure(sweep_result: SweepResult, axis: str, section: str = "both") -> Any:
+    """A figure of one or both Poincare sections (``"impact_velocity"``, ``"stick_x1"`` or ``"both"``) of a
+    sweep over ``axis``, stacked with a shared horizontal axis."""
+    plt = pyplot()
+    chosen = SECTIONS if section == "both" else (section,)
+    fig, axs = plt.subplots(
+        len(chosen),
+        1,
+        figsize=(9, 3.6 * len(chosen) + 0.4),
+        sharex=True,
+        constrained_layout=True,
+        squeeze=False,
+    )
+    for ax, name in zip(axs[:, 0], chosen):
+        plot_bifurcation(sweep_result, axis, name, ax=ax)
+    if len(chosen) > 1:
+        for ax in axs[:-1, 0]:
+            ax.set_xlabel("")
+    return fig

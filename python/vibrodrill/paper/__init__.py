@@ -1,0 +1,93 @@
+"""Reproduce the paper's section 4: every figure's counterpart, every reported number, and the calibration of
+the two parameters the paper does not give (``v_cr`` and the gap).
+
+``vibrodrill paper --out DIR`` (or :func:`reproduce`) writes ``figNN_*.png``, ``calibration_*.png``,
+``design_map.png`` and ``REPRODUCTION.md`` into ``DIR``. The scenes and their settings are in :mod:`.scenes`
+(one frozen :class:`Config`), the figures in :mod:`.figures`, the verdicts and the markdown in :mod:`.report`.
+"""
+
+from __future__ import annotations
+
+from functools import partial
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from .._parallel import Progress, ProgressArg, parallel_map
+from ..params import Params
+from . import figures
+from .report import calibrate, claims, markdown
+from .scenes import PAPER, Config, Scene, beta_scene_name, map_scene_name, run_scene, scene_specs
+
+#: Steps after the runs: the four figure groups, the design map and the report.
+_AFTER_RUNS = ("figures 6-11", "figures 12-18", "figures 19-27", "calibration figures", "design map",
+               "REPRODUCTION.md")
+
+
+def reproduce(out: str | Path, progress: ProgressArg = True, quick: bool = False,
+              config: Config | None = None) -> dict[str, Any]:
+    """Regenerate the counterparts of Figs 6-27, the calibration plots, the design map and REPRODUCTION.md.
+
+    Parameters
+    ----------
+    out : str or Path
+        Output folder (created).
+    progress : bool or callable
+        Progress bars on stderr (tqdm) over the runs and the figures, nothing, or ``progress(done, total)``.
+    quick : bool
+        A smoke run, ``Config.quick()``: 12-s scenes and coarse sweeps (for tests); the numbers are then not
+        the paper's steady state.
+    config : Config, optional
+        What to simulate (default ``Config()``, or ``Config.quick()`` with ``quick``).
+
+    Returns
+    -------
+    dict
+        ``{"figures": [paths], "report": path, "rows": [...], "scenes": {name: Summary},
+        "calibrated": {"v_cr": ..., "gap": ...}}``.
+    """
+    cfg = config if config is not None else (Config.quick() if quick else Config())
+    out = Path(out)
+    out.mkdir(parents=True, exist_ok=True)
+    base = Params()
+    specs = scene_specs(cfg, base)
+    mapped = parallel_map(partial(run_scene, config=cfg), specs, progress=progress, desc="paper runs", unit="runs",
+                          failed=lambda s: bool(s.failure))
+    if mapped.interrupted:
+        raise KeyboardInterrupt  # the report needs every run
+    scenes: dict[str, Scene] = {spec.name: s for spec, s in zip(specs, mapped.results) if s is not None}
+
+    written: list[Path] = []
+    with Progress(len(_AFTER_RUNS), progress, desc="paper figures", unit="steps") as bar:
+        figures.figures_no_impact(scenes["no_impact"], cfg, out, written)
+        bar.step()
+        figures.figures_impact(scenes["impact"], out, written)
+        bar.step()
+        figures.figures_beta({b: scenes[beta_scene_name(b, "frequency_ratio")] for b in cfg.betas}, cfg, out,
+                             written)
+        bar.step()
+        cal = calibrate(cfg, scenes)
+        figures.figure_calibration("v_cr", "v_cr", np.array(cfg.vcr_grid), [s for _, s in cal.vcr_rows], base.v_cr,
+                                   out, written)
+        figures.figure_calibration("gap", "gap", np.array(cfg.gap_grid), [s for _, s in cal.gap_rows], base.gap,
+                                   out, written)
+        bar.step()
+        regimes = np.array([[scenes[map_scene_name(b, r)].summary.regime for r in cfg.map_ratios]
+                            for b in cfg.map_betas])
+        figures.figure_design_map(cfg.map_betas, cfg.map_ratios, regimes, out, written)
+        bar.step()
+        rows = claims(cfg, base, scenes, cal, regimes)
+        report = out / "REPRODUCTION.md"
+        report.write_text(markdown(cfg, base, rows, scenes, cal, written))
+        bar.step()
+    return {
+        "figures": written,
+        "report": report,
+        "rows": rows,
+        "scenes": {name: s.summary for name, s in scenes.items()},
+        "calibrated": {"v_cr": cal.v_cr, "gap": cal.gap},
+    }
+
+
+__all__ = ["PAPER", "Config", "reproduce"]

@@ -1,0 +1,25 @@
+"""Figures: of a run (:mod:`.run`), of sweeps and continuations (:mod:`.sweep`) and regime maps (:mod:`.maps`).
+
+The package's only matplotlib imports are here, made on first use: ``import vibrodrill`` does not load matplotlib.
+"""
+
+from ._mpl import pyplot, save_figure
+from .maps import REGIME_COLORS, plot_regime_map, regime_map
+from .run import plot_phase, plot_run, plot_time_history
+from .sweep import AXIS_LABELS, SECTION_LABELS, bifurcation_figure, plot_bifurcation, plot_branch
+
+__all__ = [
+    "AXIS_LABELS",
+    "REGIME_COLORS",
+    "SECTION_LABELS",
+    "bifurcation_figure",
+    "plot_bifurcation",
+    "plot_branch",
+    "plot_phase",
+    "plot_regime_map",
+    "plot_run",
+    "plot_time_history",
+    "pyplot",
+    "regime_map",
+    "save_figure",
+]
