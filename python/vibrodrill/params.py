@@ -207,27 +207,3 @@ class Params:
         c.added_friction = _ADDED_FRICTION[self.added_friction]
         return c
 
-
-def parse_assignments(items: list[str] | tuple[str, ...]) -> dict[str, Any]:
-    """``NAME=VALUE`` strings (the CLI's ``--set``) as keyword arguments for ``Params.replace``.
-
-    Raises ``ValueError`` naming the item for a missing ``=``, an unknown field or a value that is not a number.
-    """
-    names = {f.name for f in dataclasses.fields(Params)}
-    out: dict[str, Any] = {}
-    for item in items:
-        if "=" not in item:
-            raise ValueError(f"--set {item!r} is out of range: expected NAME=VALUE")
-        name, value = item.split("=", 1)
-        if name not in names:
-            raise ValueError(f"--set {item!r} is out of range: unknown parameter {name!r}; one of {sorted(names)}")
-        if name == "impact":
-            out[name] = value.lower() in ("1", "true", "yes", "on")
-        elif name == "added_friction":
-            out[name] = value
-        else:
-            try:
-                out[name] = float(value)
-            except ValueError:
-                raise ValueError(f"--set {item!r} is out of range: {value!r} is not a number") from None
-    return out

@@ -16,9 +16,9 @@ import pytest
 import vibrodrill as vd
 from vibrodrill._parallel import Progress
 from vibrodrill.cli import main as sweep_main
+from vibrodrill.cli.sweep import register
 from vibrodrill.plotting import plot_bifurcation, plot_regime_map
 from vibrodrill.sweeps import SweepResult, _section_period, point_params, sweep
-from vibrodrill.sweep_cli import register
 
 KICK = [0.0, -0.06, 0.0, 0.0]  # striker pulled back: oscillation and impacts within a second or two
 SMALL_GRID = {"m2": [90.0, 100.0, 120.0], "gap": [0.01, 0.025]}

@@ -1,0 +1,68 @@
+"""``vibrodrill continue PARAM START STOP --n N``: follow a periodic vibro-impact orbit, with its stability."""
+
+from __future__ import annotations
+
+import argparse
+import csv
+from typing import Any
+
+import numpy as np
+
+from ..limit_cycle import continue_orbit
+from ..params import AXES
+from ..sweeps import sweep
+from ._assign import base_params
+from ._common import add_hold_option, add_run_options
+
+
+def run(args: argparse.Namespace) -> int:
+    """Shoot the orbit at each of ``args.n`` values and report the branch, its bifurcations and the figure."""
+    if args.n < 2:
+        raise ValueError(f"--n = {args.n} is out of range: must be >= 2")
+    base = base_params(args.set)
+    values = np.linspace(args.start, args.stop, args.n)
+    branch = continue_orbit(base, args.param, values, progress=not args.no_progress, hold=args.hold)
+    found = sum(o is not None for o in branch.orbits)
+    stable = sum(bool(o is not None and o.stable) for o in branch.orbits)
+    print(f"continuation of {args.param} over [{args.start:g}, {args.stop:g}]: {found}/{args.n} orbits found, "
+          f"{stable} stable")
+    for v, kind in branch.bifurcations:
+        print(f"  {kind} near {args.param} = {v:.6g}")
+    if args.csv:
+        with open(args.csv, "w", newline="") as fh:
+            w = csv.writer(fh)
+            w.writerow([args.param, "period", "stable", "max_multiplier", "x1", "v1", "v2"])
+            for v, o in zip(values, branch.orbits):
+                w.writerow([v] + ([o.period, o.stable, float(np.max(np.abs(o.multipliers))), *o.z] if o else
+                                  ["", "", "", "", "", ""]))
+        print(f"table: {args.csv}")
+    if args.plot:
+        from ..plotting import plot_branch, save_figure
+
+        sw = None
+        if args.with_sweep:  # the same axis and the same hold, so both draw one family of parameters
+            sw = sweep(base, grid={args.param: values}, t_end=args.t_end, workers=args.workers,
+                       progress=not args.no_progress, hold=args.hold)
+        ax = plot_branch(branch, sweep_result=sw)
+        ax.set_title(f"periodic vibro-impact orbit continued in {args.param}", fontsize=10)
+        save_figure(ax.figure, args.plot, dpi=120)
+        print(f"figure: {args.plot}")
+    return 0
+
+
+def register(subparsers: Any) -> None:
+    """Add ``continue`` to ``vibrodrill``'s sub-commands."""
+    co = subparsers.add_parser(
+        "continue",
+        help="follow a periodic vibro-impact orbit in one parameter, with its Floquet stability",
+        description="Shoot the periodic orbit through the contact section at START (from a simulated approach) "
+        "and follow it to STOP, marking stable and unstable parts and bifurcations.",
+    )
+    co.add_argument("param", choices=AXES, metavar="PARAM", help=f"parameter, one of {', '.join(AXES)}")
+    co.add_argument("start", type=float, metavar="START", help="first value (SI units)")
+    co.add_argument("stop", type=float, metavar="STOP", help="last value (SI units)")
+    co.add_argument("--n", type=int, default=50, help="number of values (default 50)")
+    co.add_argument("--with-sweep", action="store_true", help="draw a brute-force sweep underneath")
+    add_hold_option(co)
+    add_run_options(co)
+    co.set_defaults(func=run)

@@ -1,0 +1,30 @@
+"""``vibrodrill paper``: reproduce the paper's section 4 (Figs 6-27, calibration, REPRODUCTION.md)."""
+
+from __future__ import annotations
+
+import argparse
+import time
+from typing import Any
+
+
+def run(args: argparse.Namespace) -> int:
+    """Run the reproduction and print how many claims each verdict got."""
+    from ..paper import reproduce
+
+    t0 = time.perf_counter()
+    res = reproduce(args.out, progress=not args.quiet, quick=args.quick)
+    verdicts = [row[3] for row in res["rows"]]
+    print(f"{len(res['figures'])} figures and {res['report']} written in {time.perf_counter() - t0:.0f} s: "
+          f"{verdicts.count('reproduced')} reproduced, {verdicts.count('not reproduced')} not reproduced, "
+          f"{verdicts.count('ambiguous')} ambiguous")
+    return 0
+
+
+def register(subparsers: Any) -> None:
+    """Add ``paper`` to ``vibrodrill``'s sub-commands."""
+    paper = subparsers.add_parser("paper", help="reproduce the paper's section 4: Figs 6-27, calibration, "
+                                  "REPRODUCTION.md")
+    paper.add_argument("--out", default="paper", help="output folder (default ./paper)")
+    paper.add_argument("--quick", action="store_true", help="12-s scenes and coarse sweeps (a smoke test)")
+    paper.add_argument("--quiet", action="store_true", help="no progress lines")
+    paper.set_defaults(func=run)

@@ -1,0 +1,86 @@
+"""``vibrodrill regime-map``: the regime over mass ratio x frequency ratio, with the paper's design rules."""
+
+from __future__ import annotations
+
+import argparse
+from typing import Any
+
+import numpy as np
+
+from ..sweeps import sweep
+from ._assign import base_params
+from ._common import add_run_options, print_sweep_report, write_sweep_outputs
+
+
+def run(args: argparse.Namespace) -> int:
+    """Sweep the ``beta`` x ``frequency_ratio`` grid; 130 if Ctrl-C cut it short."""
+    nb, nr = args.n
+    if nb < 1 or nr < 1:
+        raise ValueError(f"--n = {nb} {nr} is out of range: both must be >= 1")
+    base = base_params(args.set)
+    grid = {
+        "beta": np.linspace(args.beta[0], args.beta[1], nb),
+        "frequency_ratio": np.linspace(args.ratio[0], args.ratio[1], nr),
+    }
+    r = sweep(
+        base,
+        grid=grid,
+        t_end=args.t_end,
+        t_settle=args.t_settle,
+        workers=args.workers,
+        progress=not args.no_progress,
+    )
+    print_sweep_report(
+        r,
+        f"regime map over beta [{args.beta[0]:g}, {args.beta[1]:g}] x ratio "
+        f"[{args.ratio[0]:g}, {args.ratio[1]:g}]",
+    )
+
+    def figure() -> Any:
+        from ..paper.scenes import PAPER_BANDS
+        from ..plotting import plot_regime_map
+
+        return plot_regime_map(r, "beta", "frequency_ratio", bands=PAPER_BANDS).figure
+
+    write_sweep_outputs(r, args, figure)
+    return 130 if r.interrupted else 0
+
+
+def register(subparsers: Any) -> None:
+    """Add ``regime-map`` to ``vibrodrill``'s sub-commands.
+
+    It has no ``--hold``: both ratios are axes, so ``beta`` sets ``m2`` and the frequency ratio ``k2`` whatever
+    ``hold`` says.
+    """
+    rm = subparsers.add_parser(
+        "regime-map",
+        help="regime over mass ratio x frequency ratio",
+        description="Simulate a grid of mass ratio beta = m2/m1 and frequency ratio omega2/omega1 and colour "
+        "each cell by its regime.",
+    )
+    rm.add_argument(
+        "--beta",
+        type=float,
+        nargs=2,
+        default=(0.1, 1.5),
+        metavar=("LO", "HI"),
+        help="mass ratio range (default 0.1 1.5)",
+    )
+    rm.add_argument(
+        "--ratio",
+        type=float,
+        nargs=2,
+        default=(0.6, 1.0),
+        metavar=("LO", "HI"),
+        help="frequency ratio range (default 0.6 1.0)",
+    )
+    rm.add_argument(
+        "--n",
+        type=int,
+        nargs=2,
+        default=(20, 20),
+        metavar=("NB", "NR"),
+        help="values of beta and of the ratio (default 20 20)",
+    )
+    add_run_options(rm)
+    rm.set_defaults(func=run)

@@ -1,0 +1,62 @@
+"""``vibrodrill sweep PARAM START STOP --n N``: a one-parameter sweep and its bifurcation diagram."""
+
+from __future__ import annotations
+
+import argparse
+from typing import Any
+
+import numpy as np
+
+from ..params import AXES
+from ..sweeps import SECTIONS, sweep
+from ._assign import base_params
+from ._common import add_hold_option, add_run_options, print_sweep_report, write_sweep_outputs
+
+
+def run(args: argparse.Namespace) -> int:
+    """Sweep ``args.param`` over ``[start, stop]``; 130 if Ctrl-C cut it short."""
+    if args.n < 1:
+        raise ValueError(f"--n = {args.n} is out of range: must be >= 1")
+    base = base_params(args.set)
+    values = np.linspace(args.start, args.stop, args.n)
+    r = sweep(
+        base,
+        grid={args.param: values},
+        t_end=args.t_end,
+        t_settle=args.t_settle,
+        workers=args.workers,
+        progress=not args.no_progress,
+        hold=args.hold,
+    )
+    print_sweep_report(r, f"sweep of {args.param} over [{args.start:g}, {args.stop:g}]")
+
+    def figure() -> Any:
+        from ..plotting import bifurcation_figure
+
+        return bifurcation_figure(r, args.param, args.section)
+
+    write_sweep_outputs(r, args, figure)
+    return 130 if r.interrupted else 0
+
+
+def register(subparsers: Any) -> None:
+    """Add ``sweep`` to ``vibrodrill``'s sub-commands."""
+    sw = subparsers.add_parser(
+        "sweep",
+        help="sweep one parameter; bifurcation diagram and table",
+        description="Simulate the paper's case at N values of one parameter and draw its bifurcation diagram "
+        "(Poincare sections over the settled tail).",
+    )
+    sw.add_argument("param", choices=AXES, metavar="PARAM", help=f"swept parameter, one of {', '.join(AXES)}")
+    sw.add_argument("start", type=float, metavar="START", help="first value (SI units)")
+    sw.add_argument("stop", type=float, metavar="STOP", help="last value (SI units)")
+    sw.add_argument("--n", type=int, default=100, help="number of values (default 100)")
+    sw.add_argument(
+        "--section",
+        choices=(*SECTIONS, "both"),
+        default="both",
+        help="Poincare section(s) to draw (default both)",
+    )
+    add_hold_option(sw)
+    add_run_options(sw)
+    sw.set_defaults(func=run)
