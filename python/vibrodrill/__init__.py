@@ -3,8 +3,12 @@
 The model is the two-degree-of-freedom system of the paper in ``shared/paper`` (eqs 1-6): a bit dragged
 through a spring by a drive at constant speed sticks and slips on falling-then-rising friction; a striker on
 a lever, coupled through a second spring and a dashpot, hits the bit through a one-sided visco-elastic
-contact with a gap. A C++ hybrid integrator on SUNDIALS CVODE does the numerics; this package sets
+contact with a gap. A C++ hybrid integrator on SUNDIALS (CVODE and ARKODE) does the numerics; this package sets
 parameters, runs, analyses and plots.
+
+The top level holds the entry points, the parameter and result types and the errors; the helpers behind them
+stay in their modules (``vibrodrill.analysis.signal``, ``vibrodrill.simulate``, ``vibrodrill.limit_cycle``, ...),
+and the figures in ``vibrodrill.plotting`` (loaded on first use, with matplotlib).
 
 >>> import vibrodrill as vd
 >>> r = vd.simulate(vd.Params(), t_end=5.0)
@@ -12,54 +16,53 @@ parameters, runs, analyses and plots.
 
 from __future__ import annotations
 
-__version__ = "0.2.0"
+import contextlib
+import importlib
+from typing import TYPE_CHECKING, Any
 
 from ._core import BudgetError, IntegrationError, SolverError, ZenoError
-from .analysis import (
-    REGIMES,
-    Impacts,
-    NaturalFrequencies,
-    Summary,
-    detect_period,
-    fft_frequency,
-    impacts,
-    local_maxima,
-    natural_frequencies,
-    settling_index,
-    summarize,
-    upward_crossings,
-)
+from .analysis import Impacts, NaturalFrequencies, Summary, impacts, natural_frequencies, summarize
 from .design_search import Design, design
-from .limit_cycle import (
-    Branch,
-    PeriodicOrbit,
-    continue_orbit,
-    find_periodic_orbit,
-    finite_difference_jacobian,
-    poincare_map,
-)
+from .limit_cycle import Branch, PeriodicOrbit, continue_orbit, find_periodic_orbit
 from .params import Params
-from .simulate import (
-    BIT_MODES,
-    ENERGY_COLUMNS,
-    EVENT_KINDS,
-    SLIP_BACKWARD,
-    SLIP_FORWARD,
-    STICK,
-    Events,
-    Result,
-    simulate,
-)
+from .simulate import Events, Result, simulate
 from .sweeps import SweepResult, sweep
 
+# Looked up by name so that a tree without _version.py or options.py still imports: the version then comes from
+# the installed distribution's metadata, and SolverOptions stays out of the namespace (and of __all__).
+try:
+    __version__: str = importlib.import_module("._version", __name__).__version__
+except ImportError:
+    from importlib.metadata import version as _distribution_version
+
+    __version__ = _distribution_version("vibrodrill")
+
+with contextlib.suppress(ImportError):
+    SolverOptions = importlib.import_module(".options", __name__).SolverOptions
+
+if TYPE_CHECKING:
+    from . import plotting
+    from .paper import reproduce
+
+#: Loaded on first use: plotting brings matplotlib, and the reproduction needs plotting.
+_LAZY = {"plotting": (".plotting", None), "reproduce": (".paper", "reproduce")}
+
+
+def __getattr__(name: str) -> Any:
+    if name in _LAZY:
+        module_name, attr = _LAZY[name]
+        module = importlib.import_module(module_name, __name__)
+        value = module if attr is None else getattr(module, attr)
+        globals()[name] = value
+        return value
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+
+
+def __dir__() -> list[str]:
+    return sorted(set(globals()) | set(_LAZY))
+
+
 __all__ = [
-    "BIT_MODES",
-    "ENERGY_COLUMNS",
-    "EVENT_KINDS",
-    "REGIMES",
-    "SLIP_BACKWARD",
-    "SLIP_FORWARD",
-    "STICK",
     "Branch",
     "BudgetError",
     "Design",
@@ -71,23 +74,21 @@ __all__ = [
     "PeriodicOrbit",
     "Result",
     "SolverError",
+    "SolverOptions",
     "Summary",
     "SweepResult",
     "ZenoError",
     "__version__",
     "continue_orbit",
     "design",
-    "detect_period",
-    "fft_frequency",
     "find_periodic_orbit",
-    "finite_difference_jacobian",
     "impacts",
-    "local_maxima",
     "natural_frequencies",
-    "poincare_map",
-    "settling_index",
+    "plotting",
+    "reproduce",
     "simulate",
     "summarize",
     "sweep",
-    "upward_crossings",
 ]
+if "SolverOptions" not in globals():
+    __all__.remove("SolverOptions")

@@ -3,6 +3,7 @@
 import numpy as np
 import pytest
 import vibrodrill as vd
+from vibrodrill.simulate import EVENT_KINDS, SLIP_BACKWARD, SLIP_FORWARD, STICK
 
 
 @pytest.fixture(scope="module")
@@ -21,25 +22,25 @@ def test_result_arrays_are_consistent(paper_run):
     np.testing.assert_allclose(r.x_abs, r.x1 + r.params.v * r.t, rtol=0, atol=1e-12)
     assert np.all(r.contact_force >= 0.0)  # eq 6 is never tensile
     assert np.all(r.contact_force[~r.contact] == 0.0)
-    assert np.all(r.bit_velocity[r.mode == vd.STICK] == 0.0)
+    assert np.all(r.bit_velocity[r.mode == STICK] == 0.0)
     np.testing.assert_array_equal(r.y_end, r.y[-1])
 
 
 def test_friction_obeys_eq_3(paper_run):
     r, p = paper_run, paper_run.params
     normal = p.m1 * p.g + r.contact_force  # normal-force reading of eq 4
-    slip = r.mode == vd.SLIP_FORWARD
+    slip = r.mode == SLIP_FORWARD
     u = r.bit_velocity[slip]
     shape = 1 - u / p.v_cr + u**3 / (3 * p.v_cr**3)
     np.testing.assert_allclose(r.friction[slip], p.mu * normal[slip] * shape, rtol=1e-12)
-    stick = r.mode == vd.STICK
+    stick = r.mode == STICK
     assert np.all(np.abs(r.friction[stick]) <= p.mu * normal[stick] * (1 + 1e-9))
 
 
 def test_event_log_is_columnar_and_ordered(paper_run):
     ev = paper_run.events
     assert len(ev) > 10
-    assert set(ev.kind) <= set(vd.EVENT_KINDS)
+    assert set(ev.kind) <= set(EVENT_KINDS)
     assert ev.state.shape == (len(ev), 4)
     assert np.all(np.diff(ev.t) >= 0)
     on, off = ev.of_kind("contact_on"), ev.of_kind("contact_off")
@@ -180,9 +181,9 @@ def test_modes_are_consistent_with_the_state(name, p):
     r = vd.simulate(p, t_end=40.0)
     u = r.v1 + p.v
     tol = 1e-8
-    assert np.all(u[r.mode == vd.SLIP_FORWARD] >= -tol)
-    assert np.all(u[r.mode == vd.SLIP_BACKWARD] <= tol)
-    stick = r.mode == vd.STICK
+    assert np.all(u[r.mode == SLIP_FORWARD] >= -tol)
+    assert np.all(u[r.mode == SLIP_BACKWARD] <= tol)
+    stick = r.mode == STICK
     assert np.all(r.v1[stick] == -p.v)
     normal = p.m1 * p.g + (r.contact_force if p.added_friction == "normal_force" else 0.0 * r.t)
     assert np.all(np.abs(r.friction[stick]) <= p.mu * normal[stick] * (1 + 1e-9) + 1e-6)
