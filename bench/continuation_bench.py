@@ -14,8 +14,7 @@ import numpy as np
 
 import vibrodrill as vd
 from vibrodrill.limit_cycle import continue_orbit
-from vibrodrill.plot_sweep import plot_branch
-from vibrodrill.plotting import _plt
+from vibrodrill.plotting import plot_branch, save_figure
 
 
 def main() -> None:
@@ -28,10 +27,10 @@ def main() -> None:
     base = vd.Params(gap=0.02, v_cr=3.0)
     betas = np.linspace(0.6, 0.45, args.n)  # from a stable period-1 stick + impact cycle at beta = 0.6
     t0 = time.perf_counter()
-    branch = continue_orbit(base, "beta", betas, progress=True)
+    branch = continue_orbit(base, "beta", betas, progress=True, hold="frequency_ratio")
     t_cont = time.perf_counter() - t0
     t0 = time.perf_counter()
-    sw = vd.sweep(base, grid={"beta": betas}, t_end=60.0)
+    sw = vd.sweep(base, grid={"beta": betas}, t_end=60.0, hold="frequency_ratio")
     t_sweep = time.perf_counter() - t0
     found = sum(o is not None for o in branch.orbits)
     print(f"continuation: {args.n} values in {t_cont:.1f} s ({args.n / t_cont:.1f} points/s), {found} orbits found")
@@ -40,8 +39,7 @@ def main() -> None:
         print(f"  {kind} near beta = {v:.4f}")
     ax = plot_branch(branch, sweep_result=sw)
     ax.set_title(f"beta continuation ({args.n} values, gap 20 mm, v_cr 3 m/s, omega2/omega1 kept)", fontsize=10)
-    ax.figure.savefig(out / "continuation_beta.png", dpi=120)
-    _plt().close(ax.figure)
+    save_figure(ax.figure, out / "continuation_beta.png", dpi=120)
     print(f"figure: {out / 'continuation_beta.png'}")
 
 
