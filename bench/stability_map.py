@@ -24,6 +24,7 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
+
 import vibrodrill as vd
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -53,7 +54,7 @@ def k0_map() -> list[dict[str, Any]]:
                                                                atol=1e-10, max_steps=2_000_000))
                 row = dict(k0=k0, method=m, cpu=c, steps=r.stats["steps"], rhs=r.stats["rhs_evals"],
                            events=len(r.events), status="ok")
-            except Exception as e:  # noqa: BLE001 (a failure is a result)
+            except Exception as e:
                 row = dict(k0=k0, method=m, cpu=math.nan, steps=-1, rhs=-1, events=-1, status=type(e).__name__)
             rows.append(row)
             print(f"k0 {k0:.0e} {m:7s} {row['status']:12s} cpu {row['cpu'] * 1e3:8.2f} ms steps {row['steps']:>8}"
@@ -75,7 +76,7 @@ def epsilon_map() -> list[dict[str, Any]]:
                 err = float(np.max(np.abs(np.asarray(r.y_end) - exact)))
                 row = dict(epsilon=eps, method=m, cpu=c, steps=r.stats["steps"], rhs=r.stats["rhs_evals"],
                            error=err, status="ok")
-            except Exception as e:  # noqa: BLE001 (a failure is a result)
+            except Exception as e:
                 row = dict(epsilon=eps, method=m, cpu=math.nan, steps=-1, rhs=-1, error=math.nan,
                            status=type(e).__name__)
             rows.append(row)
@@ -105,7 +106,7 @@ def fixed_step_map() -> list[dict[str, Any]]:
             err = float(np.max(np.abs(np.asarray(r.y_end) - exact.y_end)))
             row = dict(h=h, error=err, chatter=chatter, sign_changes=int(np.count_nonzero(np.diff(np.sign(u)))),
                        status="ok" if np.all(np.isfinite(r.y_end)) else "non-finite")
-        except Exception as e:  # noqa: BLE001 (a failure is a result)
+        except Exception as e:
             row = dict(h=h, error=math.nan, chatter=math.nan, sign_changes=-1, status=type(e).__name__)
         rows.append(row)
         print(f"h {h:.0e} {row['status']:10s} error {row['error']:.2e} chatter {row['chatter']:.2e} m/s "

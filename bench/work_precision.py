@@ -40,10 +40,11 @@ import numpy as np
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT / "tests"))
 
-import vibrodrill as vd
 from reference import scipy_model
+
+import vibrodrill as vd
 from vibrodrill.analysis import upward_crossings
-from vibrodrill.simulate import STICK
+from vibrodrill.simulation import STICK
 
 T_END = 10.0  # [s], every scene but impact_1s
 DT_SAMPLE = 1e-4
@@ -357,7 +358,7 @@ def study(out: Path, quick: bool) -> dict[str, Any]:
                     res = metrics(o, ref, p, scale)
                     # counters of the timed, events-only run (dense output costs ARKODE extra rhs evaluations)
                     res.update(cpu=cpu, rhs_evals=timed.rhs_evals, steps=timed.steps, status="ok")
-                except Exception as e:  # noqa: BLE001 (a failure of the method is a result, recorded as such)
+                except Exception as e:
                     res = {k: math.nan for k in METRICS}
                     res.update(cpu=math.nan, rhs_evals=-1, steps=-1, status=f"{type(e).__name__}: {e}"[:200],
                                event_sequence="FAIL: error")

@@ -29,7 +29,7 @@ step "mypy (the package)"
 "$PY" -m mypy
 
 step "stubtest (vibrodrill._core against _core.pyi)"
-allowlist=python/vibrodrill/_core.stubtest-allowlist
+allowlist=python/bindings/stubtest-allowlist.txt
 if [ -f "$allowlist" ]; then
   "$PY" -m mypy.stubtest vibrodrill._core --allowlist "$allowlist"
 else

@@ -7,7 +7,7 @@ contact with a gap. A C++ hybrid integrator on SUNDIALS (CVODE and ARKODE) does 
 parameters, runs, analyses and plots.
 
 The top level holds the entry points, the parameter and result types and the errors; the helpers behind them
-stay in their modules (``vibrodrill.analysis.signal``, ``vibrodrill.simulate``, ``vibrodrill.limit_cycle``, ...),
+stay in their modules (``vibrodrill.analysis.signal``, ``vibrodrill.simulation``, ``vibrodrill.limit_cycle``, ...),
 and the figures in ``vibrodrill.plotting`` (loaded on first use, with matplotlib).
 
 >>> import vibrodrill as vd
@@ -16,29 +16,18 @@ and the figures in ``vibrodrill.plotting`` (loaded on first use, with matplotlib
 
 from __future__ import annotations
 
-import contextlib
 import importlib
 from typing import TYPE_CHECKING, Any
 
 from ._core import BudgetError, IntegrationError, SolverError, ZenoError
+from ._version import __version__
 from .analysis import Impacts, NaturalFrequencies, Summary, impacts, natural_frequencies, summarize
 from .design_search import Design, design
 from .limit_cycle import Branch, PeriodicOrbit, continue_orbit, find_periodic_orbit
+from .options import SolverOptions
 from .params import Params
-from .simulate import Events, Result, simulate
+from .simulation import Events, Result, simulate
 from .sweeps import SweepResult, sweep
-
-# Looked up by name so that a tree without _version.py or options.py still imports: the version then comes from
-# the installed distribution's metadata, and SolverOptions stays out of the namespace (and of __all__).
-try:
-    __version__: str = importlib.import_module("._version", __name__).__version__
-except ImportError:
-    from importlib.metadata import version as _distribution_version
-
-    __version__ = _distribution_version("vibrodrill")
-
-with contextlib.suppress(ImportError):
-    SolverOptions = importlib.import_module(".options", __name__).SolverOptions
 
 if TYPE_CHECKING:
     from . import plotting
@@ -90,5 +79,3 @@ __all__ = [
     "summarize",
     "sweep",
 ]
-if "SolverOptions" not in globals():
-    __all__.remove("SolverOptions")

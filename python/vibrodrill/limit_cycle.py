@@ -21,7 +21,7 @@ from . import _core
 from ._core import IntegrationError
 from ._parallel import Progress, ProgressArg
 from .params import DEFAULT_HOLD, Hold, Params, check_axis_names
-from .simulate import Result, simulate
+from .simulation import Result, simulate
 
 _SECTION_AXES = (0, 2, 3)  # x1, x1', x2' (x2 = gap on the section)
 

@@ -35,8 +35,9 @@ from ._optional import optional_import
 from ._parallel import Progress, ProgressArg, check_workers, parallel_map
 from .analysis.measures import REGIMES, classify, impacts, summarize
 from .analysis.signal import detect_period, values_at_upward_crossings
+from .options import SolverOptions
 from .params import AXES, DEFAULT_HOLD, HOLDS, Hold, Params, check_axis_names
-from .simulate import Result, choose_method, make_options, simulate
+from .simulation import Result, simulate
 
 #: Built-in metric columns, in table order. The first six come from ``summarize`` over the tail.
 METRICS: tuple[str, ...] = (
@@ -384,17 +385,14 @@ def _check_y0(y0: Sequence[float] | np.ndarray | None) -> tuple[float, ...] | No
 
 
 def _check_solver(solver: Mapping[str, Any] | None, base: Params) -> dict[str, Any]:
-    """The solver options every point passes to ``simulate``, checked once here (a bad value raises
-    ``ValueError`` naming it). ``"auto"`` is resolved per point by ``simulate``, so it is checked as the method
-    it picks for the base parameters."""
+    """The solver options every point passes to ``simulate``, checked once here through ``SolverOptions``
+    (a bad value raises ``ValueError`` naming it). ``"auto"`` is resolved per point by ``simulate``, so it is
+    checked as the method it picks for the base parameters."""
     solver_d = dict(solver or {})
     for key in solver_d:
         if key not in _SOLVER_KEYS:
             raise ValueError(f"solver key {key!r} is out of range: must be one of {list(_SOLVER_KEYS)}")
-    check = dict(solver_d)
-    if check.get("method", "auto") == "auto":
-        check["method"] = choose_method(base)[0]
-    make_options(**check)
+    SolverOptions(**solver_d).resolve(base)[0].to_core()
     return solver_d
 
 

@@ -2,6 +2,7 @@
 
 import numpy as np
 import pytest
+
 import vibrodrill as vd
 from vibrodrill.analysis.signal import fft_frequency, upward_crossings
 

@@ -10,6 +10,7 @@ import hashlib
 
 import numpy as np
 import pytest
+
 import vibrodrill as vd
 
 CASES = {

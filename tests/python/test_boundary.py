@@ -19,7 +19,7 @@ from vibrodrill.options import (
     SolverOptions,
 )
 from vibrodrill.params import ADDED_FRICTION
-from vibrodrill.simulate import SolverShortcuts
+from vibrodrill.simulation import SolverShortcuts
 
 STUB = Path(_core.__file__).resolve().parent / "_core.pyi"
 if not STUB.exists():  # an editable install keeps the stub in the source tree
@@ -195,7 +195,7 @@ def test_resolve_turns_auto_into_a_method_with_its_reason():
 
 
 def test_old_imports_from_simulate_still_work():
-    from vibrodrill.simulate import AUTO_STIFF_EPSILON, BDF_NARROW_RTOL, choose_method, make_options
+    from vibrodrill.simulation import AUTO_STIFF_EPSILON, BDF_NARROW_RTOL, choose_method, make_options
 
     assert AUTO_STIFF_EPSILON == 1e-5 and BDF_NARROW_RTOL == 1e-10
     assert choose_method(vd.Params())[0] == "dopri5"

@@ -2,8 +2,9 @@
 
 import numpy as np
 import pytest
-import vibrodrill as vd
 from reference.scipy_model import simulate_scipy
+
+import vibrodrill as vd
 
 CASES = {
     # no impact, from a compressed main spring: reversals, then stick and slip

@@ -2,6 +2,7 @@
 
 import numpy as np
 import pytest
+
 import vibrodrill as vd
 from vibrodrill.design_search import design, impact_power
 

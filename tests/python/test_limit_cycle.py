@@ -2,8 +2,9 @@
 
 import numpy as np
 import pytest
-import vibrodrill as vd
 from scipy.linalg import expm
+
+import vibrodrill as vd
 from vibrodrill.limit_cycle import (
     continue_orbit,
     find_periodic_orbit,
@@ -57,7 +58,7 @@ def test_periodic_orbit_and_floquet_multipliers_match_finite_differences(p, kind
     assert orb.residual < 1e-9 and set(orb.events) == kinds
     z1, T, _, _ = poincare_map(p, orb.z)
     np.testing.assert_allclose(z1, orb.z, atol=1e-8)  # it is periodic
-    assert T == pytest.approx(orb.period)
+    assert pytest.approx(orb.period) == T
     fd = finite_difference_jacobian(p, orb.z)
     assert _relative_gap(orb.jacobian, fd) < 1e-6  # the check: agreement to 1e-6 or better
     ev_fd = np.sort_complex(np.linalg.eigvals(fd))

@@ -3,12 +3,13 @@
 
 import numpy as np
 import pytest
+
 import vibrodrill as vd
 from vibrodrill.analysis import classify, failed_summary
 from vibrodrill.analysis.measures import REGIMES
 from vibrodrill.analysis.signal import detect_period, fft_frequency, local_maxima, settling_index
 from vibrodrill.cli import main
-from vibrodrill.simulate import SLIP_FORWARD, STICK
+from vibrodrill.simulation import SLIP_FORWARD, STICK
 
 
 def test_fft_frequency_of_a_pure_sinusoid():

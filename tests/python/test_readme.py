@@ -18,7 +18,7 @@ def namespace() -> dict:
     ns: dict = {}
     with contextlib.redirect_stdout(io.StringIO()), contextlib.redirect_stderr(io.StringIO()):
         for code in blocks:
-            exec(compile(code, str(README), "exec"), ns)  # noqa: S102 (our own README)
+            exec(compile(code, str(README), "exec"), ns)
     return ns
 
 

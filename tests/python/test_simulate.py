@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 
 import vibrodrill as vd
-from vibrodrill.simulate import EVENT_KINDS, SLIP_BACKWARD, SLIP_FORWARD, STICK
+from vibrodrill.simulation import EVENT_KINDS, SLIP_BACKWARD, SLIP_FORWARD, STICK
 
 
 @pytest.fixture(scope="module")

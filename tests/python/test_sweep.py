@@ -13,6 +13,7 @@ from concurrent.futures import ProcessPoolExecutor
 
 import numpy as np
 import pytest
+
 import vibrodrill as vd
 from vibrodrill._parallel import Progress
 from vibrodrill.cli import main as sweep_main

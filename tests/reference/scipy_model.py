@@ -125,9 +125,11 @@ def _make_events(p, mode, contact, t_arm_u, t_arm_c):
     """(tags, event functions) for the current discrete state."""
     tags, evs = [], []
     if mode == FWD:          # u falls to 0
-        tags.append("u"); evs.append(_event(lambda t, y: y[2] + p.v, -1, t_arm_u))
+        tags.append("u")
+        evs.append(_event(lambda t, y: y[2] + p.v, -1, t_arm_u))
     elif mode == BWD:        # u rises to 0
-        tags.append("u"); evs.append(_event(lambda t, y: y[2] + p.v, +1, t_arm_u))
+        tags.append("u")
+        evs.append(_event(lambda t, y: y[2] + p.v, +1, t_arm_u))
     else:                    # stick: A reaches +Fs (rising) or -Fs (falling)
         tags.append("A+")
         evs.append(_event(lambda t, y: applied_force(p, y, contact)

@@ -9,7 +9,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..simulate import STICK, Result
+from ..simulation import STICK, Result
 from .signal import detect_period, fft_frequency, local_maxima, settling_index, upward_crossings
 
 #: Regime labels, in the order of the regime-map legend (``"failed"``: the run raised).

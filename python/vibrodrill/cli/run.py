@@ -11,7 +11,7 @@ from typing import Any
 
 from .. import __version__
 from ..analysis import natural_frequencies, summarize
-from ..simulate import simulate
+from ..simulation import simulate
 from ._assign import base_params
 
 

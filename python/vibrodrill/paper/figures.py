@@ -11,7 +11,7 @@ import numpy as np
 from ..analysis.measures import Summary
 from ..analysis.signal import fft_frequency
 from ..plotting import pyplot, regime_map, save_figure
-from ..simulate import Result
+from ..simulation import Result
 from .scenes import PAPER, PAPER_BANDS, Config, Scene
 
 

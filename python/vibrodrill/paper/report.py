@@ -15,7 +15,8 @@ from ..analysis.measures import Summary, impacts
 from ..params import Params
 from .scenes import PAPER, Config, Scene, beta_scene_name
 
-#: One row of the report: claim, the paper's value, ours, verdict, reason / evidence.
+# One row of the report: claim, the paper's value, ours, verdict, reason / evidence (a plain comment: autodoc
+# would document the alias as a class).
 Row = tuple[str, str, str, str, str]
 
 

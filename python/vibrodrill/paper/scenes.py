@@ -15,7 +15,7 @@ import numpy as np
 from .._core import IntegrationError
 from ..analysis.measures import Summary, failed_summary, summarize
 from ..params import Hold, Params
-from ..simulate import Result, simulate
+from ..simulation import Result, simulate
 
 #: Numbers the paper reports (section 4 and the conclusions).
 PAPER: dict[str, Any] = {

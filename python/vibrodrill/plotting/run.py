@@ -7,7 +7,7 @@ from typing import Any
 
 import numpy as np
 
-from ..simulate import STICK, Result
+from ..simulation import STICK, Result
 from ._mpl import pyplot, save_figure
 
 
