@@ -9,13 +9,13 @@ multipliers (``limit_cycle.find_periodic_orbit``).
 
 from __future__ import annotations
 
-import math
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
 
+from ._checks import check_type, count_at_least, finite_reals
 from ._parallel import ProgressArg
 from .limit_cycle import PeriodicOrbit, find_periodic_orbit
 from .params import DEFAULT_HOLD, Hold, Params
@@ -99,31 +99,40 @@ def design(
 
     Raises
     ------
+    TypeError
+        For ``base`` not a ``Params``.
     ValueError
-        Bad bounds or objective, or no feasible point in the coarse grid.
+        Bad bounds, counts or objective, or no feasible point in the coarse grid.
+    KeyboardInterrupt
+        Ctrl-C during one of the sweeps: the search needs every round, so it stops rather than refine a grid
+        whose points were not all run.
     """
-    if not bounds:
-        raise ValueError("bounds = {} is out of range: give at least one axis with (low, high)")
+    check_type("base", base, Params)
+    if not isinstance(bounds, Mapping) or not bounds:
+        raise ValueError(f"bounds = {bounds!r} is out of range: give at least one axis with (low, high)")
+    lo: dict[str, float] = {}
+    hi: dict[str, float] = {}
     for ax, lh in bounds.items():
-        if len(lh) != 2 or not (math.isfinite(lh[0]) and math.isfinite(lh[1]) and lh[0] < lh[1]):
+        pair = finite_reals(f"bounds[{ax!r}]", lh)
+        if len(pair) != 2 or not pair[0] < pair[1]:
             raise ValueError(f"bounds[{ax!r}] = {lh!r} is out of range: must be (low, high) with low < high")
-    if n < 2:
-        raise ValueError(f"n = {n} is out of range: must be >= 2")
-    if refine < 0:
-        raise ValueError(f"refine = {refine} is out of range: must be >= 0")
+        lo[ax], hi[ax] = pair
+    n = count_at_least("n", n, 2)
+    refine = count_at_least("refine", refine, 0)
     f = OBJECTIVES.get(objective) if isinstance(objective, str) else objective
-    if f is None:
+    if f is None or not callable(f):
         raise ValueError(
             f"objective = {objective!r} is out of range: must be one of {sorted(OBJECTIVES)} or a callable"
         )
-    lo = {ax: float(lh[0]) for ax, lh in bounds.items()}
-    hi = {ax: float(lh[1]) for ax, lh in bounds.items()}
+    limits = {ax: (lo[ax], hi[ax]) for ax in bounds}
     rounds: list[SweepResult] = []
     best: tuple[float, dict[str, float]] | None = None
     feasible = 0
     for _ in range(refine + 1):
         grid = {ax: np.linspace(lo[ax], hi[ax], n) for ax in bounds}
         res = sweep(base, grid=grid, t_end=t_end, progress=progress, hold=hold, **sweep_kwargs)
+        if res.interrupted:
+            raise KeyboardInterrupt  # the sweep kept what finished; a search over part of a grid would mislead
         rounds.append(res)
         ok = res.ok & (res.column("regime") == "periodic_vibro_impact")
         vals = np.asarray(f(res.table), dtype=float)
@@ -138,7 +147,7 @@ def design(
         for ax in bounds:  # the next grid spans one cell of this one around the best point
             cell = (hi[ax] - lo[ax]) / (n - 1)
             c = best[1][ax]
-            lo[ax], hi[ax] = max(float(bounds[ax][0]), c - cell), min(float(bounds[ax][1]), c + cell)
+            lo[ax], hi[ax] = max(limits[ax][0], c - cell), min(limits[ax][1], c + cell)
     assert best is not None
     p = base.with_axes(best[1], hold)
     try:

@@ -11,6 +11,7 @@ multipliers. ``finite_difference_jacobian`` checks them independently.
 from __future__ import annotations
 
 import math
+import warnings
 from collections.abc import Sequence
 from dataclasses import dataclass
 from typing import Any
@@ -18,17 +19,19 @@ from typing import Any
 import numpy as np
 
 from . import _core
+from ._checks import check_type, count_at_least, finite_reals, positive_real
 from ._core import IntegrationError
+from ._frozen import ReadOnlyArrays
 from ._parallel import Progress, ProgressArg
-from .params import DEFAULT_HOLD, Hold, Params, check_axis_names
+from .params import DEFAULT_HOLD, HOLDS, Hold, Params, check_axis_names
 from .simulation import Result, simulate
 
 _SECTION_AXES = (0, 2, 3)  # x1, x1', x2' (x2 = gap on the section)
 
 
 @dataclass(frozen=True)
-class PeriodicOrbit:
-    """A periodic orbit through the contact section and its stability.
+class PeriodicOrbit(ReadOnlyArrays):
+    """A periodic orbit through the contact section and its stability (its arrays are read-only).
 
     Attributes
     ----------
@@ -81,6 +84,14 @@ def _embed(p: Params, z: np.ndarray) -> np.ndarray:
     return np.array([z[0], p.gap, z[1], z[2]], dtype=float)
 
 
+def _section_point(name: str, z: Sequence[float] | np.ndarray) -> np.ndarray:
+    """A section point ``(x1, x1', x2')``: three finite reals, converted strictly."""
+    values = finite_reals(name, z)
+    if len(values) != 3:
+        raise ValueError(f"{name} = {z!r} is out of range: must be 3 finite numbers (x1, x1', x2')")
+    return np.array(values, dtype=float)
+
+
 def poincare_map(
     params: Params, z: Sequence[float] | np.ndarray, n_impacts: int = 1, t_max: float = 5.0,
     rtol: float = 1e-11, atol: float = 1e-13, variational: bool = True, guess_period: float | None = None,
@@ -98,12 +109,12 @@ def poincare_map(
     kinds : tuple of str
         Event kinds along the way.
     """
-    p = params
+    p = check_type("params", params, Params)
     if not p.impact:
         raise ValueError("params.impact = False is out of range: the contact section needs impact=True")
-    zz = np.asarray(z, dtype=float)
-    if zz.shape != (3,) or not np.all(np.isfinite(zz)):
-        raise ValueError(f"z = {z!r} is out of range: must be 3 finite numbers (x1, x1', x2')")
+    zz = _section_point("z", z)
+    n_impacts = count_at_least("n_impacts", n_impacts, 1)
+    t_max = positive_real("t_max", t_max)
     if not zz[2] > 0:
         raise ValueError(f"z[2] = x2' = {zz[2]} is out of range: the striker must move into the bit (> 0)")
     # Integrate over a short window first (t_max is only the limit): a return is usually within ~1.5 periods.
@@ -135,7 +146,9 @@ def finite_difference_jacobian(
     rtol: float = 1e-12, atol: float = 1e-14,
 ) -> np.ndarray:
     """``DP`` by central differences of the Poincare map (an independent check of the variational one)."""
-    z = np.asarray(z, dtype=float)
+    check_type("params", params, Params)
+    z = _section_point("z", z)
+    delta = positive_real("delta", delta)
     J = np.empty((3, 3))
     for j in range(3):
         h = delta * max(1.0, abs(z[j]))
@@ -178,10 +191,16 @@ def find_periodic_orbit(
 
     Raises
     ------
+    TypeError
+        For ``params`` not a ``Params``.
     ValueError
         Bad input, no impacts in the approach, or no convergence within ``max_iter`` (the message says how far).
     """
-    p = params
+    p = check_type("params", params, Params)
+    n_impacts = count_at_least("n_impacts", n_impacts, 1)
+    t_approach = positive_real("t_approach", t_approach)
+    tol = positive_real("tol", tol)
+    max_iter = count_at_least("max_iter", max_iter, 1)
     if z0 is None:
         r = simulate(p, t_end=t_approach, t_eval=[])
         on = _first_touches(r, p)
@@ -189,7 +208,7 @@ def find_periodic_orbit(
             raise ValueError(f"params give no impact in t_approach = {t_approach} s: no periodic vibro-impact orbit")
         z = r.events.state[on[-1]][list(_SECTION_AXES)].copy()
     else:
-        z = np.asarray(z0, dtype=float).copy()
+        z = _section_point("z0", z0)
     period = math.nan
     best = math.inf
     for it in range(1, max_iter + 1):
@@ -213,8 +232,8 @@ def find_periodic_orbit(
 
 
 @dataclass(frozen=True)
-class Branch:
-    """Periodic orbits followed in one parameter (natural-parameter continuation).
+class Branch(ReadOnlyArrays):
+    """Periodic orbits followed in one parameter (natural-parameter continuation); its arrays are read-only.
 
     Attributes
     ----------
@@ -232,6 +251,8 @@ class Branch:
         sequence of switches along the orbit changes; each at the midpoint of the two values.
     hold : str
         What a ``beta`` axis kept besides ``m1`` (``"k2"`` or ``"frequency_ratio"``).
+    interrupted : bool
+        A ``KeyboardInterrupt`` (Ctrl-C) stopped the continuation: the values not reached have no orbit.
     """
 
     axis: str
@@ -240,6 +261,7 @@ class Branch:
     max_multiplier: np.ndarray
     bifurcations: list[tuple[float, str]]
     hold: str = DEFAULT_HOLD
+    interrupted: bool = False
 
 
 def continue_orbit(
@@ -277,24 +299,51 @@ def continue_orbit(
         What a ``beta`` axis keeps besides ``m1`` (default ``"k2"``, ``params.DEFAULT_HOLD``).
     **shooting
         Passed to :func:`find_periodic_orbit` (``tol``, ``max_iter``, ``rtol``, ``atol``, ``t_approach``).
+
+    Raises
+    ------
+    TypeError
+        For ``params`` not a ``Params``.
+    ValueError
+        For a bad argument (the message names it). A value where shooting fails gets no orbit instead.
+
+    Notes
+    -----
+    A ``KeyboardInterrupt`` (Ctrl-C) stops the continuation cleanly, as it stops a sweep: the orbits found so far
+    are kept, the values not reached have none, ``Branch.interrupted`` is True and a ``RuntimeWarning`` says how
+    far it got.
     """
+    check_type("params", params, Params)
     check_axis_names((axis,), "continuation")
-    vals = np.asarray(values, dtype=float)
-    if vals.ndim != 1 or vals.size < 1:
+    if hold not in HOLDS:
+        raise ValueError(f"hold = {hold!r} is out of range: must be one of {list(HOLDS)}")
+    vals = np.array(finite_reals("values", values), dtype=float)
+    if vals.size < 1:
         raise ValueError(f"values = {values!r} is out of range: must be a non-empty 1-D sequence")
+    n_impacts = count_at_least("n_impacts", n_impacts, 1)
+    z = None if z0 is None else _section_point("z0", z0)
     orbits: list[PeriodicOrbit | None] = []
-    z = None if z0 is None else np.asarray(z0, dtype=float)
+    interrupted = False
     with Progress(vals.size, progress, desc="continuation", unit="orbits") as bar:
-        for v in vals:
-            p = params.with_axes({axis: float(v)}, hold)
-            orb: PeriodicOrbit | None
-            try:
-                orb = find_periodic_orbit(p, z, n_impacts, **shooting)
-                z = orb.z
-            except (ValueError, IntegrationError):
-                orb = None
-            orbits.append(orb)
-            bar.step(failed=orb is None)
+        try:
+            for v in vals:
+                p = params.with_axes({axis: float(v)}, hold)
+                orb: PeriodicOrbit | None
+                try:
+                    orb = find_periodic_orbit(p, z, n_impacts, **shooting)
+                    z = orb.z
+                except KeyboardInterrupt:
+                    raise  # an interrupt stops the continuation, it is not a failed value
+                except (ValueError, IntegrationError):
+                    orb = None
+                orbits.append(orb)
+                bar.step(failed=orb is None)
+        except KeyboardInterrupt:
+            interrupted = True
+    if interrupted:
+        warnings.warn(f"continuation interrupted: {len(orbits)} of {vals.size} values done, the others have no "
+                      "orbit", RuntimeWarning, stacklevel=2)
+        orbits += [None] * (vals.size - len(orbits))
     mm = np.array([np.max(np.abs(o.multipliers)) if o else np.nan for o in orbits])
     bif: list[tuple[float, str]] = []
     for i in range(1, len(orbits)):
@@ -309,4 +358,4 @@ def continue_orbit(
         lead = b.multipliers[0] if not b.stable else a.multipliers[0]
         kind = "neimark_sacker" if abs(lead.imag) > 1e-9 else ("period_doubling" if lead.real < 0 else "fold")
         bif.append((0.5 * (vals[i - 1] + vals[i]), kind))
-    return Branch(axis, vals, orbits, mm, bif, hold)
+    return Branch(axis, vals, orbits, mm, bif, hold, interrupted)

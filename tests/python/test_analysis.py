@@ -49,3 +49,14 @@ def test_fft_frequency_on_a_prime_length_uses_a_fast_length_and_stays_accurate()
     t = 30.0 + 0.002 * np.arange(15001)
     w = fft_frequency(t, np.sin(29.3 * t + 0.4))
     assert abs(w - 29.3) < 0.01 * 2 * np.pi / 30.0
+
+
+def test_summarize_and_impacts_convert_their_window_strictly():
+    r = vd.simulate(vd.Params(gap=0.01), t_end=4.0, y0=[0.0, -0.06, 0.0, 0.0])
+    with pytest.raises(ValueError, match=r"t_from = '1.0' is out of range: must be a real number"):
+        vd.summarize(r, t_from="1.0")
+    with pytest.raises(ValueError, match=r"t_from = '1.0' is out of range: must be a real number"):
+        vd.impacts(r, t_from="1.0")
+    with pytest.raises(ValueError, match=r"period = -1.0 is out of range"):
+        vd.impacts(r, period=-1.0)
+    assert len(vd.impacts(r, t_from=np.float64(1.0))) == len(vd.impacts(r, t_from=1))

@@ -34,3 +34,28 @@ def test_design_with_a_callable_objective_and_bad_input():
         design(BASE, {"gap": (0.03, 0.01)}, progress=False)
     with pytest.raises(ValueError, match="objective"):
         design(BASE, BOUNDS, objective="speed", progress=False)
+
+
+@pytest.mark.parametrize("kwargs, message", [
+    (dict(n=2.7), r"n = 2.7 is out of range: must be an integer"),
+    (dict(n=1), r"n = 1 is out of range: must be an integer >= 2"),
+    (dict(refine=0.5), r"refine = 0.5 is out of range: must be an integer"),
+    (dict(bounds={"gap": ("0.01", "0.02")}), r"bounds\['gap'\]\[0\] = '0.01' is out of range"),
+    (dict(bounds={"gap": (0.01, 0.02, 0.03)}), r"bounds\['gap'\] = \(0.01, 0.02, 0.03\) is out of range"),
+    (dict(bounds=[("gap", 0.01, 0.02)]), r"bounds = .* is out of range"),
+    (dict(objective=3.0), r"objective = 3.0 is out of range"),
+])
+def test_design_arguments_are_converted_strictly(kwargs, message):
+    args = {"bounds": BOUNDS, "progress": False, **kwargs}
+    with pytest.raises(ValueError, match=message):
+        design(BASE, **args)
+
+
+def test_ctrl_c_during_a_design_sweep_stops_the_search():
+    # a sweep keeps what finished on Ctrl-C and returns; the search must not go on refining a partial grid
+    def stop(done: int, total: int) -> None:
+        if done == 2:
+            raise KeyboardInterrupt
+
+    with pytest.warns(RuntimeWarning, match="sweep interrupted"), pytest.raises(KeyboardInterrupt):
+        design(BASE, BOUNDS, n=3, refine=1, t_end=4.0, progress=stop, workers=1)

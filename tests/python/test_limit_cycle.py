@@ -119,3 +119,42 @@ def test_continue_cli_writes_table_and_figure(tmp_path):
     assert png.read_bytes()[:4] == b"\x89PNG"
     rows = csv.read_text().splitlines()
     assert rows[0].startswith("gap,period,stable") and len(rows) == 6
+
+
+@pytest.mark.parametrize("call, message", [
+    (lambda: continue_orbit(SLIP_CYCLE, "gap", ["0.01", "0.02"]), r"values\[0\] = '0.01' is out of range"),
+    (lambda: continue_orbit(SLIP_CYCLE, "gap", [[0.01], [0.02]]), r"values\[0\] = \[0.01\] is out of range"),
+    (lambda: continue_orbit(SLIP_CYCLE, "gap", [0.01, np.nan]), r"values\[1\] = nan is out of range"),
+    (lambda: continue_orbit(SLIP_CYCLE, "gap", [0.01], n_impacts=1.5), r"n_impacts = 1.5 is out of range"),
+    (lambda: continue_orbit(SLIP_CYCLE, "gap", [0.01], hold="m2"), r"hold = 'm2' is out of range"),
+    (lambda: continue_orbit(SLIP_CYCLE, "gap", [0.01], z0=[0.0, 0.1]), r"z0 = \[0.0, 0.1\] is out of range"),
+    (lambda: find_periodic_orbit(SLIP_CYCLE, n_impacts=0), r"n_impacts = 0 is out of range: must be an integer >= 1"),
+    (lambda: find_periodic_orbit(SLIP_CYCLE, max_iter=2.5), r"max_iter = 2.5 is out of range"),
+    (lambda: find_periodic_orbit(SLIP_CYCLE, tol=-1.0), r"tol = -1.0 is out of range"),
+    (lambda: find_periodic_orbit(SLIP_CYCLE, z0=["0", 0.0, 1.0]), r"z0\[0\] = '0' is out of range"),
+    (lambda: poincare_map(SLIP_CYCLE, [0.0, 0.0, 1.0], n_impacts=True), r"n_impacts = True is out of range"),
+])
+def test_shooting_and_continuation_arguments_are_converted_strictly(call, message):
+    with pytest.raises(ValueError, match=message):
+        call()
+
+
+def test_ctrl_c_during_a_continuation_keeps_the_orbits_found(monkeypatch):
+    import vibrodrill.limit_cycle as lc
+
+    real = lc.find_periodic_orbit
+    calls = []
+
+    def interrupted_at_the_third(*args, **kwargs):
+        calls.append(1)
+        if len(calls) == 3:
+            raise KeyboardInterrupt  # Ctrl-C inside the third solve
+        return real(*args, **kwargs)
+
+    monkeypatch.setattr(lc, "find_periodic_orbit", interrupted_at_the_third)
+    with pytest.warns(RuntimeWarning, match="continuation interrupted: 2 of 4 values done"):
+        b = continue_orbit(SLIP_CYCLE, "gap", [0.01, 0.011, 0.012, 0.013])
+    assert b.interrupted and len(b.orbits) == 4 and b.values.size == 4
+    assert b.orbits[0] is not None and b.orbits[1] is not None and b.orbits[2] is None and b.orbits[3] is None
+    assert np.isfinite(b.max_multiplier[:2]).all() and np.isnan(b.max_multiplier[2:]).all()
+    assert not continue_orbit(SLIP_CYCLE, "gap", [0.01]).interrupted

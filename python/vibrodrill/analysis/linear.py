@@ -5,6 +5,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 from .. import _core
+from .._checks import check_type
 from ..params import Params
 
 
@@ -59,8 +60,13 @@ def natural_frequencies(params: Params | None = None) -> NaturalFrequencies:
     ----------
     params : Params, optional
         Default ``Params()``, the paper's case.
+
+    Raises
+    ------
+    TypeError
+        For ``params`` not a ``Params``.
     """
-    p = Params() if params is None else params
+    p = Params() if params is None else check_type("params", params, Params)
     a = _core.linear_analysis(p.to_core())
     return NaturalFrequencies(
         undamped=_pair(a.undamped),

@@ -9,6 +9,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from .._checks import check_type, finite_real, positive_real
+from .._fields import to_real
+from .._frozen import ReadOnlyArrays
 from ..simulation import STICK, Result
 from .signal import detect_period, fft_frequency, local_maxima, settling_index, upward_crossings
 
@@ -25,8 +28,8 @@ REGIMES: tuple[str, ...] = (
 
 
 @dataclass(frozen=True)
-class Impacts:
-    """One row per contact (``contact_on`` to ``contact_off``) inside a window.
+class Impacts(ReadOnlyArrays):
+    """One row per contact (``contact_on`` to ``contact_off``) inside a window (read-only arrays).
 
     Attributes
     ----------
@@ -76,6 +79,7 @@ def contact_impulses(result: Result, on: np.ndarray, off: np.ndarray) -> np.ndar
     on, off : ndarray of int
         Indices into ``result.events`` of each contact's ``contact_on`` and ``contact_off``.
     """
+    check_type("result", result, Result)
     if on.size == 0:
         return np.empty(0)
     p = result.params
@@ -107,9 +111,17 @@ def impacts(result: Result, t_from: float = 0.0, t_to: float | None = None, peri
         Window of the contact starts [s]; ``t_to`` default the end of the run.
     period : float, optional
         Cycle period for the phase [s]; default the median spacing of the upward zero crossings of ``x1'``.
+
+    Raises
+    ------
+    TypeError
+        For ``result`` not a ``Result``.
     """
+    check_type("result", result, Result)
+    t_from = finite_real("t_from", t_from)
+    t_to = np.inf if t_to is None else to_real("t_to", t_to)
+    period = None if period is None else positive_real("period", period)
     ev = result.events
-    t_to = np.inf if t_to is None else float(t_to)
     on = np.nonzero((ev.kind == "contact_on") & (ev.t >= t_from) & (ev.t <= t_to))[0]
     t_on = ev.t[on]
     v2 = ev.state[on, 3]
@@ -257,11 +269,19 @@ def summarize(result: Result, t_from: float | None = None, section_rtol: float =
         Start of the measured window [s]; default the second half of the run.
     section_rtol : float
         Relative tolerance of the period detection on the Poincare section.
+
+    Raises
+    ------
+    TypeError
+        For ``result`` not a ``Result``.
+    ValueError
+        For fewer than 3 samples, or ``t_from`` outside the samples.
     """
+    check_type("result", result, Result)
     t = result.t
     if t.size < 3:
         raise ValueError(f"result has {t.size} samples which is out of range: summarize needs >= 3 (pass t_eval)")
-    t0 = 0.5 * t[-1] if t_from is None else float(t_from)
+    t0 = 0.5 * t[-1] if t_from is None else finite_real("t_from", t_from)
     if not (t[0] <= t0 < t[-1]):
         raise ValueError(f"t_from = {t_from!r} is out of range: must lie inside [{t[0]}, {t[-1]})")
     w = t >= t0

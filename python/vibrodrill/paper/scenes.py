@@ -151,6 +151,8 @@ def run_scene(spec: SceneSpec, config: Config) -> Scene:
     try:
         r = simulate(spec.params, t_end=t_end, t_eval=np.arange(round(t_end / dt) + 1) * dt,
                      **dict(spec.solver))
+    except KeyboardInterrupt:
+        raise  # Ctrl-C stops the reproduction; it is not a failed scene
     except IntegrationError as e:
         if spec.keep:
             raise
