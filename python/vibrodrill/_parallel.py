@@ -1,5 +1,6 @@
 """The one way work fans out: a map over threads or any ``concurrent.futures.Executor`` (a process pool, dask's
-``Client.get_executor()``), results stored by index, progress through tqdm, and Ctrl-C keeping what finished.
+``Client.get_executor()``), results stored by index, progress through tqdm, and Ctrl-C keeping what finished and
+stopping, through a ``threading.Event``, the tasks still running in this process.
 
 The solver releases the GIL, so threads run solves in parallel; results do not depend on the executor or the
 number of workers because each task is a pure function of its item and lands at the item's index.
@@ -8,13 +9,14 @@ number of workers because each task is a pure function of its item and lands at 
 from __future__ import annotations
 
 import os
+import threading
 from collections.abc import Callable, Sequence
 from concurrent.futures import FIRST_COMPLETED, Executor, Future, ThreadPoolExecutor, wait
 from dataclasses import dataclass
 from types import TracebackType
 from typing import Any, Generic, TextIO, TypeVar, Union
 
-import numpy as np
+from ._checks import count_at_least
 
 T = TypeVar("T")
 R = TypeVar("R")
@@ -30,6 +32,9 @@ _BAR_FORMAT = (
 
 #: How often the map wakes up to redraw the bar while it waits for workers [s].
 _POLL = 0.25
+#: After Ctrl-C, how long the map waits for the running tasks to stop once ``cancel`` is set [s]: a task that
+#: watches the event stops within milliseconds; one that does not is left to finish in the background.
+CANCEL_GRACE = 1.0
 
 
 def _tqdm_bar(total: int, desc: str, unit: str, stream: TextIO | None) -> Any:
@@ -122,9 +127,7 @@ def check_workers(executor: Executor | None, workers: int | None) -> int:
         raise ValueError(f"executor = {executor!r} is out of range: must be a concurrent.futures.Executor")
     if workers is None:
         return os.cpu_count() or 1
-    if isinstance(workers, bool) or not isinstance(workers, (int, np.integer)) or workers < 1:
-        raise ValueError(f"workers = {workers!r} is out of range: must be an integer >= 1")
-    return int(workers)
+    return count_at_least("workers", workers, 1)
 
 
 @dataclass(frozen=True)
@@ -159,6 +162,7 @@ def parallel_map(
     desc: str = "",
     unit: str = "tasks",
     failed: Callable[[R], bool] | None = None,
+    cancel: threading.Event | None = None,
 ) -> Mapped[R]:
     """``[fn(item) for item in items]`` over threads or an executor, with progress; Ctrl-C keeps what finished.
 
@@ -180,6 +184,10 @@ def parallel_map(
         The bar's label and unit, when the map makes the bar.
     failed : callable, optional
         ``failed(result)`` is true for a result to count as failed on the bar.
+    cancel : threading.Event, optional
+        Set when the map is interrupted, so that running tasks that watch it (``fn`` bound to the same event, as
+        a sweep binds it to each point's ``simulate(cancel=...)``) stop at once; the map then waits up to
+        ``CANCEL_GRACE`` seconds for them.
 
     Returns
     -------
@@ -188,9 +196,10 @@ def parallel_map(
     Notes
     -----
     A ``KeyboardInterrupt`` (Ctrl-C, or raised by ``fn``) is not re-raised: pending tasks are cancelled, the
-    results finished so far are kept, and ``Mapped.interrupted`` is True. Tasks already running in worker threads
-    cannot be stopped inside the solver; the map's own pool lets them finish in the background and drops their
-    results. Any other exception from a task cancels the pending ones and propagates.
+    results finished so far are kept, and ``Mapped.interrupted`` is True. Tasks already running are told to stop
+    through ``cancel``; a task that does not watch it (or runs in another process, which an event cannot reach)
+    finishes in the background and its result is dropped. Any other exception from a task cancels the pending
+    ones, sets ``cancel`` too, and propagates.
     """
     n_workers = check_workers(executor, workers)
     n = len(items)
@@ -223,14 +232,20 @@ def parallel_map(
                         store(pending.pop(f), f.result())
                     bar.update(bar.done, bar.failed)  # redraws the rate and the time left
             except BaseException:
+                if cancel is not None:
+                    cancel.set()
                 for f in pending:
                     f.cancel()
+                if cancel is not None:  # the running tasks stop within milliseconds: let them say so
+                    wait([f for f in pending if not f.done()], timeout=CANCEL_GRACE)
                 for f, i in pending.items():  # keep what finished meanwhile, without waiting for the rest
                     if f.done() and not f.cancelled() and f.exception() is None:
                         store(i, f.result())
                 raise
         clean_exit = True
     except KeyboardInterrupt:
+        if cancel is not None:
+            cancel.set()
         interrupted = True
         clean_exit = True
     finally:

@@ -18,19 +18,24 @@ index. The axes and what ``beta`` holds follow the one rule of :meth:`Params.wit
 from __future__ import annotations
 
 import csv
+import functools
+import inspect
 import itertools
 import math
+import threading
 import time
 import warnings
 from collections.abc import Callable, Mapping, Sequence
-from concurrent.futures import Executor
+from concurrent.futures import Executor, ThreadPoolExecutor
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 
+from ._checks import check_type, count_at_least, finite_real, finite_reals
 from ._core import IntegrationError
+from ._frozen import ReadOnlyArrays
 from ._optional import optional_import
 from ._parallel import Progress, ProgressArg, check_workers, parallel_map
 from .analysis.measures import REGIMES, classify, impacts, summarize
@@ -77,13 +82,15 @@ DEFAULT_N_SECTION = 100
 _SOLVER_KEYS = ("method", "rtol", "atol", "max_step", "max_steps", "max_events", "detect_grazing")
 _RESERVED = set(AXES) | set(METRICS) | {SECTION_AT_SLIP, "regime", "ok", "error"}
 _FAILURES = (ValueError, ArithmeticError, IntegrationError)
+#: simulate stops a running point when its ``cancel`` event is set (the core's cancellation hook).
+_CANCELLABLE = "cancel" in inspect.signature(simulate).parameters
 
 MetricFn = Callable[[Result], float]
 
 
 @dataclass(frozen=True, eq=False, repr=False)
-class SweepResult:
-    """The outcome of ``sweep``: one row per point, in point order.
+class SweepResult(ReadOnlyArrays):
+    """The outcome of ``sweep``: one row per point, in point order (every array read-only, also after pickling).
 
     Attributes
     ----------
@@ -231,19 +238,29 @@ def _error_text(e: BaseException) -> str:
     return f"{type(e).__name__}: {e}"
 
 
-def _evaluate_point(task: _PointTask) -> _PointOutcome:
+def _tail_samples(t_end: float, t_settle: float, sample_interval: float) -> int:
+    """How many samples a point takes over its tail ``[t_settle, t_end]``."""
+    return math.floor((t_end - t_settle) / sample_interval + 1e-9) + 1
+
+
+def _evaluate_point(task: _PointTask, cancel: threading.Event | None = None) -> _PointOutcome:
     """Run one point and reduce it to metrics and sections (picklable in and out).
 
     A ``ValueError``, an ``ArithmeticError`` or a ``vibrodrill.IntegrationError`` from the run or from a
-    metric is recorded as a failed point; anything else (a bug, ``KeyboardInterrupt``) propagates.
+    metric is recorded as a failed point; anything else (a bug, ``KeyboardInterrupt``) propagates. ``cancel``
+    (threads only: an event does not cross to another process) stops the running simulate when the sweep is
+    interrupted, with ``vibrodrill.Interrupted``.
     """
     user_names = [name for name, _ in task.metrics]
+    stop: dict[str, Any] = {"cancel": cancel} if cancel is not None and _CANCELLABLE else {}
     try:
-        n = math.floor((task.t_end - task.t_settle) / task.sample_interval + 1e-9) + 1
+        n = _tail_samples(task.t_end, task.t_settle, task.sample_interval)
         t_eval = task.t_settle + task.sample_interval * np.arange(n)
         t_eval = t_eval[t_eval <= task.t_end]
-        r = simulate(task.params, t_end=task.t_end, y0=task.y0, t_eval=t_eval, **dict(task.solver))
+        r = simulate(task.params, t_end=task.t_end, y0=task.y0, t_eval=t_eval, **dict(task.solver), **stop)
         return _reduce(task, r)
+    except KeyboardInterrupt:
+        raise  # Ctrl-C (or the sweep's cancel) stops the sweep: the point is not finished, not failed
     except _FAILURES as e:
         return _failed(task.index, _error_text(e), user_names)
 
@@ -309,15 +326,6 @@ def _reduce(task: _PointTask, r: Result) -> _PointOutcome:
 # Input checking and the points of a sweep.
 
 
-def _real(name: str, value: Any) -> float:
-    if isinstance(value, (bool, np.bool_)) or not isinstance(value, (int, float, np.integer, np.floating)):
-        raise ValueError(f"{name} = {value!r} is out of range: must be a real number")
-    x = float(value)
-    if not math.isfinite(x):
-        raise ValueError(f"{name} = {value!r} is out of range: must be finite")
-    return x
-
-
 def _grid_points(grid: Mapping[str, Any]) -> tuple[tuple[str, ...], list[dict[str, float]], tuple[int, ...]]:
     if not isinstance(grid, Mapping) or not grid:
         raise ValueError(f"grid = {grid!r} is out of range: must be a non-empty dict axis name -> values")
@@ -328,7 +336,7 @@ def _grid_points(grid: Mapping[str, Any]) -> tuple[tuple[str, ...], list[dict[st
         raw = grid[name]
         if isinstance(raw, (str, bytes)) or np.ndim(raw) != 1:
             raise ValueError(f"grid[{name!r}] = {raw!r} is out of range: must be a 1-D sequence of numbers")
-        values = [_real(f"grid[{name!r}][{i}]", v) for i, v in enumerate(raw)]
+        values = [finite_real(f"grid[{name!r}][{i}]", v) for i, v in enumerate(raw)]
         if not values:
             raise ValueError(f"grid[{name!r}] = {raw!r} is out of range: must hold at least one value")
         columns.append(values)
@@ -352,18 +360,18 @@ def _explicit_points(points: Sequence[Mapping[str, Any]]) -> tuple[tuple[str, ..
             raise ValueError(
                 f"points[{i}] = {pt!r} is out of range: must be a dict with exactly the keys {list(names)}"
             )
-        out.append({name: _real(f"points[{i}][{name!r}]", pt[name]) for name in names})
+        out.append({name: finite_real(f"points[{i}][{name!r}]", pt[name]) for name in names})
     return names, out
 
 
 def _check_times(t_end: float, t_settle: float | None, sample_interval: float) -> tuple[float, float, float]:
-    t_end_f = _real("t_end", t_end)
+    t_end_f = finite_real("t_end", t_end)
     if t_end_f <= 0:
         raise ValueError(f"t_end = {t_end!r} is out of range: must be finite and > 0")
-    dt = _real("sample_interval", sample_interval)
+    dt = finite_real("sample_interval", sample_interval)
     if dt <= 0:
         raise ValueError(f"sample_interval = {sample_interval!r} is out of range: must be finite and > 0")
-    t_settle_f = 0.5 * t_end_f if t_settle is None else _real("t_settle", t_settle)
+    t_settle_f = 0.5 * t_end_f if t_settle is None else finite_real("t_settle", t_settle)
     if not (0.0 <= t_settle_f < t_end_f):
         raise ValueError(f"t_settle = {t_settle!r} is out of range: must lie in [0, t_end = {t_end_f:g})")
     if t_end_f - t_settle_f < 2 * dt:
@@ -378,22 +386,38 @@ def _check_y0(y0: Sequence[float] | np.ndarray | None) -> tuple[float, ...] | No
     # Checked up front so that a bad y0 raises once instead of failing every point.
     if y0 is None:
         return None
-    y0_arr = np.asarray(y0, dtype=float).reshape(-1)
-    if y0_arr.shape != (4,) or not np.all(np.isfinite(y0_arr)):
+    values = finite_reals("y0", y0)
+    if len(values) != 4:
         raise ValueError(f"y0 = {y0!r} is out of range: must be 4 finite numbers (x1, x2, x1', x2')")
-    return tuple(float(x) for x in y0_arr)
+    return tuple(values)
 
 
-def _check_solver(solver: Mapping[str, Any] | None, base: Params) -> dict[str, Any]:
+def _check_solver(solver: Mapping[str, Any] | None, base: Params) -> tuple[dict[str, Any], SolverOptions]:
     """The solver options every point passes to ``simulate``, checked once here through ``SolverOptions``
-    (a bad value raises ``ValueError`` naming it). ``"auto"`` is resolved per point by ``simulate``, so it is
-    checked as the method it picks for the base parameters."""
+    (a bad value raises ``ValueError`` naming it), and those options. ``"auto"`` is resolved per point by
+    ``simulate``, so it is checked as the method it picks for the base parameters."""
+    if solver is not None and not isinstance(solver, Mapping):
+        raise ValueError(f"solver = {solver!r} is out of range: must be a dict of solver options")
     solver_d = dict(solver or {})
     for key in solver_d:
         if key not in _SOLVER_KEYS:
             raise ValueError(f"solver key {key!r} is out of range: must be one of {list(_SOLVER_KEYS)}")
-    SolverOptions(**solver_d).resolve(base)[0].to_core()
-    return solver_d
+    options = SolverOptions(**solver_d)
+    options.resolve(base)[0].to_core()
+    return solver_d, options
+
+
+def _check_samples(t_end: float, t_settle: float, dt: float, options: SolverOptions) -> None:
+    """Refuse a tail whose samples per point exceed the solver's ``max_samples``, before any point runs (each
+    point would fail alike, after building its sample times)."""
+    limit = getattr(options, "max_samples", None)
+    n = _tail_samples(t_end, t_settle, dt)
+    if limit is not None and n > limit:
+        raise ValueError(
+            f"sample_interval = {dt:g} is out of range: the tail [t_settle = {t_settle:g}, t_end = {t_end:g}] s "
+            f"would take {n} samples per point ({n * 8 / 2**20:.3g} MiB of sample times alone), above "
+            f"max_samples = {limit}; raise sample_interval or t_settle"
+        )
 
 
 def _check_metrics(metrics: Mapping[str, MetricFn] | None) -> dict[str, MetricFn]:
@@ -521,20 +545,24 @@ def sweep(
 
     Raises
     ------
+    TypeError
+        For ``base_params`` not a ``Params``.
     ValueError
-        For a bad argument (the message names it, its value and the valid range). A point whose parameter
-        value is out of range, or whose run raises a ``vibrodrill.IntegrationError``, does not raise: it is
-        recorded with ``ok = False`` and the error text.
+        For a bad argument (the message names it, its value and the valid range), also a tail of more samples
+        per point than the solver's ``max_samples``. A point whose parameter value is out of range, or whose
+        run raises a ``vibrodrill.IntegrationError``, does not raise: it is recorded with ``ok = False`` and the
+        error text.
 
     Notes
     -----
     A ``KeyboardInterrupt`` (Ctrl-C, or raised by a metric) stops the sweep cleanly and is *not*
     re-raised: pending points are cancelled, the points finished so far are kept, the others are marked
     ``ok = False``, ``error = "interrupted"``, the returned result has ``interrupted = True`` and a
-    ``RuntimeWarning`` says how many points were done. Points already running in worker threads cannot be
-    stopped inside the solver; the default thread pool lets them finish in the background and drops their
-    results. Any other exception from a worker (a bug in a metric, say) cancels the pending points and
-    propagates.
+    ``RuntimeWarning`` says how many points were done. Points running in this process's threads (the default
+    pool, or a ``ThreadPoolExecutor``) are stopped too, within milliseconds: the sweep sets an event that each
+    point's ``simulate(cancel=...)`` watches. Points running in other processes (a process pool, dask) cannot
+    be reached: they finish in the background and their results are dropped. Any other exception from a worker
+    (a bug in a metric, say) cancels the pending points and propagates.
 
     The regime of each point is ``analysis.classify`` of its tail: stick and impacts from the event log (so a
     stick shorter than a sample still counts); the period from the Poincare sections (``stick_x1``, and
@@ -545,9 +573,7 @@ def sweep(
     """
     wall_start = time.perf_counter()
     # Check everything before the first run.
-    base = Params() if base_params is None else base_params
-    if not isinstance(base, Params):
-        raise ValueError(f"base_params = {base_params!r} is out of range: must be a vibrodrill.Params")
+    base = Params() if base_params is None else check_type("base_params", base_params, Params)
     if (grid is None) == (points is None):
         raise ValueError(
             f"grid = {grid!r}, points = {points!r} are out of range: give exactly one of grid and points"
@@ -561,10 +587,11 @@ def sweep(
     if hold not in HOLDS:
         raise ValueError(f"hold = {hold!r} is out of range: must be one of {list(HOLDS)}")
     t_end_f, t_settle_f, dt = _check_times(t_end, t_settle, sample_interval)
-    if isinstance(n_section, bool) or not isinstance(n_section, (int, np.integer)) or n_section < 0:
-        raise ValueError(f"n_section = {n_section!r} is out of range: must be an integer >= 0")
+    n_section = count_at_least("n_section", n_section, 0)
     y0_t = _check_y0(y0)
-    solver_items = tuple(sorted(_check_solver(solver, base).items()))
+    solver_d, options = _check_solver(solver, base)
+    _check_samples(t_end_f, t_settle_f, dt, options)
+    solver_items = tuple(sorted(solver_d.items()))
     user = _check_metrics(metrics)
     check_workers(executor, workers)
 
@@ -585,11 +612,15 @@ def sweep(
             _PointTask(i, p, t_end_f, t_settle_f, dt, int(n_section), y0_t, solver_items, tuple(user.items()))
         )
 
-    # The runs.
+    # The runs. Points in this process's threads watch one event that Ctrl-C sets, so the running ones stop too.
+    in_process = executor is None or isinstance(executor, ThreadPoolExecutor)
+    cancel = threading.Event() if in_process and _CANCELLABLE else None
+    point = _evaluate_point if cancel is None else functools.partial(_evaluate_point, cancel=cancel)
     with Progress(n, progress, desc="sweep", unit="points") as bar:
         bar.update(n - len(tasks), n - len(tasks))
         mapped = parallel_map(
-            _evaluate_point, tasks, executor=executor, workers=workers, progress=bar, failed=lambda o: bool(o.error)
+            point, tasks, executor=executor, workers=workers, progress=bar, failed=lambda o: bool(o.error),
+            cancel=cancel,
         )
     for task, o in zip(tasks, mapped.results):
         outcomes[task.index] = o

@@ -192,3 +192,111 @@ def test_one_regime_map_for_arrays_and_sweeps(tmp_path):
     pyplot().close("all")
     with pytest.raises(ValueError, match="regime 'chaos' is out of range"):
         regime_map([0.7], [0.2], ["chaos"], "frequency_ratio", "beta")
+
+
+# ------------------------------------------------------------------------------------------ types at the door
+
+
+def _door_cases() -> list[tuple[str, object, str]]:
+    """(function, a call with a wrong type in one argument, the argument's name)."""
+    from vibrodrill import plotting
+    from vibrodrill.analysis import contact_impulses
+    from vibrodrill.limit_cycle import finite_difference_jacobian, poincare_map
+    from vibrodrill.paper import reproduce
+
+    z = [0.0, -0.4, 0.3]
+    return [
+        ("summarize", lambda: vd.summarize(None), "result"),
+        ("impacts", lambda: vd.impacts({"t": []}), "result"),
+        ("contact_impulses", lambda: contact_impulses("run", np.zeros(0, int), np.zeros(0, int)), "result"),
+        ("natural_frequencies", lambda: vd.natural_frequencies({"m1": 250.0}), "params"),
+        ("sweep", lambda: vd.sweep("paper", grid={"m2": [90.0]}, progress=False), "base_params"),
+        ("find_periodic_orbit", lambda: vd.find_periodic_orbit(None), "params"),
+        ("poincare_map", lambda: poincare_map(dict(gap=0.01), z), "params"),
+        ("finite_difference_jacobian", lambda: finite_difference_jacobian(None, z), "params"),
+        ("continue_orbit", lambda: vd.continue_orbit(None, "gap", [0.01]), "params"),
+        ("design", lambda: vd.design(None, {"gap": (0.01, 0.02)}, progress=False), "base"),
+        ("reproduce", lambda: reproduce("/nonexistent/never", config={"t_run": 1.0}), "config"),
+        ("plot_run", lambda: plotting.plot_run(None), "result"),
+        ("plot_time_history", lambda: plotting.plot_time_history([1, 2]), "result"),
+        ("plot_phase", lambda: plotting.plot_phase("r"), "result"),
+        ("plot_bifurcation", lambda: plotting.plot_bifurcation({}, "m2"), "sweep_result"),
+        ("bifurcation_figure", lambda: plotting.bifurcation_figure(None, "m2"), "sweep_result"),
+        ("plot_regime_map", lambda: plotting.plot_regime_map(None, "beta", "frequency_ratio"), "sweep_result"),
+        ("plot_branch", lambda: plotting.plot_branch(None), "branch"),
+    ]
+
+
+@pytest.mark.parametrize("name, call, argument", _door_cases(), ids=[c[0] for c in _door_cases()])
+def test_public_functions_reject_a_wrong_type_with_a_type_error_naming_the_argument(name, call, argument):
+    with pytest.raises(TypeError, match=rf"^{argument} must be a vibrodrill\.\w+(\.\w+)*, not \w+"):
+        call()
+
+
+def test_the_type_error_names_the_public_type():
+    with pytest.raises(TypeError, match=r"^result must be a vibrodrill\.Result, not NoneType$"):
+        vd.summarize(None)
+
+
+# --------------------------------------------------------------------------------------- strict conversions
+
+
+@pytest.mark.parametrize("workers, message", [(2.5, "must be an integer"), (True, "must be an integer"),
+                                              ("2", "must be an integer"), (0, "must be an integer >= 1")])
+def test_workers_are_converted_strictly(workers, message):
+    with pytest.raises(ValueError, match=rf"^workers = {workers!r} is out of range: {message}"):
+        parallel_map(_square, [1, 2], workers=workers, progress=False)
+
+
+def test_an_integral_float_is_a_count():
+    assert parallel_map(_square, [1, 2], workers=2.0, progress=False).results == [1, 4]
+
+
+# ------------------------------------------------------------------------------ Ctrl-C reaches running tasks
+
+
+class _WaitForCancel:
+    """A task that runs until the map's cancel event is set (like a simulate watching it), then stops as the
+    core does, with a KeyboardInterrupt; item 0 raises the Ctrl-C."""
+
+    def __init__(self, cancel) -> None:
+        self.cancel = cancel
+        self.started = __import__("threading").Event()
+
+    def __call__(self, x: int) -> int:
+        if x == 0:
+            self.started.wait(5.0)
+            raise KeyboardInterrupt
+        self.started.set()
+        if not self.cancel.wait(30.0):
+            return -1  # never cancelled: the map waited for the whole task
+        raise KeyboardInterrupt
+
+
+def test_parallel_map_sets_cancel_on_ctrl_c_so_running_tasks_stop_at_once():
+    import threading
+    import time
+
+    cancel = threading.Event()
+    task = _WaitForCancel(cancel)
+    t0 = time.perf_counter()
+    m = parallel_map(task, [1, 0, 2, 3], workers=2, progress=False, cancel=cancel)
+    elapsed = time.perf_counter() - t0
+    assert cancel.is_set() and m.interrupted
+    assert m.results == [None, None, None, None]  # the running task stopped unfinished, the rest never ran
+    assert elapsed < 5.0  # not the 30 s the running task takes when nobody cancels it
+
+
+def test_parallel_map_keeps_a_task_that_finishes_during_the_grace_period():
+    import threading
+
+    cancel = threading.Event()
+
+    def fn(x: int) -> int:
+        if x == 1:
+            raise KeyboardInterrupt
+        cancel.wait(5.0)
+        return x * 10  # ignores cancel but is quick to finish once told
+
+    m = parallel_map(fn, [0, 1], workers=2, progress=False, cancel=cancel)
+    assert m.interrupted and m.results == [0, None]

@@ -304,6 +304,14 @@ def test_explicit_points_keep_their_order_and_have_no_grid_shape():
             r"points\[1\] = .* must be a dict with exactly the keys",
         ),
         (dict(points=[]), r"points = \[\] is out of range"),
+        (dict(grid={"m2": [100.0]}, n_section=2.7), "n_section = 2.7 is out of range: must be an integer"),
+        (dict(grid={"m2": [100.0]}, workers=1.5), "workers = 1.5 is out of range: must be an integer"),
+        (dict(grid={"m2": [100.0]}, y0=[[0.0], 0.0, 0.0, 0.0]), r"y0\[0\] = \[0.0\] is out of range"),
+        (dict(grid={"m2": [100.0]}, y0=["0", 0.0, 0.0, 0.0]), r"y0\[0\] = '0' is out of range"),
+        (dict(grid={"m2": [100.0]}, y0=np.zeros((4, 1))), r"(?s)y0 = .* is out of range: must be a 1-D sequence"),
+        (dict(grid={"m2": [100.0]}, t_settle="0.5"), r"t_settle = '0.5' is out of range: must be a real"),
+        (dict(grid={"m2": [1 + 2j]}), r"grid\['m2'\]\[0\] = \(1\+2j\) is out of range: must be a real"),
+        (dict(grid={"m2": [100.0]}, solver=[("rtol", 1e-6)]), r"solver = .* is out of range: must be a dict"),
     ],
 )
 def test_bad_arguments_raise_value_error_naming_them(kwargs, message):
@@ -482,3 +490,98 @@ def test_solver_options_take_the_auto_method_and_reject_a_bad_one():
     assert r.ok.all()
     with pytest.raises(ValueError, match=r"^method = 'rk4' is out of range"):
         sweep(vd.Params(), grid={"m2": [90.0]}, t_end=2.0, progress=False, solver={"method": "rk4"})
+
+
+# --------------------------------------------------------------------------- Ctrl-C inside running points
+
+
+def _sigint_after(delay: float) -> dict[str, float]:
+    """Send SIGINT to this process from a timer thread after ``delay`` s; the dict gets the time it was sent."""
+    import threading
+    import time
+
+    sent: dict[str, float] = {}
+
+    def fire() -> None:
+        sent["t"] = time.perf_counter()
+        os.kill(os.getpid(), signal.SIGINT)
+
+    threading.Timer(delay, fire).start()
+    return sent
+
+
+@pytest.mark.skipif(not getattr(__import__("vibrodrill.sweeps").sweeps, "_CANCELLABLE", False),
+                    reason="needs simulate(cancel=...) (issue 10, item 1: the core's cancellation hook)")
+@pytest.mark.parametrize("workers", [1, 2])
+def test_ctrl_c_stops_the_running_points_within_a_fraction_of_a_second(workers):
+    import time
+
+    if signal.getsignal(signal.SIGINT) is not signal.default_int_handler:
+        pytest.skip("SIGINT is not Python's default KeyboardInterrupt handler here")
+    # each point runs ~10 s (events only over a long span, a short sampled tail): far longer than the latency
+    grid = {"m2": [90.0, 100.0, 110.0, 120.0]}
+    sent = _sigint_after(1.0)
+    with pytest.warns(RuntimeWarning, match="sweep interrupted: 0 of 4 points done"):
+        r = sweep(vd.Params(), grid=grid, t_end=20000.0, t_settle=19999.0, progress=False, workers=workers)
+    latency = time.perf_counter() - sent["t"]
+    assert r.interrupted and not r.ok.any()
+    assert set(r.column("error")) == {"interrupted"}
+    assert latency < 1.0, f"the sweep returned {latency:.2f} s after Ctrl-C"
+
+
+def test_ctrl_c_sets_the_cancel_event_every_running_point_watches(monkeypatch):
+    # The sweep's side of the cancellation, with a stand-in simulate that runs until its cancel event is set and
+    # then stops as the core's does (a KeyboardInterrupt): the sweep returns at once, nothing finished.
+    import threading
+    import time
+
+    import vibrodrill.sweeps as sweeps_module
+
+    if signal.getsignal(signal.SIGINT) is not signal.default_int_handler:
+        pytest.skip("SIGINT is not Python's default KeyboardInterrupt handler here")
+    events: list[threading.Event] = []
+
+    def simulate(params, t_end, y0=None, t_eval=None, cancel=None, **options):
+        events.append(cancel)
+        if cancel.wait(30.0):
+            raise KeyboardInterrupt
+        raise AssertionError("never cancelled")
+
+    monkeypatch.setattr(sweeps_module, "simulate", simulate)
+    monkeypatch.setattr(sweeps_module, "_CANCELLABLE", True)
+    sent = _sigint_after(0.5)
+    with pytest.warns(RuntimeWarning, match="sweep interrupted: 0 of 6 points done"):
+        r = sweep(vd.Params(), grid={"m2": np.linspace(90.0, 120.0, 6)}, t_end=2.0, progress=False, workers=2)
+    latency = time.perf_counter() - sent["t"]
+    assert r.interrupted and set(r.column("error")) == {"interrupted"}
+    assert len(events) == 2 and events[0] is events[1] and events[0].is_set()  # one event, two running points
+    assert latency < 1.0, f"the sweep returned {latency:.2f} s after Ctrl-C"
+
+
+def test_a_process_pool_sweep_gets_no_cancel_event(monkeypatch):
+    # an event cannot be pickled to another process: the points there run the plain point function
+    import vibrodrill.sweeps as sweeps_module
+
+    seen = []
+    real = sweeps_module.parallel_map
+
+    def spy(fn, items, **kw):
+        seen.append((fn, kw.get("cancel")))
+        return real(fn, items, **kw)
+
+    monkeypatch.setattr(sweeps_module, "parallel_map", spy)
+    with ProcessPoolExecutor(max_workers=1, mp_context=multiprocessing.get_context("spawn")) as ex:
+        r = sweep(vd.Params(), grid={"m2": [100.0]}, t_end=1.0, progress=False, executor=ex)
+    assert r.ok.all()
+    assert seen == [(sweeps_module._evaluate_point, None)]
+
+
+@pytest.mark.skipif(getattr(vd.SolverOptions(), "max_samples", None) is None,
+                    reason="needs SolverOptions.max_samples (issue 10, item 3: bounded samples)")
+def test_a_tail_of_more_samples_than_max_samples_is_refused_before_any_point_runs():
+    import time
+
+    t0 = time.perf_counter()
+    with pytest.raises(ValueError, match=r"sample_interval = 1e-09 is out of range: .* samples per point"):
+        sweep(vd.Params(), grid={"m2": [90.0, 100.0]}, t_end=100.0, sample_interval=1e-9, progress=False)
+    assert time.perf_counter() - t0 < 2.0  # refused before 1e11 sample times were built
