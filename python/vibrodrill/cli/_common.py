@@ -1,10 +1,18 @@
-"""Options and output shared by the sweep-type commands (``sweep``, ``regime-map``, ``continue``)."""
+"""What the commands share: exit statuses, strict numeric options, output paths checked before any computation,
+one-line messages on stderr, and the options and output of the sweep-type commands (``sweep``, ``regime-map``,
+``continue``)."""
 
 from __future__ import annotations
 
 import argparse
+import contextlib
+import math
+import sys
+import tempfile
+import warnings
 from collections import Counter
-from collections.abc import Callable
+from collections.abc import Callable, Iterator
+from pathlib import Path
 from typing import Any
 
 import numpy as np
@@ -12,15 +20,102 @@ import numpy as np
 from ..params import DEFAULT_HOLD, HOLDS
 from ..sweeps import SweepResult
 
+#: Exit statuses: success, a run that failed (a solver error, a budget), a user error (bad input, an output path
+#: that cannot be written), Ctrl-C (128 + SIGINT, what a shell reports for a process killed by it).
+EXIT_OK, EXIT_FAILURE, EXIT_USAGE, EXIT_INTERRUPTED = 0, 1, 2, 130
+
+
+def say(message: str) -> None:
+    """One line on stderr, prefixed ``vibrodrill: ``."""
+    print(f"vibrodrill: {message}", file=sys.stderr, flush=True)
+
+
+def finite_number(text: str) -> float:
+    """An argparse ``type``: a finite float (``float`` alone takes ``nan``, ``inf`` and turns ``1e400`` into inf)."""
+    try:
+        x = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"{text!r} is not a number") from None
+    if not math.isfinite(x):
+        raise argparse.ArgumentTypeError(f"{text!r} is not a finite number")
+    return x
+
+
+# ------------------------------------------------------------------------------------------------ output paths
+
+
+def _reason(e: OSError) -> str:
+    return e.strerror or type(e).__name__
+
+
+def output_dir(path: str | Path, option: str) -> Path:
+    """The folder ``path`` of ``option``, created if missing and checked writable, before any computation.
+
+    Raises
+    ------
+    ValueError
+        Naming the option and the path: it names a file, it cannot be created (its parent is a file, say) or it
+        cannot be written.
+    """
+    p = Path(path)
+    if p.exists() and not p.is_dir():
+        raise ValueError(f"{option} = {str(path)!r} is out of range: it names a file, not a folder")
+    try:
+        p.mkdir(parents=True, exist_ok=True)
+        with tempfile.TemporaryFile(dir=p):  # the one sure test of writability (os.access lies for root)
+            pass
+    except OSError as e:
+        raise ValueError(f"{option} = {str(path)!r} is out of range: cannot create or write this folder "
+                         f"({_reason(e)})") from None
+    return p
+
+
+def output_file(path: str | Path, option: str) -> Path:
+    """The file ``path`` of ``option``, checked writable before any computation (a file made only for the check
+    is removed again).
+
+    Raises
+    ------
+    ValueError
+        Naming the option and the path: it names a folder, its folder does not exist, or it cannot be written.
+    """
+    p = Path(path)
+    if p.is_dir():
+        raise ValueError(f"{option} = {str(path)!r} is out of range: it names a folder, not a file")
+    folder = p.parent
+    if not folder.is_dir():
+        what = "is a file" if folder.exists() else "does not exist"
+        raise ValueError(f"{option} = {str(path)!r} is out of range: its folder {str(folder)!r} {what}")
+    existed = p.exists()
+    try:
+        with open(p, "a"):
+            pass
+    except OSError as e:
+        raise ValueError(f"{option} = {str(path)!r} is out of range: cannot write this file ({_reason(e)})") from None
+    if not existed:
+        p.unlink()
+    return p
+
+
+def figure_file(path: str | Path, option: str) -> Path:
+    """The figure file ``path`` of ``option``: a format matplotlib writes, and a writable file (see
+    :func:`output_file`); the path ``savefig`` will write."""
+    from ..plotting import figure_path
+
+    return output_file(figure_path(path, option), option)
+
+
+# ----------------------------------------------------------------------------------------- sweep-type commands
+
 
 def add_run_options(p: argparse.ArgumentParser) -> None:
     """``--t-end``, ``--t-settle``, ``--workers``, ``--set``, ``--csv``, ``--plot``, ``--no-progress``."""
     p.add_argument(
-        "--t-end", type=float, default=60.0, metavar="T", help="simulated time per point [s] (default 60)"
+        "--t-end", type=finite_number, default=60.0, metavar="T", help="simulated time per point [s] (default 60)"
     )
     p.add_argument(
         "--t-settle",
-        type=float,
+        type=finite_number,
         default=None,
         metavar="T",
         help="start of the measured tail [s] (default t_end / 2)",
@@ -48,6 +143,24 @@ def add_hold_option(p: argparse.ArgumentParser) -> None:
     )
 
 
+def check_outputs(args: argparse.Namespace) -> None:
+    """``--csv`` and ``--plot`` checked writable (and the figure format known) before anything is computed; the
+    figure's path is the one ``savefig`` will write."""
+    if args.csv:
+        args.csv = str(output_file(args.csv, "--csv"))
+    if args.plot:
+        args.plot = str(figure_file(args.plot, "--plot"))
+
+
+@contextlib.contextmanager
+def interrupt_reported_by_the_command() -> Iterator[None]:
+    """Silence the ``RuntimeWarning`` a sweep or a continuation gives when Ctrl-C cuts it short: the command
+    says so itself, in one line that also names what it wrote."""
+    with warnings.catch_warnings():
+        warnings.filterwarnings("ignore", message=r"(sweep|continuation) interrupted", category=RuntimeWarning)
+        yield
+
+
 def print_sweep_report(result: SweepResult, what: str) -> None:
     """Points, failures, wall time and the count of each regime."""
     ok = int(np.sum(result.ok))
@@ -65,13 +178,25 @@ def print_sweep_report(result: SweepResult, what: str) -> None:
         print("interrupted: the unfinished points are marked ok = false, error = interrupted")
 
 
-def write_sweep_outputs(result: SweepResult, args: argparse.Namespace, figure: Callable[[], Any]) -> None:
-    """The table to ``--csv`` and ``figure()`` to ``--plot``, when asked for."""
+def written_outputs(args: argparse.Namespace) -> str:
+    """``"a.csv and b.png"``: what ``--csv`` and ``--plot`` asked for, for a message."""
+    names = [name for name in (args.csv, args.plot) if name]
+    return " and ".join(names) if names else "nothing (no --csv or --plot)"
+
+
+def finish_sweep(result: SweepResult, args: argparse.Namespace, figure: Callable[[], Any]) -> int:
+    """Write the table to ``--csv`` and ``figure()`` to ``--plot`` (also after Ctrl-C: the finished points);
+    ``EXIT_INTERRUPTED`` with one line on stderr if the sweep was cut short, else ``EXIT_OK``."""
     if args.csv:
         result.to_csv(args.csv)
         print(f"table: {args.csv}")
     if args.plot:
         from ..plotting import save_figure
 
-        save_figure(figure(), args.plot, dpi=130)
-        print(f"figure: {args.plot}")
+        print(f"figure: {save_figure(figure(), args.plot, dpi=130)}")
+    if result.interrupted:
+        done = int(np.sum(result.column("error") != "interrupted"))
+        say(f"interrupted: {done} of {len(result)} points finished; wrote them to {written_outputs(args)} "
+            "(the others marked error = interrupted)")
+        return EXIT_INTERRUPTED
+    return EXIT_OK

@@ -12,16 +12,29 @@ from ..limit_cycle import continue_orbit
 from ..params import AXES
 from ..sweeps import sweep
 from ._assign import base_params
-from ._common import add_hold_option, add_run_options
+from ._common import (
+    EXIT_INTERRUPTED,
+    EXIT_OK,
+    add_hold_option,
+    add_run_options,
+    check_outputs,
+    finite_number,
+    interrupt_reported_by_the_command,
+    say,
+    written_outputs,
+)
 
 
 def run(args: argparse.Namespace) -> int:
-    """Shoot the orbit at each of ``args.n`` values and report the branch, its bifurcations and the figure."""
+    """Shoot the orbit at each of ``args.n`` values and report the branch, its bifurcations and the figure; 130
+    if Ctrl-C cut it short (the orbits found so far written)."""
     if args.n < 2:
         raise ValueError(f"--n = {args.n} is out of range: must be >= 2")
     base = base_params(args.set)
+    check_outputs(args)
     values = np.linspace(args.start, args.stop, args.n)
-    branch = continue_orbit(base, args.param, values, progress=not args.no_progress, hold=args.hold)
+    with interrupt_reported_by_the_command():
+        branch = continue_orbit(base, args.param, values, progress=not args.no_progress, hold=args.hold)
     found = sum(o is not None for o in branch.orbits)
     stable = sum(bool(o is not None and o.stable) for o in branch.orbits)
     print(f"continuation of {args.param} over [{args.start:g}, {args.stop:g}]: {found}/{args.n} orbits found, "
@@ -36,18 +49,24 @@ def run(args: argparse.Namespace) -> int:
                 w.writerow([v] + ([o.period, o.stable, float(np.max(np.abs(o.multipliers))), *o.z] if o else
                                   ["", "", "", "", "", ""]))
         print(f"table: {args.csv}")
+    interrupted = branch.interrupted
     if args.plot:
         from ..plotting import plot_branch, save_figure
 
         sw = None
-        if args.with_sweep:  # the same axis and the same hold, so both draw one family of parameters
-            sw = sweep(base, grid={args.param: values}, t_end=args.t_end, workers=args.workers,
-                       progress=not args.no_progress, hold=args.hold)
+        if args.with_sweep and not interrupted:  # the same axis and the same hold: one family of parameters
+            with interrupt_reported_by_the_command():
+                sw = sweep(base, grid={args.param: values}, t_end=args.t_end, workers=args.workers,
+                           progress=not args.no_progress, hold=args.hold)
+            interrupted = sw.interrupted
         ax = plot_branch(branch, sweep_result=sw)
         ax.set_title(f"periodic vibro-impact orbit continued in {args.param}", fontsize=10)
-        save_figure(ax.figure, args.plot, dpi=120)
-        print(f"figure: {args.plot}")
-    return 0
+        print(f"figure: {save_figure(ax.figure, args.plot, dpi=120)}")
+    if interrupted:
+        what = "continuation" if branch.interrupted else "sweep under the branch"
+        say(f"interrupted: the {what} was cut short; wrote what was computed to {written_outputs(args)}")
+        return EXIT_INTERRUPTED
+    return EXIT_OK
 
 
 def register(subparsers: Any) -> None:
@@ -59,8 +78,8 @@ def register(subparsers: Any) -> None:
         "and follow it to STOP, marking stable and unstable parts and bifurcations.",
     )
     co.add_argument("param", choices=AXES, metavar="PARAM", help=f"parameter, one of {', '.join(AXES)}")
-    co.add_argument("start", type=float, metavar="START", help="first value (SI units)")
-    co.add_argument("stop", type=float, metavar="STOP", help="last value (SI units)")
+    co.add_argument("start", type=finite_number, metavar="START", help="first value (SI units)")
+    co.add_argument("stop", type=finite_number, metavar="STOP", help="last value (SI units)")
     co.add_argument("--n", type=int, default=50, help="number of values (default 50)")
     co.add_argument("--with-sweep", action="store_true", help="draw a brute-force sweep underneath")
     add_hold_option(co)

@@ -6,18 +6,25 @@ import argparse
 import time
 from typing import Any
 
+from ._common import EXIT_INTERRUPTED, EXIT_OK, output_dir, say
+
 
 def run(args: argparse.Namespace) -> int:
-    """Run the reproduction and print how many claims each verdict got."""
-    from ..paper import reproduce
+    """Run the reproduction and print how many claims each verdict got; 130 if Ctrl-C cut it short."""
+    from .. import paper
 
+    out = output_dir(args.out, "--out")
     t0 = time.perf_counter()
-    res = reproduce(args.out, progress=not args.quiet, quick=args.quick)
+    try:
+        res = paper.reproduce(out, progress=not args.quiet, quick=args.quick)
+    except KeyboardInterrupt:
+        say(f"interrupted: the report needs every run; the figures written so far are in {out}")
+        return EXIT_INTERRUPTED
     verdicts = [row[3] for row in res["rows"]]
     print(f"{len(res['figures'])} figures and {res['report']} written in {time.perf_counter() - t0:.0f} s: "
           f"{verdicts.count('reproduced')} reproduced, {verdicts.count('not reproduced')} not reproduced, "
           f"{verdicts.count('ambiguous')} ambiguous")
-    return 0
+    return EXIT_OK
 
 
 def register(subparsers: Any) -> None:

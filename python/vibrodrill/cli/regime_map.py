@@ -9,27 +9,36 @@ import numpy as np
 
 from ..sweeps import sweep
 from ._assign import base_params
-from ._common import add_run_options, print_sweep_report, write_sweep_outputs
+from ._common import (
+    add_run_options,
+    check_outputs,
+    finish_sweep,
+    finite_number,
+    interrupt_reported_by_the_command,
+    print_sweep_report,
+)
 
 
 def run(args: argparse.Namespace) -> int:
-    """Sweep the ``beta`` x ``frequency_ratio`` grid; 130 if Ctrl-C cut it short."""
+    """Sweep the ``beta`` x ``frequency_ratio`` grid; 130 if Ctrl-C cut it short (the finished points written)."""
     nb, nr = args.n
     if nb < 1 or nr < 1:
         raise ValueError(f"--n = {nb} {nr} is out of range: both must be >= 1")
     base = base_params(args.set)
+    check_outputs(args)
     grid = {
         "beta": np.linspace(args.beta[0], args.beta[1], nb),
         "frequency_ratio": np.linspace(args.ratio[0], args.ratio[1], nr),
     }
-    r = sweep(
-        base,
-        grid=grid,
-        t_end=args.t_end,
-        t_settle=args.t_settle,
-        workers=args.workers,
-        progress=not args.no_progress,
-    )
+    with interrupt_reported_by_the_command():
+        r = sweep(
+            base,
+            grid=grid,
+            t_end=args.t_end,
+            t_settle=args.t_settle,
+            workers=args.workers,
+            progress=not args.no_progress,
+        )
     print_sweep_report(
         r,
         f"regime map over beta [{args.beta[0]:g}, {args.beta[1]:g}] x ratio "
@@ -42,8 +51,7 @@ def run(args: argparse.Namespace) -> int:
 
         return plot_regime_map(r, "beta", "frequency_ratio", bands=PAPER_BANDS).figure
 
-    write_sweep_outputs(r, args, figure)
-    return 130 if r.interrupted else 0
+    return finish_sweep(r, args, figure)
 
 
 def register(subparsers: Any) -> None:
@@ -60,7 +68,7 @@ def register(subparsers: Any) -> None:
     )
     rm.add_argument(
         "--beta",
-        type=float,
+        type=finite_number,
         nargs=2,
         default=(0.1, 1.5),
         metavar=("LO", "HI"),
@@ -68,7 +76,7 @@ def register(subparsers: Any) -> None:
     )
     rm.add_argument(
         "--ratio",
-        type=float,
+        type=finite_number,
         nargs=2,
         default=(0.6, 1.0),
         metavar=("LO", "HI"),

@@ -1,4 +1,8 @@
-"""``vibrodrill run``: simulate the paper's case; write summary.txt, summary.json and run.png."""
+"""``vibrodrill run``: simulate the paper's case; write summary.txt, summary.json and run.png.
+
+A run that stops early (Ctrl-C, a solver error, a budget) still writes what it computed: the error or the
+interrupt carries the ``Result`` up to where it stopped (``.result``), and the summary says it is partial.
+"""
 
 from __future__ import annotations
 
@@ -10,70 +14,131 @@ from pathlib import Path
 from typing import Any
 
 from .. import __version__
+from .._core import IntegrationError
 from ..analysis import natural_frequencies, summarize
-from ..simulation import simulate
+from ..params import Params
+from ..simulation import Result, simulate
 from ._assign import base_params
+from ._common import EXIT_FAILURE, EXIT_INTERRUPTED, EXIT_OK, finite_number, output_dir, say
 
 
-def run(args: argparse.Namespace) -> int:
-    """Simulate, summarise, and write the summary and (unless ``--no-plot``) the figure."""
-    p = base_params(args.set)
-    if args.no_impact:
-        p = p.replace(impact=False)
-    out = Path(args.out)
-    out.mkdir(parents=True, exist_ok=True)
-    print(f"vibrodrill {__version__}: simulating {args.t_end:g} s of the paper's case "
-          f"({'with' if p.impact else 'without'} impact, {args.method}, rtol {args.rtol:g}) ...", flush=True)
-    t0 = time.perf_counter()
-    r = simulate(p, t_end=args.t_end, method=args.method, rtol=args.rtol, atol=args.atol)
-    wall = time.perf_counter() - t0
-    s = summarize(r)
+def _reached(r: Result) -> float:
+    """The last time the run settled [s]: its last sample or event."""
+    times = [float(a[-1]) for a in (r.t, r.events.t) if a.size]
+    return max(times) if times else 0.0
+
+
+def _write(r: Result, p: Params, out: Path, args: argparse.Namespace, wall: float, stopped: str | None) -> list[str]:
+    """summary.json, summary.txt and (unless ``--no-plot``) run.png of ``r``; ``stopped`` says why a partial run
+    ended (None for a complete one). The names written."""
     nf = natural_frequencies(p)
-    summary = {
+    try:
+        s = summarize(r)
+    except ValueError:  # too few samples for a steady window (a run stopped at once)
+        s = None
+    t_reached = _reached(r)
+    summary: dict[str, Any] = {
         "params": asdict(p),
         "natural_frequencies_rad_s": {"undamped": nf.undamped, "damped": nf.damped},
         "partial_frequencies_rad_s": {"omega1": nf.omega1, "omega2": nf.omega2, "ratio": nf.ratio},
-        "steady": asdict(s),
+        "steady": asdict(s) if s is not None else None,
         "stats": r.stats,
         "settings": r.settings,
         "wall_time_s": wall,
     }
-    (out / "summary.json").write_text(json.dumps(summary, indent=2, default=float))
-    lines = [
+    lines = []
+    if stopped is not None:
+        summary.update({"complete": False, "stopped": stopped, "t_reached": t_reached, "t_end": args.t_end})
+        head = "INTERRUPTED" if stopped == "interrupted" else f"STOPPED by {stopped}"
+        lines.append(f"{head} at t = {t_reached:g} s of {args.t_end:g} s: the measures below are of the partial run")
+    lines += [
         (f"natural frequencies (eq 5, undamped): {nf.undamped[0]:.2f}, {nf.undamped[1]:.2f} rad/s "
          "(paper: 29.34, 15.97)"),
         (f"partial frequencies: omega1 = {nf.omega1:.2f}, omega2 = {nf.omega2:.2f} rad/s, "
          f"ratio {nf.ratio:.3f} (paper's rule 0.75-0.8)"),
-        f"steady cycle frequency (t >= {s.t_from:g} s, {s.cycles} cycles): {s.frequency:.2f} rad/s",
-        f"regime: {s.regime} (Poincare section period {s.period_n}; 0 = none found)",
-        f"stick fraction: {s.stick_fraction:.3f}",
-        f"impacts per cycle: {s.impacts_per_cycle:.2f}",
-        f"striker velocity swing: {s.striker_velocity_swing:.2f} m/s",
-        f"events: {r.stats['events']}, steps: {r.stats['steps']}, wall time {wall * 1e3:.0f} ms",
-        f"method: {r.settings['method']}"
-        + (f" (auto: {r.settings['method_choice']})" if r.settings.get("method_choice") else ""),
     ]
+    if s is not None:
+        lines += [
+            f"steady cycle frequency (t >= {s.t_from:g} s, {s.cycles} cycles): {s.frequency:.2f} rad/s",
+            f"regime: {s.regime} (Poincare section period {s.period_n}; 0 = none found)",
+            f"stick fraction: {s.stick_fraction:.3f}",
+            f"impacts per cycle: {s.impacts_per_cycle:.2f}",
+            f"striker velocity swing: {s.striker_velocity_swing:.2f} m/s",
+        ]
+    else:
+        lines.append(f"no steady measures: {r.t.size} samples are too few")
+    choice = r.settings.get("method_choice")
+    lines += [
+        f"events: {r.stats['events']}, steps: {r.stats['steps']}, wall time {wall * 1e3:.0f} ms",
+        f"method: {r.settings['method']}" + (f" (auto: {choice})" if choice else ""),
+    ]
+    (out / "summary.json").write_text(json.dumps(summary, indent=2, default=float))
     (out / "summary.txt").write_text("\n".join(lines) + "\n")
     print("\n".join(lines))
-    if not args.no_plot:
+    written = ["summary.txt", "summary.json"]
+    if not args.no_plot and r.t.size >= 2:
         from ..plotting import plot_run
 
-        fig_path = out / "run.png"
-        plot_run(r, fig_path, title=f"paper case, {'with' if p.impact else 'without'} impact")
-        print(f"figure: {fig_path}")
+        title = f"paper case, {'with' if p.impact else 'without'} impact"
+        plot_run(r, out / "run.png", title=title if stopped is None else f"{title} (partial: {stopped})")
+        print(f"figure: {out / 'run.png'}")
+        written.append("run.png")
     print(f"summary: {out / 'summary.txt'}, {out / 'summary.json'}")
-    return 0
+    return written
+
+
+def run(args: argparse.Namespace) -> int:
+    """Simulate, summarise, and write the summary and (unless ``--no-plot``) the figure; after Ctrl-C or a run
+    failure, write the partial run and return 130 or 1."""
+    p = base_params(args.set)
+    if args.no_impact:
+        p = p.replace(impact=False)
+    out = output_dir(args.out, "--out")
+    budget = {} if args.max_steps is None else {"max_steps": args.max_steps}
+    print(f"vibrodrill {__version__}: simulating {args.t_end:g} s of the paper's case "
+          f"({'with' if p.impact else 'without'} impact, {args.method}, rtol {args.rtol:g}) ...", flush=True)
+    t0 = time.perf_counter()
+    try:
+        r = simulate(p, t_end=args.t_end, method=args.method, rtol=args.rtol, atol=args.atol, **budget)
+    except KeyboardInterrupt as e:  # vibrodrill.Interrupted carries the run so far
+        partial = getattr(e, "result", None)
+        if partial is None:
+            if getattr(args, "debug", False):
+                raise
+            say("interrupted: nothing computed to write")
+        else:
+            written = _write(partial, p, out, args, time.perf_counter() - t0, "interrupted")
+            if getattr(args, "debug", False):
+                raise
+            say(f"interrupted at t = {_reached(partial):g} s of {args.t_end:g} s: wrote the partial run to "
+                f"{out} ({', '.join(written)})")
+        return EXIT_INTERRUPTED
+    except IntegrationError as e:
+        partial = getattr(e, "result", None)
+        kept = ""
+        if partial is not None:
+            written = _write(partial, p, out, args, time.perf_counter() - t0, type(e).__name__)
+            kept = f"; wrote the run up to t = {_reached(partial):g} s to {out} ({', '.join(written)})"
+        if getattr(args, "debug", False):
+            raise
+        say(f"run failed: {type(e).__name__}: {e}{kept}")
+        return EXIT_FAILURE
+    _write(r, p, out, args, time.perf_counter() - t0, None)
+    return EXIT_OK
 
 
 def register(subparsers: Any) -> None:
     """Add ``run`` to ``vibrodrill``'s sub-commands."""
     run_ = subparsers.add_parser("run", help="simulate the paper's case; write summary.txt/json and run.png")
-    run_.add_argument("--t-end", type=float, default=60.0, help="simulated time [s] (default 60)")
+    run_.add_argument("--t-end", type=finite_number, default=60.0, help="simulated time [s] (default 60)")
     run_.add_argument("--out", default="results", help="output folder (default ./results)")
     run_.add_argument("--method", choices=("auto", "bdf", "adams", "dopri5", "verner"), default="auto",
                       help="integration method (default auto: the cheapest for the scene, recorded in the summary)")
-    run_.add_argument("--rtol", type=float, default=1e-8, help="relative tolerance (default 1e-8)")
-    run_.add_argument("--atol", type=float, default=1e-10, help="absolute tolerance [m, m/s] (default 1e-10)")
+    run_.add_argument("--rtol", type=finite_number, default=1e-8, help="relative tolerance (default 1e-8)")
+    run_.add_argument("--atol", type=finite_number, default=1e-10,
+                      help="absolute tolerance [m, m/s] (default 1e-10)")
+    run_.add_argument("--max-steps", type=int, default=None, metavar="N",
+                      help="step budget of the run (default: the solver's)")
     run_.add_argument("--no-impact", action="store_true", help="the no-impact system of eq 5")
     run_.add_argument("--set", action="append", default=[], metavar="NAME=VALUE",
                       help="override a parameter, e.g. --set m2=75 --set gap=0.02")

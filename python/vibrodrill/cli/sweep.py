@@ -10,24 +10,34 @@ import numpy as np
 from ..params import AXES
 from ..sweeps import SECTIONS, sweep
 from ._assign import base_params
-from ._common import add_hold_option, add_run_options, print_sweep_report, write_sweep_outputs
+from ._common import (
+    add_hold_option,
+    add_run_options,
+    check_outputs,
+    finish_sweep,
+    finite_number,
+    interrupt_reported_by_the_command,
+    print_sweep_report,
+)
 
 
 def run(args: argparse.Namespace) -> int:
-    """Sweep ``args.param`` over ``[start, stop]``; 130 if Ctrl-C cut it short."""
+    """Sweep ``args.param`` over ``[start, stop]``; 130 if Ctrl-C cut it short (the finished points written)."""
     if args.n < 1:
         raise ValueError(f"--n = {args.n} is out of range: must be >= 1")
     base = base_params(args.set)
+    check_outputs(args)
     values = np.linspace(args.start, args.stop, args.n)
-    r = sweep(
-        base,
-        grid={args.param: values},
-        t_end=args.t_end,
-        t_settle=args.t_settle,
-        workers=args.workers,
-        progress=not args.no_progress,
-        hold=args.hold,
-    )
+    with interrupt_reported_by_the_command():
+        r = sweep(
+            base,
+            grid={args.param: values},
+            t_end=args.t_end,
+            t_settle=args.t_settle,
+            workers=args.workers,
+            progress=not args.no_progress,
+            hold=args.hold,
+        )
     print_sweep_report(r, f"sweep of {args.param} over [{args.start:g}, {args.stop:g}]")
 
     def figure() -> Any:
@@ -35,8 +45,7 @@ def run(args: argparse.Namespace) -> int:
 
         return bifurcation_figure(r, args.param, args.section)
 
-    write_sweep_outputs(r, args, figure)
-    return 130 if r.interrupted else 0
+    return finish_sweep(r, args, figure)
 
 
 def register(subparsers: Any) -> None:
@@ -48,8 +57,8 @@ def register(subparsers: Any) -> None:
         "(Poincare sections over the settled tail).",
     )
     sw.add_argument("param", choices=AXES, metavar="PARAM", help=f"swept parameter, one of {', '.join(AXES)}")
-    sw.add_argument("start", type=float, metavar="START", help="first value (SI units)")
-    sw.add_argument("stop", type=float, metavar="STOP", help="last value (SI units)")
+    sw.add_argument("start", type=finite_number, metavar="START", help="first value (SI units)")
+    sw.add_argument("stop", type=finite_number, metavar="STOP", help="last value (SI units)")
     sw.add_argument("--n", type=int, default=100, help="number of values (default 100)")
     sw.add_argument(
         "--section",

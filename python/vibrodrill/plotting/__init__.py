@@ -3,7 +3,7 @@
 The package's only matplotlib imports are here, made on first use: ``import vibrodrill`` does not load matplotlib.
 """
 
-from ._mpl import pyplot, save_figure
+from ._mpl import figure_path, pyplot, save_figure
 from .maps import REGIME_COLORS, plot_regime_map, regime_map
 from .run import plot_phase, plot_run, plot_time_history
 from .sweep import AXIS_LABELS, SECTION_LABELS, bifurcation_figure, plot_bifurcation, plot_branch
@@ -13,6 +13,7 @@ __all__ = [
     "REGIME_COLORS",
     "SECTION_LABELS",
     "bifurcation_figure",
+    "figure_path",
     "plot_bifurcation",
     "plot_branch",
     "plot_phase",

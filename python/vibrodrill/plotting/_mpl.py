@@ -18,8 +18,32 @@ def pyplot() -> Any:
     return optional_import("matplotlib.pyplot", "plotting")
 
 
+def figure_path(path: str | Path, name: str = "path") -> Path:
+    """The file ``savefig(path)`` writes, checked before anything is drawn: the format comes from the suffix
+    (matplotlib's default format, with its suffix appended, when there is none).
+
+    Raises
+    ------
+    ValueError
+        Naming ``name`` and the path, for a format matplotlib cannot write.
+    """
+    matplotlib = optional_import("matplotlib", "plotting")
+    backend_bases = optional_import("matplotlib.backend_bases", "plotting")
+    supported = backend_bases.FigureCanvasBase.get_supported_filetypes()
+    p = Path(path)
+    fmt = p.suffix[1:].lower()
+    if not fmt:
+        fmt = str(matplotlib.rcParams["savefig.format"])
+        p = Path(str(p).rstrip(".") + "." + fmt)  # what savefig does to a name without a suffix
+    if fmt not in supported:
+        raise ValueError(f"{name} = {str(path)!r} is out of range: the figure format {fmt!r} must be one of "
+                         f"{sorted(supported)}")
+    return p
+
+
 def save_figure(fig: Any, path: str | Path, dpi: int = 120) -> Path:
-    """Write ``fig`` to ``path`` (the format from its suffix) and close it."""
-    fig.savefig(path, dpi=dpi)
+    """Write ``fig`` to ``path`` (the format from its suffix) and close it; the path written."""
+    written = figure_path(path)
+    fig.savefig(written, dpi=dpi)
     pyplot().close(fig)
-    return Path(path)
+    return written

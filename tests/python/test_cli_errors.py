@@ -1,0 +1,243 @@
+"""The command line as a user meets it when something is wrong: every user error one line on stderr and exit 2,
+every run failure one line and exit 1, no traceback unless ``--debug``; output paths checked before any
+computation; ``--set`` strict; Ctrl-C exits 130 and keeps what was computed."""
+
+from __future__ import annotations
+
+import json
+import os
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import pytest
+
+import vibrodrill as vd
+from vibrodrill.cli import main
+
+#: A sweep that takes several seconds if it runs: a path check that comes after it would be noticed.
+SLOW_SWEEP = ["m2", "90", "110", "--n", "6", "--t-end", "200", "--no-progress", "--workers", "1"]
+
+
+def _one_line_error(capsys: pytest.CaptureFixture[str], *needles: str) -> str:
+    """The one line on stderr (checked to name every needle)."""
+    err = capsys.readouterr().err
+    lines = err.strip().splitlines()
+    assert len(lines) == 1, err
+    assert lines[0].startswith("vibrodrill"), err
+    for needle in needles:
+        assert needle in lines[0], err
+    return lines[0]
+
+
+def _exit_code(argv: list[str]) -> int:
+    """``main(argv)``'s exit status, whether it returns it or argparse raises SystemExit."""
+    try:
+        return main(argv)
+    except SystemExit as e:
+        return int(e.code or 0)
+
+
+@pytest.fixture
+def no_computation(monkeypatch: pytest.MonkeyPatch) -> list[str]:
+    """The commands' sweeps and continuations replaced by a recorder: a check that comes after them fails."""
+    calls: list[str] = []
+
+    def computed(*args: object, **kwargs: object) -> None:
+        calls.append("computed")
+        raise AssertionError("the command computed before checking its output paths")
+
+    for target in ("vibrodrill.cli.sweep.sweep", "vibrodrill.cli.regime_map.sweep",
+                   "vibrodrill.cli.continue_.continue_orbit", "vibrodrill.cli.run.simulate",
+                   "vibrodrill.paper.reproduce"):
+        monkeypatch.setattr(target, computed)
+    return calls
+
+
+@pytest.fixture
+def a_file(tmp_path: Path) -> Path:
+    f = tmp_path / "afile"
+    f.write_text("not a directory\n")
+    return f
+
+
+# ------------------------------------------------------------------------------------------- output paths
+
+
+@pytest.mark.parametrize("command", [["run", "--t-end", "1", "--no-plot"], ["paper", "--quick", "--quiet"]])
+def test_out_naming_an_existing_file_is_a_one_line_user_error(command, a_file, capsys, no_computation):
+    assert main([*command, "--out", str(a_file)]) == 2
+    _one_line_error(capsys, "--out", str(a_file), "file")
+    assert a_file.read_text() == "not a directory\n" and no_computation == []
+
+
+@pytest.mark.parametrize("command", [["run", "--t-end", "1", "--no-plot"], ["paper", "--quick", "--quiet"]])
+def test_out_under_a_file_cannot_be_created_and_is_a_one_line_user_error(command, a_file, capsys,
+                                                                         no_computation):
+    assert main([*command, "--out", str(a_file / "sub")]) == 2
+    _one_line_error(capsys, "--out", str(a_file / "sub"))
+    assert no_computation == []
+
+
+@pytest.mark.parametrize("option", ["--csv", "--plot"])
+@pytest.mark.parametrize("command", [["sweep", *SLOW_SWEEP],
+                                     ["regime-map", "--n", "3", "2", "--t-end", "200", "--no-progress"],
+                                     ["continue", "gap", "0.01", "0.02", "--n", "2", "--no-progress"]])
+def test_unwritable_csv_or_plot_path_is_refused_before_the_computation(command, option, a_file, capsys,
+                                                                       no_computation):
+    assert main([*command, option, str(a_file / "out.png")]) == 2
+    _one_line_error(capsys, option, str(a_file / "out.png"))
+    assert no_computation == []
+
+
+@pytest.mark.parametrize("option", ["--csv", "--plot"])
+def test_csv_or_plot_in_a_missing_folder_is_refused_before_the_sweep(option, tmp_path, capsys, no_computation):
+    target = tmp_path / "no_such_dir" / "x.png"
+    assert main(["sweep", *SLOW_SWEEP, option, str(target)]) == 2
+    _one_line_error(capsys, option, "no_such_dir", "does not exist")
+    assert no_computation == []
+
+
+def test_csv_naming_a_directory_is_refused(tmp_path, capsys):
+    assert main(["sweep", *SLOW_SWEEP, "--csv", str(tmp_path)]) == 2
+    _one_line_error(capsys, "--csv", "directory")
+
+
+def test_plot_with_an_unknown_figure_format_is_refused_before_the_sweep(tmp_path, capsys, no_computation):
+    assert main(["sweep", *SLOW_SWEEP, "--plot", str(tmp_path / "x.badext")]) == 2
+    line = _one_line_error(capsys, "--plot", "badext", "png")
+    assert "out of range" in line
+    assert not (tmp_path / "x.badext").exists() and no_computation == []
+
+
+def test_a_checked_output_file_that_did_not_exist_is_not_left_behind(tmp_path, capsys):
+    csv = tmp_path / "t.csv"
+    assert main(["sweep", *SLOW_SWEEP, "--csv", str(csv), "--t-settle", "-1"]) == 2  # a later check fails
+    assert not csv.exists()
+
+
+# ---------------------------------------------------------------------------------------------- bad values
+
+
+def test_set_refuses_a_misspelt_boolean_with_the_valid_spellings(tmp_path, capsys):
+    assert main(["run", "--t-end", "1", "--no-plot", "--out", str(tmp_path), "--set", "impact=ture"]) == 2
+    _one_line_error(capsys, "impact=ture", "true", "false")
+    assert not (tmp_path / "summary.json").exists()
+
+
+@pytest.mark.parametrize("text, value", [("true", True), ("False", False), ("1", True), ("off", False)])
+def test_set_takes_the_usual_spellings_of_a_boolean(text, value):
+    from vibrodrill.cli._assign import parse_assignments
+
+    assert parse_assignments([f"impact={text}"]) == {"impact": value}
+
+
+def test_set_refuses_an_unknown_name_listing_the_valid_ones(tmp_path, capsys):
+    assert main(["run", "--t-end", "1", "--no-plot", "--out", str(tmp_path), "--set", "mass=3"]) == 2
+    _one_line_error(capsys, "'mass'", "'m1'", "'added_friction'", "'impact'")
+
+
+def test_set_refuses_a_number_that_overflows_naming_what_was_typed(tmp_path, capsys):
+    assert main(["run", "--t-end", "1", "--no-plot", "--out", str(tmp_path), "--set", "m1=1e400"]) == 2
+    _one_line_error(capsys, "m1=1e400", "overflow")
+
+
+@pytest.mark.parametrize("value", ["abc", "1e400", "nan", "inf"])
+def test_a_numeric_option_that_is_not_a_finite_number_is_one_line(value, tmp_path, capsys):
+    assert _exit_code(["run", "--t-end", value, "--out", str(tmp_path)]) == 2
+    _one_line_error(capsys, "--t-end", repr(value))
+
+
+def test_an_unknown_command_or_option_is_one_line(capsys):
+    assert _exit_code(["run", "--t-ned", "1"]) == 2
+    _one_line_error(capsys, "--t-ned")
+
+
+# ------------------------------------------------------------------------------------------- run failures
+
+
+def test_a_run_failure_is_one_line_and_exit_1_and_keeps_the_partial_run(tmp_path, capsys):
+    out = tmp_path / "res"
+    assert main(["run", "--t-end", "5", "--no-plot", "--out", str(out), "--max-steps", "200"]) == 1
+    _one_line_error(capsys, "BudgetError", "max_steps = 200")
+    if getattr(vd, "Interrupted", None) is not None:  # errors carry .result (issue 10, item 2)
+        s = json.loads((out / "summary.json").read_text())
+        assert s["complete"] is False and "BudgetError" in s["stopped"]
+        assert 0 < s["t_reached"] < 5
+
+
+def test_debug_shows_the_traceback_of_a_run_failure(tmp_path):
+    r = subprocess.run([sys.executable, "-m", "vibrodrill", "--debug", "run", "--t-end", "5", "--no-plot",
+                        "--out", str(tmp_path), "--max-steps", "200"], capture_output=True, text=True, timeout=120)
+    assert r.returncode == 1
+    assert "Traceback (most recent call last)" in r.stderr and "BudgetError" in r.stderr
+
+
+def test_without_debug_a_run_failure_has_no_traceback(tmp_path):
+    r = subprocess.run([sys.executable, "-m", "vibrodrill", "run", "--t-end", "5", "--no-plot",
+                        "--out", str(tmp_path), "--max-steps", "200"], capture_output=True, text=True, timeout=120)
+    assert r.returncode == 1
+    assert "Traceback" not in r.stderr and len(r.stderr.strip().splitlines()) == 1
+
+
+def test_a_warning_is_one_line_on_stderr(tmp_path, capsys):
+    # BDF on a narrow regularisation warns (simulation.py); the CLI shows it as one line, not file:line + source
+    import warnings
+
+    from vibrodrill.cli import _one_line_warnings
+
+    with _one_line_warnings():
+        warnings.warn("something to know", RuntimeWarning, stacklevel=1)
+    assert capsys.readouterr().err == "vibrodrill: warning: something to know\n"
+
+
+# ------------------------------------------------------------------------------------------------- Ctrl-C
+
+
+#: About 4 s of integration (4.2M Dormand-Prince steps): Ctrl-C after 2 s lands inside simulate.
+LONG_RUN = ["run", "--t-end", "1200", "--rtol", "1e-12", "--atol", "1e-14", "--no-plot", "--out", "res"]
+
+
+def _interrupt_after(args: list[str], delay: float, cwd: Path) -> tuple[subprocess.CompletedProcess[str], float]:
+    """Run ``vibrodrill args`` in a subprocess, send it SIGINT after ``delay`` s; the result and the seconds from
+    the signal to its exit."""
+    proc = subprocess.Popen([sys.executable, "-m", "vibrodrill", *args], stdout=subprocess.PIPE,
+                            stderr=subprocess.PIPE, text=True, cwd=cwd)
+    time.sleep(delay)
+    proc.send_signal(signal.SIGINT)
+    t0 = time.perf_counter()
+    out, err = proc.communicate(timeout=120)
+    return subprocess.CompletedProcess(proc.args, proc.returncode, out, err), time.perf_counter() - t0
+
+
+@pytest.mark.skipif(os.name != "posix", reason="SIGINT to a child process")
+def test_run_on_ctrl_c_exits_130_with_one_line_and_no_traceback(tmp_path):
+    r, _ = _interrupt_after(LONG_RUN, 2.0, tmp_path)
+    assert r.returncode == 130, r.stderr
+    assert "Traceback" not in r.stderr and "interrupted" in r.stderr
+    assert len(r.stderr.strip().splitlines()) == 1, r.stderr
+
+
+@pytest.mark.skipif(getattr(vd, "Interrupted", None) is None,
+                    reason="needs vibrodrill.Interrupted with .result (issue 10, item 1: the core's interrupt)")
+def test_run_on_ctrl_c_writes_the_partial_run_and_says_so(tmp_path):
+    r, _ = _interrupt_after(LONG_RUN, 2.0, tmp_path)
+    assert r.returncode == 130, r.stderr
+    assert "interrupted at t = " in r.stderr and "res" in r.stderr
+    s = json.loads((tmp_path / "res" / "summary.json").read_text())
+    assert s["complete"] is False and s["stopped"] == "interrupted" and 0 < s["t_reached"] < 1200
+    assert (tmp_path / "res" / "summary.txt").read_text().startswith("INTERRUPTED")
+
+
+@pytest.mark.skipif(os.name != "posix", reason="SIGINT to a child process")
+def test_sweep_on_ctrl_c_writes_the_finished_points_and_exits_130(tmp_path):
+    r, _ = _interrupt_after(["sweep", "m2", "90", "110", "--n", "40", "--t-end", "1000", "--workers", "2",
+                             "--no-progress", "--csv", "s.csv"], 3.0, tmp_path)
+    assert r.returncode == 130, r.stderr
+    assert "Traceback" not in r.stderr and len(r.stderr.strip().splitlines()) == 1, r.stderr
+    assert "interrupted" in r.stderr and "s.csv" in r.stderr
+    rows = (tmp_path / "s.csv").read_text().splitlines()
+    assert len(rows) == 41  # a header and every point, the unfinished ones marked
+    assert any(",true," in row for row in rows[1:]) and any("interrupted" in row for row in rows[1:])
