@@ -168,6 +168,52 @@ def test_a_run_failure_is_one_line_and_exit_1_and_keeps_the_partial_run(tmp_path
         assert 0 < s["t_reached"] < 5
 
 
+class _InterruptedWithResult(KeyboardInterrupt):
+    """What the core's interrupt is: a KeyboardInterrupt carrying the run so far (vibrodrill.Interrupted)."""
+
+    def __init__(self, result: vd.Result) -> None:
+        super().__init__("interrupted")
+        self.result = result
+
+
+def _stopping_simulate(make_error):
+    """A stand-in for simulate: runs 3 s of the asked-for scene, then raises ``make_error(result)``."""
+    real = vd.simulate
+
+    def simulate(params, t_end, **options):
+        raise make_error(real(params, t_end=3.0, **options))
+
+    return simulate
+
+
+def test_run_writes_the_partial_run_an_interrupt_carries(tmp_path, capsys, monkeypatch):
+    monkeypatch.setattr("vibrodrill.cli.run.simulate", _stopping_simulate(_InterruptedWithResult))
+    out = tmp_path / "res"
+    assert main(["run", "--t-end", "60", "--out", str(out)]) == 130
+    line = _one_line_error(capsys, "interrupted at t = 3 s of 60 s", str(out), "summary.json", "run.png")
+    assert "Traceback" not in line
+    s = json.loads((out / "summary.json").read_text())
+    assert s["complete"] is False and s["stopped"] == "interrupted" and s["t_reached"] == 3.0
+    assert s["steady"]["cycles"] > 0  # 3 s hold a steady window to measure
+    assert (out / "summary.txt").read_text().startswith("INTERRUPTED at t = 3 s of 60 s")
+    assert (out / "run.png").read_bytes()[:4] == b"\x89PNG"
+
+
+def test_run_writes_the_partial_run_a_failure_carries(tmp_path, capsys, monkeypatch):
+    def budget_error(result: vd.Result) -> vd.BudgetError:
+        e = vd.BudgetError("step budget max_steps = 10 exhausted at t = 3 s in mode stick/free")
+        e.result = result  # type: ignore[attr-defined]
+        return e
+
+    monkeypatch.setattr("vibrodrill.cli.run.simulate", _stopping_simulate(budget_error))
+    out = tmp_path / "res"
+    assert main(["run", "--t-end", "60", "--no-plot", "--out", str(out)]) == 1
+    _one_line_error(capsys, "run failed: BudgetError: step budget", "wrote the run up to t = 3 s", str(out))
+    s = json.loads((out / "summary.json").read_text())
+    assert s["complete"] is False and s["stopped"] == "BudgetError" and s["t_reached"] == 3.0
+    assert not (out / "run.png").exists()
+
+
 def test_debug_shows_the_traceback_of_a_run_failure(tmp_path):
     r = subprocess.run([sys.executable, "-m", "vibrodrill", "--debug", "run", "--t-end", "5", "--no-plot",
                         "--out", str(tmp_path), "--max-steps", "200"], capture_output=True, text=True, timeout=120)
