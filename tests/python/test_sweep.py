@@ -510,6 +510,19 @@ def _sigint_after(delay: float) -> dict[str, float]:
     return sent
 
 
+def _seconds_until_the_workers_stop(since: float, limit: float = 30.0) -> float:
+    """Seconds from ``since`` until no thread of the sweep's pool runs: a sweep's own pool does not wait for its
+    running points when interrupted, so a point that was not stopped keeps a core busy (and holds the exit)."""
+    import threading
+    import time
+
+    while any(t.name.startswith("vibrodrill") for t in threading.enumerate()):
+        if time.perf_counter() - since > limit:
+            break
+        time.sleep(0.005)
+    return time.perf_counter() - since
+
+
 @pytest.mark.skipif(not getattr(__import__("vibrodrill.sweeps").sweeps, "_CANCELLABLE", False),
                     reason="needs simulate(cancel=...) (issue 10, item 1: the core's cancellation hook)")
 @pytest.mark.parametrize("workers", [1, 2])
@@ -524,9 +537,11 @@ def test_ctrl_c_stops_the_running_points_within_a_fraction_of_a_second(workers):
     with pytest.warns(RuntimeWarning, match="sweep interrupted: 0 of 4 points done"):
         r = sweep(vd.Params(), grid=grid, t_end=20000.0, t_settle=19999.0, progress=False, workers=workers)
     latency = time.perf_counter() - sent["t"]
+    stopped = _seconds_until_the_workers_stop(sent["t"])
     assert r.interrupted and not r.ok.any()
     assert set(r.column("error")) == {"interrupted"}
     assert latency < 1.0, f"the sweep returned {latency:.2f} s after Ctrl-C"
+    assert stopped < 1.0, f"the running points went on for {stopped:.2f} s after Ctrl-C"
 
 
 def test_ctrl_c_sets_the_cancel_event_every_running_point_watches(monkeypatch):
@@ -553,9 +568,11 @@ def test_ctrl_c_sets_the_cancel_event_every_running_point_watches(monkeypatch):
     with pytest.warns(RuntimeWarning, match="sweep interrupted: 0 of 6 points done"):
         r = sweep(vd.Params(), grid={"m2": np.linspace(90.0, 120.0, 6)}, t_end=2.0, progress=False, workers=2)
     latency = time.perf_counter() - sent["t"]
+    stopped = _seconds_until_the_workers_stop(sent["t"])
     assert r.interrupted and set(r.column("error")) == {"interrupted"}
     assert len(events) == 2 and events[0] is events[1] and events[0].is_set()  # one event, two running points
     assert latency < 1.0, f"the sweep returned {latency:.2f} s after Ctrl-C"
+    assert stopped < 1.0, f"the running points went on for {stopped:.2f} s after Ctrl-C"
 
 
 def test_a_process_pool_sweep_gets_no_cancel_event(monkeypatch):
