@@ -10,6 +10,7 @@ multipliers. ``finite_difference_jacobian`` checks them independently.
 
 from __future__ import annotations
 
+import inspect
 import math
 import warnings
 from collections.abc import Sequence
@@ -23,6 +24,7 @@ from ._checks import check_type, count_at_least, finite_reals, positive_real
 from ._core import IntegrationError
 from ._frozen import ReadOnlyArrays
 from ._parallel import Progress, ProgressArg
+from .options import SolverOptions
 from .params import DEFAULT_HOLD, HOLDS, Hold, Params, check_axis_names
 from .simulation import Result, simulate
 
@@ -198,9 +200,7 @@ def find_periodic_orbit(
     """
     p = check_type("params", params, Params)
     n_impacts = count_at_least("n_impacts", n_impacts, 1)
-    t_approach = positive_real("t_approach", t_approach)
-    tol = positive_real("tol", tol)
-    max_iter = count_at_least("max_iter", max_iter, 1)
+    t_approach, tol, max_iter = _check_shooting(t_approach, tol, max_iter)
     if z0 is None:
         r = simulate(p, t_end=t_approach, t_eval=[])
         on = _first_touches(r, p)
@@ -229,6 +229,27 @@ def find_periodic_orbit(
         z = z + lam * step
     raise ValueError(f"max_iter = {max_iter} is out of range: Newton shooting did not converge (best |P(z) - z| = "
                      f"{best:.3g}, tol = {tol:g})")
+
+
+#: What ``continue_orbit(**shooting)`` passes on to each solve.
+_SHOOTING = inspect.signature(find_periodic_orbit)
+
+
+def _check_shooting(t_approach: Any, tol: Any, max_iter: Any) -> tuple[float, float, int]:
+    return positive_real("t_approach", t_approach), positive_real("tol", tol), count_at_least("max_iter", max_iter, 1)
+
+
+def _check_shooting_options(shooting: dict[str, Any]) -> None:
+    """The ``**shooting`` of a continuation, checked once before the first value: inside the loop a bad one would
+    only make every value fail."""
+    given = _SHOOTING.bind_partial(None, **shooting).arguments  # a TypeError naming an unknown one
+    defaults = {k: v.default for k, v in _SHOOTING.parameters.items()}
+    for name in ("z0", "n_impacts"):
+        if name in given:
+            raise TypeError(f"continue_orbit() takes {name} as its own argument, not as a shooting option")
+    _check_shooting(*(given.get(k, defaults[k]) for k in ("t_approach", "tol", "max_iter")))
+    SolverOptions(method="bdf", rtol=given.get("rtol", defaults["rtol"]),
+                  atol=given.get("atol", defaults["atol"])).to_core()
 
 
 @dataclass(frozen=True)
@@ -322,6 +343,7 @@ def continue_orbit(
         raise ValueError(f"values = {values!r} is out of range: must be a non-empty 1-D sequence")
     n_impacts = count_at_least("n_impacts", n_impacts, 1)
     z = None if z0 is None else _section_point("z0", z0)
+    _check_shooting_options(shooting)
     orbits: list[PeriodicOrbit | None] = []
     interrupted = False
     with Progress(vals.size, progress, desc="continuation", unit="orbits") as bar:

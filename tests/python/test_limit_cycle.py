@@ -133,10 +133,19 @@ def test_continue_cli_writes_table_and_figure(tmp_path):
     (lambda: find_periodic_orbit(SLIP_CYCLE, tol=-1.0), r"tol = -1.0 is out of range"),
     (lambda: find_periodic_orbit(SLIP_CYCLE, z0=["0", 0.0, 1.0]), r"z0\[0\] = '0' is out of range"),
     (lambda: poincare_map(SLIP_CYCLE, [0.0, 0.0, 1.0], n_impacts=True), r"n_impacts = True is out of range"),
+    # a bad shooting option raises once, instead of making every value of the branch fail quietly
+    (lambda: continue_orbit(SLIP_CYCLE, "gap", [0.01], tol="1e-9"), r"tol = '1e-9' is out of range"),
+    (lambda: continue_orbit(SLIP_CYCLE, "gap", [0.01], max_iter=0), r"max_iter = 0 is out of range"),
+    (lambda: continue_orbit(SLIP_CYCLE, "gap", [0.01], rtol=-1.0), r"rtol = -1.0 is out of range"),
 ])
 def test_shooting_and_continuation_arguments_are_converted_strictly(call, message):
     with pytest.raises(ValueError, match=message):
         call()
+
+
+def test_an_unknown_shooting_option_of_a_continuation_is_a_type_error():
+    with pytest.raises(TypeError, match="toll"):
+        continue_orbit(SLIP_CYCLE, "gap", [0.01], toll=1e-9)
 
 
 def test_ctrl_c_during_a_continuation_keeps_the_orbits_found(monkeypatch):
