@@ -214,6 +214,12 @@ def test_run_writes_the_partial_run_a_failure_carries(tmp_path, capsys, monkeypa
     assert not (out / "run.png").exists()
 
 
+def test_a_complete_run_says_so_in_its_summary(tmp_path):
+    assert main(["run", "--t-end", "2", "--no-plot", "--out", str(tmp_path)]) == 0
+    s = json.loads((tmp_path / "summary.json").read_text())
+    assert s["complete"] is True and s["stopped"] is None and s["t_reached"] == 2.0
+
+
 def test_debug_shows_the_traceback_of_a_run_failure(tmp_path):
     r = subprocess.run([sys.executable, "-m", "vibrodrill", "--debug", "run", "--t-end", "5", "--no-plot",
                         "--out", str(tmp_path), "--max-steps", "200"], capture_output=True, text=True, timeout=120)

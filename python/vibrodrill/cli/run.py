@@ -46,9 +46,9 @@ def _write(r: Result, p: Params, out: Path, args: argparse.Namespace, wall: floa
         "settings": r.settings,
         "wall_time_s": wall,
     }
+    summary.update({"complete": stopped is None, "stopped": stopped, "t_reached": t_reached, "t_end": args.t_end})
     lines = []
     if stopped is not None:
-        summary.update({"complete": False, "stopped": stopped, "t_reached": t_reached, "t_end": args.t_end})
         head = "INTERRUPTED" if stopped == "interrupted" else f"STOPPED by {stopped}"
         lines.append(f"{head} at t = {t_reached:g} s of {args.t_end:g} s: the measures below are of the partial run")
     lines += [
