@@ -241,6 +241,7 @@ def test_a_warning_is_one_line_on_stderr(tmp_path, capsys):
     from vibrodrill.cli import _one_line_warnings
 
     with _one_line_warnings():
+        warnings.simplefilter("always")  # also under python -W error
         warnings.warn("something to know", RuntimeWarning, stacklevel=1)
     assert capsys.readouterr().err == "vibrodrill: warning: something to know\n"
 
