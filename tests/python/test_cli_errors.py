@@ -190,13 +190,13 @@ def test_run_writes_the_partial_run_an_interrupt_carries(tmp_path, capsys, monke
     monkeypatch.setattr("vibrodrill.cli.run.simulate", _stopping_simulate(_InterruptedWithResult))
     out = tmp_path / "res"
     assert main(["run", "--t-end", "60", "--out", str(out)]) == 130
-    line = _one_line_error(capsys, "interrupted at t = 3 s of 60 s", str(out), "summary.json", "run.png")
+    line = _one_line_error(capsys, "interrupted at t = 3 s of 60 s", str(out), "summary.json", "no figure")
     assert "Traceback" not in line
     s = json.loads((out / "summary.json").read_text())
     assert s["complete"] is False and s["stopped"] == "interrupted" and s["t_reached"] == 3.0
     assert s["steady"]["cycles"] > 0  # 3 s hold a steady window to measure
     assert (out / "summary.txt").read_text().startswith("INTERRUPTED at t = 3 s of 60 s")
-    assert (out / "run.png").read_bytes()[:4] == b"\x89PNG"
+    assert not (out / "run.png").exists()  # Ctrl-C means stop now: no seconds spent drawing
 
 
 def test_run_writes_the_partial_run_a_failure_carries(tmp_path, capsys, monkeypatch):

@@ -28,9 +28,10 @@ def _reached(r: Result) -> float:
     return max(times) if times else 0.0
 
 
-def _write(r: Result, p: Params, out: Path, args: argparse.Namespace, wall: float, stopped: str | None) -> list[str]:
-    """summary.json, summary.txt and (unless ``--no-plot``) run.png of ``r``; ``stopped`` says why a partial run
-    ended (None for a complete one). The names written."""
+def _write(r: Result, p: Params, out: Path, args: argparse.Namespace, wall: float, stopped: str | None,
+           figure: bool = True) -> list[str]:
+    """summary.json, summary.txt and (if ``figure``, unless ``--no-plot``) run.png of ``r``; ``stopped`` says why
+    a partial run ended (None for a complete one). The names written."""
     nf = natural_frequencies(p)
     try:
         s = summarize(r)
@@ -76,7 +77,7 @@ def _write(r: Result, p: Params, out: Path, args: argparse.Namespace, wall: floa
     (out / "summary.txt").write_text("\n".join(lines) + "\n")
     print("\n".join(lines))
     written = ["summary.txt", "summary.json"]
-    if not args.no_plot and r.t.size >= 2:
+    if figure and not args.no_plot and r.t.size >= 2:
         from ..plotting import plot_run
 
         title = f"paper case, {'with' if p.impact else 'without'} impact"
@@ -107,11 +108,13 @@ def run(args: argparse.Namespace) -> int:
                 raise
             say("interrupted: nothing computed to write")
         else:
-            written = _write(partial, p, out, args, time.perf_counter() - t0, "interrupted")
+            # no figure: drawing a long run takes seconds (19 s for 600 s of samples), and Ctrl-C means stop now
+            written = _write(partial, p, out, args, time.perf_counter() - t0, "interrupted", figure=False)
             if getattr(args, "debug", False):
                 raise
+            skipped = "" if args.no_plot else "; no figure"
             say(f"interrupted at t = {_reached(partial):g} s of {args.t_end:g} s: wrote the partial run to "
-                f"{out} ({', '.join(written)})")
+                f"{out} ({', '.join(written)}{skipped})")
         return EXIT_INTERRUPTED
     except IntegrationError as e:
         partial = getattr(e, "result", None)
