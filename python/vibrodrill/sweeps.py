@@ -392,25 +392,23 @@ def _check_y0(y0: Sequence[float] | np.ndarray | None) -> tuple[float, ...] | No
     return tuple(values)
 
 
-def _check_solver(solver: Mapping[str, Any] | None, base: Params) -> tuple[dict[str, Any], SolverOptions]:
+def _check_solver(solver: Mapping[str, Any] | None, base: Params) -> tuple[dict[str, Any], Any]:
     """The solver options every point passes to ``simulate``, checked once here through ``SolverOptions``
-    (a bad value raises ``ValueError`` naming it), and those options. ``"auto"`` is resolved per point by
-    ``simulate``, so it is checked as the method it picks for the base parameters."""
+    (a bad value raises ``ValueError`` naming it), and the core's options they make. ``"auto"`` is resolved per
+    point by ``simulate``, so it is checked as the method it picks for the base parameters."""
     if solver is not None and not isinstance(solver, Mapping):
         raise ValueError(f"solver = {solver!r} is out of range: must be a dict of solver options")
     solver_d = dict(solver or {})
     for key in solver_d:
         if key not in _SOLVER_KEYS:
             raise ValueError(f"solver key {key!r} is out of range: must be one of {list(_SOLVER_KEYS)}")
-    options = SolverOptions(**solver_d)
-    options.resolve(base)[0].to_core()
-    return solver_d, options
+    return solver_d, SolverOptions(**solver_d).resolve(base)[0].to_core()
 
 
-def _check_samples(t_end: float, t_settle: float, dt: float, options: SolverOptions) -> None:
-    """Refuse a tail whose samples per point exceed the solver's ``max_samples``, before any point runs (each
+def _check_samples(t_end: float, t_settle: float, dt: float, core_options: Any) -> None:
+    """Refuse a tail whose samples per point exceed the core's ``max_samples``, before any point runs (each
     point would fail alike, after building its sample times)."""
-    limit = getattr(options, "max_samples", None)
+    limit = getattr(core_options, "max_samples", None)
     n = _tail_samples(t_end, t_settle, dt)
     if limit is not None and n > limit:
         raise ValueError(

@@ -593,8 +593,8 @@ def test_a_process_pool_sweep_gets_no_cancel_event(monkeypatch):
     assert seen == [(sweeps_module._evaluate_point, None)]
 
 
-@pytest.mark.skipif(getattr(vd.SolverOptions(), "max_samples", None) is None,
-                    reason="needs SolverOptions.max_samples (issue 10, item 3: bounded samples)")
+@pytest.mark.skipif(getattr(vd._core.Options(), "max_samples", None) is None,
+                    reason="needs the core's max_samples option (issue 10, item 3: bounded samples)")
 def test_a_tail_of_more_samples_than_max_samples_is_refused_before_any_point_runs():
     import time
 
