@@ -199,21 +199,23 @@ TEST(Integrator, GrazingContactFoundAtAnyTolerance) {
   EXPECT_GE(crossings_in_interpolant, 3);  // the scene does graze at several tolerances
 }
 
-// Fact: energy is conserved: stored - stored(0) = drive work - dissipation (+ external work), to 1e-6 of
-// the drive work over 30 s at rtol 1e-10, in both readings of eq 4, with impacts.
+// Fact: energy is conserved: stored - stored(0) = drive work - dissipation - contact release (+ external work),
+// to 1e-8 of the drive work over 30 s in both readings of eq 4, with impacts. What is left is BDF's own error in
+// the integrated powers, which falls with the tolerance (1.1e-8 at rtol 1e-10, 1.5e-9 at 1e-11).
 TEST(Integrator, EnergyBalanceCloses) {
   for (auto reading : {AddedFriction::NormalForce, AddedFriction::Literal}) {
     Params p = ref::paper(true);
     p.added_friction = reading;
-    Options o = tol(1e-10, 1e-12);
+    Options o = tol(1e-11, 1e-13);
     o.energy = true;
     const Solution s = simulate(p, o, 30.0, State{0, 0, 0, 0}, {});
     const auto& e = s.energy_end;
-    ASSERT_GT(e[0], 0.0);
-    EXPECT_GT(e[1], 0.0);
-    EXPECT_GT(e[2], 0.0);
-    EXPECT_GE(e[3], 0.0);
-    EXPECT_LT(std::fabs(e[6]), 1e-6 * e[0]) << "residual " << e[6] << " of drive work " << e[0];
+    ASSERT_GT(e[kDriveWork], 0.0);
+    EXPECT_GT(e[kFrictionDissipation], 0.0);
+    EXPECT_GT(e[kDamperDissipation], 0.0);
+    EXPECT_GE(e[kContactDissipation], 0.0);
+    EXPECT_LT(std::fabs(e[kResidual]), 1e-8 * e[kDriveWork])
+        << "residual " << e[kResidual] << " of drive work " << e[kDriveWork];
     EXPECT_GT(events_of(s, EventKind::ContactOn).size(), 10u);  // the scene has impacts
   }
 }

@@ -1,23 +1,45 @@
 #pragma once
-/// Typed errors of the integrator. Each carries the time and the discrete mode where it happened.
+/// Typed ways a run can stop before t_end. Each carries the time and the discrete mode where it happened, and
+/// the Solution up to the last settled time, so that nothing computed before the stop is lost.
+#include <cmath>
+#include <memory>
 #include <stdexcept>
 #include <string>
 
 namespace vibrodrill {
 
-/// Base of all integration failures: `t` [s] and the mode name ("slip_forward/free", ...).
-class IntegrationError : public std::runtime_error {
+struct Solution;
+
+/// Base of every early stop: `t` [s], the mode name ("slip_forward/free", ...) and the partial Solution.
+class RunStopped : public std::runtime_error {
  public:
-  IntegrationError(const std::string& what, double t, std::string mode)
+  RunStopped(const std::string& what, double t, std::string mode)
       : std::runtime_error(what), t_(t), mode_(std::move(mode)) {}
-  /// The time of the failure [s].
+  /// The time of the stop [s]: always finite (the last settled time when the solver's own clock is not).
   double t() const noexcept { return t_; }
-  /// The discrete mode at the failure (mode_name), empty before the first mode is set.
+  /// The discrete mode at the stop (mode_name), empty before the first mode is set.
   const std::string& mode() const noexcept { return mode_; }
+  /// The run up to the last settled time: samples and events recorded so far, counters, the state there, and
+  /// Solution::t_end where it stopped. Null only when the run stopped before its stepper existed. Shared (an
+  /// exception is copied), and mutable so that a binding can move the arrays out instead of copying them.
+  const std::shared_ptr<Solution>& partial() const noexcept { return partial_; }
+  /// Attach the partial Solution (the hybrid loop does, on its way out).
+  void set_partial(std::shared_ptr<Solution> s) noexcept { partial_ = std::move(s); }
+  /// Replace a non-finite time (the solver's clock after an underflowed step) by the last finite one.
+  void set_time_if_not_finite(double t) noexcept {
+    if (!std::isfinite(t_)) t_ = t;
+  }
 
  private:
   double t_;
   std::string mode_;
+  std::shared_ptr<Solution> partial_;
+};
+
+/// Base of all integration failures.
+class IntegrationError : public RunStopped {
+ public:
+  using RunStopped::RunStopped;
 };
 
 /// A SUNDIALS call failed: names the call and the flag.
@@ -45,6 +67,13 @@ class ZenoError : public IntegrationError {
 class BudgetError : public IntegrationError {
  public:
   using IntegrationError::IntegrationError;
+};
+
+/// The run's cancellation hook asked it to stop (an interrupt, a cancelled sweep): not a failure, so not an
+/// IntegrationError; code that handles failures does not swallow it.
+class Interrupted : public RunStopped {
+ public:
+  using RunStopped::RunStopped;
 };
 
 }  // namespace vibrodrill

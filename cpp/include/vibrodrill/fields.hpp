@@ -39,6 +39,8 @@ inline constexpr Range nonnegative{true, 0.0, true, nullptr};
 constexpr Range at_least(double n) { return Range{true, n, true, nullptr}; }
 /// > 0 when set; 0 means `meaning` (for example "unbounded").
 constexpr Range positive_or_zero_for(const char* meaning) { return Range{true, 0.0, false, meaning}; }
+/// >= n when set; 0 means `meaning` (for example "scaled with the run").
+constexpr Range at_least_or_zero_for(double n, const char* meaning) { return Range{true, n, true, meaning}; }
 
 /// Formats a double the way Python's repr() does ("-1.0", "1e-05", "1e+30", "nan"), so that the core's messages
 /// read the same as the Python layer's and the values in them round-trip.

@@ -38,6 +38,19 @@ enum class EventLocation : int {
   StepEnd = 1,
 };
 
+/// The default step budget (Options::max_steps = 0) scales with the run: this many steps per simulated second,
+/// and never fewer than kStepFloor. Measured on the paper's case with impact (60 s, events only): the most a
+/// method takes is Verner's 7 800 steps a second at rtol 1e-12 (BDF 3 300, Dormand-Prince 3 100, Adams 900),
+/// so the allowance leaves 13x to 110x of margin there, while a run that cannot finish (an explicit pair on a
+/// stiff scene: 75 million steps a second) still stops within a second or two of wall time per simulated second.
+inline constexpr long kStepsPerSecond = 100'000;
+/// The smallest default step budget, for short runs (a transient, a first contact).
+inline constexpr long kStepFloor = 1'000'000;
+/// The default bound on the samples of one run (Options::max_samples): 2^25, about 2.5 GB of result arrays.
+inline constexpr long kMaxSamples = 1L << 25;
+/// The tolerances' documented bounds (Options::validate gives the reasons).
+inline constexpr double kRtolMin = 1e-15, kRtolMax = 1e-3, kAtolMin = 1e-30, kAtolMax = 1e-3;
+
 /// Everything that controls one integration. Every approximation is recorded in the result. Units, meanings
 /// and valid ranges of the fields: FieldTable<Options> below. The C++ default method is Bdf; the Python package
 /// defaults to "auto", which picks a method per scene (vibrodrill.options.SolverOptions).
@@ -46,8 +59,9 @@ struct Options {
   double rtol = 1e-8;
   double atol = 1e-10;
   double max_step = 0.0;
-  long max_steps = 5'000'000;  // ~100x a 60-s paper run
+  long max_steps = 0;  // scaled with the run: kStepsPerSecond and kStepFloor
   long max_events = 5'000'000;
+  long max_samples = kMaxSamples;
   long zeno_events = 200;
   double zeno_dt = 1e-9;
   bool detect_grazing = true;
@@ -60,6 +74,9 @@ struct Options {
   bool optimised_kernels = true;
   /// Throws std::invalid_argument naming the field, its value and the valid range (including combinations).
   void validate() const;
+  /// The step budget of a run to t_end [s]: max_steps, or when it is 0 (the default) kStepsPerSecond per
+  /// simulated second, at least kStepFloor (and at most the largest long).
+  long step_budget(double t_end) const;
 };
 
 template <>
@@ -92,8 +109,13 @@ struct FieldTable<Options> {
       field("rtol", &Options::rtol, "-", "relative tolerance", positive),
       field("atol", &Options::atol, "m, m/s", "absolute tolerance, in the units of the state", positive),
       field("max_step", &Options::max_step, "s", "largest internal step", positive_or_zero_for("unbounded")),
-      field("max_steps", &Options::max_steps, "", "budget of internal steps over the whole run", at_least(1)),
+      field("max_steps", &Options::max_steps, "", "budget of internal steps over the whole run",
+            at_least_or_zero_for(1, "scaled with the run: kStepsPerSecond per simulated second, at least kStepFloor")),
       field("max_events", &Options::max_events, "", "budget of discrete events over the whole run", at_least(1)),
+      field("max_samples", &Options::max_samples, "",
+            "largest number of samples a run may record (t_eval, or the default grid); checked, with the memory "
+            "they would take, before anything is allocated",
+            at_least(1)),
       field("zeno_events", &Options::zeno_events, "",
             "Zeno / chattering guard: this many consecutive events, each closer than zeno_dt to the last, "
             "raise ZenoError",

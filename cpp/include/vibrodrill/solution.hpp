@@ -40,9 +40,27 @@ struct Stats {
   double time_stick = 0, time_slip_forward = 0, time_slip_backward = 0, time_touching = 0;  ///< [s]
 };
 
-/// Number of energy columns: drive work, friction, damper and contact dissipation, external (literal Phi) work,
-/// stored energy, and the balance residual, all [J].
-constexpr int kEnergyColumns = 7;
+/// Number of energy columns, all [J]: drive work; friction, damper and contact dissipation; the contact release
+/// (the contact-spring energy k0 (x2 - gap)^2 / 2 still stored when a damped contact lets go at zero force above
+/// the gap, less what a re-engagement above the gap stores again: eq 6 is a force law, so that energy leaves the
+/// account at the switch); external (literal Phi) work; stored energy; and the balance residual
+/// stored - stored(0) - (drive - dissipations - release + external).
+constexpr int kEnergyColumns = 8;
+/// The index of each energy column in Solution::energy_end and in the rows of Solution::energy.
+enum EnergyColumn : int {
+  kDriveWork = 0,
+  kFrictionDissipation,
+  kDamperDissipation,
+  kContactDissipation,
+  kContactRelease,
+  kExternalWork,
+  kStored,
+  kResidual,
+};
+/// The energy columns by name, in order (Python's ENERGY_COLUMNS).
+constexpr const char* kEnergyColumnNames[kEnergyColumns] = {
+    "drive_work",      "friction_dissipation", "damper_dissipation", "contact_dissipation",
+    "contact_release", "external_work",        "stored",             "residual"};
 
 /// One run's result.
 struct Solution {
@@ -57,8 +75,10 @@ struct Solution {
   EventLog events;
   Stats stats;
   State y_end{};                     ///< state at t_end
-  Mode mode_end;
-  double t_end = 0;
+  Mode mode_end;                     ///< the discrete mode at t_end
+  double t_end = 0;                  ///< where the run ended [s]: t_requested, or where an early stop settled last
+  double t_requested = 0;            ///< the end time asked for [s]
+  bool complete = false;             ///< whether the run reached t_requested (false in RunStopped::partial)
   std::array<double, kEnergyColumns> energy_end{};  ///< energy columns at t_end (when Options::energy)
   std::array<double, 16> phi_end{};  ///< state-transition matrix from t = 0 to t_end, row-major (Options::variational)
   Params params;                     ///< the parameters used

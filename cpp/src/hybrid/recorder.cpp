@@ -3,18 +3,29 @@
 #include <algorithm>
 #include <cstdint>
 #include <iterator>
+#include <limits>
 #include <sstream>
 #include <utility>
 
 #include "vibrodrill/errors.hpp"
 
 namespace vibrodrill::detail {
+namespace {
+
+// Solver returns a run may take: every step, a few per event (restarts), and some slack; saturated at the largest
+// long (a scaled step budget can be that).
+long returns_budget(const Options& o) {
+  const double n = static_cast<double>(o.max_steps) + 4.0 * static_cast<double>(o.max_events) + 16.0;
+  return n < 9.2e18 ? static_cast<long>(n) : std::numeric_limits<long>::max();
+}
+
+}  // namespace
 
 Recorder::Recorder(const CallbackContext& ctx, double t_end, const std::vector<double>& t_eval)
-    : ctx_(ctx), t_eval_(t_eval), max_returns_(ctx.opt.max_steps + 4 * ctx.opt.max_events + 16) {
+    : ctx_(ctx), t_eval_(t_eval), max_returns_(returns_budget(ctx.opt)) {
   sol_.params = ctx.model.params();
   sol_.options = ctx.opt;
-  sol_.t_end = t_end;
+  sol_.t_requested = t_end;
 }
 
 void Recorder::start(const double* y) { stored0_ = ctx_.model.stored_energy(y, ctx_.mode); }
@@ -53,10 +64,25 @@ void Recorder::sample(double t, const double* y_full) {
 }
 
 void Recorder::energy_columns(const double* q, double stored, double* out) const {
-  std::copy(q, q + kEnergyStates, out);
-  out[5] = stored;
-  const double balance = q[0] - q[1] - q[2] - q[3] + q[4];  // drive work - dissipation + external work
-  out[6] = stored - stored0_ - balance;
+  // q: drive work, friction, damper and contact dissipation, external work (Model::power, integrated).
+  out[kDriveWork] = q[0];
+  out[kFrictionDissipation] = q[1];
+  out[kDamperDissipation] = q[2];
+  out[kContactDissipation] = q[3];
+  out[kContactRelease] = released_;
+  out[kExternalWork] = q[4];
+  out[kStored] = stored;
+  const double balance = q[0] - q[1] - q[2] - q[3] - released_ + q[4];  // drive - losses + external work
+  out[kResidual] = stored - stored0_ - balance;
+}
+
+void Recorder::book_contact_release(EventKind kind, const double* y) {
+  const Params& p = ctx_.model.params();
+  const double penetration = y[1] - p.gap;
+  if (!(penetration > 0.0)) return;  // at or outside the gap the contact spring holds nothing
+  const double spring = 0.5 * p.k0 * penetration * penetration;
+  if (kind == EventKind::ContactOff) released_ += spring;  // let go at zero force above the gap (c0 > 0)
+  if (kind == EventKind::ContactOn) released_ -= spring;   // re-engaged above the gap: stored again
 }
 
 void Recorder::event(EventKind kind, double t, const double* y, bool recovered) {
@@ -71,6 +97,7 @@ void Recorder::event(EventKind kind, double t, const double* y, bool recovered) 
   if (ctx_.phi0 >= 0) e.phi.insert(e.phi.end(), y + ctx_.phi0, y + ctx_.phi0 + 16);
   ++sol_.stats.events;
   if (recovered) ++sol_.stats.recovered_events;
+  if (ctx_.opt.energy) book_contact_release(kind, y);
   close_events_ = (t - last_event_t_ < ctx_.opt.zeno_dt) ? close_events_ + 1 : 0;
   last_event_t_ = t;
   if (close_events_ >= ctx_.opt.zeno_events) {
@@ -119,11 +146,13 @@ void Recorder::fail_budget(const std::string& what, double t) const {
   throw BudgetError(what, t, mode_name(ctx_.mode));
 }
 
-Solution Recorder::finish(const double* y) {
+Solution Recorder::finish(const double* y, const Mode& m, double t, bool complete) {
   for (int i = 0; i < 4; ++i) sol_.y_end[i] = y[i];
-  sol_.mode_end = ctx_.mode;
+  sol_.mode_end = m;
+  sol_.t_end = t;
+  sol_.complete = complete;
   if (ctx_.phi0 >= 0) std::copy(y + ctx_.phi0, y + ctx_.phi0 + 16, sol_.phi_end.begin());
-  if (ctx_.opt.energy) energy_columns(y + 4, ctx_.model.stored_energy(y, ctx_.mode), sol_.energy_end.data());
+  if (ctx_.opt.energy) energy_columns(y + 4, ctx_.model.stored_energy(y, m), sol_.energy_end.data());
   return std::move(sol_);
 }
 

@@ -12,7 +12,8 @@ namespace vibrodrill::detail {
 
 class Recorder {
  public:
-  /// Records a run of the context's model and options over [0, t_end], sampled at t_eval (checked by the caller).
+  /// Records a run of the context's model and options over [0, t_end], sampled at t_eval (checked by the caller,
+  /// and outliving the recorder: it is read in place, never copied).
   Recorder(const CallbackContext& ctx, double t_end, const std::vector<double>& t_eval);
 
   /// Take the stored energy at the start (the reference of the energy balance); y: the full initial state.
@@ -36,21 +37,26 @@ class Recorder {
 
   std::size_t num_events() const { return sol_.events.size(); }
   Stats& stats() { return sol_.stats; }
-  /// The finished Solution, with the state, mode, matrix and energy at t_end from y, the full final state.
-  Solution finish(const double* y);
+  /// The Solution up to t, with the state, matrix and energy there from y (the full state at t) in mode m: the
+  /// complete run, or the partial Solution of an early stop. Leaves the recorder empty.
+  Solution finish(const double* y, const Mode& m, double t, bool complete);
 
  private:
   [[noreturn]] void fail_budget(const std::string& what, double t) const;
-  /// The energy columns from the integrated powers q and the stored energy now: the powers, stored, residual.
+  /// The energy columns from the integrated powers q and the stored energy now (kEnergyColumnNames).
   void energy_columns(const double* q, double stored, double* out) const;
+  /// Book the contact-spring energy that a contact switch at state y takes out of (off) or puts back into (on)
+  /// the stored energy while x2 > gap: eq 6 is a force law, so that energy leaves the account at the switch.
+  void book_contact_release(EventKind kind, const double* y);
 
   const CallbackContext& ctx_;
-  std::vector<double> t_eval_;
+  const std::vector<double>& t_eval_;
   std::size_t next_sample_ = 0;
   long max_returns_ = 0;
   double stored0_ = 0.0;
   double last_event_t_ = -1.0;
   long close_events_ = 0;
+  double released_ = 0.0;  // the contact release so far [J]
   Solution sol_;
 };
 

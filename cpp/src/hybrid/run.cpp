@@ -4,10 +4,12 @@
 // events of that step are settled (a sample is never taken from the flow of a mode that an event inside the step
 // has already left).
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <memory>
 #include <sstream>
 #include <stdexcept>
+#include <string>
 
 #include "hybrid/callbacks.hpp"
 #include "hybrid/context.hpp"
@@ -23,36 +25,66 @@ namespace {
 
 using detail::StepOutcome;
 
+constexpr double kPi = 3.141592653589793;
+constexpr double kEps = 2.220446049250313e-16;  // double precision
+// Below this t_end [s] the solvers' step arithmetic underflows: CVODE and ARKODE refuse tstop = t_end as "behind
+// the current t" once (t_end - 0) * h rounds to 0, near 1e-162 s. The bound leaves a margin of 1e12.
+constexpr double kMinEndTime = 1e-150;
+// A time scale is resolved when double-precision time near t_end spaces its instants at most 1e-6 of it apart.
+constexpr double kResolvedUlps = 1e6;
+
+std::string text(double v) { return format_real(v); }
+
+// The finest step double-precision time can take near t_end and still advance: 64 ulps of t_end.
+double finest_step(double t_end) { return 64.0 * kEps * t_end; }
+
 // Input checks beyond Params::validate and Options::validate: those that need t_end, y0 or t_eval.
-void check_inputs(const Params& p, double t_end, const State& y0, const std::vector<double>& t_eval) {
-  if (!(std::isfinite(t_end) && t_end > 0.0)) {
-    std::ostringstream os;
-    os.precision(17);
-    os << "t_end = " << t_end << " is out of range: must be finite and > 0";
-    throw std::invalid_argument(os.str());
-  }
+void check_inputs(const Params& p, const Options& o, double t_end, const State& y0,
+                  const std::vector<double>& t_eval) {
+  if (!(std::isfinite(t_end) && t_end > 0.0)) reject("t_end", text(t_end), "must be finite and > 0");
+  if (t_end < kMinEndTime)
+    reject("t_end", text(t_end),
+           "must be >= 1e-150 s (below it the solvers' step arithmetic underflows in double precision)");
+  // The bit's stick-slip cycle runs at about its partial frequency sqrt((k1 + k2)/m1) over the whole run, so
+  // double-precision time must resolve that period up to t_end (at t_end = 1e15 s its ulp is 0.125 s).
+  const double bit_period = 2.0 * kPi / std::sqrt((p.k1 + p.k2) / p.m1);
+  const double resolvable = kResolvedUlps * kEps * std::max(1.0, t_end);
+  if (bit_period < resolvable)
+    reject("t_end", text(t_end),
+           "must be <= " + text(bit_period / (kResolvedUlps * kEps)) +
+               " s: double-precision time near t_end spaces its instants " + text(kEps * t_end) +
+               " s apart, too coarse for the bit's period 2 pi sqrt(m1/(k1 + k2)) = " + text(bit_period) + " s");
   if (p.impact) {
     // A blow lasts about half a contact period, pi sqrt(m2/k0). Double-precision time near t_end resolves
     // about 2.2e-16 t_end; below a million of those per blow the located contact times and the reset states
     // become rounding noise (at k0 = 1e30 an explicit pair returned rebounds with restitution above 1).
-    const double half_period = 3.141592653589793 * std::sqrt(p.m2 / p.k0);
-    const double resolvable = 1e6 * 2.220446049250313e-16 * std::max(1.0, t_end);
+    const double half_period = kPi * std::sqrt(p.m2 / p.k0);
     if (half_period < resolvable) {
       std::ostringstream os;
       os.precision(6);
       os << "k0 = " << p.k0 << " is out of range: the contact half-period pi sqrt(m2/k0) = " << half_period
          << " s is below the " << resolvable << " s that double-precision time resolves over t_end = " << t_end
-         << " s; must be <= " << p.m2 * (3.141592653589793 / resolvable) * (3.141592653589793 / resolvable)
-         << " N/m for this m2 and t_end";
+         << " s; must be <= " << p.m2 * (kPi / resolvable) * (kPi / resolvable) << " N/m for this m2 and t_end";
       throw std::invalid_argument(os.str());
     }
   }
+  // A step shorter than that cannot advance double-precision time near t_end (max_step = 5e-324 made ARKODE's
+  // clock NaN); a fixed step longer than the run never takes a step inside it.
+  const double finest = finest_step(t_end);
+  if (o.max_step > 0.0 && o.max_step < finest)
+    reject("max_step", text(o.max_step),
+           "must be >= " + text(finest) + " s for t_end = " + text(t_end) +
+               " s (64 ulps of t_end: a shorter step cannot advance double-precision time there), or 0 (unbounded)");
+  if (o.fixed_step > 0.0 && o.fixed_step < finest)
+    reject("fixed_step", text(o.fixed_step),
+           "must be >= " + text(finest) + " s for t_end = " + text(t_end) +
+               " s (64 ulps of t_end: a shorter step cannot advance double-precision time there)");
+  if (o.fixed_step > t_end)
+    reject("fixed_step", text(o.fixed_step), "must be <= t_end = " + text(t_end) + " s (a step inside the run)");
   for (int i = 0; i < 4; ++i)
-    if (!std::isfinite(y0[i])) {
-      std::ostringstream os;
-      os << "y0[" << i << "] = " << y0[i] << " is out of range: must be finite";
-      throw std::invalid_argument(os.str());
-    }
+    if (!std::isfinite(y0[i])) reject(("y0[" + std::to_string(i) + "]").c_str(), text(y0[i]), "must be finite");
+  check_sample_count(static_cast<double>(t_eval.size()), o, "t_eval = <" + std::to_string(t_eval.size()) + " times>",
+                     "");
   for (std::size_t k = 0; k < t_eval.size(); ++k) {
     const double tk = t_eval[k];
     if (!(tk >= 0.0 && tk <= t_end) || (k > 0 && !(tk > t_eval[k - 1]))) {
@@ -65,6 +97,22 @@ void check_inputs(const Params& p, double t_end, const State& y0, const std::vec
   }
 }
 
+// "2.5 GB", "74 bytes": a memory size for a message.
+std::string memory_text(double bytes) {
+  static const char* const units[] = {"bytes", "kB", "MB", "GB", "TB", "PB", "EB"};
+  int u = 0;
+  while (bytes >= 1000.0 && u < 6) bytes /= 1000.0, ++u;
+  std::ostringstream os;
+  os.precision(3);
+  os << bytes << " " << units[u];
+  return os.str();
+}
+
+// A count for a message: all its digits while they are exact in a double, else as Python writes a float.
+std::string count_text(double n) {
+  return n < 9007199254740992.0 ? std::to_string(static_cast<long long>(n)) : format_real(n);
+}
+
 // Where a step's guards say the mode must switch: the guards that fired, at t, and whether the crossing was
 // found by a fallback (the extremum recovery or the safety net) rather than by the library's root search.
 struct Switch {
@@ -75,7 +123,9 @@ struct Switch {
 
 class Run {
  public:
-  Run(const Params& p, const Options& o, double t_end, const State& y0, const std::vector<double>& t_eval);
+  Run(const Params& p, const Options& o, double t_end, const State& y0, const std::vector<double>& t_eval,
+      const CancelHook& cancel);
+  /// The Solution to t_end; an early stop (RunStopped) leaves with the partial Solution attached.
   Solution run();
 
  private:
@@ -84,6 +134,7 @@ class Run {
   void set_initial_state(const State& y0);
   detail::StepperConfig stepper_config();
 
+  Solution integrate();
   Switch find_switch(StepOutcome outcome, double t_step);
   void recover_crossing_past_extremum(const int* found, double t_step, Switch& sw);
   void advance_to(double t, bool inclusive);
@@ -91,22 +142,38 @@ class Run {
   void switch_mode(const Switch& sw);
   void restart_after_close_roots();
   void reinit(double t);
+  void settle();
+  void poll_cancel();
+  Solution partial();
 
   detail::CallbackContext ctx_;
   double t_end_;
   detail::Recorder rec_;
   double t_ = 0.0;  // time of the last settled point
   double last_close_root_t_ = -1.0;
+  std::vector<double> settled_;  // the full state at t_ (what a partial Solution ends with), and its mode
+  Mode settled_mode_;
+  const CancelHook& cancel_;
+  long polls_ = 0;
+  std::chrono::steady_clock::time_point next_poll_;
   detail::Library lib_;
   detail::VectorPtr y_, work_, atol_;
   std::unique_ptr<detail::Stepper> stepper_;  // declared last: freed before the vectors and the context
 };
 
-Run::Run(const Params& p, const Options& o, double t_end, const State& y0, const std::vector<double>& t_eval)
-    : ctx_(p, o), t_end_(t_end), rec_(ctx_, t_end, t_eval), lib_(o.optimised_kernels) {
+Run::Run(const Params& p, const Options& o, double t_end, const State& y0, const std::vector<double>& t_eval,
+         const CancelHook& cancel)
+    : ctx_(p, o),
+      t_end_(t_end),
+      rec_(ctx_, t_end, t_eval),
+      settled_(static_cast<std::size_t>(ctx_.num_states)),
+      cancel_(cancel),
+      next_poll_(std::chrono::steady_clock::now()),
+      lib_(o.optimised_kernels) {
   const int n = ctx_.num_states;
   y_ = lib_.vector(n), work_ = lib_.vector(n), atol_ = lib_.vector(n);
   set_initial_state(y0);
+  settle();
   stepper_ = detail::make_stepper(stepper_config());
 }
 
@@ -143,14 +210,29 @@ detail::StepperConfig Run::stepper_config() {
   c.mode = &ctx_.mode;
   c.pending = &ctx_.pending;
   c.message = &ctx_.sundials_message;
+  c.t_settled = &t_;
   return c;
 }
 
 Solution Run::run() {
+  try {
+    return integrate();
+  } catch (RunStopped& e) {
+    e.set_time_if_not_finite(t_);
+    try {
+      e.set_partial(std::make_shared<Solution>(partial()));
+    } catch (...) {  // no memory for it: the stop itself is what must reach the caller
+    }
+    throw;
+  }
+}
+
+Solution Run::integrate() {
   rec_.start(state());
   sample_until(0.0, true);
   for (long returns = 0;; ++returns) {
     rec_.check_returns(returns, t_);
+    poll_cancel();
     double t_step = t_;
     const StepOutcome outcome = stepper_->step(t_end_, y_.get(), &t_step);
     if (outcome == StepOutcome::CloseRoots) {
@@ -164,11 +246,39 @@ Solution Run::run() {
     // Without bit modes (regularised or sign friction) the mode only labels the time spent, from the sign of the
     // bit velocity at the step end.
     if (!ctx_.model.has_bit_guards()) ctx_.mode = ctx_.model.reported_mode(state(), ctx_.mode);
+    settle();
     if (outcome == StepOutcome::StopTime || t_ >= t_end_) break;
   }
   sample_until(t_end_, true);
   stepper_->add_counters(rec_.stats());
-  return rec_.finish(state());
+  return rec_.finish(state(), ctx_.mode, t_end_, true);
+}
+
+// Remember the state and mode at the last settled time t_, where a partial Solution ends.
+void Run::settle() {
+  std::copy(state(), state() + ctx_.num_states, settled_.begin());
+  settled_mode_ = ctx_.mode;
+}
+
+// The cancellation hook, about every kCancelPollSeconds of wall time: the clock is read every 8 solver returns
+// (a return costs about 1.6 us, a clock read 20 ns), the hook called when its interval has passed.
+void Run::poll_cancel() {
+  if (!cancel_ || ++polls_ % 8 != 0) return;
+  const auto now = std::chrono::steady_clock::now();
+  if (now < next_poll_) return;
+  next_poll_ = now + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                         std::chrono::duration<double>(kCancelPollSeconds));
+  if (!cancel_()) return;
+  std::ostringstream os;
+  os.precision(12);
+  os << "interrupted at t = " << t_ << " s in mode " << mode_name(ctx_.mode) << " (of t_end = " << t_end_ << " s)";
+  throw Interrupted(os.str(), t_, mode_name(ctx_.mode));
+}
+
+// The run up to t_, the last settled time: the samples and events so far, the counters, the state there.
+Solution Run::partial() {
+  if (stepper_) stepper_->add_counters(rec_.stats());
+  return rec_.finish(settled_.data(), settled_mode_, t_, false);
 }
 
 // The guards that fired in the step just taken, and where: the library's roots (with the extremum recovery), or
@@ -217,6 +327,7 @@ void Run::advance_to(double t, bool inclusive) {
   sample_until(t, inclusive);
   rec_.add_mode_time(t - t_);
   t_ = t;
+  settle();  // the state at t, in the mode before any switch there
 }
 
 // Samples in (last sample, t_limit] (or up to t_limit exclusive) from the interpolant of the current step; the one
@@ -262,12 +373,30 @@ void Run::reinit(double t) {
 }  // namespace
 
 Solution simulate(const Params& params, const Options& options, double t_end, const State& y0,
-                  const std::vector<double>& t_eval) {
+                  const std::vector<double>& t_eval, const CancelHook& cancel) {
   params.validate();
   options.validate();
-  check_inputs(params, t_end, y0, t_eval);
-  Run run(params, options, t_end, y0, t_eval);
+  check_inputs(params, options, t_end, y0, t_eval);
+  Options o = options;
+  o.max_steps = options.step_budget(t_end);  // the budget the run uses, recorded in its Solution
+  Run run(params, o, t_end, y0, t_eval, cancel);
   return run.run();
+}
+
+double sample_bytes(double n, const Options& options) {
+  // t, y (4), x_abs, friction, contact_force as doubles; bit_mode, contact as int8; the sample time handed in.
+  const double per_sample = 8.0 * (1 + 4 + 3) + 2.0 + 8.0 + (options.energy ? 8.0 * kEnergyColumns : 0.0);
+  return n * per_sample;
+}
+
+void check_sample_count(double n, const Options& options, const std::string& argument, const std::string& how) {
+  const double limit = static_cast<double>(options.max_samples);
+  if (!(n > limit)) return;
+  throw std::invalid_argument(argument + " is out of range: " + how + count_text(n) + " samples, which would take " +
+                              memory_text(sample_bytes(n, options)) + " (" + count_text(sample_bytes(1.0, options)) +
+                              " bytes each); must give at most max_samples = " + count_text(limit) + " (" +
+                              memory_text(sample_bytes(limit, options)) +
+                              "): pass a coarser t_eval, t_eval = [] to record events only, or raise max_samples");
 }
 
 }  // namespace vibrodrill

@@ -1,5 +1,6 @@
 #include "steppers/stepper.hpp"
 
+#include <cmath>
 #include <cstdlib>
 #include <sstream>
 #include <vector>
@@ -104,7 +105,11 @@ std::string Stepper::flag_name(int flag) const {
   return s;
 }
 
-double Stepper::error_time() { return mem_ ? current_time() : cfg_.t0; }
+double Stepper::error_time() {
+  const double t = mem_ ? current_time() : cfg_.t0;
+  if (std::isfinite(t)) return t;
+  return cfg_.t_settled ? *cfg_.t_settled : cfg_.t0;
+}
 
 std::unique_ptr<Stepper> make_stepper(const StepperConfig& c) {
   return is_explicit(c.options->method) ? make_erk_stepper(c) : make_cvode_stepper(c);

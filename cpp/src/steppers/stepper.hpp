@@ -102,6 +102,7 @@ struct StepperConfig {
   const Mode* mode = nullptr;                   ///< the current discrete mode (for error messages)
   const std::exception_ptr* pending = nullptr;  ///< exception stashed by a callback
   std::string* message = nullptr;               ///< last SUNDIALS error message (cleared before each step)
+  const double* t_settled = nullptr;            ///< the run's last settled time, for an error whose clock is lost
 };
 
 class Stepper {
@@ -167,7 +168,8 @@ class Stepper {
   bool is_close_roots(int flag) const;
   /// The package's name of a return flag.
   std::string flag_name(int flag) const;
-  /// Time for an error message (the solver's current time if it has one).
+  /// Time for an error message: the solver's current time if it has a finite one, else the run's last settled
+  /// time (ARKODE's clock reads NaN after a step that underflowed).
   double error_time();
 
   int close_roots_flag_ = 0;
