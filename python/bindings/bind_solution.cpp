@@ -1,7 +1,11 @@
-// Results cross without copying: each array is a view on the Solution's own vectors, kept alive by the
-// Python Solution object. simulate() converts its arguments with the GIL and integrates without it.
+// Results cross without copying: each array is a read-only view on the Solution's own vectors, kept alive by the
+// Python Solution object. simulate() converts its arguments with the GIL, integrates without it, and takes the GIL
+// back for a moment about every kCancelPollSeconds to run the signal handlers (Ctrl-C) and read `cancel`.
 #include <pybind11/numpy.h>
 #include <pybind11/stl.h>
+
+#include <memory>
+#include <optional>
 
 #include "binders.hpp"
 #include "vibrodrill/integrator.hpp"
@@ -14,8 +18,84 @@ namespace {
 template <class T>
 py::array view(std::vector<T>& v, std::size_t cols, const py::object& owner) {
   const std::size_t rows = cols ? v.size() / cols : 0;
-  if (cols == 1) return py::array_t<T>({rows}, {sizeof(T)}, v.data(), owner);
-  return py::array_t<T>({rows, cols}, {cols * sizeof(T), sizeof(T)}, v.data(), owner);
+  py::array a = cols == 1 ? py::array_t<T>({rows}, {sizeof(T)}, v.data(), owner)
+                          : py::array_t<T>({rows, cols}, {cols * sizeof(T), sizeof(T)}, v.data(), owner);
+  a.attr("flags").attr("writeable") = false;  // the result is frozen; a copy is the user's to write
+  return a;
+}
+
+// What a run's cancellation hook reads: the signal handlers (main thread only: Python runs them nowhere else) and
+// the `cancel` object's is_set(). Each poll takes the GIL briefly; a run in another thread without `cancel` has
+// nothing to poll and never takes it, so threads keep running in parallel.
+class CancelPoll {
+ public:
+  explicit CancelPoll(const py::object& cancel) {
+    if (!cancel.is_none()) is_set_ = cancel.attr("is_set");
+    const auto main = py::module_::import("threading").attr("main_thread")().attr("ident").cast<unsigned long>();
+    main_thread_ = PyThread_get_thread_ident() == main;
+  }
+
+  /// The hook for the core, or none when there is nothing to poll.
+  CancelHook hook() {
+    if (!main_thread_ && !is_set_) return {};
+    return [this] { return poll(); };
+  }
+
+  /// The exception that stopped the run (a signal handler's KeyboardInterrupt, what is_set() raised), or None.
+  const py::object& pending() const { return pending_; }
+
+ private:
+  bool poll() {
+    py::gil_scoped_acquire gil;
+    if (main_thread_ && PyErr_CheckSignals() != 0) return stash();
+    if (!is_set_) return false;
+    PyObject* set = PyObject_CallNoArgs(is_set_.ptr());
+    if (!set) return stash();
+    const int truth = PyObject_IsTrue(set);
+    Py_DECREF(set);
+    if (truth < 0) return stash();
+    return truth == 1;
+  }
+
+  // Take the pending Python exception out of the thread state (the core's loop carries on to its Interrupted).
+  bool stash() {
+    py::error_already_set e;
+    pending_ = e.value();
+    return true;
+  }
+
+  py::object is_set_;
+  py::object pending_;
+  bool main_thread_ = false;
+};
+
+using TimeArray = py::array_t<double, py::array::c_style | py::array::forcecast>;
+
+// The binding of vibrodrill::simulate: a Solution, or the Python exception of an early stop. An Interrupted from a
+// signal handler's KeyboardInterrupt becomes _core.Interrupted caused by it; anything else a handler or is_set()
+// raised is re-raised as it was.
+py::object simulate_binding(const Params& p, const Options& o, double t_end, const State& y0, const TimeArray& t_eval,
+                            const py::object& cancel) {
+  if (t_eval.ndim() != 1)
+    throw std::invalid_argument("t_eval = <array of " + std::to_string(t_eval.ndim()) +
+                                " dimensions> is out of range: must be one-dimensional");
+  const std::vector<double> times(t_eval.data(), t_eval.data() + t_eval.shape(0));
+  CancelPoll poll(cancel);
+  const CancelHook hook = poll.hook();
+  std::optional<Solution> s;
+  try {
+    py::gil_scoped_release release;
+    s.emplace(simulate(p, o, t_end, y0, times, hook));
+  } catch (const Interrupted& e) {
+    const py::object& pending = poll.pending();
+    if (pending && !PyErr_GivenExceptionMatches(pending.ptr(), PyExc_KeyboardInterrupt)) {
+      PyErr_SetObject(reinterpret_cast<PyObject*>(Py_TYPE(pending.ptr())), pending.ptr());
+      throw py::error_already_set();
+    }
+    raise_stopped(e, pending);
+    throw py::error_already_set();
+  }
+  return py::cast(std::move(*s));
 }
 
 py::dict stats_dict(const Stats& s) {
@@ -79,20 +159,32 @@ void bind_solution(py::module_& m) {
       .def_readonly("y_end", &Solution::y_end, "state at t_end")
       .def_property_readonly("bit_mode_end", [](const Solution& s) { return static_cast<int>(s.mode_end.bit); })
       .def_property_readonly("contact_end", [](const Solution& s) { return static_cast<int>(s.mode_end.contact); })
-      .def_readonly("t_end", &Solution::t_end, "[s]")
+      .def_readonly("t_end", &Solution::t_end, "where the run ended [s]: t_requested, or where an early stop settled")
+      .def_readonly("t_requested", &Solution::t_requested, "the end time asked for [s]")
+      .def_readonly("complete", &Solution::complete, "whether the run reached t_requested")
       .def_readonly("energy_end", &Solution::energy_end, "energy columns at t_end [J]")
       .def_readonly("phi_end", &Solution::phi_end, "state-transition matrix from 0 to t_end, row-major")
       .def_readonly("params", &Solution::params, "the parameters used")
       .def_readonly("options", &Solution::options, "the approximations used");
 
-  m.attr("ENERGY_COLUMNS") = py::make_tuple("drive_work", "friction_dissipation", "damper_dissipation",
-                                            "contact_dissipation", "external_work", "stored", "residual");
+  py::tuple energy_columns(kEnergyColumns);
+  for (int i = 0; i < kEnergyColumns; ++i) energy_columns[static_cast<std::size_t>(i)] = kEnergyColumnNames[i];
+  m.attr("ENERGY_COLUMNS") = energy_columns;
   m.attr("EVENT_KINDS") = py::make_tuple("stick", "slip", "reversal", "contact_on", "contact_off");
   m.attr("BIT_MODES") = py::make_tuple("stick", "slip_forward", "slip_backward");
+  m.attr("STEPS_PER_SECOND") = kStepsPerSecond;
+  m.attr("STEP_FLOOR") = kStepFloor;
+  m.attr("MAX_SAMPLES") = kMaxSamples;
+  m.attr("CANCEL_POLL_SECONDS") = kCancelPollSeconds;
 
-  m.def("simulate", &simulate, py::arg("params"), py::arg("options"), py::arg("t_end"), py::arg("y0"),
-        py::arg("t_eval"), py::call_guard<py::gil_scoped_release>(),
-        "Integrate the hybrid system; the GIL is released while integrating.");
+  m.def("simulate", &simulate_binding, py::arg("params"), py::arg("options"), py::arg("t_end"), py::arg("y0"),
+        py::arg("t_eval"), py::arg("cancel") = py::none(),
+        "Integrate the hybrid system; the GIL is released while integrating, taken back briefly to honour "
+        "signals (main thread) and cancel.is_set().");
+  m.def("sample_bytes", &sample_bytes, py::arg("n"), py::arg("options"),
+        "The memory n samples take in a Solution with these options [bytes].");
+  m.def("check_sample_count", &check_sample_count, py::arg("n"), py::arg("options"), py::arg("argument"),
+        py::arg("how"), "Raise ValueError naming `argument` when n samples exceed options.max_samples.");
 }
 
 }  // namespace vibrodrill::python

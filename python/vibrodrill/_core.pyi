@@ -19,10 +19,18 @@ __version__: str
 ENERGY_COLUMNS: tuple[str, ...]
 EVENT_KINDS: tuple[str, ...]
 BIT_MODES: tuple[str, ...]
+STEPS_PER_SECOND: int
+STEP_FLOOR: int
+MAX_SAMPLES: int
+CANCEL_POLL_SECONDS: float
 
+# The early stops: the core sets t, mode (call, flag) and `solution`, the partial Solution; vibrodrill.simulation
+# replaces `solution` by `result`, the Result up to the last settled time (None when the run never started).
 class IntegrationError(RuntimeError):
     t: float
     mode: str
+    solution: Solution | None
+    result: Any
 
 class SolverError(IntegrationError):
     call: str
@@ -30,6 +38,12 @@ class SolverError(IntegrationError):
 
 class ZenoError(IntegrationError): ...
 class BudgetError(IntegrationError): ...
+
+class Interrupted(KeyboardInterrupt):
+    t: float
+    mode: str
+    solution: Solution | None
+    result: Any
 
 class Field(metaclass=_pybind11_type):
     @property
@@ -154,6 +168,7 @@ class Options(metaclass=_pybind11_type):
     max_step: float
     max_steps: int
     max_events: int
+    max_samples: int
     zeno_events: int
     zeno_dt: float
     detect_grazing: bool
@@ -211,6 +226,10 @@ class Solution(metaclass=_pybind11_type):
     @property
     def t_end(self) -> float: ...
     @property
+    def t_requested(self) -> float: ...
+    @property
+    def complete(self) -> bool: ...
+    @property
     def energy_end(self) -> list[float]: ...
     @property
     def phi_end(self) -> list[float]: ...
@@ -248,9 +267,20 @@ def simulate(
     options: Options,
     t_end: SupportsFloat | SupportsIndex,
     y0: Sequence[SupportsFloat | SupportsIndex],
-    t_eval: Sequence[SupportsFloat | SupportsIndex],
+    t_eval: npt.ArrayLike,
+    cancel: object = None,
 ) -> Solution: ...
+def sample_bytes(n: SupportsFloat | SupportsIndex, options: Options) -> float: ...
+def check_sample_count(n: SupportsFloat | SupportsIndex, options: Options, argument: str, how: str) -> None: ...
 def linear_analysis(params: Params) -> LinearAnalysis: ...
 def vector_field(
     params: Params, y: Sequence[SupportsFloat | SupportsIndex], bit_mode: SupportsInt | SupportsIndex, touching: bool
+) -> list[float]: ...
+def jacobian(
+    params: Params,
+    y: Sequence[SupportsFloat | SupportsIndex],
+    bit_mode: SupportsInt | SupportsIndex,
+    touching: bool,
+    friction: Friction,
+    epsilon: SupportsFloat | SupportsIndex,
 ) -> list[float]: ...
