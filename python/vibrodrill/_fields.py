@@ -28,40 +28,78 @@ E = TypeVar("E")
 _COUNT_MAX = 2**63 - 1
 
 
-def _reject(name: str, value: Any, range_text: str) -> ValueError:
-    return ValueError(f"{name} = {value!r} is out of range: {range_text}")
+def value_text(value: Any) -> str:
+    """``repr(value)``, bounded: an int too large for a double reads as ``1.000e+400`` (Python refuses to print
+    ints of more than 4300 digits, and a message should not be a page of them)."""
+    if isinstance(value, int) and not isinstance(value, bool) and value.bit_length() > 1023:
+        exponent = int(math.log10(abs(value)))
+        mantissa = abs(value) // 10 ** (exponent - 3)
+        return f"{'-' if value < 0 else ''}{mantissa // 1000}.{mantissa % 1000:03d}e+{exponent}"
+    text = repr(value)
+    return text if len(text) <= 200 else text[:120] + f"... ({len(text)} characters)"
 
 
-def to_real(name: str, value: Any) -> float:
-    """``value`` as a float: an int, a float or a numpy real; a bool or a str is refused."""
+def reject(name: str, value: Any, range_text: str) -> ValueError:
+    """The one form of every message: ``name = value is out of range: <range>``."""
+    return ValueError(f"{name} = {value_text(value)} is out of range: {range_text}")
+
+
+def require(name: str, value: Any, cls: type | tuple[type, ...], what: str) -> None:
+    """Refuse a value of another type than ``cls`` with a ``TypeError`` naming the argument (``what``: the type
+    as the message says it, e.g. ``"a vibrodrill.Params"``)."""
+    if not isinstance(value, cls):
+        raise TypeError(f"{name} = {value_text(value)} has type {type(value).__name__}: must be {what}")
+
+
+def to_real(name: str, value: Any, range_text: str = "must be finite") -> float:
+    """``value`` as a float: an int, a float or a numpy real; a bool or a str is refused, and an int too large
+    for a double is out of ``range_text`` (the field's range)."""
     if isinstance(value, (bool, np.bool_)) or not isinstance(value, (int, float, np.integer, np.floating)):
-        raise _reject(name, value, "must be a real number")
-    return float(value)
+        raise reject(name, value, "must be a real number")
+    try:
+        return float(value)
+    except OverflowError:
+        raise reject(name, value, f"{range_text} (it overflows a double)") from None
 
 
 def to_count(name: str, value: Any) -> int:
     """``value`` as an int: an integer (int, numpy integer, or a float with an integral value)."""
     if isinstance(value, (bool, np.bool_)) or not isinstance(value, (int, float, np.integer, np.floating)):
-        raise _reject(name, value, "must be an integer")
+        raise reject(name, value, "must be an integer")
     if isinstance(value, (float, np.floating)) and not (math.isfinite(value) and float(value).is_integer()):
-        raise _reject(name, value, "must be an integer")
+        raise reject(name, value, "must be an integer")
     n = int(value)
     if not -_COUNT_MAX - 1 <= n <= _COUNT_MAX:
-        raise _reject(name, value, "must be an integer that fits the core's 64-bit count")
+        raise reject(name, value, "must be an integer that fits the core's 64-bit count")
     return n
+
+
+def to_reals(name: str, value: Any, range_text: str) -> np.ndarray:
+    """``value`` as a one-dimensional float64 array, strictly: a sequence or an array of ints, floats or numpy
+    reals. A string, bools, complex numbers, a nested or ragged sequence or any other number of dimensions is out of
+    ``range_text``; the values themselves (finite, ordered, ...) are the core's to check."""
+    if isinstance(value, (str, bytes)):
+        raise reject(name, value, range_text)
+    try:
+        a = np.asarray(value)
+    except (ValueError, TypeError):  # a ragged sequence: numpy's own message names nothing
+        raise reject(name, value, range_text) from None
+    if a.ndim != 1 or not (a.dtype.kind in "iuf" or (a.size == 0 and a.dtype.kind in "iufO")):
+        raise reject(name, value, range_text)
+    return np.ascontiguousarray(a, dtype=np.float64)
 
 
 def to_flag(name: str, value: Any) -> bool:
     """``value`` as a bool: a bool or a numpy bool (not 0 or 1)."""
     if not isinstance(value, (bool, np.bool_)):
-        raise _reject(name, value, "must be True or False")
+        raise reject(name, value, "must be True or False")
     return bool(value)
 
 
 def to_choice(name: str, value: Any, names: Mapping[str, Any]) -> str:
     """``value`` checked to be one of ``names`` (the Python names of a core enumeration)."""
     if not isinstance(value, str) or value not in names:
-        raise _reject(name, value, f"must be one of {sorted(names)}")
+        raise reject(name, value, f"must be one of {sorted(names)}")
     return value
 
 
@@ -73,19 +111,23 @@ def table(core_type: Any) -> dict[str, _core.Field]:
 def convert(field: _core.Field, value: Any, names: Mapping[str, Any] | None = None) -> Any:
     """A Python value converted strictly into the kind of a core field.
 
-    ``None`` is kept for a field whose 0 means "not set" (``field.zero_means``, an unbounded or an adaptive step);
+    ``None`` is kept for a field whose 0 means "not set" (``field.zero_means``: an unbounded or an adaptive step, a
+    budget scaled with the run);
     a value given to such a field is checked against its range by the core here, since in the struct a 0 would
     read as "not set". Every other range is left to the core's ``validate()``.
     """
     if value is None and field.zero_means is not None:
         return None
     if field.kind == "real":
-        x = to_real(field.name, value)
+        x = to_real(field.name, value, field.range)
         if field.zero_means is not None:
             field.check(x)
         return x
     if field.kind == "count":
-        return to_count(field.name, value)
+        n = to_count(field.name, value)
+        if field.zero_means is not None:
+            field.check(n)
+        return n
     if field.kind == "flag":
         return to_flag(field.name, value)
     if names is None:
@@ -108,8 +150,8 @@ def fill(
     """Set the core struct's fields from a converted dataclass: a choice through ``values``, ``None`` as 0."""
     for f in dataclasses.fields(obj):
         value = getattr(obj, f.name)
-        if value is None:
-            value = 0.0  # what the core reads as "not set" (fields[f.name].zero_means)
+        if value is None:  # what the core reads as "not set" (fields[f.name].zero_means)
+            value = 0 if fields[f.name].kind == "count" else 0.0
         elif fields[f.name].kind == "choice":
             value = values[f.name][value]
         setattr(core, f.name, value)

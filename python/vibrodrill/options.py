@@ -8,6 +8,8 @@ from collections.abc import Mapping
 from dataclasses import dataclass
 from typing import Any, Literal
 
+import numpy as np
+
 from . import _core, _fields
 from .params import Params
 
@@ -38,6 +40,11 @@ SMOOTHING: dict[str, str | None] = {
     "sign": "sign(x'), sign(0) = 0; contact of eq 6 evaluated pointwise",
 }
 
+#: The default step budget per simulated second and its floor (``max_steps=None``), and the default bound on the
+#: samples of one run (``max_samples``): the core's constants.
+STEPS_PER_SECOND: int = _core.STEPS_PER_SECOND
+STEP_FLOOR: int = _core.STEP_FLOOR
+MAX_SAMPLES: int = _core.MAX_SAMPLES
 #: The core's field table of ``Options`` (name, kind, unit, doc, range).
 FIELDS: dict[str, _core.Field] = _fields.table(_core.Options)
 #: Core fields that stay at the core's defaults: the Zeno guard and the kernel switch of the C++ benchmarks.
@@ -48,35 +55,85 @@ _CORE_VALUES: dict[str, Mapping[str, Any]] = {
 _NAMES: dict[str, Mapping[str, Any]] = {**_CORE_VALUES, "method": {**METHODS, "auto": None}}
 _CORE = _core.Options()  # the core's defaults, which SolverOptions takes rather than restating
 
-#: Below this regularisation width [m/s] the tanh friction is stiff for an explicit pair (docs/performance.md,
-#: section 6: Dormand-Prince's cost grows like 1/epsilon below 1e-5 m/s).
-AUTO_STIFF_EPSILON = 1e-5
 #: Below this regularisation width [m/s], BDF needs rtol <= ``BDF_NARROW_RTOL`` (docs/performance.md, section 6:
 #: at epsilon = 1e-7 and rtol 1e-8 its answer is wrong by 1.6e-2 against 4e-7 at rtol 1e-10); a warning says so.
 BDF_NARROW_EPSILON = 1e-6
 BDF_NARROW_RTOL = 1e-10
-#: Contact damping above this multiple of critical makes the contact's fast real eigenvalue stiff.
-AUTO_STIFF_CONTACT_DAMPING = 10.0
+#: Dormand-Prince 5(4)'s stability limit on the negative real axis: an explicit step h is stable for an
+#: eigenvalue lambda when |h lambda| <= about 3.3.
+DOPRI5_STABILITY_LIMIT = 3.3
+#: ``method="auto"`` calls a scene stiff, and picks BDF, when the step its tolerance implies is more than this many
+#: times Dormand-Prince's stability step. Measured (tests/python/test_hardening.py, the extreme grid): an explicit
+#: pair forced below its accurate step by a factor r costs about 0.6 r of BDF's steps (v_cr = 0.1 m/s: r = 3.6,
+#: 2.0x; m2 = 1e-3 kg: r = 76, 128x), while BDF on a scene whose stiffness it only visits (regularised friction at
+#: epsilon = 1e-4 m/s, r = 9) costs at most 1.5x Dormand-Prince's: at 3 neither choice is more than about 2x off.
+AUTO_STIFFNESS = 3.0
+#: Eigenvalues with a damping ratio -Re(lambda)/|lambda| up to this one (and growing ones) are motion the
+#: solution must follow, which sets the step the tolerance implies; more heavily damped ones are transients
+#: that die out within a step, which an implicit method steps over and an explicit one must stay stable on.
+RESOLVED_DAMPING = 0.5
 
 
-def choose_method(params: Params, friction: str = "switched", epsilon: float | None = None) -> tuple[str, str]:
-    """The method ``method="auto"`` picks for a scene, and why.
+def _free_mode_jacobians(params: Params, friction: str, epsilon: float | None) -> list[tuple[str, Any]]:
+    """The Jacobians of the free (no contact) modes at the states where their rates are largest: sliding with
+    the drive (u = v) and just off rest (u -> 0+, where eq 1's slope and tanh's are steepest), and the stick."""
+    core, eps = params.to_core(), 0.0 if epsilon is None else epsilon
+    law = FRICTIONS[friction]
+    v = params.v
+    states = [("slide at u = v", [0.0, 0.0, 0.0, 0.0], 1), ("slide from rest", [0.0, 0.0, -v * (1 - 1e-9), 0.0], 1)]
+    if friction == "switched":
+        states.append(("stick", [0.0, 0.0, -v, 0.0], 0))
+    else:
+        states.append(("creep at u = 0", [0.0, 0.0, -v, 0.0], 1))
+    return [(name, _core.jacobian(core, y, bit, False, law, eps)) for name, y, bit in states]
 
-    Measured in ``docs/performance.md``: Dormand-Prince is the cheapest method at the default and looser
-    tolerances on the paper's scenes, with and without impact (Adams wins below about 1e-10), and its cost does
-    not depend on the contact stiffness ``k0`` (a blow's half period must be resolved anyway). Only a stiff
-    formulation calls for BDF: regularised friction narrower than ``AUTO_STIFF_EPSILON``, or an overdamped
-    contact (``c0`` above ``AUTO_STIFF_CONTACT_DAMPING`` times critical, ``2 sqrt(k0 m2)``), whose fast real
-    eigenvalue ``c0/m2`` an explicit pair cannot step over.
+
+def choose_method(params: Params, friction: str = "switched", epsilon: float | None = None,
+                  rtol: float = _CORE.rtol) -> tuple[str, str]:
+    """The method ``method="auto"`` picks for a scene, and why (the reason carries the numbers).
+
+    Stiffness is decided from the eigenvalues of the free modes' Jacobians (the core's analytic ones): their
+    spectral radius ``rho`` sets Dormand-Prince's stability step ``3.3 / rho`` (``DOPRI5_STABILITY_LIMIT``); the
+    fastest motion the solution must follow, ``omega`` (eigenvalues damped at most ``RESOLVED_DAMPING``, or
+    growing), sets the step the tolerance implies, ``rtol^(1/5) / omega`` (a fifth-order pair). When the first is
+    more than ``AUTO_STIFFNESS`` times shorter the scene is stiff and BDF steps over what the explicit pair must
+    creep through; otherwise Dormand-Prince, the cheapest method at the default and looser tolerances on the
+    paper's scenes (docs/performance.md). The contact modes are left out on purpose: a blow of eq 6 lasts about
+    as long as the contact's own slowest time constant (an overdamped contact lets go within a few of its fast
+    ones), so its eigenvalues never make an explicit pair take more steps than the blow needs anyway (measured:
+    k0 from 1e3 to 1e12 N/m with c0 up to 1000x critical, Dormand-Prince stays at 0.6x BDF's steps).
+
+    Raises
+    ------
+    TypeError
+        When ``params`` is not a ``vibrodrill.Params``.
     """
-    if friction == "regularised" and epsilon is not None and epsilon < AUTO_STIFF_EPSILON:
-        return "bdf", f"regularised friction with epsilon = {epsilon:g} m/s < {AUTO_STIFF_EPSILON:g} is stiff"
-    critical = 2.0 * math.sqrt(params.k0 * params.m2)
-    if params.impact and params.c0 > AUTO_STIFF_CONTACT_DAMPING * critical:
-        return "bdf", (f"contact damping c0 = {params.c0:g} N s/m > {AUTO_STIFF_CONTACT_DAMPING:g} x critical "
-                       f"({critical:.3g}) is stiff")
-    return "dopri5", ("non-stiff scene: the explicit Dormand-Prince pair, the cheapest at the default and looser "
-                      "tolerances")
+    _fields.require("params", params, Params, "a vibrodrill.Params")
+    rho, stiffest, omega = 0.0, "", 0.0
+    smallest = math.inf
+    for name, jac in _free_mode_jacobians(params, friction, epsilon):
+        lam = np.linalg.eigvals(np.asarray(jac, dtype=float).reshape(4, 4))
+        mag = np.abs(lam)
+        if mag.max() > rho:
+            rho, stiffest = float(mag.max()), name
+        resolved = mag[(-lam.real <= RESOLVED_DAMPING * mag) & (mag > 0)]
+        if resolved.size:
+            omega = max(omega, float(resolved.max()))
+        if (mag > 0).any():
+            smallest = min(smallest, float(mag[mag > 0].min()))
+    if omega == 0.0:  # every motion is a decaying transient: the slowest of them sets the pace
+        omega = smallest if math.isfinite(smallest) else 1.0
+    h_tol = rtol ** 0.2 / omega
+    h_stab = DOPRI5_STABILITY_LIMIT / rho if rho > 0 else math.inf
+    stiffness = h_tol / h_stab
+    smoothing = f", regularised friction with epsilon = {epsilon:g} m/s" if friction == "regularised" else ""
+    numbers = (f"Dormand-Prince's stability step {DOPRI5_STABILITY_LIMIT:g}/rho = {h_stab:.3g} s (spectral radius rho "
+               f"= {rho:.3g} 1/s, {stiffest}{smoothing}) against the step rtol^(1/5)/omega = {h_tol:.3g} s that "
+               f"rtol = {rtol:g} implies for the motion at omega = {omega:.3g} rad/s: stiffness {stiffness:.3g}")
+    if stiffness > AUTO_STIFFNESS:
+        return "bdf", f"stiff scene: {numbers} > {AUTO_STIFFNESS:g}"
+    return "dopri5", (f"non-stiff scene, the explicit Dormand-Prince pair (the cheapest at the default and looser "
+                      f"tolerances): {numbers} <= {AUTO_STIFFNESS:g}")
 
 
 @dataclass(frozen=True)
@@ -94,15 +151,26 @@ class SolverOptions:
         Adams-Moulton with fixed-point iteration). ``"dopri5"``: ARKODE's explicit Dormand-Prince 5(4)
         (Simulink's ode45, which the paper used); ``"verner"``: ARKODE's explicit Verner 6(5) pair. All locate
         events by root finding on their dense output. ``"auto"`` (the default): the cheapest for the scene
-        (:func:`choose_method`: Dormand-Prince unless the formulation is stiff; an explicit pair whenever
-        ``fixed_step`` is given or the friction is ``"sign"``), resolved by :meth:`resolve`. Pass a method by
+        (:func:`choose_method`: Dormand-Prince unless the eigenvalues of the scene make it stiff at this ``rtol``;
+        an explicit pair whenever ``fixed_step`` is given or the friction is ``"sign"``), resolved by
+        :meth:`resolve`. Pass a method by
         name to pin it (``"bdf"`` was the default before 0.2; pin it for results comparable with earlier runs).
     rtol, atol : float
-        Relative and absolute tolerances (> 0); ``atol`` in state units [m, m/s].
+        Relative tolerance, in [1e-15, 1e-3] (below 1e-15 is below double precision; above 1e-3 the error control
+        no longer holds the answer: at 1e-2 the state was wrong by 87 % after 2 s), and absolute tolerance in state
+        units [m, m/s], in [1e-30, 1e-3] (1e-3 m is the motion's own scale).
     max_step : float, optional
         Largest internal step [s] (> 0); ``None``: unbounded.
-    max_steps, max_events : int
-        Budgets over the whole run; exceeding one raises ``BudgetError``.
+    max_steps : int, optional
+        Budget of internal steps over the whole run (>= 1); exceeding it raises ``BudgetError``. ``None`` (the
+        default): scaled with the run, ``STEPS_PER_SECOND`` (100 000) per simulated second of ``t_end``, at least
+        ``STEP_FLOOR`` (1 000 000); the budget used is recorded in ``settings["max_steps"]``.
+    max_events : int
+        Budget of discrete events over the whole run (>= 1); exceeding it raises ``BudgetError``.
+    max_samples : int
+        Largest number of samples a run may record (``t_eval``, or the default grid), default ``MAX_SAMPLES``
+        (2**25, about 2.5 GB of result arrays); more raise ``ValueError`` with the count and the memory they would
+        take, before anything is allocated.
     detect_grazing : bool
         Also track each guard's extremum so that a crossing that starts and ends inside one step (a grazing
         contact, a very short stick) is found. On by default; off only to measure its cost.
@@ -131,8 +199,9 @@ class SolverOptions:
     rtol: float = _CORE.rtol
     atol: float = _CORE.atol
     max_step: float | None = None
-    max_steps: int = _CORE.max_steps
+    max_steps: int | None = None
     max_events: int = _CORE.max_events
+    max_samples: int = _CORE.max_samples
     detect_grazing: bool = _CORE.detect_grazing
     energy: bool = _CORE.energy
     variational: bool = _CORE.variational
@@ -157,14 +226,16 @@ class SolverOptions:
         ``"auto"`` becomes Dormand-Prince for a fixed step or sign friction (which need an explicit pair), else
         what :func:`choose_method` picks for ``params``.
         """
+        _fields.require("params", params, Params, "a vibrodrill.Params")
         if self.method != "auto":
             return self, None
+        self.replace(method="dopri5").to_core()  # the core's checks first: the choice reads rtol and epsilon
         if self.friction == "sign":
             method, reason = "dopri5", "plain sign friction needs an explicit fixed-step method"
         elif self.fixed_step is not None:
             method, reason = "dopri5", "a fixed step needs an explicit method"
         else:
-            method, reason = choose_method(params, self.friction, self.epsilon)
+            method, reason = choose_method(params, self.friction, self.epsilon, self.rtol)
         return self.replace(method=method), reason
 
     def to_core(self) -> _core.Options:

@@ -2,23 +2,27 @@
 
 from __future__ import annotations
 
+import dataclasses
 import math
 import warnings
 from collections.abc import Sequence
 from dataclasses import dataclass, field
-from typing import TYPE_CHECKING, Any, TypedDict
+from typing import TYPE_CHECKING, Any, Protocol, TypedDict
 
 import numpy as np
 
-from . import _core
-from ._fields import to_real
+from . import _core, _fields
+from ._core import BudgetError, IntegrationError, Interrupted, SolverError, ZenoError
 from .options import (
-    AUTO_STIFF_CONTACT_DAMPING,
-    AUTO_STIFF_EPSILON,
+    AUTO_STIFFNESS,
     BDF_NARROW_EPSILON,
     BDF_NARROW_RTOL,
+    DOPRI5_STABILITY_LIMIT,
+    MAX_SAMPLES,
     NAMES,
     SMOOTHING,
+    STEP_FLOOR,
+    STEPS_PER_SECOND,
     EventLocationName,
     FrictionName,
     MethodName,
@@ -31,25 +35,34 @@ if TYPE_CHECKING:
     from typing_extensions import Unpack
 
 __all__ = [
-    "AUTO_STIFF_CONTACT_DAMPING",
-    "AUTO_STIFF_EPSILON",
+    "AUTO_STIFFNESS",
     "BDF_NARROW_EPSILON",
     "BDF_NARROW_RTOL",
     "BIT_MODES",
     "DEFAULT_SAMPLE_INTERVAL",
+    "DOPRI5_STABILITY_LIMIT",
     "ENERGY_COLUMNS",
     "EVENT_KINDS",
+    "MAX_SAMPLES",
     "SLIP_BACKWARD",
     "SLIP_FORWARD",
     "SMOOTHING",
+    "STEPS_PER_SECOND",
+    "STEP_FLOOR",
     "STICK",
+    "BudgetError",
+    "Cancel",
     "EventLocationName",
     "Events",
     "FrictionName",
+    "IntegrationError",
+    "Interrupted",
     "MethodName",
     "Result",
+    "SolverError",
     "SolverOptions",
     "SolverShortcuts",
+    "ZenoError",
     "choose_method",
     "make_options",
     "simulate",
@@ -93,6 +106,9 @@ class Events:
     contact: np.ndarray
     recovered: np.ndarray
     phi: np.ndarray | None = None
+
+    def __post_init__(self) -> None:
+        _freeze_arrays(self)
 
     def __len__(self) -> int:
         return int(self.t.size)
@@ -145,6 +161,10 @@ class Result:
         Every approximation of the run: method, rtol, atol, max_step, detect_grazing, ...
     params : Params
         The parameters used.
+
+    Every array is read-only: the samples are views on the core's own buffers (no copy), and a ``Result`` is
+    frozen. It pickles and deep-copies (its arrays then travel as plain copies, read-only again on arrival), so
+    it can come back from a process pool.
     """
 
     t: np.ndarray
@@ -163,6 +183,14 @@ class Result:
     params: Params
     phi_end: np.ndarray | None = None
     _core_solution: Any = field(repr=False, compare=False, default=None)
+
+    def __post_init__(self) -> None:
+        _freeze_arrays(self)
+
+    def __reduce__(self) -> tuple[Any, ...]:
+        # Everything but the core's buffer owner, which the arrays' copies in the pickle no longer need.
+        return (type(self), tuple(None if f.name == "_core_solution" else getattr(self, f.name)
+                                  for f in dataclasses.fields(self)))
 
     @property
     def x1(self) -> np.ndarray:
@@ -187,6 +215,29 @@ class Result:
         return np.where(self.mode == STICK, 0.0, u)
 
 
+def _read_only(a: Any) -> Any:
+    """A read-only view of an array (no copy; the caller's own array stays writable), else the value itself."""
+    if isinstance(a, np.ndarray) and a.flags.writeable:
+        a = a.view()
+        a.flags.writeable = False
+    return a
+
+
+def _freeze_arrays(obj: Any) -> None:
+    """Make every array field of a frozen result (and the arrays of its dict fields) a read-only view."""
+    for f in dataclasses.fields(obj):
+        value = getattr(obj, f.name)
+        if isinstance(value, dict) and any(isinstance(v, np.ndarray) for v in value.values()):
+            value = {k: _read_only(v) for k, v in value.items()}
+        object.__setattr__(obj, f.name, _read_only(value))
+
+
+class Cancel(Protocol):
+    """What ``simulate(cancel=...)`` polls: anything with ``is_set()``, such as a ``threading.Event``."""
+
+    def is_set(self) -> bool: ...
+
+
 class SolverShortcuts(TypedDict, total=False):
     """The keyword shortcuts of :func:`simulate`: the fields of :class:`SolverOptions`, for type checkers.
 
@@ -197,8 +248,9 @@ class SolverShortcuts(TypedDict, total=False):
     rtol: float
     atol: float
     max_step: float | None
-    max_steps: int
+    max_steps: int | None
     max_events: int
+    max_samples: int
     detect_grazing: bool
     energy: bool
     variational: bool
@@ -219,6 +271,7 @@ def simulate(
     y0: Sequence[float] | np.ndarray | None = None,
     t_eval: Sequence[float] | np.ndarray | None = None,
     options: SolverOptions | None = None,
+    cancel: Cancel | None = None,
     **shortcuts: Unpack[SolverShortcuts],
 ) -> Result:
     """Simulate the drill (eqs 2, 3, 4, 6) from ``t = 0`` to ``t_end``.
@@ -228,21 +281,30 @@ def simulate(
     params : Params, optional
         Model parameters; default ``Params()`` (the paper's case).
     t_end : float
-        End time [s] (> 0).
+        End time [s]: finite, >= 1e-150 (below it the solvers' step arithmetic underflows) and short enough for
+        double-precision time to resolve the bit's period near ``t_end`` (the message gives the bound, about
+        1e9 s for the paper's case).
     y0 : array_like of 4 floats, optional
-        Initial ``(x1, x2, x1', x2')`` relative to the drive [m, m, m/s, m/s]. Default zeros: the paper's
-        launch, the bit sliding with the drive (absolute velocity ``v``) with unstretched springs.
+        Initial ``(x1, x2, x1', x2')`` relative to the drive [m, m, m/s, m/s], exactly shape (4,). Default
+        zeros: the paper's launch, the bit sliding with the drive (absolute velocity ``v``) with unstretched
+        springs.
     t_eval : array_like, optional
-        Sample times [s], strictly increasing inside ``[0, t_end]``, taken from the solver's dense output
-        (CVODE's or ARKODE's interpolant; no re-integration). ``None``: every ``DEFAULT_SAMPLE_INTERVAL`` (1 ms).
-        An empty array: events only (no samples; the cheapest run).
+        Sample times [s]: one-dimensional, finite, strictly increasing inside ``[0, t_end]``, at most
+        ``max_samples`` of them, taken from the solver's dense output (CVODE's or ARKODE's interpolant; no
+        re-integration). ``None``: every ``DEFAULT_SAMPLE_INTERVAL`` (1 ms), their number checked against
+        ``max_samples`` before the grid is made. An empty array: events only (no samples; the cheapest run).
     options : SolverOptions, optional
         How to integrate: method, tolerances, budgets, formulation (default ``SolverOptions()``: method
         ``"auto"``, rtol 1e-8, atol 1e-10, switched friction, located events).
+    cancel : object with ``is_set()``, optional
+        Polled about every 10 ms of wall time (a ``threading.Event``): once it is set the run stops with
+        ``Interrupted``. This is how a worker thread's run is cancelled, since Python runs signal handlers only
+        in the main thread; a run in the main thread also honours Ctrl-C (SIGINT) within about 10 ms.
     **shortcuts
         Any field of :class:`SolverOptions` by name (``method="bdf"``, ``rtol=1e-10``, ``energy=True``,
         ``friction="regularised"``, ``epsilon=1e-4``...), applied over ``options``. With ``method="auto"`` the
-        method picked and the reason are recorded in ``settings["method"]`` and ``settings["method_choice"]``.
+        method picked and the reason, with its numbers, are recorded in ``settings["method"]`` and
+        ``settings["method_choice"]``.
 
     Returns
     -------
@@ -253,9 +315,15 @@ def simulate(
     ValueError
         For a parameter or argument out of range (the message names it, its value and the valid range).
     TypeError
-        For a keyword that is not a field of :class:`SolverOptions` (the message lists them).
+        For ``params``, ``options`` or ``cancel`` of the wrong type, or a keyword that is not a field of
+        :class:`SolverOptions` (the message lists them).
     SolverError, ZenoError, BudgetError
-        On a solver failure, accumulating events, or an exhausted budget (with ``t`` and ``mode``).
+        On a solver failure, accumulating events, or an exhausted budget (with ``t``, ``mode`` and ``result``,
+        the run up to the last settled time: samples and events so far, stats, ``settings["t_end"]`` where it
+        stopped and ``settings["stopped"]`` why).
+    Interrupted
+        A ``KeyboardInterrupt``: Ctrl-C during the run, or ``cancel`` set; with ``t``, ``mode`` and ``result``
+        as above.
 
     Warns
     -----
@@ -264,10 +332,12 @@ def simulate(
         ``rtol > 1e-10``: measured wrong there (docs/performance.md, section 6).
     """
     p = Params() if params is None else params
-    if not isinstance(p, Params):
-        raise ValueError(f"params = {params!r} is out of range: must be a vibrodrill.Params")
-    if options is not None and not isinstance(options, SolverOptions):
-        raise ValueError(f"options = {options!r} is out of range: must be a vibrodrill.SolverOptions")
+    _fields.require("params", p, Params, "a vibrodrill.Params")
+    if options is not None:
+        _fields.require("options", options, SolverOptions, "a vibrodrill.SolverOptions")
+    if cancel is not None and not callable(getattr(cancel, "is_set", None)):
+        raise TypeError(f"cancel = {_fields.value_text(cancel)} has type {type(cancel).__name__}: must have an "
+                        "is_set() method (a threading.Event)")
     unknown = sorted(set(shortcuts) - set(NAMES))
     if unknown:
         raise TypeError(f"simulate() got an unexpected keyword argument {unknown[0]!r}: the solver options are "
@@ -275,33 +345,42 @@ def simulate(
     given = options if options is not None else SolverOptions()
     opts, choice = given.replace(**shortcuts).resolve(p)
     _warn_if_bdf_is_measured_wrong(opts)
-    t_end_f = to_real("t_end", t_end)  # its range is the core's
-    sol = _core.simulate(p.to_core(), opts.to_core(), t_end_f, _state(y0), _sample_times(t_eval, t_end_f))
-    res = _wrap(sol, p, opts.method, opts.friction, opts.event_location)
-    res.settings["method_choice"] = choice  # None unless method="auto"
-    return res
+    core_options = opts.to_core()
+    t_end_f = _fields.to_real("t_end", t_end, "must be finite and > 0")  # its range is the core's
+    times = _sample_times(t_eval, t_end_f, core_options)
+    wrap = _Wrapper(p, opts.method, opts.friction, opts.event_location, choice)
+    try:
+        sol = _core.simulate(p.to_core(), core_options, t_end_f, _state(y0), times, cancel)
+    except (IntegrationError, Interrupted) as e:
+        wrap.attach(e)
+        raise
+    return wrap(sol)
 
 
-def _state(y0: Sequence[float] | np.ndarray | None) -> list[float]:
-    """``y0`` as the core's 4-state. Its values are the core's to check; the length is the one check kept here,
-    because the binding's ``std::array<double, 4>`` refuses any other length with a ``TypeError`` that names
-    nothing."""
+def _state(y0: Sequence[float] | np.ndarray | None) -> np.ndarray:
+    """``y0`` as the core's 4-state, exactly shape (4,) (a (4, 1) array is refused, not flattened); its values
+    are the core's to check."""
     if y0 is None:
-        return [0.0, 0.0, 0.0, 0.0]
-    y = np.asarray(y0, dtype=float).reshape(-1)
+        return np.zeros(4)
+    y = _fields.to_reals("y0", y0, "must be 4 real numbers (x1, x2, x1', x2'), shape (4,)")
     if y.shape != (4,):
-        raise ValueError(f"y0 = {y0!r} is out of range: must be 4 finite numbers (x1, x2, x1', x2')")
-    return y.tolist()
+        raise _fields.reject("y0", y0, "must be 4 real numbers (x1, x2, x1', x2'), shape (4,)")
+    return y
 
 
-def _sample_times(t_eval: Sequence[float] | np.ndarray | None, t_end: float) -> list[float]:
-    """The sample times: ``t_eval`` as floats (the core checks them), or every ``DEFAULT_SAMPLE_INTERVAL``."""
+def _sample_times(t_eval: Sequence[float] | np.ndarray | None, t_end: float, o: _core.Options) -> np.ndarray:
+    """The sample times: ``t_eval`` strictly as a one-dimensional float array (the core checks its values and
+    its count), or every ``DEFAULT_SAMPLE_INTERVAL``, their count checked against ``max_samples`` first."""
     if t_eval is not None:
-        return np.asarray(t_eval, dtype=float).reshape(-1).tolist()
+        return _fields.to_reals("t_eval", t_eval, "must be a one-dimensional sequence of real sample times [s]")
     if not (math.isfinite(t_end) and t_end > 0):
-        return []  # no default grid over a bad span: the core refuses t_end itself
+        return np.empty(0)  # no default grid over a bad span: the core refuses t_end itself
     n = math.floor(t_end / DEFAULT_SAMPLE_INTERVAL + 1e-9) + 1
-    return (np.arange(n) * DEFAULT_SAMPLE_INTERVAL).tolist()
+    _core.check_sample_count(
+        float(n), o, f"t_end = {t_end!r}",
+        f"sampled every DEFAULT_SAMPLE_INTERVAL = {DEFAULT_SAMPLE_INTERVAL:g} s (t_eval = None, so t_end <= "
+        f"{(o.max_samples - 1) * DEFAULT_SAMPLE_INTERVAL:g} s), it gives ")
+    return np.arange(n) * DEFAULT_SAMPLE_INTERVAL
 
 
 def _warn_if_bdf_is_measured_wrong(o: SolverOptions) -> None:
@@ -317,16 +396,42 @@ def _warn_if_bdf_is_measured_wrong(o: SolverOptions) -> None:
         )
 
 
+@dataclass(frozen=True)
+class _Wrapper:
+    """How a core Solution becomes a Result: the run's parameters, method and formulation, and why the method."""
+
+    params: Params
+    method: str
+    friction: str = "switched"
+    event_location: str = "roots"
+    choice: str | None = None
+
+    def __call__(self, sol: Any, stopped: str | None = None) -> Result:
+        res = _wrap(sol, self.params, self.method, self.friction, self.event_location)
+        res.settings["method_choice"] = self.choice  # None unless method="auto"
+        res.settings["stopped"] = stopped
+        return res
+
+    def attach(self, e: BaseException) -> None:
+        """Give an early stop its ``result``, the run up to the last settled time, in place of the core's
+        ``solution`` (which cannot be pickled; the result's arrays view it, so nothing is copied)."""
+        sol = getattr(e, "solution", None)
+        e.result = None if sol is None else self(sol, stopped=f"{type(e).__name__}: {e}")  # type: ignore[attr-defined]
+        if hasattr(e, "solution"):
+            del e.solution  # type: ignore[attr-defined]
+
+
 def _wrap(sol: Any, p: Params, method: str, friction: str = "switched", event_location: str = "roots") -> Result:
     kinds = np.asarray(EVENT_KINDS, dtype="<U11")
     o_var = bool(sol.options.variational)
+    # int8 codes 0/1 read as bool without a copy
     events = Events(
         t=sol.event_t,
         kind=kinds[sol.event_kind] if len(sol.event_kind) else np.empty(0, dtype="<U11"),
         state=sol.event_state,
         mode=sol.event_bit_mode,
-        contact=sol.event_contact.astype(bool),
-        recovered=sol.event_recovered.astype(bool),
+        contact=sol.event_contact.view(np.bool_),
+        recovered=sol.event_recovered.view(np.bool_),
         phi=sol.event_phi.reshape(-1, 4, 4) if o_var else None,
     )
     o = sol.options
@@ -335,8 +440,9 @@ def _wrap(sol: Any, p: Params, method: str, friction: str = "switched", event_lo
         "rtol": o.rtol,
         "atol": o.atol,
         "max_step": o.max_step if o.max_step > 0 else math.inf,
-        "max_steps": o.max_steps,
+        "max_steps": o.max_steps,  # the budget the run used (scaled with t_end unless given)
         "max_events": o.max_events,
+        "max_samples": o.max_samples,
         # the extremum companions exist only where guards exist and roots are located
         "detect_grazing": bool(o.detect_grazing and event_location == "roots"
                                and (friction == "switched" or (friction == "regularised" and p.impact))),
@@ -349,7 +455,9 @@ def _wrap(sol: Any, p: Params, method: str, friction: str = "switched", event_lo
         "epsilon": o.epsilon if friction == "regularised" else None,
         "event_location": event_location if friction != "sign" else None,
         "fixed_step": o.fixed_step if o.fixed_step > 0 else None,
-        "t_end": sol.t_end,
+        "t_end": sol.t_end,  # where the run ended: t_requested, or where an early stop settled last
+        "t_requested": sol.t_requested,
+        "stopped": None,
     }
     energy = energy_end = None
     if o.energy:
@@ -363,7 +471,7 @@ def _wrap(sol: Any, p: Params, method: str, friction: str = "switched", event_lo
         friction=sol.friction,
         contact_force=sol.contact_force,
         mode=sol.bit_mode,
-        contact=sol.contact.astype(bool),
+        contact=sol.contact.view(np.bool_),
         events=events,
         stats=dict(sol.stats),
         energy=energy,

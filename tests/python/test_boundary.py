@@ -61,7 +61,7 @@ def test_python_fields_core_tables_and_stub_do_not_drift_apart():
 
 def test_python_kinds_match_the_core_tables():
     hints = {f.name: f.type for cls in (vd.Params, SolverOptions) for f in dataclasses.fields(cls)}
-    expected = {"real": ("float", "float | None"), "count": ("int",), "flag": ("bool",)}
+    expected = {"real": ("float", "float | None"), "count": ("int", "int | None"), "flag": ("bool",)}
     for core_type in (_core.Params, _core.Options):
         for f in core_type.fields():
             if f.name in hints and f.kind in expected:
@@ -88,10 +88,11 @@ def test_solver_options_are_frozen_and_their_defaults_equal_the_cores():
     with pytest.raises(dataclasses.FrozenInstanceError):
         o.rtol = 1e-6  # type: ignore[misc]
     assert o.method == "auto"  # the one Python default; the core's own default (Bdf) serves C++ callers
-    for name in ("rtol", "atol", "max_steps", "max_events", "detect_grazing", "energy", "variational"):
+    for name in ("rtol", "atol", "max_events", "max_samples", "detect_grazing", "energy", "variational"):
         assert getattr(o, name) == getattr(c, name), name
-    assert (o.max_step, o.epsilon, o.fixed_step) == (None, None, None)  # None is the core's 0: "not set"
-    assert (c.max_step, c.epsilon, c.fixed_step) == (0.0, 0.0, 0.0)
+    # None is the core's 0: "not set" (an unbounded or adaptive step; a step budget scaled with the run)
+    assert (o.max_step, o.max_steps, o.epsilon, o.fixed_step) == (None, None, None, None)
+    assert (c.max_step, c.max_steps, c.epsilon, c.fixed_step) == (0.0, 0, 0.0, 0.0)
     assert FRICTIONS[o.friction] == c.friction and EVENT_LOCATIONS[o.event_location] == c.event_location
     core = o.replace(method="bdf").to_core()
     for name in CORE_ONLY:
@@ -195,9 +196,9 @@ def test_resolve_turns_auto_into_a_method_with_its_reason():
 
 
 def test_old_imports_from_simulate_still_work():
-    from vibrodrill.simulation import AUTO_STIFF_EPSILON, BDF_NARROW_RTOL, choose_method, make_options
+    from vibrodrill.simulation import AUTO_STIFFNESS, BDF_NARROW_RTOL, choose_method, make_options
 
-    assert AUTO_STIFF_EPSILON == 1e-5 and BDF_NARROW_RTOL == 1e-10
+    assert AUTO_STIFFNESS == 3.0 and BDF_NARROW_RTOL == 1e-10
     assert choose_method(vd.Params())[0] == "dopri5"
     assert make_options(method="verner", rtol=1e-9).method == _core.Method.Verner
 

@@ -123,8 +123,12 @@ def test_auto_picks_the_cheapest_method_for_the_scene_and_records_why():
     r = vd.simulate(vd.Params(impact=False), t_end=0.5, t_eval=[], method="auto", friction="regularised",
                     epsilon=1e-6)
     assert r.settings["method"] == "bdf" and "epsilon" in r.settings["method_choice"]
-    stiff_contact = vd.Params(c0=20 * 2 * (9e6 * 100.0) ** 0.5)  # 20 x critical: overdamped contact
-    assert vd.simulate(stiff_contact, t_end=0.2, t_eval=[], method="auto").settings["method"] == "bdf"
+    # Stiffness from the eigenvalues: a feather-weight striker on the paper's dashpot relaxes at c2/m2 = 2.5e8 1/s,
+    # far beyond Dormand-Prince's stability; an overdamped contact (20x critical) is not stiff for it, since a
+    # blow of eq 6 lets go within a few of its own fast time constants (measured: 0.6x BDF's steps).
+    assert vd.simulate(vd.Params(m2=1e-6), t_end=0.2, t_eval=[], method="auto").settings["method"] == "bdf"
+    overdamped_contact = vd.Params(c0=20 * 2 * (9e6 * 100.0) ** 0.5)
+    assert vd.simulate(overdamped_contact, t_end=0.2, t_eval=[], method="auto").settings["method"] == "dopri5"
     assert vd.simulate(vd.Params(), t_end=0.2, t_eval=[], method="bdf").settings["method_choice"] is None  # pinned
     r = vd.simulate(BLOCK, t_end=0.2, t_eval=[], fixed_step=1e-4)  # a fixed step needs an explicit pair
     assert r.settings["method"] == "dopri5" and "fixed step" in r.settings["method_choice"]

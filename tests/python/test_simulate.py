@@ -101,7 +101,6 @@ def test_adams_agrees_with_bdf_on_a_short_run():
         (dict(y0=[0.0, 0.0, 0.0]), "y0"),
         (dict(y0=[0.0, np.nan, 0.0, 0.0]), "y0"),
         (dict(max_step=-1.0), "max_step"),
-        (dict(params="paper"), "params"),
     ],
 )
 def test_bad_arguments_raise_value_error(kwargs, fragment):
