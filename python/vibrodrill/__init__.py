@@ -19,7 +19,7 @@ from __future__ import annotations
 import importlib
 from typing import TYPE_CHECKING, Any
 
-from ._core import BudgetError, IntegrationError, SolverError, ZenoError
+from ._core import BudgetError, IntegrationError, Interrupted, SolverError, ZenoError
 from ._version import __version__
 from .analysis import Impacts, NaturalFrequencies, Summary, impacts, natural_frequencies, summarize
 from .design_search import Design, design
@@ -58,6 +58,7 @@ __all__ = [
     "Events",
     "Impacts",
     "IntegrationError",
+    "Interrupted",
     "NaturalFrequencies",
     "Params",
     "PeriodicOrbit",

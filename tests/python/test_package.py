@@ -39,8 +39,8 @@ def test_all_holds_entry_points_types_and_errors_only():
     expected = {
         "simulate", "sweep", "summarize", "impacts", "natural_frequencies", "find_periodic_orbit", "continue_orbit",
         "design", "reproduce", "Params", "SolverOptions", "Result", "Events", "Summary", "Impacts",
-        "NaturalFrequencies", "SweepResult", "PeriodicOrbit", "Branch", "Design", "IntegrationError", "SolverError",
-        "ZenoError", "BudgetError", "plotting", "__version__",
+        "NaturalFrequencies", "SweepResult", "PeriodicOrbit", "Branch", "Design", "IntegrationError", "Interrupted",
+        "SolverError", "ZenoError", "BudgetError", "plotting", "__version__",
     }
     assert set(vd.__all__) <= expected and expected - set(vd.__all__) <= {"SolverOptions"}
     for name in vd.__all__:
