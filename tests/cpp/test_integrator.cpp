@@ -4,8 +4,11 @@
 #include <Eigen/Dense>
 #include <unsupported/Eigen/MatrixFunctions>
 #include <algorithm>
+#include <chrono>
 #include <cmath>
+#include <limits>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 #include "reference/problems.hpp"
@@ -299,4 +302,142 @@ TEST(Integrator, BadArgumentsThrowInvalidArgument) {
   Options o;
   o.rtol = 0;
   EXPECT_THROW(simulate(p, o, 1.0, State{0, 0, 0, 0}, {}), std::invalid_argument);
+}
+
+// Fact: a damped contact lets go at zero force while still pressed in, delta = (V / wd) e^{-a tau} sin(wd tau) > 0
+// (the Kelvin-Voigt reference), and the contact-spring energy k0 delta^2 / 2 stored then is the contact release:
+// booked, the balance closes to 1e-9 of the blow's energy; left out, it was the whole residual.
+TEST(Integrator, ContactReleaseIsTheSpringEnergyLeftAtTheRelease) {
+  for (double c0 : {1e2, 1e4}) {
+    const auto f = ref::free_flight(c0);
+    Options o = tol(1e-12, 1e-14);
+    o.energy = true;
+    const Solution s = simulate(f.p, o, f.t_off + 0.01, f.y0, {});
+    const double a = c0 / (2 * f.p.m2), wd = std::sqrt(f.p.k0 / f.p.m2 - a * a), tau = f.t_off - f.t_on;
+    const double delta = std::exp(-a * tau) * std::sin(wd * tau) / wd;  // V = 1 m/s
+    const double release = 0.5 * f.p.k0 * delta * delta;
+    const auto& e = s.energy_end;
+    const double kinetic = 0.5 * f.p.m2 * f.y0[3] * f.y0[3];  // the energy of the blow, 50 J
+    EXPECT_NEAR(e[kContactRelease], release, 1e-6 * release) << "c0 = " << c0;
+    EXPECT_LT(std::fabs(e[kResidual]), 1e-9 * kinetic) << "c0 = " << c0;
+    if (c0 >= 1e4) {
+      EXPECT_GT(release, 1e3 * std::fabs(e[kResidual]));  // what the old account lost
+    }
+  }
+}
+
+// Fact: every early stop carries the run up to its last settled time, marked incomplete.
+TEST(Integrator, EarlyStopsCarryThePartialSolution) {
+  Options o;
+  o.max_steps = 300;
+  o.energy = true;
+  try {
+    simulate(ref::paper(true), o, 10.0, State{0, 0, 0, 0}, grid(10.0, 1000));
+    FAIL() << "expected BudgetError";
+  } catch (const BudgetError& e) {
+    ASSERT_TRUE(e.partial());
+    const Solution& s = *e.partial();
+    EXPECT_FALSE(s.complete);
+    EXPECT_EQ(s.t_requested, 10.0);
+    EXPECT_GT(s.t_end, 0.0);
+    EXPECT_LE(s.t_end, e.t());
+    ASSERT_FALSE(s.t.empty());
+    EXPECT_LE(s.t.back(), s.t_end);
+    EXPECT_EQ(s.y.size(), 4 * s.t.size());
+    EXPECT_GE(s.stats.steps, 300);
+    EXPECT_EQ(s.options.max_steps, 300);
+    EXPECT_LT(std::fabs(s.energy_end[kResidual]), 1e-6 * s.energy_end[kDriveWork]);
+  }
+  Options z;
+  z.zeno_dt = 10.0;
+  z.zeno_events = 4;
+  auto c = ref::coulomb_block();
+  c.p.v_cr = 0.5;
+  try {
+    simulate(c.p, z, 10.0, c.y0, {});
+    FAIL() << "expected ZenoError";
+  } catch (const ZenoError& e) {
+    ASSERT_TRUE(e.partial());
+    EXPECT_EQ(e.partial()->events.size(), 4u);  // the events that made the Zeno point, all kept
+    EXPECT_EQ(e.partial()->t_end, e.t());
+  }
+  const Solution full = simulate(c.p, Options(), 1.0, c.y0, {});
+  EXPECT_TRUE(full.complete);
+  EXPECT_EQ(full.t_end, 1.0);
+}
+
+// Fact: the cancellation hook is polled about every kCancelPollSeconds of wall time, and stopping raises
+// Interrupted (not an IntegrationError) with the partial Solution.
+TEST(Integrator, CancelHookStopsTheRunWithInterrupted) {
+  static_assert(!std::is_base_of_v<IntegrationError, Interrupted>, "an interrupt is not a failure");
+  int polls = 0;
+  const auto start = std::chrono::steady_clock::now();
+  const CancelHook hook = [&] { return ++polls == 10; };
+  try {
+    simulate(ref::paper(true), Options(), 1e5, State{0, 0, 0, 0}, {}, hook);
+    FAIL() << "expected Interrupted";
+  } catch (const Interrupted& e) {
+    const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    EXPECT_EQ(polls, 10);
+    EXPECT_GT(wall, 8 * kCancelPollSeconds);  // the polls are spaced in wall time, not in steps
+    EXPECT_LT(wall, 1.0);
+    ASSERT_TRUE(e.partial());
+    EXPECT_EQ(e.partial()->t_end, e.t());
+    EXPECT_GT(e.partial()->stats.events, 0);
+    EXPECT_NE(std::string(e.what()).find("interrupted at t = "), std::string::npos);
+  }
+  const Solution s = simulate(ref::paper(true), Options(), 1.0, State{0, 0, 0, 0}, {}, [] { return false; });
+  EXPECT_TRUE(s.complete);
+}
+
+// Fact: the default step budget scales with the run (kStepsPerSecond, at least kStepFloor); max_steps overrides.
+TEST(Integrator, DefaultStepBudgetScalesWithTheRun) {
+  Options o;
+  EXPECT_EQ(o.max_steps, 0);
+  EXPECT_EQ(o.step_budget(1.0), kStepFloor);
+  EXPECT_EQ(o.step_budget(100.0), 100 * kStepsPerSecond);
+  EXPECT_EQ(o.step_budget(1e300), std::numeric_limits<long>::max());
+  o.max_steps = 123;
+  EXPECT_EQ(o.step_budget(1e6), 123);
+  const Solution s = simulate(ref::paper(true), Options(), 5.0, State{0, 0, 0, 0}, {});
+  EXPECT_EQ(s.options.max_steps, kStepFloor);  // the budget used is recorded
+  const Solution l = simulate(ref::paper(true), Options(), 30.0, State{0, 0, 0, 0}, {});
+  EXPECT_EQ(l.options.max_steps, 30 * kStepsPerSecond);
+}
+
+// Fact: inputs that would reach SUNDIALS as an invalid call, or allocate without bound, are refused naming them.
+TEST(Integrator, InputsThatNeedTEndAreCheckedNamingThem) {
+  const Params p;
+  auto message = [&](const Options& o, double t_end, const std::vector<double>& t_eval) -> std::string {
+    try {
+      simulate(p, o, t_end, State{0, 0, 0, 0}, t_eval);
+    } catch (const std::invalid_argument& e) {
+      return e.what();
+    }
+    return "";
+  };
+  EXPECT_EQ(message(Options(), 1e-300, {}).rfind("t_end = 1e-300 is out of range: must be >= 1e-150 s", 0), 0u);
+  EXPECT_EQ(message(Options(), 1e15, {}).rfind("t_end = 1000000000000000.0 is out of range: must be <= ", 0), 0u);
+  Options o;
+  o.max_step = 5e-324;
+  EXPECT_EQ(message(o, 1.0, {}).rfind("max_step = 5e-324 is out of range: must be >= ", 0), 0u);
+  o = Options();
+  o.method = Method::DormandPrince;
+  o.fixed_step = 2.0;
+  EXPECT_EQ(message(o, 1.0, {}).rfind("fixed_step = 2.0 is out of range: must be <= t_end = 1.0 s", 0), 0u);
+  o = Options();
+  o.max_samples = 10;
+  EXPECT_EQ(message(o, 1.0, grid(1.0, 10)).rfind("t_eval = <11 times> is out of range: 11 samples", 0), 0u);
+  EXPECT_EQ(message(o, 1.0, grid(1.0, 9)), "");
+  o = Options();
+  o.rtol = 1.0;
+  EXPECT_EQ(message(o, 1.0, {}).rfind("rtol = 1.0 is out of range: must be <= 0.001", 0), 0u);
+  o = Options();
+  o.atol = 5e-324;
+  EXPECT_EQ(message(o, 1.0, {}).rfind("atol = 5e-324 is out of range: must be >= 1e-30", 0), 0u);
+  for (Method m : {Method::Bdf, Method::Adams, Method::DormandPrince, Method::Verner}) {
+    o = Options();
+    o.method = m;
+    EXPECT_TRUE(simulate(p, o, 1e-150, State{0, 0, 0, 0}, {0.0, 1e-150}).complete);  // tiny but valid
+  }
 }

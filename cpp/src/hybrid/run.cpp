@@ -87,13 +87,9 @@ void check_inputs(const Params& p, const Options& o, double t_end, const State& 
                      "");
   for (std::size_t k = 0; k < t_eval.size(); ++k) {
     const double tk = t_eval[k];
-    if (!(tk >= 0.0 && tk <= t_end) || (k > 0 && !(tk > t_eval[k - 1]))) {
-      std::ostringstream os;
-      os.precision(17);
-      os << "t_eval[" << k << "] = " << tk << " is out of range: must be strictly increasing inside [0, t_end = "
-         << t_end << "]";
-      throw std::invalid_argument(os.str());
-    }
+    if (!(tk >= 0.0 && tk <= t_end) || (k > 0 && !(tk > t_eval[k - 1])))
+      reject(("t_eval[" + std::to_string(k) + "]").c_str(), text(tk),
+             "must be finite and strictly increasing inside [0, t_end = " + text(t_end) + "]");
   }
 }
 
