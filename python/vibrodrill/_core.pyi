@@ -266,7 +266,7 @@ def simulate(
     params: Params,
     options: Options,
     t_end: SupportsFloat | SupportsIndex,
-    y0: Sequence[SupportsFloat | SupportsIndex],
+    y0: Sequence[SupportsFloat | SupportsIndex] | npt.NDArray[np.float64],
     t_eval: npt.ArrayLike,
     cancel: object = None,
 ) -> Solution: ...

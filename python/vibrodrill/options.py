@@ -64,13 +64,16 @@ BDF_NARROW_RTOL = 1e-10
 DOPRI5_STABILITY_LIMIT = 3.3
 #: ``method="auto"`` calls a scene stiff, and picks BDF, when the step its tolerance implies is more than this many
 #: times Dormand-Prince's stability step. Measured (tests/python/test_hardening.py, the extreme grid): an explicit
-#: pair forced below its accurate step by a factor r costs about 0.6 r of BDF's steps (v_cr = 0.1 m/s: r = 3.6,
-#: 2.0x; m2 = 1e-3 kg: r = 76, 128x), while BDF on a scene whose stiffness it only visits (regularised friction at
-#: epsilon = 1e-4 m/s, r = 9) costs at most 1.5x Dormand-Prince's: at 3 neither choice is more than about 2x off.
+#: pair held below its accurate step by a factor r costs about r times its own accurate steps (c2 = 1e6 N s/m:
+#: r = 5.5, 5.3x BDF's work; v_cr = 0.1 m/s: r = 5.1, 1.3x), while BDF on a scene whose stiffness it only visits
+#: (regularised friction at epsilon = 1e-4 m/s, r = 20) costs at most 1.4x Dormand-Prince's work.
 AUTO_STIFFNESS = 3.0
-#: Eigenvalues with a damping ratio -Re(lambda)/|lambda| up to this one (and growing ones) are motion the
-#: solution must follow, which sets the step the tolerance implies; more heavily damped ones are transients
-#: that die out within a step, which an implicit method steps over and an explicit one must stay stable on.
+#: The step the tolerance implies, TOLERANCE_STEP rtol^(1/5) / omega: measured on the paper's scenes,
+#: Dormand-Prince steps 2.1-2.3 rtol^(1/5) / omega at rtol 1e-12 to 1e-8 (omega the bit's frequency).
+TOLERANCE_STEP = 2.0
+#: Eigenvalues with a damping ratio -Re(lambda)/|lambda| up to this one (and growing ones) oscillate: motion the
+#: solution follows, unless it dies out faster than the slowest of them turns a radian. The rest are transients
+#: that an implicit method steps over and an explicit one must stay stable on.
 RESOLVED_DAMPING = 0.5
 
 
@@ -94,14 +97,17 @@ def choose_method(params: Params, friction: str = "switched", epsilon: float | N
 
     Stiffness is decided from the eigenvalues of the free modes' Jacobians (the core's analytic ones): their
     spectral radius ``rho`` sets Dormand-Prince's stability step ``3.3 / rho`` (``DOPRI5_STABILITY_LIMIT``); the
-    fastest motion the solution must follow, ``omega`` (eigenvalues damped at most ``RESOLVED_DAMPING``, or
-    growing), sets the step the tolerance implies, ``rtol^(1/5) / omega`` (a fifth-order pair). When the first is
-    more than ``AUTO_STIFFNESS`` times shorter the scene is stiff and BDF steps over what the explicit pair must
-    creep through; otherwise Dormand-Prince, the cheapest method at the default and looser tolerances on the
-    paper's scenes (docs/performance.md). The contact modes are left out on purpose: a blow of eq 6 lasts about
-    as long as the contact's own slowest time constant (an overdamped contact lets go within a few of its fast
-    ones), so its eigenvalues never make an explicit pair take more steps than the blow needs anyway (measured:
-    k0 from 1e3 to 1e12 N/m with c0 up to 1000x critical, Dormand-Prince stays at 0.6x BDF's steps).
+    fastest motion the solution must follow, ``omega``, sets the step the tolerance implies,
+    ``TOLERANCE_STEP rtol^(1/5) / omega`` (a fifth-order pair). The motion followed: the eigenvalues that oscillate
+    (damping ratio at most ``RESOLVED_DAMPING``, or growing) and live at least about a radian of the slowest of
+    them (a striker ringing at 1e5 rad/s that its dashpot stills in 0.1 ms is a transient, not motion to follow).
+    When the stability step is more than ``AUTO_STIFFNESS`` times shorter the scene is stiff and BDF steps over
+    what the explicit pair must creep through; otherwise Dormand-Prince, the cheapest method at the default and
+    looser tolerances on the paper's scenes (docs/performance.md). The contact modes are left out on purpose: a
+    blow of eq 6 lasts about as long as the contact's own slowest time constant (an overdamped contact lets go
+    within a few of its fast ones), so its eigenvalues never make an explicit pair take more steps than the blow
+    needs anyway (measured: k0 from 1e3 to 1e12 N/m with c0 up to 1000x critical, Dormand-Prince stays at 0.6x
+    BDF's steps).
 
     Raises
     ------
@@ -109,27 +115,28 @@ def choose_method(params: Params, friction: str = "switched", epsilon: float | N
         When ``params`` is not a ``vibrodrill.Params``.
     """
     _fields.require("params", params, Params, "a vibrodrill.Params")
-    rho, stiffest, omega = 0.0, "", 0.0
-    smallest = math.inf
+    rho, stiffest = 0.0, ""
+    spectra = []
     for name, jac in _free_mode_jacobians(params, friction, epsilon):
         lam = np.linalg.eigvals(np.asarray(jac, dtype=float).reshape(4, 4))
-        mag = np.abs(lam)
-        if mag.max() > rho:
-            rho, stiffest = float(mag.max()), name
-        resolved = mag[(-lam.real <= RESOLVED_DAMPING * mag) & (mag > 0)]
-        if resolved.size:
-            omega = max(omega, float(resolved.max()))
-        if (mag > 0).any():
-            smallest = min(smallest, float(mag[mag > 0].min()))
-    if omega == 0.0:  # every motion is a decaying transient: the slowest of them sets the pace
-        omega = smallest if math.isfinite(smallest) else 1.0
-    h_tol = rtol ** 0.2 / omega
+        lam = lam[np.abs(lam) > 0]  # the held bit's zero rates
+        if lam.size and np.abs(lam).max() > rho:
+            rho, stiffest = float(np.abs(lam).max()), name
+        spectra.append(lam)
+    lam = np.concatenate(spectra)
+    mag = np.abs(lam)
+    oscillating = -lam.real <= RESOLVED_DAMPING * mag  # lightly damped, or growing
+    slowest = float(mag[oscillating].min()) if oscillating.any() else float(mag.min()) if mag.size else 1.0
+    followed = oscillating & (-lam.real <= slowest)
+    omega = float(mag[followed].max()) if followed.any() else slowest
+    h_tol = TOLERANCE_STEP * rtol ** 0.2 / omega
     h_stab = DOPRI5_STABILITY_LIMIT / rho if rho > 0 else math.inf
     stiffness = h_tol / h_stab
     smoothing = f", regularised friction with epsilon = {epsilon:g} m/s" if friction == "regularised" else ""
     numbers = (f"Dormand-Prince's stability step {DOPRI5_STABILITY_LIMIT:g}/rho = {h_stab:.3g} s (spectral radius rho "
-               f"= {rho:.3g} 1/s, {stiffest}{smoothing}) against the step rtol^(1/5)/omega = {h_tol:.3g} s that "
-               f"rtol = {rtol:g} implies for the motion at omega = {omega:.3g} rad/s: stiffness {stiffness:.3g}")
+               f"= {rho:.3g} 1/s, {stiffest}{smoothing}) against the step {TOLERANCE_STEP:g} rtol^(1/5)/omega = "
+               f"{h_tol:.3g} s that rtol = {rtol:g} implies for the motion at omega = {omega:.3g} rad/s: stiffness "
+               f"{stiffness:.3g}")
     if stiffness > AUTO_STIFFNESS:
         return "bdf", f"stiff scene: {numbers} > {AUTO_STIFFNESS:g}"
     return "dopri5", (f"non-stiff scene, the explicit Dormand-Prince pair (the cheapest at the default and looser "

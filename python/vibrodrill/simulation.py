@@ -110,6 +110,9 @@ class Events:
     def __post_init__(self) -> None:
         _freeze_arrays(self)
 
+    def __reduce__(self) -> tuple[Any, ...]:
+        return _reduce(self)
+
     def __len__(self) -> int:
         return int(self.t.size)
 
@@ -188,9 +191,7 @@ class Result:
         _freeze_arrays(self)
 
     def __reduce__(self) -> tuple[Any, ...]:
-        # Everything but the core's buffer owner, which the arrays' copies in the pickle no longer need.
-        return (type(self), tuple(None if f.name == "_core_solution" else getattr(self, f.name)
-                                  for f in dataclasses.fields(self)))
+        return _reduce(self)
 
     @property
     def x1(self) -> np.ndarray:
@@ -221,6 +222,13 @@ def _read_only(a: Any) -> Any:
         a = a.view()
         a.flags.writeable = False
     return a
+
+
+def _reduce(obj: Any) -> tuple[Any, ...]:
+    """Pickle a frozen result through its constructor, so that its arrays (plain copies in the pickle) come back
+    read-only; the core's buffer owner stays behind (the copies no longer need it)."""
+    return (type(obj), tuple(None if f.name == "_core_solution" else getattr(obj, f.name)
+                             for f in dataclasses.fields(obj)))
 
 
 def _freeze_arrays(obj: Any) -> None:
@@ -412,13 +420,13 @@ class _Wrapper:
         res.settings["stopped"] = stopped
         return res
 
-    def attach(self, e: BaseException) -> None:
+    def attach(self, e: IntegrationError | Interrupted) -> None:
         """Give an early stop its ``result``, the run up to the last settled time, in place of the core's
         ``solution`` (which cannot be pickled; the result's arrays view it, so nothing is copied)."""
         sol = getattr(e, "solution", None)
-        e.result = None if sol is None else self(sol, stopped=f"{type(e).__name__}: {e}")  # type: ignore[attr-defined]
+        e.result = None if sol is None else self(sol, stopped=f"{type(e).__name__}: {e}")
         if hasattr(e, "solution"):
-            del e.solution  # type: ignore[attr-defined]
+            del e.solution
 
 
 def _wrap(sol: Any, p: Params, method: str, friction: str = "switched", event_location: str = "roots") -> Result:
