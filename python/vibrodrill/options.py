@@ -60,7 +60,7 @@ _CORE = _core.Options()  # the core's defaults, which SolverOptions takes rather
 BDF_NARROW_EPSILON = 1e-6
 BDF_NARROW_RTOL = 1e-10
 #: Dormand-Prince 5(4)'s stability limit on the negative real axis: an explicit step h is stable for an
-#: eigenvalue lambda when |h lambda| <= about 3.3.
+#: eigenvalue lambda when ``abs(h lambda) <= 3.3`` or so.
 DOPRI5_STABILITY_LIMIT = 3.3
 #: ``method="auto"`` calls a scene stiff, and picks BDF, when the step its tolerance implies is more than this many
 #: times Dormand-Prince's stability step. Measured (tests/python/test_hardening.py, the extreme grid): an explicit
@@ -71,9 +71,9 @@ AUTO_STIFFNESS = 3.0
 #: The step the tolerance implies, TOLERANCE_STEP rtol^(1/5) / omega: measured on the paper's scenes,
 #: Dormand-Prince steps 2.1-2.3 rtol^(1/5) / omega at rtol 1e-12 to 1e-8 (omega the bit's frequency).
 TOLERANCE_STEP = 2.0
-#: Eigenvalues with a damping ratio -Re(lambda)/|lambda| up to this one (and growing ones) oscillate: motion the
-#: solution follows, unless it dies out faster than the slowest of them turns a radian. The rest are transients
-#: that an implicit method steps over and an explicit one must stay stable on.
+#: Eigenvalues with a damping ratio ``-Re(lambda) / abs(lambda)`` up to this one (and growing ones) oscillate:
+#: motion the solution follows, unless it dies out faster than the slowest of them turns a radian. The rest are
+#: transients that an implicit method steps over and an explicit one must stay stable on.
 RESOLVED_DAMPING = 0.5
 
 

@@ -140,13 +140,15 @@ class Params:
         if beta is not None:
             if frequency_ratio is None and hold == "frequency_ratio":
                 frequency_ratio = self.frequency_ratio
-            if not (math.isfinite(beta) and beta > 0):
-                raise ValueError(f"beta = {beta!r} is out of range: must be finite and > 0")
-            p = p.replace(m2=beta * p.m1)
+            b = _fields.to_real("beta", beta, "must be finite and > 0")
+            if not (math.isfinite(b) and b > 0):
+                raise _fields.reject("beta", beta, "must be finite and > 0")
+            p = p.replace(m2=b * p.m1)
         if frequency_ratio is not None:
-            if not (math.isfinite(frequency_ratio) and frequency_ratio > 0):
-                raise ValueError(f"frequency_ratio = {frequency_ratio!r} is out of range: must be finite and > 0")
-            p = p.replace(k2=(frequency_ratio * p.omega1) ** 2 * p.m2)
+            r = _fields.to_real("frequency_ratio", frequency_ratio, "must be finite and > 0")
+            if not (math.isfinite(r) and r > 0):
+                raise _fields.reject("frequency_ratio", frequency_ratio, "must be finite and > 0")
+            p = p.replace(k2=(r * p.omega1) ** 2 * p.m2)
         return p
 
     def with_axes(self, values: Mapping[str, float], hold: Hold = DEFAULT_HOLD) -> Params:

@@ -62,3 +62,15 @@ def test_bad_parameter_names_field_value_and_range(name, value, fragment):
         vd.Params().replace(**{name: value})
     msg = str(e.value)
     assert name in msg and fragment in msg
+
+
+@pytest.mark.parametrize("kwargs, message", [
+    (dict(beta="0.3"), r"^beta = '0.3' is out of range: must be a real number$"),
+    (dict(beta=True), r"^beta = True is out of range: must be a real number$"),
+    (dict(beta=math.nan), r"^beta = nan is out of range: must be finite and > 0$"),
+    (dict(frequency_ratio=10**400), r"^frequency_ratio = 1.000e\+400 is out of range: must be finite and > 0 "),
+])
+def test_with_ratios_converts_its_ratios_strictly(kwargs, message):
+    # Regression: a string beta reached math.isfinite and came out as a TypeError naming nothing.
+    with pytest.raises(ValueError, match=message):
+        vd.Params().with_ratios(**kwargs)
