@@ -154,14 +154,19 @@ class Result:
         Counters accumulated across re-initialisations (steps, rhs_evals, jac_evals, root_evals, events,
         ...) and the time spent in each mode [s].
     energy : dict of ndarray or None
-        With ``energy=True``: drive work, friction, damper and contact dissipation, external work of the
-        literal eq-4 term, stored energy and the balance residual at each sample [J].
+        With ``energy=True``, the columns ``ENERGY_COLUMNS`` at each sample [J]: drive work; friction, damper
+        and contact dissipation; the contact release (the contact-spring energy ``k0 (x2 - gap)^2 / 2`` still
+        stored when a damped contact of eq 6 lets go at zero force above the gap, less what re-engaging above
+        the gap stores again); external work of the literal eq-4 term; stored energy; and the balance residual
+        ``stored - stored(0) - (drive - dissipations - release + external)``.
     energy_end : dict of float or None
         The same quantities at ``t_end``.
     y_end : ndarray, shape (4,)
         State at ``t_end``.
     settings : dict
-        Every approximation of the run: method, rtol, atol, max_step, detect_grazing, ...
+        Every approximation of the run: method, rtol, atol, max_step, max_steps (the budget used),
+        detect_grazing, ...; ``t_end`` where the run ended, ``t_requested``, and ``stopped``: None, or why an
+        early stop ended it (the ``result`` of ``Interrupted``, ``SolverError``, ``ZenoError``, ``BudgetError``).
     params : Params
         The parameters used.
 
