@@ -256,8 +256,11 @@ LONG_RUN = ["run", "--t-end", "1200", "--rtol", "1e-12", "--atol", "1e-14", "--n
 def _interrupt_after(args: list[str], delay: float, cwd: Path) -> tuple[subprocess.CompletedProcess[str], float]:
     """Run ``vibrodrill args`` in a subprocess, send it SIGINT after ``delay`` s; the result and the seconds from
     the signal to its exit."""
+    # The child gets SIGINT's default disposition even where the test runner ignores SIGINT (CI may): a process
+    # that starts with SIGINT ignored keeps ignoring it, as a shell's background jobs do.
     proc = subprocess.Popen([sys.executable, "-m", "vibrodrill", *args], stdout=subprocess.PIPE,
-                            stderr=subprocess.PIPE, text=True, cwd=cwd)
+                            stderr=subprocess.PIPE, text=True, cwd=cwd,
+                            preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL))
     time.sleep(delay)
     proc.send_signal(signal.SIGINT)
     t0 = time.perf_counter()
