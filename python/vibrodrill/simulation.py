@@ -393,7 +393,9 @@ def _sample_times(t_eval: Sequence[float] | np.ndarray | None, t_end: float, o: 
         float(n), o, f"t_end = {t_end!r}",
         f"sampled every DEFAULT_SAMPLE_INTERVAL = {DEFAULT_SAMPLE_INTERVAL:g} s (t_eval = None, so t_end <= "
         f"{(o.max_samples - 1) * DEFAULT_SAMPLE_INTERVAL:g} s), it gives ")
-    return np.arange(n) * DEFAULT_SAMPLE_INTERVAL
+    times = np.arange(n) * DEFAULT_SAMPLE_INTERVAL
+    # k * 1e-3 can round one ulp past t_end (1900 * 1e-3 = 1.9000000000000001 > 1.9): the last sample is t_end.
+    return np.minimum(times, t_end, out=times)
 
 
 def _warn_if_bdf_is_measured_wrong(o: SolverOptions) -> None:

@@ -439,3 +439,18 @@ def test_result_arrays_are_read_only_views_on_the_cores_buffer():
     ev = vd.Events(t=mine, kind=np.array(["stick"] * 3), state=np.zeros((3, 4)), mode=np.zeros(3, np.int8),
                    contact=np.zeros(3, bool), recovered=np.zeros(3, bool))
     assert mine.flags.writeable and not ev.t.flags.writeable
+
+
+def test_the_default_sample_grid_never_passes_t_end():
+    # Regression (adversary's N1): k * 1 ms rounds one ulp past t_end for 1,338 of the spans k/1000 s, k <= 10000
+    # (1900 * 1e-3 = 1.9000000000000001), and simulate(t_end=1.9) refused its own default grid.
+    from vibrodrill.simulation import _sample_times
+
+    o = vd.SolverOptions(method="dopri5").to_core()
+    for k in range(1, 10001):
+        t_end = k / 1000
+        t = _sample_times(None, t_end, o)
+        assert t.size == k + 1 and t[-1] == t_end and np.all(np.diff(t) > 0), t_end
+    for t_end in (0.7, 1.9, 2.3):
+        r = vd.simulate(t_end=t_end)
+        assert r.t[-1] == t_end and r.settings["t_end"] == t_end
