@@ -257,6 +257,15 @@ def test_a_launch_a_hair_below_the_gap_touches_at_once():
     assert np.max(np.abs(r.energy["residual"])) <= ENERGY_BOUND["dopri5"] * 1e-8 * np.max(r.energy["drive_work"])
 
 
+@pytest.mark.xfail(strict=True, reason="a launch with the striker on the gap at rest and pulled inward: both "
+                   "contact guards start at zero and are dropped, and the striker passes 3 cm into the bit "
+                   "untouched for 0.16 s")
+def test_a_launch_on_the_gap_pushed_inward_touches_at_once():
+    p = vd.Params(m1=316.0, k1=1e5, k2=31623.0, c2=0.0, v=1.0, mu=0.316, v_cr=1.0, gap=0.0, k0=1e6, c0=0.0)
+    r = vd.simulate(p, t_end=0.5, y0=[0.0, 0.0, 0.5, 0.0], t_eval=np.linspace(0.0, 0.5, 5001))
+    assert np.all(r.x2[~r.contact] - p.gap <= 1e-9)  # free means not inside the bit
+
+
 # ---------------------------------------------------------------------------------------------------------------
 # Bad input: each refused with the expected type and a message that starts with the argument's name
 
