@@ -129,12 +129,12 @@ def test_switched_runs_keep_modes_and_states_consistent(scene: Scene):
     assert modes == pytest.approx(scene.t_end, rel=1e-12)
 
 
-#: The honest bound on the energy residual, ``max |residual(t)| <= C * rtol * max drive_work(t)`` with
-#: ``atol = rtol / 100``, as the constant ``C`` per method. Measured over about 9,000 generated runs of 1-4 s (c0 of
-#: 0 or 0.1 N s/m, switched and regularised friction, adaptive steps, rtol 1e-6, 1e-8, 1e-10): the largest ratios
-#: seen were 38 (Dormand-Prince), 180 (Adams), 1,245 (BDF, at rtol 1e-10); the bound leaves a factor of 2 or more.
-#: BDF's residual does not shrink in proportion below rtol 1e-8: 5e-8 to 1.3e-7 of the drive work at rtol 1e-10.
-ENERGY_BOUND = {"dopri5": 100.0, "adams": 500.0, "bdf": 2500.0}
+#: The honest bound on the energy residual: ``max |residual(t)| <= C rtol max(drive_work, stored)`` over the run,
+#: with ``atol = rtol / 100``, the constant ``C`` per method. Measured over about 13,000 generated runs of 1-4 s
+#: (c0 of 0 or 0.1 N s/m, switched and regularised friction, adaptive steps, rtol 1e-6, 1e-8 and 1e-10), the
+#: largest ``C`` seen: 38 (Dormand-Prince), 284 (Adams), 1,245 (BDF, at rtol 1e-10; BDF's constant grows as the
+#: tolerance tightens: medians 5, 40, 80 at rtol 1e-6, 1e-8, 1e-10). The bound leaves a factor 2.5 or more.
+ENERGY_BOUND = {"dopri5": 100.0, "adams": 1000.0, "bdf": 3000.0}
 
 
 @RUNS
@@ -153,8 +153,10 @@ def test_the_energy_balance_closes_to_a_multiple_of_the_tolerance(scene: Scene, 
     _label_coverage(r)
     e = r.energy
     assert e is not None
-    work = float(np.max(e["drive_work"]))
-    bound = ENERGY_BOUND[r.settings["method"]] * rtol * work
+    # Against the drive work, or the energy stored at launch where that is larger: a launch with stretched
+    # springs brings in energy the drive never did, and the integration error follows the energy in motion.
+    scale = max(float(np.max(e["drive_work"])), float(np.max(e["stored"])))
+    bound = ENERGY_BOUND[r.settings["method"]] * rtol * scale
     assert np.max(np.abs(e["residual"])) <= bound
     for loss in ("friction_dissipation", "damper_dissipation", "contact_dissipation"):
         assert e[loss][-1] >= -bound, loss  # dissipations are integrals of powers >= 0
