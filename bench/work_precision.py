@@ -17,9 +17,11 @@ and Adams at rtol 1e-14 agree; their disagreement is reported, in every metric):
   for the regularised and sign formulations, which have no stick mode, the time with |x'| < 1 mm/s).
 
 CPU time is ``time.process_time`` of an events-only run (``t_eval=[]``), best of a few repeats, all methods
-measured in one process, side by side; metrics come from a separate sampled run. The scipy baselines
-(``tests/reference/scipy_model.py``, imported) are timed the same way; their right-hand-side evaluations are
-counted by wrapping the ``solve_ivp`` they call.
+measured in one process, side by side; metrics come from a separate sampled run. The Python baselines, the
+event-driven model of ``tests/reference/hybrid_model.py`` integrated piece by piece by scipy's ``solve_ivp``
+(``scipy_model.py``) and by CVODE through pycvodes (``cvode_model.py``; the curve is left out, with a message,
+where pycvodes is not installed: ``pip install -e ".[bench]"``), are timed the same way; the scipy ones' right-hand
+side evaluations are counted by wrapping the ``solve_ivp`` they call, the CVODE one counts its own.
 """
 
 from __future__ import annotations
@@ -40,7 +42,7 @@ import numpy as np
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT / "tests"))
 
-from reference import scipy_model
+from reference import cvode_model, hybrid_model, scipy_model
 
 import vibrodrill as vd
 from vibrodrill.analysis import upward_crossings
@@ -162,15 +164,22 @@ def _counting_solve_ivp(*args: Any, **kwargs: Any) -> Any:
 scipy_model.solve_ivp = _counting_solve_ivp  # count the baseline's rhs evaluations; the model itself is untouched
 
 
-def scipy_runner(method: str) -> Callable[[vd.Params, np.ndarray, Any, np.ndarray | None], Outcome]:
+def python_runner(simulate: Callable[..., dict[str, Any]],
+                  nfev: Callable[[dict[str, Any]], int]) -> Callable[[vd.Params, np.ndarray, Any, np.ndarray | None],
+                                                                  Outcome]:
+    """A runner of one of the Python baselines of tests/reference (their common result dict); ``nfev`` reads the
+    right-hand-side count of a run."""
+
     def run(p: vd.Params, y0: np.ndarray, rtol: Any, t_eval: np.ndarray | None) -> Outcome:
         t_end = HORIZON["t_end"]
         _NFEV[0] = 0
-        te = np.array([0.0, t_end]) if t_eval is None else t_eval
-        r = scipy_model.simulate_scipy(p, t_end, y0=y0, t_eval=te, method=method, rtol=rtol, atol=1e-2 * rtol)
-        stick = np.array([m == scipy_model.STICK for m in r["mode"]])
+        # events only: one sample at t = 0 gives the initial mode for the stick time; the end state comes with
+        # the run (a sample at t_end would cost the CVODE baseline a second pass over its last piece)
+        te = np.array([0.0]) if t_eval is None else t_eval
+        r = simulate(p, t_end, y0=y0, t_eval=te, rtol=rtol, atol=1e-2 * rtol)
+        stick = np.array([m == hybrid_model.STICK for m in r["mode"]])
         # the time in stick from the event log (exact, as the core's own counter), not from the samples
-        start = 0.0 if r["mode"] and r["mode"][0] == scipy_model.STICK else None
+        start = 0.0 if r["mode"] and r["mode"][0] == hybrid_model.STICK else None
         stick_time = 0.0
         for te_k, kind, _ in r["events"]:
             if kind == "stick" and start is None:
@@ -187,11 +196,23 @@ def scipy_runner(method: str) -> Callable[[vd.Params, np.ndarray, Any, np.ndarra
             v1=np.asarray(r["y"])[:, 2],
             stick=stick,
             stick_time=stick_time,
-            rhs_evals=_NFEV[0],
-            steps=-1,
+            rhs_evals=nfev(r),
+            steps=int(r.get("steps", -1)),
         )
 
     return run
+
+
+def scipy_runner(method: str) -> Callable[[vd.Params, np.ndarray, Any, np.ndarray | None], Outcome]:
+    """The event-driven solve_ivp baseline with one of scipy's methods; evaluations counted by the wrapper."""
+    return python_runner(lambda *a, **kw: scipy_model.simulate_scipy(*a, method=method, **kw),
+                         lambda r: _NFEV[0])
+
+
+def cvode_runner() -> Callable[[vd.Params, np.ndarray, Any, np.ndarray | None], Outcome]:
+    """The CVODE-from-Python baseline (pycvodes, Adams); it counts its own evaluations (those of the runs that
+    find the events, not of the second pass that samples)."""
+    return python_runner(cvode_model.simulate_cvode, lambda r: int(r["nfev"]))
 
 
 def cpu_time(fn: Callable[[], Any], budget: float = 0.6, max_repeats: int = 3) -> tuple[float, Any]:
@@ -259,6 +280,9 @@ def metrics(o: Outcome, ref: Outcome, p: vd.Params, scale: np.ndarray) -> dict[s
 # The study
 
 
+CVODE_FROM_PYTHON = "CVODE from Python (pycvodes, Adams)"
+
+
 def methods(quick: bool) -> list[Method]:
     tols = [1e-4, 1e-6, 1e-8, 1e-10, 1e-12] if quick else [1e-4, 1e-5, 1e-6, 1e-7, 1e-8, 1e-9, 1e-10, 1e-11, 1e-12,
                                                            1e-13]
@@ -284,6 +308,7 @@ def methods(quick: bool) -> list[Method]:
         Method("scipy LSODA", "scipy", scipy_tols, scipy_runner("LSODA")),
         Method("scipy DOP853", "scipy", scipy_tols, scipy_runner("DOP853")),
         Method("scipy Radau", "scipy", scipy_tols[:-1] if not quick else scipy_tols, scipy_runner("Radau")),
+        *([Method(CVODE_FROM_PYTHON, "python_cvode", tols, cvode_runner())] if cvode_model.available() else []),
     ]
 
 
@@ -328,6 +353,8 @@ def study(out: Path, quick: bool) -> dict[str, Any]:
               "no_impact": (vd.Params(impact=False), T_END)}
     report: dict[str, Any] = {"scenes": {}, "machine": machine()}
     rows: list[dict[str, Any]] = []
+    if not cvode_model.available():
+        log(f"(no CVODE-from-Python curve: pycvodes is not installed; {cvode_model.INSTALL_HINT})")
     for scene, (p, horizon) in scenes.items():
         HORIZON["t_end"] = horizon
         t_eval = np.arange(0.0, horizon + 0.5 * DT_SAMPLE, DT_SAMPLE)
@@ -420,7 +447,8 @@ def interp_cpu_at(rows: list[dict[str, Any]], scene: str, method: str, target: f
 
 
 def targets(rows: list[dict[str, Any]], rhs_ns: float | None) -> dict[str, Any]:
-    t: dict[str, Any] = {"a_default_vs_best_scipy_at_1e-8": {}, "b_overhead_over_rhs": {}, "c_default_events": {}}
+    t: dict[str, Any] = {"a_default_vs_best_scipy_at_1e-8": {}, "a2_default_vs_cvode_from_python_at_1e-8": {},
+                         "b_overhead_over_rhs": {}, "c_default_events": {}}
     for scene in ("impact", "impact_1s", "no_impact"):
         d = interp_cpu_at(rows, scene, "auto (default)", 1e-8)
         sc = {m: interp_cpu_at(rows, scene, m, 1e-8) for m in ("scipy LSODA", "scipy DOP853", "scipy Radau")}
@@ -433,6 +461,9 @@ def targets(rows: list[dict[str, Any]], rhs_ns: float | None) -> dict[str, Any]:
                                     ("auto (default)", "bdf", "adams", "dopri5", "verner")),
                                    key=lambda mc: mc[1] if mc[1] is not None else math.inf),
         }
+        cv = interp_cpu_at(rows, scene, CVODE_FROM_PYTHON, 1e-8)
+        t["a2_default_vs_cvode_from_python_at_1e-8"][scene] = {
+            "default_cpu_s": d, "cvode_from_python_cpu_s": cv, "speedup": (cv / d) if (cv and d) else None}
         if rhs_ns:
             over = {}
             for r in rows:
@@ -466,6 +497,7 @@ STYLE = {
     "scipy LSODA": dict(color="tab:gray", marker="o", ls="--", mfc="none"),
     "scipy DOP853": dict(color="tab:cyan", marker="^", ls="--", mfc="none"),
     "scipy Radau": dict(color="tab:red", marker="s", ls="--", mfc="none"),
+    CVODE_FROM_PYTHON: dict(color="navy", marker="s", ls="--", mfc="none"),
 }
 
 

@@ -32,6 +32,20 @@ def available() -> bool:
     return pycvodes is not None
 
 
+def cvode_callbacks(fun, fns):
+    """The right-hand side and the root function in the form pycvodes calls them, ``(t, y, out)`` with the
+    output written in place, from ``fun(t, y) -> dy/dt`` and the guard functions ``fns``."""
+
+    def rhs(t, y, out):
+        out[:] = fun(t, y)
+
+    def roots(t, y, out):
+        for i, g in enumerate(fns):
+            out[i] = g(t, y)
+
+    return rhs, roots
+
+
 def _cvode_segment(rtol, atol, max_steps, counters):
     """A SegmentIntegrator on pycvodes: CVODE Adams from (t0, y0) to the first guard crossing.
 
@@ -42,17 +56,10 @@ def _cvode_segment(rtol, atol, max_steps, counters):
     firing side is a crossing the other way, which scipy's directional events ignore, so the piece goes on.
     """
 
-    def rhs(fun):
-        def f(t, y, out):
-            out[:] = fun(t, y)
-        return f
-
     def run(fun, t0, y0, t_end, fns):
-        def roots(t, y, out):
-            for i, g in enumerate(fns):
-                out[i] = g(t, y)
+        rhs, roots = cvode_callbacks(fun, fns)
         x, ys, info = pycvodes.integrate_adaptive(
-            rhs(fun), None, y0, t0, t_end, atol, rtol, method="adams", iter_type="functional",
+            rhs, None, y0, t0, t_end, atol, rtol, method="adams", iter_type="functional",
             roots=roots, nroots=len(fns), return_on_root=True, nsteps=max_steps)
         counters["nfev"] += int(info["nfev"])
         counters["steps"] += int(info["n_steps"])
@@ -62,15 +69,16 @@ def _cvode_segment(rtol, atol, max_steps, counters):
 
     def integrate(fun, t0, t_end, y, gs, t_out):
         fns = [g.function() for g in gs]
-        t, yy = t0, np.array(y, dtype=float)
+        y0 = np.array(y, dtype=float)
+        sample = _sampler(fun, t0, y0, rtol, atol, max_steps)
+        t, yy = t0, y0
         while True:
             t, yy = run(fun, t, yy, t_end, fns)
             if t >= t_end:
-                return Segment(t_end, yy, None, _sampler(fun, t0, np.array(y, dtype=float), rtol, atol, max_steps))
+                return Segment(t_end, yy, None, sample)
             fired = [i for i, g in enumerate(gs) if g.direction * fns[i](t, yy) >= 0]
             if fired:
-                return Segment(t, yy, fired[0], _sampler(fun, t0, np.array(y, dtype=float), rtol, atol,
-                                                         max_steps))
+                return Segment(t, yy, fired[0], sample)
             counters["wrong_direction_roots"] += 1
 
     return integrate
@@ -79,9 +87,7 @@ def _cvode_segment(rtol, atol, max_steps, counters):
 def _sampler(fun, t0, y0, rtol, atol, max_steps):
     """Samples of a piece from CVODE's own interpolant: the piece again from (t0, y0) without guards, output at
     the sample times (the same steps as the run that found its end). Only sampled runs pay for it."""
-
-    def f(t, y, out):
-        out[:] = fun(t, y)
+    rhs, _ = cvode_callbacks(fun, [])
 
     def sample(ts):
         ts = np.asarray(ts, dtype=float)
@@ -90,7 +96,7 @@ def _sampler(fun, t0, y0, rtol, atol, max_steps):
         out[at_start] = y0
         later = ts[~at_start]
         if later.size:
-            ys, _ = pycvodes.integrate_predefined(f, None, y0, np.concatenate(([t0], later)), atol, rtol,
+            ys, _ = pycvodes.integrate_predefined(rhs, None, y0, np.concatenate(([t0], later)), atol, rtol,
                                                   method="adams", iter_type="functional", nsteps=max_steps)
             out[~at_start] = ys[1:]
         return out
