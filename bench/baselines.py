@@ -178,7 +178,8 @@ def check(scene: str, ref: Reference, rows: list[dict[str, Any]]) -> None:
 def callback_costs(p: vd.Params, n: int = 20000) -> dict[str, float]:
     """CPU time [s] of one call of each Python callback, as the integrators call them, in forward slip (best of
     3 loops of n calls): the vector field as solve_ivp calls it, and CVODE's right-hand side and root function
-    (pycvodes' in-place form)."""
+    (pycvodes' in-place form); with pycvodes, also what one CVODE run costs beyond its callbacks (the set-up
+    and tear-down paid at every event: a run over 1e-12 s, less its callbacks)."""
     hp = hybrid_model.Params(p)
     gs = hybrid_model.guards(hp, hybrid_model.FWD, False)
     fns = [g.function() for g in gs]
@@ -189,17 +190,28 @@ def callback_costs(p: vd.Params, n: int = 20000) -> dict[str, float]:
     rhs, roots = cvode_model.cvode_callbacks(fun, fns)
     y, out, g = np.array([0.01, 0.02, 0.3, 0.1]), np.empty(4), np.empty(len(fns))
 
-    def per_call(call: Callable[[], Any]) -> float:
+    def per_call(call: Callable[[], Any], calls: int = n) -> float:
         best = math.inf
         for _ in range(3):
             t0 = time.process_time()
-            for _ in range(n):
+            for _ in range(calls):
                 call()
-            best = min(best, (time.process_time() - t0) / n)
+            best = min(best, (time.process_time() - t0) / calls)
         return best
 
-    return {"vector_field": per_call(lambda: fun(0.0, y)), "cvode_rhs": per_call(lambda: rhs(0.0, y, out)),
-            "cvode_roots": per_call(lambda: roots(0.0, y, g)), "guards": len(fns)}
+    cost = {"vector_field": per_call(lambda: fun(0.0, y)), "cvode_rhs": per_call(lambda: rhs(0.0, y, out)),
+            "cvode_roots": per_call(lambda: roots(0.0, y, g)), "guards": len(fns), "cvode_run": math.nan}
+    if cvode_model.available():
+        info: dict[str, Any] = {}
+
+        def tiny_run() -> None:
+            info.update(cvode_model.pycvodes.integrate_adaptive(
+                rhs, None, y, 0.0, 1e-12, ATOL, RTOL, method="adams", iter_type="functional", roots=roots,
+                nroots=len(fns), return_on_root=True)[2])
+
+        run = per_call(tiny_run, n // 10)
+        cost["cvode_run"] = run - info["nfev"] * cost["cvode_rhs"] - info["n_root_evals"] * cost["cvode_roots"]
+    return cost
 
 
 def callback_share(row: dict[str, Any], cost: dict[str, float]) -> float:
@@ -236,7 +248,8 @@ def measure(repeats: int) -> list[dict[str, Any]]:
         by_name = {r.name: r for r in scene_runs}
         cost = callback_costs(p)
         log(f"   one Python callback: vector field {cost['vector_field'] * 1e6:.2f} us, CVODE rhs "
-            f"{cost['cvode_rhs'] * 1e6:.2f} us, CVODE roots ({cost['guards']} guards) {cost['cvode_roots'] * 1e6:.2f} us")
+            f"{cost['cvode_rhs'] * 1e6:.2f} us, CVODE roots ({cost['guards']} guards) {cost['cvode_roots'] * 1e6:.2f} "
+            f"us; one CVODE run beyond its callbacks {cost['cvode_run'] * 1e6:.1f} us")
         scene_rows = []
         for run in scene_runs:
             assert run.outcome is not None
@@ -302,8 +315,31 @@ def table_md(rows: list[dict[str, Any]], info: dict[str, Any]) -> str:
             out.append("")
             out.append(f"The 60 001 default samples add {extra * 100:.0f} % to the events-only run "
                        f"({(sampled[SAMPLED] - sampled[DEFAULT]) / 60001 * 1e9:.0f} ns a sample).")
+        out += [f"- {line}" for line in where_time_goes(rs)]
         out.append("")
     return "\n".join(out)
+
+
+def where_time_goes(rs: list[dict[str, Any]]) -> list[str]:
+    """One line per Python baseline: its steps and pieces, its callbacks' share, and what is left."""
+    lines = []
+    for r in rs:
+        cpu, cb = r["cpu_s"], r["python_callbacks_s"]
+        if r["run"] == LSODA:
+            lines.append(f"{LSODA}: {r['steps']} steps in {r['segments']} solve_ivp calls (one per piece); its "
+                         f"right-hand sides at {r['cost_vector_field_s'] * 1e6:.2f} us take at least "
+                         f"{cb * 1e3:.0f} ms; the rest, {(cpu - cb) / r['steps'] * 1e6:.0f} us a step, is solve_ivp's "
+                         f"step loop in Python (its LSODA wrapper, the event functions on every step, a dense "
+                         f"output per step)")
+        elif r["run"] == CVODE:
+            setup = r["cvode_runs"] * r["cost_cvode_run_s"]
+            lines.append(f"{CVODE}: {r['steps']} steps in {r['cvode_runs']} CVODE runs (one per piece); the Python "
+                         f"callbacks ({r['rhs_evals']} right-hand sides at {r['cost_cvode_rhs_s'] * 1e6:.2f} us, "
+                         f"{r['root_evals']} root evaluations at {r['cost_cvode_roots_s'] * 1e6:.2f} us) take "
+                         f"{cb * 1e3:.0f} ms, a fresh CVODE at every piece {setup * 1e3:.0f} ms "
+                         f"({r['cost_cvode_run_s'] * 1e6:.0f} us each); the rest, {(cpu - cb - setup) * 1e3:.0f} ms, is "
+                         f"CVODE's own stepping (Debian's -O0 build) and the hybrid loop in Python")
+    return lines
 
 
 def _share(r: dict[str, Any]) -> str:
@@ -322,7 +358,7 @@ def write(out: Path, rows: list[dict[str, Any]], md: str) -> None:
     cols = ["scene", "run", "cpu_s", "speedup_vs_lsoda", "speedup_vs_cvode_from_python", "events", "events_ref",
             "sequence", "final_state", "window_s", "window_events", "window_same_sequence", "window_event_time",
             "window_state", "rhs_evals", "steps", "root_evals", "segments", "cvode_runs", "wrong_direction_roots",
-            "python_callbacks_s", "cost_vector_field_s", "cost_cvode_rhs_s", "cost_cvode_roots_s",
+            "python_callbacks_s", "cost_vector_field_s", "cost_cvode_rhs_s", "cost_cvode_roots_s", "cost_cvode_run_s",
             "ref_disagreement_final_state"]
     with open(out / "baselines.csv", "w", newline="") as f:
         w = csv.DictWriter(f, fieldnames=cols, extrasaction="ignore")

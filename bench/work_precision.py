@@ -151,28 +151,29 @@ def missed_crossings(r: Any, p: vd.Params) -> int:
     return int(np.count_nonzero(bad))
 
 
-_NFEV = [0]
+_NFEV = [0, 0]  # right-hand sides and steps of the scipy baselines' solve_ivp calls
 _ORIG_SOLVE_IVP = scipy_model.solve_ivp
 
 
 def _counting_solve_ivp(*args: Any, **kwargs: Any) -> Any:
     sol = _ORIG_SOLVE_IVP(*args, **kwargs)
     _NFEV[0] += int(sol.nfev)
+    _NFEV[1] += int(sol.t.size) - 1  # without t_eval, solve_ivp returns every step
     return sol
 
 
-scipy_model.solve_ivp = _counting_solve_ivp  # count the baseline's rhs evaluations; the model itself is untouched
+scipy_model.solve_ivp = _counting_solve_ivp  # count the baselines' rhs evaluations and steps; the model is untouched
 
 
 def python_runner(simulate: Callable[..., dict[str, Any]],
-                  nfev: Callable[[dict[str, Any]], int]) -> Callable[[vd.Params, np.ndarray, Any, np.ndarray | None],
-                                                                  Outcome]:
-    """A runner of one of the Python baselines of tests/reference (their common result dict); ``nfev`` reads the
-    right-hand-side count of a run."""
+                  counts: Callable[[dict[str, Any]], tuple[int, int]]) -> Callable[[vd.Params, np.ndarray, Any,
+                                                                                    np.ndarray | None], Outcome]:
+    """A runner of one of the Python baselines of tests/reference (their common result dict); ``counts`` reads
+    the right-hand sides and steps of a run."""
 
     def run(p: vd.Params, y0: np.ndarray, rtol: Any, t_eval: np.ndarray | None) -> Outcome:
         t_end = HORIZON["t_end"]
-        _NFEV[0] = 0
+        _NFEV[:] = [0, 0]
         # events only: one sample at t = 0 gives the initial mode for the stick time; the end state comes with
         # the run (a sample at t_end would cost the CVODE baseline a second pass over its last piece)
         te = np.array([0.0]) if t_eval is None else t_eval
@@ -196,8 +197,8 @@ def python_runner(simulate: Callable[..., dict[str, Any]],
             v1=np.asarray(r["y"])[:, 2],
             stick=stick,
             stick_time=stick_time,
-            rhs_evals=nfev(r),
-            steps=int(r.get("steps", -1)),
+            rhs_evals=counts(r)[0],
+            steps=counts(r)[1],
         )
 
     return run
@@ -206,13 +207,13 @@ def python_runner(simulate: Callable[..., dict[str, Any]],
 def scipy_runner(method: str) -> Callable[[vd.Params, np.ndarray, Any, np.ndarray | None], Outcome]:
     """The event-driven solve_ivp baseline with one of scipy's methods; evaluations counted by the wrapper."""
     return python_runner(lambda *a, **kw: scipy_model.simulate_scipy(*a, method=method, **kw),
-                         lambda r: _NFEV[0])
+                         lambda r: (_NFEV[0], _NFEV[1]))
 
 
 def cvode_runner() -> Callable[[vd.Params, np.ndarray, Any, np.ndarray | None], Outcome]:
     """The CVODE-from-Python baseline (pycvodes, Adams); it counts its own evaluations (those of the runs that
     find the events, not of the second pass that samples)."""
-    return python_runner(cvode_model.simulate_cvode, lambda r: int(r["nfev"]))
+    return python_runner(cvode_model.simulate_cvode, lambda r: (int(r["nfev"]), int(r["steps"])))
 
 
 def cpu_time(fn: Callable[[], Any], budget: float = 0.6, max_repeats: int = 3) -> tuple[float, Any]:
