@@ -15,6 +15,9 @@ State ``y = (x1, x2, v1, v2)`` relative to the drive [m, m, m/s, m/s]; SI units 
 """
 from __future__ import annotations
 
+from collections.abc import Sequence
+from typing import Any
+
 import numpy as np
 
 from .hybrid_model import Segment, simulate_hybrid
@@ -104,20 +107,46 @@ def _sampler(fun, t0, y0, rtol, atol, max_steps):
     return sample
 
 
-def simulate_cvode(params, t_end, y0=None, t_eval=None, rtol=1e-10, atol=1e-12, max_events=100000,
-                   guard=1e-7, max_steps=1000000):
-    """Simulate the hybrid model on [0, t_end] with CVODE (Adams, from Python) for each smooth piece.
+def simulate_cvode(params: Any, t_end: float, y0: Sequence[float] | None = None,
+                   t_eval: Sequence[float] | np.ndarray | None = None, rtol: float = 1e-10, atol: float = 1e-12,
+                   max_events: int = 100000, guard: float = 1e-7, max_steps: int = 1000000) -> dict[str, Any]:
+    """Simulate the hybrid model (eqs. 1-6) on [0, t_end] with CVODE (Adams, from Python) for each smooth piece.
 
-    Parameters as ``scipy_model.simulate_scipy``: ``params`` dict or object with m1, m2, k1, k2, c2, v, mu, g,
-    v_cr, gap, k0, c0, impact, added_friction; ``y0`` = (x1, x2, v1, v2), default zeros; ``t_eval`` sorted
-    sample times in [0, t_end] (default 1001 uniform points; ``[]`` for events only, the timed case);
-    ``rtol``, ``atol`` CVODE's tolerances; ``guard`` [s] the disarm window after a transition; ``max_steps``
-    CVODE's step budget per piece.
-    Raises ImportError without pycvodes, RuntimeError after ``max_events`` events or on a CVODE failure.
+    Parameters
+    ----------
+    params : dict or object
+        m1, m2 [kg], k1, k2, k0 [N/m], c2, c0 [N s/m], v, v_cr [m/s], mu [-], g [m/s^2], gap [m], impact,
+        added_friction (a ``vibrodrill.Params`` will do).
+    t_end : float
+        End time [s].
+    y0 : 4 floats, optional
+        (x1, x2, v1, v2) relative to the drive [m, m, m/s, m/s]; default zeros (the paper's launch).
+    t_eval : array_like, optional
+        Sorted sample times in [0, t_end] [s]; default 1001 uniform points; ``[]`` for events only (the timed
+        case: samples cost a second CVODE pass over each piece).
+    rtol, atol : float
+        CVODE's tolerances.
+    max_events : int
+        Budget of handled events.
+    guard : float
+        Disarm window after a transition [s] (as ``scipy_model.simulate_scipy``).
+    max_steps : int
+        CVODE's step budget per piece.
 
-    Returns the dict of ``simulate_scipy`` plus the counters of the events-finding runs: "nfev" (right-hand
-    sides), "steps", "root_evals", "cvode_runs" (one per piece, more after a root crossed the wrong way) and
-    "wrong_direction_roots".
+    Returns
+    -------
+    dict
+        The result of ``scipy_model.simulate_scipy`` ("t", "y", "mode", "contact", "events", "y_end", ...) and
+        the counters of the runs that find the events: "nfev" (right-hand sides), "steps", "root_evals",
+        "cvode_runs" (one per piece, one more after each root crossed the wrong way) and
+        "wrong_direction_roots".
+
+    Raises
+    ------
+    ImportError
+        Without pycvodes (the message says how to install it).
+    RuntimeError
+        After ``max_events`` events, or on a CVODE failure.
     """
     if pycvodes is None:
         raise ImportError(f"the CVODE-from-Python baseline needs pycvodes: {INSTALL_HINT}")

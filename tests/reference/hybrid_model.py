@@ -13,7 +13,7 @@ SI units throughout.
 """
 from __future__ import annotations
 
-from collections.abc import Mapping
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from typing import Any, Callable, NamedTuple
 
@@ -225,24 +225,42 @@ SegmentIntegrator = Callable[[Callable[[float, np.ndarray], np.ndarray], float, 
                               np.ndarray], Segment]
 
 
-def simulate_hybrid(params, t_end, integrate_segment: SegmentIntegrator, y0=None, t_eval=None,
-                    max_events=100000, guard=1e-7):
-    """Simulate the hybrid model on [0, t_end], one smooth piece at a time.
+def simulate_hybrid(params: Any, t_end: float, integrate_segment: SegmentIntegrator,
+                    y0: Sequence[float] | None = None, t_eval: Sequence[float] | np.ndarray | None = None,
+                    max_events: int = 100000, guard: float = 1e-7) -> dict[str, Any]:
+    """Simulate the hybrid model (eqs. 1-6) on [0, t_end], one smooth piece at a time.
 
-    Parameters: ``params`` dict or object with m1, m2, k1, k2, c2, v, mu, g, v_cr,
-    gap, k0, c0, impact, added_friction; ``integrate_segment`` solves one piece (see ``SegmentIntegrator``);
-    ``y0`` = (x1, x2, v1, v2), default zeros; ``t_eval`` sorted sample times in [0, t_end] (default 1001
-    uniform points); ``guard`` [s]: after a transition the event family that just fired (u = 0 after a slip
-    start, contact after a contact event) is disarmed for this long.
-    Raises RuntimeError after ``max_events`` handled events (and whatever the segment integrator raises on a
-    solver failure).
+    Parameters
+    ----------
+    params : dict or object
+        m1, m2 [kg], k1, k2, k0 [N/m], c2, c0 [N s/m], v, v_cr [m/s], mu [-], g [m/s^2], gap [m], impact,
+        added_friction.
+    t_end : float
+        End time [s].
+    integrate_segment : SegmentIntegrator
+        Solves one smooth piece up to its first guard crossing.
+    y0 : 4 floats, optional
+        (x1, x2, v1, v2) relative to the drive [m, m, m/s, m/s]; default zeros.
+    t_eval : array_like, optional
+        Sorted sample times in [0, t_end] [s]; default 1001 uniform points.
+    max_events : int
+        Budget of handled events.
+    guard : float
+        After a transition the event family that just fired (u = 0 after a slip start, contact after a contact
+        event) is disarmed for this long [s].
 
-    Returns dict: "t", "y" (len(t), 4), "mode" (list of str per sample),
-    "contact" (bool array per sample), "events" (list of (t, kind, y) with kind in
-    stick/slip/reversal/contact_on/contact_off; y is the post-event state),
-    "y_end", "mode_end", "contact_end", "n_handled" (events incl. unrecorded
-    grazing re-entries), "segments" (smooth pieces integrated).  A sample at an event time gets the post-event
-    state.
+    Returns
+    -------
+    dict
+        "t", "y" (len(t), 4), "mode" (list of str per sample), "contact" (bool array per sample), "events"
+        (list of (t, kind, y) with kind in stick/slip/reversal/contact_on/contact_off; y is the post-event
+        state), "y_end", "mode_end", "contact_end", "n_handled" (events incl. unrecorded grazing re-entries),
+        "segments" (smooth pieces integrated). A sample at an event time gets the post-event state.
+
+    Raises
+    ------
+    RuntimeError
+        After ``max_events`` handled events (and whatever the segment integrator raises on a solver failure).
     """
     p = Params(params)
     t_end = float(t_end)
