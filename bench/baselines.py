@@ -22,8 +22,9 @@ over a check window: the whole run without impact; on the impact scene the first
 24.3 s, and the impact motion is irregular: errors grow like e^(1.4 t), so at rtol 1e-8 no solution stays within
 1e-6 s of the reference much past 27 s, and past about 35 s even the two references part).
 
-Before timing, the baselines are checked against vibrodrill (``check``): the same event sequence as the
-reference, and event times within 1e-6 s over the check window, on both scenes; a failure stops the script.
+The timed runs of the baselines are checked against vibrodrill (``check``) before the table is written: the
+reference's event sequence, and event times within 1e-6 s of it, over the check window on both scenes (and the
+whole sequence without impact); a failure stops the script.
 """
 
 from __future__ import annotations
@@ -177,7 +178,7 @@ def check(scene: str, ref: Reference, rows: list[dict[str, Any]]) -> None:
 
 def callback_costs(p: vd.Params, n: int = 20000) -> dict[str, float]:
     """CPU time [s] of one call of each Python callback, as the integrators call them, in forward slip (best of
-    3 loops of n calls): the vector field as solve_ivp calls it, and CVODE's right-hand side and root function
+    3 loops of n calls; the measurement takes the best over its rounds too): the vector field as solve_ivp calls it, and CVODE's right-hand side and root function
     (pycvodes' in-place form); with pycvodes, also what one CVODE run costs beyond its callbacks (the set-up
     and tear-down paid at every event: a run over 1e-12 s, less its callbacks)."""
     hp = hybrid_model.Params(p)
@@ -240,13 +241,14 @@ def measure(repeats: int) -> list[dict[str, Any]]:
             f"{d['final_state']:.1e}, up to {window:g} s: event times {d['window_event_time']:.1e} s, state "
             f"{d['window_state']:.1e}")
         scene_runs = runs(p)
-        for _ in range(repeats):  # rounds: every run once per round
+        cost: dict[str, float] = {}
+        for _ in range(repeats):  # rounds: every run, and the callbacks' costs, once per round
             for run in scene_runs:
                 t0 = time.process_time()
                 run.outcome = run.timed()
                 run.cpu = min(run.cpu, time.process_time() - t0)
+            cost = {k: min(v, cost.get(k, math.inf)) for k, v in callback_costs(p).items()}
         by_name = {r.name: r for r in scene_runs}
-        cost = callback_costs(p)
         log(f"   one Python callback: vector field {cost['vector_field'] * 1e6:.2f} us, CVODE rhs "
             f"{cost['cvode_rhs'] * 1e6:.2f} us, CVODE roots ({cost['guards']} guards) {cost['cvode_roots'] * 1e6:.2f} "
             f"us; one CVODE run beyond its callbacks {cost['cvode_run'] * 1e6:.1f} us")
@@ -267,8 +269,7 @@ def measure(repeats: int) -> list[dict[str, Any]]:
             log(f"   {run.name:38s} cpu {run.cpu * 1e3:8.1f} ms  x LSODA {row['speedup_vs_lsoda']:6.1f}  "
                 f"x CVODE-Py {row['speedup_vs_cvode_from_python']:6.1f}  events {row['events']:4d} "
                 f"({row['sequence']})  final {row['final_state']:.1e}  window: events {row['window_event_time']:.1e}"
-                f" s, state {row['window_state']:.1e}  rhs {row['rhs_evals']}  in Python callbacks "
-                f"{row['python_callbacks_s'] * 1e3:.0f} ms")
+                f" s, state {row['window_state']:.1e}  rhs {row['rhs_evals']}  in Python callbacks {_share(row)}")
         check(scene, ref, scene_rows)
         rows += scene_rows
     return rows
@@ -338,7 +339,8 @@ def where_time_goes(rs: list[dict[str, Any]]) -> list[str]:
                          f"{r['root_evals']} root evaluations at {r['cost_cvode_roots_s'] * 1e6:.2f} us) take "
                          f"{cb * 1e3:.0f} ms, a fresh CVODE at every piece {setup * 1e3:.0f} ms "
                          f"({r['cost_cvode_run_s'] * 1e6:.0f} us each); the rest, {(cpu - cb - setup) * 1e3:.0f} ms, is "
-                         f"CVODE's own stepping (Debian's -O0 build) and the hybrid loop in Python")
+                         f"pycvodes' way into each callback (numpy views of its arguments) and its record of every "
+                         f"step, CVODE's own stepping (Debian's -O0 build) and the hybrid loop in Python")
     return lines
 
 
