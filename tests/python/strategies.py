@@ -8,7 +8,7 @@ or an option added to the core joins the generated tests without a line here: a 
 ranges that must stay near the paper's case for stick-slip and impacts to occur within a run of a few seconds.
 
 Three settings profiles bound the cost: ``RUNS`` for properties that integrate, ``INPUTS`` for properties that only
-convert arguments, ``KNOWN_FAILURES`` for the ``xfail`` properties (fewer examples, no shrinking: they only have to
+convert arguments, ``FEW_EXAMPLES`` for the ``xfail`` properties (fewer examples, no shrinking: they only have to
 fail until the fix lands). All are derandomized, so CI sees the same examples on every run;
 ``VIBRODRILL_HYPOTHESIS=thorough`` gives ten times the examples with a fresh seed each time, for a local hunt.
 """
@@ -49,7 +49,7 @@ RUNS = settings.get_profile("vibrodrill-runs")
 #: For properties that only convert and check arguments (microseconds each).
 INPUTS = settings.get_profile("vibrodrill-inputs")
 #: For ``xfail(strict=True)`` properties: they stop at the first failing example today and shrink nothing.
-KNOWN_FAILURES = settings.get_profile("vibrodrill-known-failures")
+FEW_EXAMPLES = settings.get_profile("vibrodrill-known-failures")
 
 # ---------------------------------------------------------------------------------------------------------------
 # The field tables

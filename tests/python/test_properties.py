@@ -18,8 +18,8 @@ from hypothesis import event, example, given
 from hypothesis import strategies as st
 from strategies import (
     EXPLICIT_METHODS,
+    FEW_EXAMPLES,
     INPUTS,
-    KNOWN_FAILURES,
     PARAM_FIELDS,
     RUNS,
     SOLVER_FIELDS,
@@ -162,9 +162,7 @@ def test_the_energy_balance_closes_to_a_multiple_of_the_tolerance(scene: Scene, 
         assert e[loss][-1] >= -bound, loss  # dissipations are integrals of powers >= 0
 
 
-@pytest.mark.xfail(strict=True, reason="issue 10 item 3: with c0 > 0 the contact lets go at zero force while "
-                   "x2 > gap and the spring energy k0 (x2 - gap)^2 / 2 still stored there is booked nowhere")
-@KNOWN_FAILURES
+@FEW_EXAMPLES
 @given(
     scenes(
         params_strategy=params(c0=st.floats(0.0, 6.0).map(lambda e: 10.0**e), k0=st.floats(3.0, 12.0).map(
@@ -181,9 +179,7 @@ def test_the_energy_balance_closes_with_contact_damping(scene: Scene):
     assert np.max(np.abs(r.energy["residual"])) <= 1e-8 * np.max(r.energy["drive_work"])
 
 
-@pytest.mark.xfail(strict=True, reason="the default 1-ms grid is np.arange(n) * 1e-3, whose last time exceeds "
-                   "t_end by rounding (t_end = 1.9 gives 1.9000000000000001): simulate refuses its own grid")
-@KNOWN_FAILURES
+@FEW_EXAMPLES
 @given(st.one_of(st.integers(1, 5000).map(lambda k: k / 1000), st.floats(1e-3, 5.0)))
 @example(1.9)
 def test_the_default_sample_grid_fits_every_span(t_end: float):
@@ -192,9 +188,7 @@ def test_the_default_sample_grid_fits_every_span(t_end: float):
     assert r.t[-1] <= t_end and t_end - r.t[-1] < 1e-3 * (1 + 1e-9)
 
 
-@pytest.mark.xfail(strict=True, reason="issue 10 item 5: a t_end below what double-precision time resolves "
-                   "reaches ARKODE as tstop behind t (SolverError 'tstop = 1e-300 is behind current t = 0')")
-@KNOWN_FAILURES
+@FEW_EXAMPLES
 @given(st.floats(min_value=5e-324, max_value=1e-12))
 def test_a_tiny_span_is_refused_by_name_or_runs_trivially(t_end: float):
     try:
@@ -286,11 +280,7 @@ def _cases(fields: dict, known: dict[tuple[str, str], str]) -> list[Any]:
     return out
 
 
-_OVERFLOW = ("issue 10 item 5: an int too large for a double gives OverflowError ('int too large to convert to "
-             "float'), naming nothing")
-
-
-@pytest.mark.parametrize(("family", "kind"), _cases(PARAM_FIELDS, {("overflow", "real"): _OVERFLOW}))
+@pytest.mark.parametrize(("family", "kind"), _cases(PARAM_FIELDS, {}))
 @INPUTS
 @given(data=st.data())
 def test_bad_parameters_are_refused_by_name(family: str, kind: str, data: st.DataObject):
@@ -298,7 +288,7 @@ def test_bad_parameters_are_refused_by_name(family: str, kind: str, data: st.Dat
     _refused(lambda: vd.Params(**{bad.name: bad.value}), bad.name)
 
 
-@pytest.mark.parametrize(("family", "kind"), _cases(SOLVER_FIELDS, {("overflow", "real"): _OVERFLOW}))
+@pytest.mark.parametrize(("family", "kind"), _cases(SOLVER_FIELDS, {}))
 @INPUTS
 @given(data=st.data())
 def test_bad_solver_options_are_refused_by_name(family: str, kind: str, data: st.DataObject):
@@ -308,8 +298,7 @@ def test_bad_solver_options_are_refused_by_name(family: str, kind: str, data: st
 
 
 @pytest.mark.parametrize("family", [
-    "below_bound", "non_finite", pytest.param("overflow", marks=pytest.mark.xfail(strict=True, reason=_OVERFLOW)),
-    "wrong_type"])
+    "below_bound", "non_finite", "overflow", "wrong_type"])
 @INPUTS
 @given(data=st.data())
 def test_a_bad_span_is_refused_by_name(family: str, data: st.DataObject):
@@ -317,9 +306,7 @@ def test_a_bad_span_is_refused_by_name(family: str, data: st.DataObject):
     _refused(lambda: vd.simulate(t_end=t_end, t_eval=[]), "t_end")
 
 
-@pytest.mark.xfail(strict=True, reason="issue 10 item 2: the default grid of a long span is allocated unchecked: "
-                   "MemoryError from numpy ('Unable to allocate 6.94 EiB') instead of a ValueError naming t_end")
-@KNOWN_FAILURES
+@FEW_EXAMPLES
 @given(st.floats(1e12, 1e300))
 def test_a_span_too_long_to_sample_is_refused_by_name(t_end: float):
     # From 1e12 s up the 1-ms grid cannot be allocated at all, so nothing is written if the check is missing.
@@ -327,17 +314,8 @@ def test_a_span_too_long_to_sample_is_refused_by_name(t_end: float):
         vd.simulate(t_end=t_end)
 
 
-_NUMPY = ("issue 10 item 5: numpy's conversion speaks ('could not convert string to float', 'float() argument "
-          "must be...'), naming nothing, and bools pass as numbers")
-
-
 @pytest.mark.parametrize("family", [
-    "length", "non_finite",
-    pytest.param("shape", marks=pytest.mark.xfail(strict=True, reason="issue 10 item 6: a 2-D y0 of 4 numbers is "
-                                                  "flattened and accepted")),
-    pytest.param("overflow", marks=pytest.mark.xfail(strict=True, reason=_OVERFLOW)),
-    pytest.param("wrong_type", marks=pytest.mark.xfail(strict=True, reason=_NUMPY)),
-])
+    "length", "non_finite", "shape", "overflow", "wrong_type"])
 @INPUTS
 @given(data=st.data())
 def test_a_bad_initial_state_is_refused_by_name(family: str, data: st.DataObject):
@@ -346,11 +324,7 @@ def test_a_bad_initial_state_is_refused_by_name(family: str, data: st.DataObject
 
 
 @pytest.mark.parametrize("family", [
-    "unsorted", "outside", "non_finite",
-    pytest.param("shape", marks=pytest.mark.xfail(strict=True, reason="issue 10 item 6: a 2-D or 0-D t_eval is "
-                                                  "flattened and accepted")),
-    pytest.param("wrong_type", marks=pytest.mark.xfail(strict=True, reason=_NUMPY)),
-])
+    "unsorted", "outside", "non_finite", "shape", "wrong_type"])
 @INPUTS
 @given(data=st.data())
 def test_bad_sample_times_are_refused_by_name(family: str, data: st.DataObject):
@@ -366,25 +340,19 @@ def test_an_unknown_solver_option_is_a_type_error_naming_it(name: str):
         vd.simulate(t_end=0.01, t_eval=[], **{name: 1.0})
 
 
-@pytest.mark.xfail(strict=True, reason="issue 10 item 6: no upper bound on rtol: rtol = 1.0 is accepted (an answer "
-                   "wrong by 0.9), rtol = 10 ends in a SolverError")
-@KNOWN_FAILURES
+@FEW_EXAMPLES
 @given(st.floats(1.0, 1e300))
 def test_a_relative_tolerance_of_one_or_more_is_refused_by_name(rtol: float):
     _refused(lambda: vd.simulate(t_end=0.5, t_eval=[], rtol=rtol), "rtol")
 
 
-@pytest.mark.xfail(strict=True, reason="issue 10 item 6: no upper bound on atol: atol = 1e3 (metres, m/s) ends in "
-                   "a SolverError 'right-hand side failed'")
-@KNOWN_FAILURES
+@FEW_EXAMPLES
 @given(st.floats(10.0, 1e300))
 def test_an_absolute_tolerance_larger_than_the_state_is_refused_by_name(atol: float):
     _refused(lambda: vd.simulate(t_end=0.5, t_eval=[], atol=atol), "atol")
 
 
-@pytest.mark.xfail(strict=True, reason="issue 10 item 6: a fixed_step longer than the run reaches ARKODE and fails "
-                   "as 'right-hand side failed' or in ERKStepGetDky")
-@KNOWN_FAILURES
+@FEW_EXAMPLES
 @given(st.floats(0.01, 1.0), st.floats(1.0001, 1e3), st.sampled_from(EXPLICIT_METHODS))
 def test_a_fixed_step_longer_than_the_run_is_refused_by_name(t_end: float, factor: float, method: str):
     _refused(lambda: vd.simulate(t_end=t_end, t_eval=[], method=method, fixed_step=t_end * factor), "fixed_step")
@@ -395,21 +363,13 @@ _NOT_A_PARAMS = st.one_of(st.text(max_size=4), st.integers(), st.dictionaries(st
                           st.just(vd._core.Params()), st.just([250.0, 100.0]))
 
 
-def _not_yet(reason: str) -> pytest.MarkDecorator:
-    return pytest.mark.xfail(strict=True, reason="issue 10 item 6: a function that takes a Params or a Result must "
-                             f"reject another type with a TypeError naming the argument; today {reason}")
-
-
 @pytest.mark.parametrize(("call", "name"), [
-    pytest.param(lambda x: vd.simulate(x, t_end=0.01, t_eval=[]), "params", id="simulate",
-                 marks=_not_yet("ValueError 'params = ... is out of range'")),
-    pytest.param(vd.natural_frequencies, "params", id="natural_frequencies",
-                 marks=_not_yet("AttributeError: no attribute 'to_core'")),
-    pytest.param(vd.summarize, "result", id="summarize",
-                 marks=_not_yet("AttributeError: 'NoneType' object has no attribute 't'")),
-    pytest.param(vd.impacts, "result", id="impacts", marks=_not_yet("AttributeError: no attribute 'events'")),
+    pytest.param(lambda x: vd.simulate(x, t_end=0.01, t_eval=[]), "params", id="simulate"),
+    pytest.param(vd.natural_frequencies, "params", id="natural_frequencies"),
+    pytest.param(vd.summarize, "result", id="summarize"),
+    pytest.param(vd.impacts, "result", id="impacts"),
 ])
-@KNOWN_FAILURES
+@FEW_EXAMPLES
 @given(data=st.data())
 def test_a_params_or_result_argument_of_another_type_is_a_type_error_naming_it(call, name, data):
     others = st.one_of(st.text(max_size=4), st.integers(), st.just({"m1": 250.0}), st.just(vd._core.Params()),
