@@ -18,6 +18,7 @@ index. The axes and what ``beta`` holds follow the one rule of :meth:`Params.wit
 from __future__ import annotations
 
 import csv
+import dataclasses
 import functools
 import inspect
 import itertools
@@ -79,8 +80,24 @@ DEFAULT_SAMPLE_INTERVAL = 2e-3
 #: Default number of section values kept per point and section (the last ones of the tail).
 DEFAULT_N_SECTION = 100
 
+#: Orders in which a warm-started sweep walks each line of the grid's last axis: increasing values, decreasing
+#: values, or both (the table then holds both, the ``"down"`` columns suffixed ``DOWN_SUFFIX``).
+DIRECTIONS: tuple[str, ...] = ("up", "down", "both")
+#: Suffix of the columns and sections of the decreasing walk when ``direction="both"``.
+DOWN_SUFFIX = "_down"
+#: Bool column with ``direction="both"``: True where both walks are ok and their regime or section period differ.
+DIRECTIONS_DIFFER = "directions_differ"
+#: Default longest settling run of a warm point, as a fraction of ``t_end``.
+DEFAULT_T_WARM_FRACTION = 0.25
+#: A warm point settles in this many equal pieces, checking its section after each.
+SETTLE_CHUNKS = 15
+#: The settling stops once this many last event-section values repeat (so at least this many cycles).
+SETTLE_WINDOW = 16
+#: Default short tail of a warm point, as a fraction of the cold tail ``t_end - t_settle``.
+DEFAULT_WARM_TAIL_FRACTION = 0.25
+
 _SOLVER_KEYS = ("method", "rtol", "atol", "max_step", "max_steps", "max_events", "detect_grazing")
-_RESERVED = set(AXES) | set(METRICS) | {SECTION_AT_SLIP, "regime", "ok", "error"}
+_RESERVED = set(AXES) | set(METRICS) | {SECTION_AT_SLIP, "regime", "ok", "error", DIRECTIONS_DIFFER}
 _FAILURES = (ValueError, ArithmeticError, IntegrationError)
 #: simulate stops a running point when its ``cancel`` event is set (the core's cancellation hook).
 _CANCELLABLE = "cancel" in inspect.signature(simulate).parameters
@@ -220,6 +237,8 @@ class _PointOutcome:
     regime: str
     sections: dict[str, np.ndarray]
     error: str
+    #: The state at ``t_end`` (None where the point failed): where the next point of a warm line starts.
+    y_end: tuple[float, ...] | None = None
 
 
 def _failed(index: int, error: str, metric_names: Sequence[str]) -> _PointOutcome:
@@ -258,11 +277,103 @@ def _evaluate_point(task: _PointTask, cancel: threading.Event | None = None) -> 
         t_eval = task.t_settle + task.sample_interval * np.arange(n)
         t_eval = t_eval[t_eval <= task.t_end]
         r = simulate(task.params, t_end=task.t_end, y0=task.y0, t_eval=t_eval, **dict(task.solver), **stop)
-        return _reduce(task, r)
+        return dataclasses.replace(_reduce(task, r), y_end=tuple(float(y) for y in r.y_end))
     except KeyboardInterrupt:
         raise  # Ctrl-C (or the sweep's cancel) stops the sweep: the point is not finished, not failed
     except _FAILURES as e:
         return _failed(task.index, _error_text(e), user_names)
+
+
+@dataclass(frozen=True)
+class _LineTask:
+    """One line of a warm-started sweep: its points in run order, the first from ``y0`` over ``t_end``, each next
+    one from the previous one's final state (see :func:`_warm_point`)."""
+
+    key: str
+    points: tuple[_PointTask, ...]
+    t_warm: float
+    warm_tail: float
+    full_tail: float
+    stop_when_periodic: bool
+
+
+def _settled_section(r: Result, p: Params) -> tuple[np.ndarray, float]:
+    """The event-log section a warm point's settling watches, and its tolerance: ``x1`` at ``slip`` events where
+    the bit sticks, else the bit velocity at ``contact_on``; empty where the run has neither."""
+    ev = r.events
+    slip = ev.kind == "slip"
+    if np.any(slip):
+        return ev.state[slip, 0], PERIOD_RTOL * (p.v / p.omega1)
+    on = ev.kind == "contact_on"
+    return ev.state[on, 2] + p.v, PERIOD_RTOL * p.v
+
+
+def _settle(point: _PointTask, y_start: tuple[float, ...], line: _LineTask,
+            cancel: threading.Event | None) -> tuple[float, ...]:
+    """The state after a warm point's settling run: ``t_warm`` from ``y_start``, in ``SETTLE_CHUNKS`` events-only
+    pieces, stopped early (``stop_when_periodic``) once the last ``SETTLE_WINDOW`` values of the event section
+    repeat to ``PERIOD_RTOL`` with a period of at most ``PERIOD_MAX``, or when a piece has no stick and no impact
+    left to watch (the tail then judges the motion)."""
+    stop: dict[str, Any] = {"cancel": cancel} if cancel is not None and _CANCELLABLE else {}
+    solver = dict(point.solver)
+    chunk = line.t_warm / SETTLE_CHUNKS
+    y = y_start
+    done = 0.0
+    history = np.empty(0)
+    for k in range(SETTLE_CHUNKS):
+        c = line.t_warm - done if k == SETTLE_CHUNKS - 1 else chunk
+        if c <= 0.0:
+            break
+        r = simulate(point.params, t_end=c, y0=y, t_eval=[], **solver, **stop)
+        y = tuple(float(v) for v in r.y_end)
+        done += c
+        if not line.stop_when_periodic:
+            continue
+        values, atol = _settled_section(r, point.params)
+        if values.size == 0:
+            break
+        history = np.concatenate([history, values])[-SETTLE_WINDOW:]
+        if history.size == SETTLE_WINDOW and detect_period(
+            history, rtol=0.0, atol=atol, max_period=PERIOD_MAX, min_repeats=1, min_comparisons=4
+        ):
+            break
+    return y
+
+
+def _warm_point(point: _PointTask, y_start: tuple[float, ...], line: _LineTask,
+                cancel: threading.Event | None) -> _PointOutcome:
+    """One warm point: settled from ``y_start`` (:func:`_settle`), then measured over the short tail
+    ``warm_tail``; where its Poincare sections do not repeat there (``"irregular"``), the run goes on from where it
+    stopped over a full cold-length tail ``t_end - t_settle``, so that irregular motion is judged on as long a tail
+    as a cold point's."""
+    try:
+        y = _settle(point, y_start, line, cancel)
+    except KeyboardInterrupt:
+        raise
+    except _FAILURES as e:
+        return _failed(point.index, _error_text(e), [name for name, _ in point.metrics])
+    first = _evaluate_point(dataclasses.replace(point, y0=y, t_end=line.warm_tail, t_settle=0.0), cancel)
+    if first.error or first.regime != "irregular" or first.y_end is None or line.warm_tail >= line.full_tail:
+        return first
+    return _evaluate_point(dataclasses.replace(point, y0=first.y_end, t_end=line.full_tail, t_settle=0.0), cancel)
+
+
+def _evaluate_line(
+    task: _LineTask, cancel: threading.Event | None = None, sink: dict[tuple[str, int], _PointOutcome] | None = None
+) -> tuple[_PointOutcome, ...]:
+    """Run the points of a line in order, each warm from its predecessor's final state (a pure function of the
+    line, so the table does not depend on the executor). A point after a failed one starts cold again, from
+    ``y0`` over ``t_end``. Each finished point also lands in ``sink`` (threads only), so that a line cut short by
+    Ctrl-C keeps the points it finished."""
+    out: list[_PointOutcome] = []
+    y_prev: tuple[float, ...] | None = None
+    for point in task.points:
+        o = _evaluate_point(point, cancel) if y_prev is None else _warm_point(point, y_prev, task, cancel)
+        if sink is not None:
+            sink[(task.key, o.index)] = o
+        out.append(o)
+        y_prev = o.y_end
+    return tuple(out)
 
 
 def _section_period(values: np.ndarray, atol: float) -> int:
@@ -435,6 +546,43 @@ def _check_metrics(metrics: Mapping[str, MetricFn] | None) -> dict[str, MetricFn
     return user
 
 
+def _point_params(
+    base: Params, axes: tuple[str, ...], values: list[dict[str, float]], hold: Hold, shape: tuple[int, ...] | None
+) -> list[Params]:
+    """The parameters of every point, checked before any run (as a NaN in the grid is).
+
+    Raises
+    ------
+    ValueError
+        For the first point whose axis values are out of range: the axis entry at fault (the one that fails on
+        its own, else the point's whole set), its value, and the parameter's own message with the valid range.
+    """
+    out: list[Params] = []
+    for i, v in enumerate(values):
+        try:
+            out.append(base.with_axes(v, hold))
+        except ValueError as e:
+            index = [int(j) for j in np.unravel_index(i, shape)] if shape is not None else None
+            entries = [
+                f"points[{i}][{name!r}] = {v[name]!r}" if index is None else f"grid[{name!r}][{index[k]}] = {v[name]!r}"
+                for k, name in enumerate(axes)
+            ]
+            culprits = [k for k, name in enumerate(axes) if not _valid(base, {name: v[name]}, hold)]
+            shown = culprits[:1] or range(len(axes))
+            where = ", ".join(entries[k] for k in shown)
+            verb = "is" if len(shown) == 1 else "are"
+            raise ValueError(f"{where} {verb} out of range: {e}") from None
+    return out
+
+
+def _valid(base: Params, values: Mapping[str, float], hold: Hold) -> bool:
+    try:
+        base.with_axes(values, hold)
+    except ValueError:
+        return False
+    return True
+
+
 def point_params(base: Params, values: Mapping[str, float], hold: Hold = DEFAULT_HOLD) -> Params:
     """The parameters of one sweep point: ``base.with_axes(values, hold)`` (the one axis rule)."""
     return base.with_axes(values, hold)
@@ -468,6 +616,90 @@ def _table(
     return table, sections, metric_names
 
 
+def _with_down(
+    table: dict[str, np.ndarray],
+    sections: dict[str, tuple[np.ndarray, ...]],
+    axes: tuple[str, ...],
+    down_table: dict[str, np.ndarray],
+    down_sections: dict[str, tuple[np.ndarray, ...]],
+) -> tuple[dict[str, np.ndarray], dict[str, tuple[np.ndarray, ...]]]:
+    """The ``"up"`` table and sections with the ``"down"`` ones beside them and the ``DIRECTIONS_DIFFER`` flag."""
+    merged = dict(table)
+    for name, col in down_table.items():
+        if name not in axes:
+            merged[name + DOWN_SUFFIX] = col
+    both_ok = table["ok"] & down_table["ok"]
+    differ = both_ok & (
+        (table["regime"] != down_table["regime"]) | (table["section_period"] != down_table["section_period"])
+    )
+    differ.flags.writeable = False
+    merged[DIRECTIONS_DIFFER] = differ
+    merged_sections = dict(sections)
+    for name, arrays in down_sections.items():
+        merged_sections[name + DOWN_SUFFIX] = arrays
+    return merged, merged_sections
+
+
+def _run_points(
+    tasks: list[_PointTask],
+    n: int,
+    executor: Executor | None,
+    workers: int | None,
+    progress: ProgressArg,
+    cancel: threading.Event | None,
+) -> tuple[dict[str, dict[int, _PointOutcome]], bool, str, int | None]:
+    """Every point from ``y0`` over ``t_end``, fanned out point by point."""
+    point = _evaluate_point if cancel is None else functools.partial(_evaluate_point, cancel=cancel)
+    with Progress(n, progress, desc="sweep", unit="points") as bar:
+        bar.update(n - len(tasks), n - len(tasks))
+        mapped = parallel_map(
+            point, tasks, executor=executor, workers=workers, progress=bar, failed=lambda o: bool(o.error),
+            cancel=cancel,
+        )
+    found = {task.index: o for task, o in zip(tasks, mapped.results) if o is not None}
+    return {"up": found}, mapped.interrupted, mapped.executor, mapped.workers
+
+
+def _run_lines(
+    tasks: list[_PointTask],
+    shape: tuple[int, ...],
+    walks: tuple[str, ...],
+    t_warm: float,
+    warm_tail: float,
+    full_tail: float,
+    stop_when_periodic: bool,
+    executor: Executor | None,
+    workers: int | None,
+    progress: ProgressArg,
+    cancel: threading.Event | None,
+    in_process: bool,
+) -> tuple[dict[str, dict[int, _PointOutcome]], bool, str, int | None]:
+    """The grid cut into lines along its last axis, each walked in order (per ``walks``), lines fanned out."""
+    by_index = {t.index: t for t in tasks}
+    n_last = shape[-1]
+    lines: list[_LineTask] = []
+    for walk in walks:
+        for start in range(0, len(by_index), n_last):
+            order = range(start, start + n_last)
+            points = tuple(by_index[i] for i in (order if walk == "up" else reversed(order)))
+            lines.append(_LineTask(walk, points, t_warm, warm_tail, full_tail, stop_when_periodic))
+    sink: dict[tuple[str, int], _PointOutcome] | None = {} if in_process else None
+    fn: Callable[[_LineTask], tuple[_PointOutcome, ...]] = _evaluate_line
+    if cancel is not None or sink is not None:
+        fn = functools.partial(_evaluate_line, cancel=cancel, sink=sink)
+    mapped = parallel_map(
+        fn, lines, executor=executor, workers=workers, progress=progress, desc="sweep", unit="lines",
+        failed=lambda outs: any(o.error for o in outs), cancel=cancel,
+    )
+    found: dict[str, dict[int, _PointOutcome]] = {walk: {} for walk in walks}
+    for (walk, i), o in (sink or {}).items():
+        found[walk][i] = o
+    for line, outs in zip(lines, mapped.results):
+        for o in outs or ():
+            found[line.key][o.index] = o
+    return found, mapped.interrupted, mapped.executor, mapped.workers
+
+
 # --------------------------------------------------------------------------------------------------------
 # The sweep.
 
@@ -488,6 +720,11 @@ def sweep(
     y0: Sequence[float] | np.ndarray | None = None,
     solver: Mapping[str, Any] | None = None,
     hold: Hold = DEFAULT_HOLD,
+    warm_start: bool = False,
+    t_warm: float | None = None,
+    warm_tail: float | None = None,
+    stop_when_periodic: bool = True,
+    direction: str = "up",
 ) -> SweepResult:
     """Simulate many parameter points and reduce each to steady-state metrics and Poincare sections.
 
@@ -535,6 +772,34 @@ def sweep(
     hold : {"k2", "frequency_ratio"}
         What a ``beta`` axis keeps besides ``m1`` when ``frequency_ratio`` is not an axis too
         (``Params.with_ratios``): the spring ``k2`` (the default, ``params.DEFAULT_HOLD``) or ``omega2/omega1``.
+    warm_start : bool
+        ``grid`` sweeps only. False (default): every point from ``y0`` over ``t_end``. True: the grid is cut into
+        lines along its last axis (one line per value of the other axes); lines run in parallel, the points of a
+        line in order, the first from ``y0`` over ``t_end`` and each next one from the final state of its
+        neighbour (the brute-force bifurcation-diagram practice: the transient from rest is paid once per line,
+        and a branch is followed until it loses stability). A warm point settles for at most ``t_warm`` (less
+        with ``stop_when_periodic``), then is measured over the short tail ``warm_tail``; where its sections
+        do not repeat there (``"irregular"``) it runs on, from where it stopped, over a cold-length tail
+        ``t_end - t_settle`` and is measured on that instead.
+        A point after a failed one starts cold again.
+    t_warm : float, optional
+        Longest settling run of a warm point before its tail [s], in ``[0, t_end]``; default ``t_end / 4``
+        (``DEFAULT_T_WARM_FRACTION``). Only with ``warm_start``.
+    stop_when_periodic : bool
+        End a warm point's settling as soon as its event section (``x1`` at each stick end, or the bit velocity
+        at each impact where it never sticks) repeats: the last ``SETTLE_WINDOW`` values with a period of at
+        most ``PERIOD_MAX``, to ``PERIOD_RTOL``, checked after each of ``SETTLE_CHUNKS`` pieces of ``t_warm``;
+        also where the motion has neither stick nor impact left. False: always settle the whole ``t_warm``.
+    warm_tail : float, optional
+        Short tail of a warm point [s], in ``(0, t_end - t_settle]``, holding at least 3 samples; default a
+        quarter of the cold tail (``DEFAULT_WARM_TAIL_FRACTION``). ``t_end - t_settle`` turns the early stop
+        off (every warm point measured over a full tail). Only with ``warm_start``.
+    direction : {"up", "down", "both"}
+        Only with ``warm_start``: walk each line by increasing or decreasing last-axis values, or both. With
+        ``"both"`` the table holds the ``"up"`` results under the usual names, the ``"down"`` ones under the same
+        names suffixed ``DOWN_SUFFIX`` (``regime_down``, ``ok_down``, ..., sections ``stick_x1_down``...), and
+        the bool column ``DIRECTIONS_DIFFER``: True where both are ok and their regime or ``section_period``
+        differ (coexisting attractors: hysteresis; or irregular motion read differently).
 
     Returns
     -------
@@ -547,9 +812,10 @@ def sweep(
         For ``base_params`` not a ``Params``.
     ValueError
         For a bad argument (the message names it, its value and the valid range), also a tail of more samples
-        per point than the solver's ``max_samples``. A point whose parameter value is out of range, or whose
-        run raises a ``vibrodrill.IntegrationError``, does not raise: it is recorded with ``ok = False`` and the
-        error text.
+        per point than the solver's ``max_samples``, and an axis value that puts any point's parameters out of
+        range (checked for every point before the first run; the message names the axis entry and its value).
+        A point whose run raises a ``vibrodrill.IntegrationError`` (or a ``ValueError`` or ``ArithmeticError``
+        from the run or a metric) does not raise: it is recorded with ``ok = False`` and the error text.
 
     Notes
     -----
@@ -568,6 +834,11 @@ def sweep(
     ``PERIOD_MAX`` samples to ``PERIOD_RTOL`` over its last ``PERIOD_WINDOW`` samples -- chaotic,
     quasi-periodic, or not yet settled (a longer ``t_end`` tells which); ``"slip_only"`` also for steady
     sliding with no oscillation left.
+
+    With ``warm_start`` the progress counts lines, not points; Ctrl-C keeps every finished point, also of a
+    line cut short, when the lines run in this process's threads (from another process only whole lines
+    return). The table is the same for any executor and any number of workers, bit for bit: each line is a pure
+    function of its parameters.
     """
     wall_start = time.perf_counter()
     # Check everything before the first run.
@@ -592,47 +863,73 @@ def sweep(
     solver_items = tuple(sorted(solver_d.items()))
     user = _check_metrics(metrics)
     check_workers(executor, workers)
+    for name, flag in (("warm_start", warm_start), ("stop_when_periodic", stop_when_periodic)):
+        if not isinstance(flag, bool):
+            raise ValueError(f"{name} = {flag!r} is out of range: must be True or False")
+    if direction not in DIRECTIONS:
+        raise ValueError(f"direction = {direction!r} is out of range: must be one of {list(DIRECTIONS)}")
+    if warm_start and grid_shape is None:
+        raise ValueError("warm_start = True is out of range with points: it needs a grid (lines along its last axis)")
+    if not warm_start and (t_warm is not None or warm_tail is not None or direction != "up"):
+        raise ValueError(
+            f"t_warm = {t_warm!r}, warm_tail = {warm_tail!r}, direction = {direction!r} are out of range without "
+            "warm_start = True"
+        )
+    full_tail = t_end_f - t_settle_f
+    t_warm_f = warm_tail_f = math.nan
+    if warm_start:
+        t_warm_f = DEFAULT_T_WARM_FRACTION * t_end_f if t_warm is None else finite_real("t_warm", t_warm)
+        if not (0.0 <= t_warm_f <= t_end_f):
+            raise ValueError(f"t_warm = {t_warm!r} is out of range: must lie in [0, t_end = {t_end_f:g}]")
+        warm_tail_f = (
+            DEFAULT_WARM_TAIL_FRACTION * full_tail if warm_tail is None else finite_real("warm_tail", warm_tail)
+        )
+        if not (2 * dt <= warm_tail_f <= full_tail):
+            raise ValueError(
+                f"warm_tail = {warm_tail_f:g} is out of range: must lie in [{2 * dt:g}, t_end - t_settle = "
+                f"{full_tail:g}] s (at least 3 samples of sample_interval = {dt:g} s, at most a cold tail)"
+            )
 
-    # The tasks: a point whose parameters are out of range is recorded as failed and not run.
+    # The tasks: every point's parameters are checked here, so a bad axis value refuses the sweep before any run.
     user_names = tuple(user)
     n = len(values)
-    outcomes: list[_PointOutcome | None] = [None] * n
-    params_list: list[Params | None] = [None] * n
-    tasks: list[_PointTask] = []
-    for i, v in enumerate(values):
-        try:
-            p = base.with_axes(v, hold)
-        except ValueError as e:
-            outcomes[i] = _failed(i, _error_text(e), user_names)
-            continue
-        params_list[i] = p
-        tasks.append(
-            _PointTask(i, p, t_end_f, t_settle_f, dt, int(n_section), y0_t, solver_items, tuple(user.items()))
-        )
+    params_list: list[Params | None] = list(_point_params(base, axes, values, hold, grid_shape))
+    tasks = [
+        _PointTask(i, p, t_end_f, t_settle_f, dt, int(n_section), y0_t, solver_items, tuple(user.items()))
+        for i, p in enumerate(params_list)
+        if p is not None
+    ]
 
     # The runs. Points in this process's threads watch one event that Ctrl-C sets, so the running ones stop too.
     in_process = executor is None or isinstance(executor, ThreadPoolExecutor)
     cancel = threading.Event() if in_process and _CANCELLABLE else None
-    point = _evaluate_point if cancel is None else functools.partial(_evaluate_point, cancel=cancel)
-    with Progress(n, progress, desc="sweep", unit="points") as bar:
-        bar.update(n - len(tasks), n - len(tasks))
-        mapped = parallel_map(
-            point, tasks, executor=executor, workers=workers, progress=bar, failed=lambda o: bool(o.error),
-            cancel=cancel,
+    walks = ("up", "down") if direction == "both" else (direction,)
+    if warm_start:
+        assert grid_shape is not None
+        found, interrupted, mapped_executor, mapped_workers = _run_lines(
+            tasks, grid_shape, walks, t_warm_f, warm_tail_f, full_tail, stop_when_periodic, executor, workers,
+            progress, cancel, in_process,
         )
-    for task, o in zip(tasks, mapped.results):
-        outcomes[task.index] = o
-    if mapped.interrupted:
-        left = sum(1 for o in outcomes if o is None)
+    else:
+        found, interrupted, mapped_executor, mapped_workers = _run_points(
+            tasks, n, executor, workers, progress, cancel
+        )
+    finals: dict[str, list[_PointOutcome]] = {}
+    for walk in walks:
+        got = found.get(walk, {})
+        finals[walk] = [got.get(i) or _failed(i, "interrupted", user_names) for i in range(n)]
+    if interrupted:
+        done = sum(1 for o in finals[walks[0]] if o.error != "interrupted")
         warnings.warn(
-            f"sweep interrupted: {n - left} of {n} points done, {left} marked ok=False, error='interrupted'",
+            f"sweep interrupted: {done} of {n} points done, {n - done} marked ok=False, error='interrupted'",
             RuntimeWarning,
             stacklevel=2,
         )
-    final = [_failed(i, "interrupted", user_names) if o is None else o for i, o in enumerate(outcomes)]
 
     # The table.
-    table, sections, metric_names = _table(axes, values, final, user_names)
+    table, sections, metric_names = _table(axes, values, finals[walks[0]], user_names)
+    if direction == "both":
+        table, sections = _with_down(table, sections, axes, *_table(axes, values, finals["down"], user_names)[:2])
     return SweepResult(
         axes=axes,
         table=table,
@@ -640,7 +937,7 @@ def sweep(
         params=tuple(params_list),
         shape=grid_shape,
         metric_names=metric_names,
-        interrupted=mapped.interrupted,
+        interrupted=interrupted,
         settings={
             "t_end": t_end_f,
             "t_settle": t_settle_f,
@@ -650,17 +947,26 @@ def sweep(
             "solver": dict(solver_items),
             "base_params": base,
             "hold": hold,
-            "executor": mapped.executor,
-            "workers": mapped.workers,
+            "executor": mapped_executor,
+            "workers": mapped_workers,
             "period_max": PERIOD_MAX,
             "period_window": PERIOD_WINDOW,
             "period_rtol": PERIOD_RTOL,
+            **(
+                {"warm_start": True, "direction": direction, "t_warm": t_warm_f, "warm_tail": warm_tail_f,
+                 "stop_when_periodic": stop_when_periodic}
+                if warm_start
+                else {}
+            ),
         },
         wall_time=time.perf_counter() - wall_start,
     )
 
 
 __all__ = [
+    "DIRECTIONS",
+    "DIRECTIONS_DIFFER",
+    "DOWN_SUFFIX",
     "FLOAT_METRICS",
     "INT_METRICS",
     "METRICS",

@@ -155,6 +155,36 @@ def test_an_unknown_command_or_option_is_one_line(capsys):
     _one_line_error(capsys, "--t-ned")
 
 
+@pytest.mark.parametrize("argv, needles", [
+    (["sweep", "m2", "-10", "120", "--n", "4"], ["grid['m2'][0] = -10.0", "m2 = -10"]),
+    (["regime-map", "--ratio", "0", "0", "--n", "2", "2"], ["grid['frequency_ratio'][0] = 0.0"]),
+])
+def test_an_out_of_range_axis_value_is_a_user_error_before_the_sweep(argv, needles, capsys):
+    # FINDINGS N10: it used to run as a "failed point" with exit 0.
+    assert main([*argv, "--t-end", "4", "--no-progress"]) == 2
+    _one_line_error(capsys, *needles)
+
+
+@pytest.mark.parametrize("argv, item, axis", [
+    (["sweep", "beta", "0.2", "0.6", "--n", "2"], "m2=50", "'beta'"),
+    (["sweep", "frequency_ratio", "0.7", "0.8", "--n", "2"], "k2=1e6", "'frequency_ratio'"),
+    (["sweep", "gap", "0.01", "0.02", "--n", "2"], "gap=0.03", "swept axis"),
+    (["regime-map", "--n", "2", "2"], "k2=1e6", "'frequency_ratio'"),
+    (["continue", "beta", "0.3", "0.4", "--n", "2"], "m2=50", "'beta'"),
+])
+def test_set_of_a_field_the_axis_writes_is_refused(argv, item, axis, capsys, no_computation):
+    # FINDINGS N16: the axis overwrote the --set value at every point, silently.
+    assert main([*argv, "--set", item, "--no-progress"]) == 2
+    _one_line_error(capsys, item, axis, "ignored")
+    assert no_computation == []
+
+
+def test_set_of_a_field_the_axis_only_reads_is_kept(capsys, no_computation):
+    # beta sets m2 = beta m1: m1 is the base it scales, so --set m1 is meaningful and reaches the sweep.
+    main(["sweep", "beta", "0.2", "0.6", "--n", "2", "--set", "m1=300", "--no-progress"])
+    assert no_computation == ["computed"]  # the recorder stood in for the sweep: the --set was not refused
+
+
 # ------------------------------------------------------------------------------------------- run failures
 
 

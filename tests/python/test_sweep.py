@@ -106,13 +106,17 @@ def test_progress_bar_on_stderr_does_not_change_results(capsys):
 # ---------------------------------------------------------------------------------------- failures, interrupt
 
 
-def test_bad_parameter_value_is_recorded_not_raised():
-    r = sweep(vd.Params(), grid={"m1": [250.0, -1.0, 300.0]}, t_end=2.0, y0=KICK, progress=False, workers=2)
-    np.testing.assert_array_equal(r.ok, [True, False, True])
-    assert r.column("error")[1].startswith("ValueError: m1 = -1")
-    assert r.params[1] is None and r.params[2].m1 == 300.0
-    assert np.isnan(r.column("frequency")[1]) and r.column("cycles")[1] == -1 and r.column("regime")[1] == ""
-    assert r.column("error")[0] == "" and r.section("stick_x1")[1].size == 0
+def test_bad_axis_value_is_refused_before_any_run():
+    # FINDINGS N10: an out-of-range axis value used to become a "failed point"; it is refused up front, as a NaN is.
+    ran = []
+    with pytest.raises(ValueError, match=r"grid\['m1'\]\[1\] = -1.0 is out of range: m1 = -1"):
+        sweep(vd.Params(), grid={"m1": [250.0, -1.0, 300.0]}, t_end=2.0, y0=KICK, progress=False,
+              metrics={"x": lambda r: ran.append(1) or 0.0})
+    assert ran == []
+    with pytest.raises(ValueError, match=r"grid\['frequency_ratio'\]\[0\] = 0.0 is out of range"):
+        sweep(vd.Params(), grid={"beta": [0.3, 0.4], "frequency_ratio": [0.0, 0.8]}, t_end=2.0, progress=False)
+    with pytest.raises(ValueError, match=r"points\[1\]\['m2'\] = -10.0 is out of range"):
+        sweep(vd.Params(), points=[{"m2": 50.0}, {"m2": -10.0}], t_end=2.0, progress=False)
 
 
 def test_integration_error_is_recorded_not_raised():

@@ -11,14 +11,14 @@ import sys
 import tempfile
 import warnings
 from collections import Counter
-from collections.abc import Callable, Iterator
+from collections.abc import Callable, Iterator, Sequence
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 
 from ..params import DEFAULT_HOLD, HOLDS
-from ..sweeps import SweepResult
+from ..sweeps import DIRECTIONS_DIFFER, SweepResult
 
 #: Exit statuses: success, a run that failed (a solver error, a budget), a user error (bad input, an output path
 #: that cannot be written), Ctrl-C (128 + SIGINT, what a shell reports for a process killed by it).
@@ -143,6 +143,31 @@ def add_hold_option(p: argparse.ArgumentParser) -> None:
     )
 
 
+#: The ``Params`` field each derived axis writes at every point (``Params.with_axes``); a plain axis writes itself.
+_AXIS_SETS = {"beta": "m2", "frequency_ratio": "k2"}
+
+
+def refuse_overridden_sets(items: Sequence[str], axes: Sequence[str]) -> None:
+    """Refuse a ``--set NAME=VALUE`` whose field the swept axes write at every point (``--set m2=50`` with a
+    ``beta`` axis, ``k2`` with ``frequency_ratio``, or the axis itself), which would otherwise be dropped unseen.
+
+    A field the axes only read stays allowed: ``m1`` with ``beta``, or ``k2`` with ``beta`` under
+    ``--hold frequency_ratio`` (it sets the ratio that is held).
+
+    Raises
+    ------
+    ValueError
+        Naming the ``--set`` item, the axis and the field it writes.
+    """
+    written = {_AXIS_SETS.get(a, a): a for a in axes}
+    for item in items:
+        name = item.split("=", 1)[0].strip()
+        if name in written:
+            axis = written[name]
+            how = "is the swept axis" if axis == name else f"is set by the swept axis {axis!r} at every point"
+            raise ValueError(f"--set {item!r} is out of range: {name} {how}, so the value would be ignored")
+
+
 def check_outputs(args: argparse.Namespace) -> None:
     """``--csv`` and ``--plot`` checked writable (and the figure format known) before anything is computed; the
     figure's path is the one ``savefig`` will write."""
@@ -174,6 +199,12 @@ def print_sweep_report(result: SweepResult, what: str) -> None:
     errors = Counter(str(e).split(":", 1)[0] for e in result.column("error") if e)
     if errors:
         print("failures: " + ", ".join(f"{k} {v}" for k, v in sorted(errors.items())))
+    if DIRECTIONS_DIFFER in result.table:
+        differ = result.column(DIRECTIONS_DIFFER)
+        where = ", ".join(f"{result.column(result.axes[-1])[i]:g}" for i in np.flatnonzero(differ)[:10])
+        more = " ..." if int(np.sum(differ)) > 10 else ""
+        print(f"up and down walks differ at {int(np.sum(differ))} points" + (f": {result.axes[-1]} = {where}{more}"
+                                                                             if where else ""))
     if result.interrupted:
         print("interrupted: the unfinished points are marked ok = false, error = interrupted")
 

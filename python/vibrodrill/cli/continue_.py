@@ -20,6 +20,7 @@ from ._common import (
     check_outputs,
     finite_number,
     interrupt_reported_by_the_command,
+    refuse_overridden_sets,
     say,
     written_outputs,
 )
@@ -30,6 +31,7 @@ def run(args: argparse.Namespace) -> int:
     if Ctrl-C cut it short (the orbits found so far written)."""
     if args.n < 2:
         raise ValueError(f"--n = {args.n} is out of range: must be >= 2")
+    refuse_overridden_sets(args.set, [args.param])
     base = base_params(args.set)
     check_outputs(args)
     values = np.linspace(args.start, args.stop, args.n)

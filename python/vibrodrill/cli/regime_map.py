@@ -16,6 +16,7 @@ from ._common import (
     finite_number,
     interrupt_reported_by_the_command,
     print_sweep_report,
+    refuse_overridden_sets,
 )
 
 
@@ -24,6 +25,7 @@ def run(args: argparse.Namespace) -> int:
     nb, nr = args.n
     if nb < 1 or nr < 1:
         raise ValueError(f"--n = {nb} {nr} is out of range: both must be >= 1")
+    refuse_overridden_sets(args.set, ["beta", "frequency_ratio"])
     base = base_params(args.set)
     check_outputs(args)
     grid = {

@@ -8,7 +8,7 @@ from typing import Any
 import numpy as np
 
 from ..params import AXES
-from ..sweeps import SECTIONS, sweep
+from ..sweeps import DIRECTIONS, SECTIONS, sweep
 from ._assign import base_params
 from ._common import (
     add_hold_option,
@@ -18,6 +18,7 @@ from ._common import (
     finite_number,
     interrupt_reported_by_the_command,
     print_sweep_report,
+    refuse_overridden_sets,
 )
 
 
@@ -25,6 +26,9 @@ def run(args: argparse.Namespace) -> int:
     """Sweep ``args.param`` over ``[start, stop]``; 130 if Ctrl-C cut it short (the finished points written)."""
     if args.n < 1:
         raise ValueError(f"--n = {args.n} is out of range: must be >= 1")
+    if not args.warm_start and (args.t_warm is not None or args.direction != "up"):
+        raise ValueError(f"--t-warm / --direction = {args.direction} are out of range without --warm-start")
+    refuse_overridden_sets(args.set, [args.param])
     base = base_params(args.set)
     check_outputs(args)
     values = np.linspace(args.start, args.stop, args.n)
@@ -37,6 +41,9 @@ def run(args: argparse.Namespace) -> int:
             workers=args.workers,
             progress=not args.no_progress,
             hold=args.hold,
+            warm_start=args.warm_start,
+            t_warm=args.t_warm,
+            direction=args.direction,
         )
     print_sweep_report(r, f"sweep of {args.param} over [{args.start:g}, {args.stop:g}]")
 
@@ -65,6 +72,25 @@ def register(subparsers: Any) -> None:
         choices=(*SECTIONS, "both"),
         default="both",
         help="Poincare section(s) to draw (default both)",
+    )
+    sw.add_argument(
+        "--warm-start",
+        action="store_true",
+        help="start each value from the final state of the previous one (one transient from rest, then a "
+        "shorter settling run per value): faster, and it follows a branch through its hysteresis",
+    )
+    sw.add_argument(
+        "--t-warm",
+        type=finite_number,
+        default=None,
+        metavar="T",
+        help="simulated time of each warm value [s] (default t_end / 4); needs --warm-start",
+    )
+    sw.add_argument(
+        "--direction",
+        choices=DIRECTIONS,
+        default="up",
+        help="with --warm-start: walk START->STOP (up), STOP->START (down) or both, flagging where the two differ",
     )
     add_hold_option(sw)
     add_run_options(sw)

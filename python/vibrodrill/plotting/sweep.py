@@ -8,7 +8,7 @@ import numpy as np
 
 from .._checks import check_type
 from ..limit_cycle import Branch
-from ..sweeps import SECTION_AT_SLIP, SECTIONS, SweepResult
+from ..sweeps import DIRECTIONS_DIFFER, DOWN_SUFFIX, SECTION_AT_SLIP, SECTIONS, SweepResult
 from ._mpl import pyplot
 
 #: Axis label and display scale of every sweepable parameter (value shown = scale * SI value).
@@ -55,7 +55,8 @@ def plot_bifurcation(
         The swept parameter on the horizontal axis.
     section : {"impact_velocity", "stick_x1"}
         Bit velocity at each impact [m/s], or bit displacement at each stick end (or upward zero crossing
-        of ``x1'`` where the bit never sticks) [mm].
+        of ``x1'`` where the bit never sticks) [mm]. For a warm sweep with ``direction="both"`` the two walks
+        are drawn in two colours and the points where they differ are marked at the top.
     ax : matplotlib Axes, optional
         Where to draw (a new figure otherwise).
 
@@ -73,16 +74,24 @@ def plot_bifurcation(
         _, ax = plt.subplots(figsize=(8, 4.5), constrained_layout=True)
     samples = sweep_result.section(section)
     ok = sweep_result.ok
-    if section == "stick_x1":
+    down = sweep_result.sections.get(section + DOWN_SUFFIX)
+    everywhere = np.ones(len(samples), dtype=bool)
+    groups: list[tuple[np.ndarray, tuple[np.ndarray, ...], str, str]]
+    if down is not None:  # a warm sweep both ways: one colour per walk, the section definition aside
+        groups = [
+            (everywhere, samples, "k", f"walking up in {axis}"),
+            (everywhere, down, "tab:orange", f"walking down in {axis}"),
+        ]
+    elif section == "stick_x1":
         at_slip = np.asarray(sweep_result.column(SECTION_AT_SLIP), dtype=bool)
         groups = [
-            (at_slip, "k", "at stick end (slip event)"),
-            (~at_slip, "tab:blue", "at upward $\\dot x_1 = 0$ (no stick)"),
+            (at_slip, samples, "k", "at stick end (slip event)"),
+            (~at_slip, samples, "tab:blue", "at upward $\\dot x_1 = 0$ (no stick)"),
         ]
     else:
-        groups = [(np.ones(len(samples), dtype=bool), "k", "at each impact (contact on)")]
-    for mask, color, label in groups:
-        chosen = [(xi, s) for xi, s, m in zip(x, samples, mask) if m and s.size]
+        groups = [(everywhere, samples, "k", "at each impact (contact on)")]
+    for mask, group, color, label in groups:
+        chosen = [(xi, s) for xi, s, m in zip(x, group, mask) if m and s.size]
         if not chosen:
             continue
         xs = np.concatenate([np.full(s.size, xi) for xi, s in chosen])
@@ -122,13 +131,28 @@ def plot_bifurcation(
             transform=ax.get_xaxis_transform(),
             label="failed run",
         )
+    if DIRECTIONS_DIFFER in sweep_result.table and np.any(sweep_result.column(DIRECTIONS_DIFFER)):
+        differ = np.asarray(sweep_result.column(DIRECTIONS_DIFFER), dtype=bool)
+        ax.plot(
+            x[differ],
+            np.full(int(np.sum(differ)), 0.97),
+            ls="none",
+            marker="v",
+            color="tab:purple",
+            markersize=4,
+            transform=ax.get_xaxis_transform(),
+            label="walks differ (hysteresis)",
+        )
     ax.set_xlabel(xlabel)
     ax.set_ylabel(ylabel)
     if x.size > 1 and np.ptp(x) > 0:
         pad = 0.01 * float(np.ptp(x))
         ax.set_xlim(float(np.min(x)) - pad, float(np.max(x)) + pad)
     t = sweep_result.settings
-    ax.set_title(f"Poincare section, t = {t['t_settle']:g}-{t['t_end']:g} s", loc="right", fontsize=9)
+    title = f"Poincare section, t = {t['t_settle']:g}-{t['t_end']:g} s"
+    if t.get("warm_start"):
+        title += f" (warm points: {t['warm_tail']:g} s after {t['t_warm']:g} s, or a full tail)"
+    ax.set_title(title, loc="right", fontsize=9)
     ax.legend(
         loc="lower left",
         bbox_to_anchor=(0.0, 1.0),
