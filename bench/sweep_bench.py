@@ -6,8 +6,14 @@
    machine, which drifts over minutes, falls on both alike.
 2. A 400-point bifurcation over the mass ratio beta = m2/m1 at the paper's frequency ratio 0.75, with all
    cores, drawn to ``OUT/bifurcation_beta.png``.
+3. Warm start against cold (issue 11, item 4): the 1000-point grid beta [0.3, 0.6] x gap [10, 40] mm, 60-s
+   runs, 2 threads, swept cold and with ``warm_start=True`` (lines along gap), side by side: wall times, the
+   speed-up, and the share of points whose regime agrees, with every disagreement listed by its pair of
+   regimes. With ``--both`` also the warm sweep in both directions and the points where the walks differ,
+   drawn to ``OUT/warm_both_gap.png`` for the line with the most of them.
 
     .venv/bin/python bench/sweep_bench.py [--out DIR] [--points-m2 40 --points-gap 25] [--t-end 60]
+    .venv/bin/python bench/sweep_bench.py --only warm [--both]
 
 The machine may be shared: the load average at the start and the CPU time this process got ("cores busy"
 = CPU time / wall time; 2.0 would be both cores all the time) are printed next to the timings.
@@ -19,13 +25,14 @@ import argparse
 import itertools
 import os
 import time
+from collections import Counter
 from pathlib import Path
 
 import numpy as np
 
 import vibrodrill as vd
 from vibrodrill.analysis import REGIMES
-from vibrodrill.sweeps import SweepResult, sweep
+from vibrodrill.sweeps import DIRECTIONS_DIFFER, SweepResult, sweep
 
 
 def _same(a: SweepResult, b: SweepResult) -> bool:
@@ -50,9 +57,13 @@ def main() -> int:
     ap.add_argument("--chunks", type=int, default=10, help="alternating 1/2-thread chunks (default 10)")
     ap.add_argument("--points-beta", type=int, default=400, help="beta values of the bifurcation")
     ap.add_argument("--progress", action="store_true", help="show the progress bars")
+    ap.add_argument("--only", choices=("threads", "warm"), default=None, help="run one part (default all)")
+    ap.add_argument("--both", action="store_true", help="part 3: also the warm sweep in both directions")
     args = ap.parse_args()
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
+    if args.only == "warm":
+        return _warm_vs_cold(args, out)
 
     base = vd.Params()
     m2s = np.linspace(75.0, 150.0, args.points_m2)
@@ -129,6 +140,64 @@ def main() -> int:
         f"total {time.perf_counter() - t0:.1f} s, load average at the end "
         f"{' '.join(f'{x:.2f}' for x in os.getloadavg())}"
     )
+    return 0 if args.only == "threads" else _warm_vs_cold(args, out)
+
+
+def _warm_vs_cold(args: argparse.Namespace, out: Path) -> int:
+    """Part 3: the beta x gap grid cold and warm-started, 2 threads each, side by side."""
+    base = vd.Params()
+    grid = {
+        "beta": np.linspace(0.3, 0.6, args.points_m2),
+        "gap": np.linspace(0.010, 0.040, args.points_gap),
+    }
+    n = args.points_m2 * args.points_gap
+    print(
+        f"3) warm start against cold: beta [0.3, 0.6] x gap [10, 40] mm, {n} points of {args.t_end:g}-s runs, "
+        f"2 threads; load average {' '.join(f'{x:.2f}' for x in os.getloadavg())}"
+    )
+    runs: dict[str, SweepResult] = {}
+    for label, kw in (("cold", {}), ("warm", {"warm_start": True})):
+        c0 = time.process_time()
+        r = sweep(base, grid=grid, t_end=args.t_end, workers=2, progress=args.progress, **kw)
+        runs[label] = r
+        print(_line(f"   {label}", n, r.wall_time, time.process_time() - c0, int(np.sum(r.ok))))
+    cold, warm = runs["cold"], runs["warm"]
+    s = warm.settings
+    print(
+        f"   warm settings: settle at most t_warm = {s['t_warm']:g} s (stopping once the section repeats: "
+        f"{s['stop_when_periodic']}), then a {s['warm_tail']:g}-s tail; confirm_irregular {s['confirm_irregular']}"
+    )
+    rc, rw = cold.column("regime"), warm.column("regime")
+    agree = rc == rw
+    print(
+        f"   speed-up warm vs cold: {cold.wall_time / warm.wall_time:.2f}x; regimes agree at "
+        f"{int(np.sum(agree))}/{n} points ({100 * np.mean(agree):.1f} %)"
+    )
+    pairs = Counter(f"{a} -> {b}" for a, b in zip(rc[~agree], rw[~agree]))
+    for pair, count in pairs.most_common():
+        print(f"      cold {pair} (warm): {count}")
+    print(f"   cold regimes: {dict(Counter(str(x) for x in rc))}")
+    periodic = (rc != "irregular") & (rw != "irregular")
+    close = np.isclose(cold.column("frequency"), warm.column("frequency"), rtol=1e-3)
+    print(
+        f"   where both read a periodic regime: agree at {int(np.sum(agree & periodic))}/{int(np.sum(periodic))}; "
+        f"frequency within 1e-3 at {int(np.sum(close & periodic))}"
+    )
+    if args.both:
+        c0 = time.process_time()
+        both = sweep(base, grid=grid, t_end=args.t_end, workers=2, progress=args.progress, warm_start=True,
+                     direction="both")
+        print(_line("   warm both", n, both.wall_time, time.process_time() - c0, int(np.sum(both.ok))))
+        differ = both.as_grid(DIRECTIONS_DIFFER)
+        print(f"   up and down walks differ at {int(differ.sum())}/{n} points")
+        i = int(np.argmax(differ.sum(axis=1)))
+        line = sweep(base.with_axes({"beta": grid["beta"][i]}), grid={"gap": grid["gap"]}, t_end=args.t_end,
+                     workers=2, progress=False, warm_start=True, direction="both")
+        from vibrodrill.plotting import bifurcation_figure, save_figure
+
+        fig = bifurcation_figure(line, "gap")
+        fig.suptitle(f"warm sweep over the gap both ways, beta = {grid['beta'][i]:.3f}", fontsize=11)
+        print(f"   figure: {save_figure(fig, out / 'warm_both_gap.png', dpi=130)}")
     return 0
 
 

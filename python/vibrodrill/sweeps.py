@@ -85,16 +85,17 @@ DEFAULT_N_SECTION = 100
 DIRECTIONS: tuple[str, ...] = ("up", "down", "both")
 #: Suffix of the columns and sections of the decreasing walk when ``direction="both"``.
 DOWN_SUFFIX = "_down"
-#: Bool column with ``direction="both"``: True where both walks are ok and their regime or section period differ.
+#: Bool column with ``direction="both"``: True where both walks are ok and their regimes differ. The section period
+#: is left out: over a warm point's short tail a slowly decaying transient can read as period 2 or more.
 DIRECTIONS_DIFFER = "directions_differ"
 #: Default longest settling run of a warm point, as a fraction of ``t_end``.
-DEFAULT_T_WARM_FRACTION = 0.25
+DEFAULT_T_WARM_FRACTION = 0.1
 #: A warm point settles in this many equal pieces, checking its section after each.
-SETTLE_CHUNKS = 15
+SETTLE_CHUNKS = 3
 #: The settling stops once this many last event-section values repeat (so at least this many cycles).
 SETTLE_WINDOW = 16
 #: Default short tail of a warm point, as a fraction of the cold tail ``t_end - t_settle``.
-DEFAULT_WARM_TAIL_FRACTION = 0.25
+DEFAULT_WARM_TAIL_FRACTION = 1 / 6
 
 _SOLVER_KEYS = ("method", "rtol", "atol", "max_step", "max_steps", "max_events", "detect_grazing")
 _RESERVED = set(AXES) | set(METRICS) | {SECTION_AT_SLIP, "regime", "ok", "error", DIRECTIONS_DIFFER}
@@ -295,6 +296,7 @@ class _LineTask:
     warm_tail: float
     full_tail: float
     stop_when_periodic: bool
+    confirm_irregular: bool
 
 
 def _settled_section(r: Result, p: Params) -> tuple[np.ndarray, float]:
@@ -343,9 +345,9 @@ def _settle(point: _PointTask, y_start: tuple[float, ...], line: _LineTask,
 def _warm_point(point: _PointTask, y_start: tuple[float, ...], line: _LineTask,
                 cancel: threading.Event | None) -> _PointOutcome:
     """One warm point: settled from ``y_start`` (:func:`_settle`), then measured over the short tail
-    ``warm_tail``; where its Poincare sections do not repeat there (``"irregular"``), the run goes on from where it
-    stopped over a full cold-length tail ``t_end - t_settle``, so that irregular motion is judged on as long a tail
-    as a cold point's."""
+    ``warm_tail``; with ``confirm_irregular``, where its Poincare sections do not repeat there (``"irregular"``),
+    the run goes on from where it stopped over a full cold-length tail ``t_end - t_settle``, so that irregular
+    motion is judged on as long a tail as a cold point's."""
     try:
         y = _settle(point, y_start, line, cancel)
     except KeyboardInterrupt:
@@ -353,7 +355,7 @@ def _warm_point(point: _PointTask, y_start: tuple[float, ...], line: _LineTask,
     except _FAILURES as e:
         return _failed(point.index, _error_text(e), [name for name, _ in point.metrics])
     first = _evaluate_point(dataclasses.replace(point, y0=y, t_end=line.warm_tail, t_settle=0.0), cancel)
-    if first.error or first.regime != "irregular" or first.y_end is None or line.warm_tail >= line.full_tail:
+    if not line.confirm_irregular or first.error or first.regime != "irregular" or first.y_end is None:
         return first
     return _evaluate_point(dataclasses.replace(point, y0=first.y_end, t_end=line.full_tail, t_settle=0.0), cancel)
 
@@ -629,9 +631,7 @@ def _with_down(
         if name not in axes:
             merged[name + DOWN_SUFFIX] = col
     both_ok = table["ok"] & down_table["ok"]
-    differ = both_ok & (
-        (table["regime"] != down_table["regime"]) | (table["section_period"] != down_table["section_period"])
-    )
+    differ = both_ok & (table["regime"] != down_table["regime"])
     differ.flags.writeable = False
     merged[DIRECTIONS_DIFFER] = differ
     merged_sections = dict(sections)
@@ -668,6 +668,7 @@ def _run_lines(
     warm_tail: float,
     full_tail: float,
     stop_when_periodic: bool,
+    confirm_irregular: bool,
     executor: Executor | None,
     workers: int | None,
     progress: ProgressArg,
@@ -682,7 +683,9 @@ def _run_lines(
         for start in range(0, len(by_index), n_last):
             order = range(start, start + n_last)
             points = tuple(by_index[i] for i in (order if walk == "up" else reversed(order)))
-            lines.append(_LineTask(walk, points, t_warm, warm_tail, full_tail, stop_when_periodic))
+            lines.append(
+                _LineTask(walk, points, t_warm, warm_tail, full_tail, stop_when_periodic, confirm_irregular)
+            )
     sink: dict[tuple[str, int], _PointOutcome] | None = {} if in_process else None
     fn: Callable[[_LineTask], tuple[_PointOutcome, ...]] = _evaluate_line
     if cancel is not None or sink is not None:
@@ -724,6 +727,7 @@ def sweep(
     t_warm: float | None = None,
     warm_tail: float | None = None,
     stop_when_periodic: bool = True,
+    confirm_irregular: bool = False,
     direction: str = "up",
 ) -> SweepResult:
     """Simulate many parameter points and reduce each to steady-state metrics and Poincare sections.
@@ -778,28 +782,32 @@ def sweep(
         line in order, the first from ``y0`` over ``t_end`` and each next one from the final state of its
         neighbour (the brute-force bifurcation-diagram practice: the transient from rest is paid once per line,
         and a branch is followed until it loses stability). A warm point settles for at most ``t_warm`` (less
-        with ``stop_when_periodic``), then is measured over the short tail ``warm_tail``; where its sections
-        do not repeat there (``"irregular"``) it runs on, from where it stopped, over a cold-length tail
-        ``t_end - t_settle`` and is measured on that instead.
-        A point after a failed one starts cold again.
+        with ``stop_when_periodic``), then is measured over the short tail ``warm_tail`` (and, with
+        ``confirm_irregular``, again over a cold-length tail where that reads irregular). A point after a
+        failed one starts cold again.
     t_warm : float, optional
-        Longest settling run of a warm point before its tail [s], in ``[0, t_end]``; default ``t_end / 4``
+        Longest settling run of a warm point before its tail [s], in ``[0, t_end]``; default ``t_end / 10``
         (``DEFAULT_T_WARM_FRACTION``). Only with ``warm_start``.
     stop_when_periodic : bool
         End a warm point's settling as soon as its event section (``x1`` at each stick end, or the bit velocity
         at each impact where it never sticks) repeats: the last ``SETTLE_WINDOW`` values with a period of at
         most ``PERIOD_MAX``, to ``PERIOD_RTOL``, checked after each of ``SETTLE_CHUNKS`` pieces of ``t_warm``;
         also where the motion has neither stick nor impact left. False: always settle the whole ``t_warm``.
+    confirm_irregular : bool
+        Where a warm point's short tail reads ``"irregular"`` (chaos, or a transient too slow for the short
+        settling), run it on over a cold-length tail ``t_end - t_settle`` and measure it there instead: the
+        cold sweep's reading of irregular motion, at the cost of that tail for each such point. Default False.
     warm_tail : float, optional
-        Short tail of a warm point [s], in ``(0, t_end - t_settle]``, holding at least 3 samples; default a
-        quarter of the cold tail (``DEFAULT_WARM_TAIL_FRACTION``). ``t_end - t_settle`` turns the early stop
-        off (every warm point measured over a full tail). Only with ``warm_start``.
+        Tail over which a warm point is measured [s], in ``(0, t_end - t_settle]``, holding at least 3 samples;
+        default a sixth of the cold tail (``DEFAULT_WARM_TAIL_FRACTION``: 5 s of the default 60-s run, about
+        22 stick-slip cycles of the paper's case). Only with ``warm_start``.
     direction : {"up", "down", "both"}
         Only with ``warm_start``: walk each line by increasing or decreasing last-axis values, or both. With
         ``"both"`` the table holds the ``"up"`` results under the usual names, the ``"down"`` ones under the same
         names suffixed ``DOWN_SUFFIX`` (``regime_down``, ``ok_down``, ..., sections ``stick_x1_down``...), and
-        the bool column ``DIRECTIONS_DIFFER``: True where both are ok and their regime or ``section_period``
-        differ (coexisting attractors: hysteresis; or irregular motion read differently).
+        the bool column ``DIRECTIONS_DIFFER``: True where both are ok and their regimes differ (coexisting
+        attractors: hysteresis; or irregular motion read as periodic over one walk's short tail). Compare
+        ``section_period`` with ``section_period_down`` for coexisting orbits of one regime.
 
     Returns
     -------
@@ -863,7 +871,9 @@ def sweep(
     solver_items = tuple(sorted(solver_d.items()))
     user = _check_metrics(metrics)
     check_workers(executor, workers)
-    for name, flag in (("warm_start", warm_start), ("stop_when_periodic", stop_when_periodic)):
+    for name, flag in (
+        ("warm_start", warm_start), ("stop_when_periodic", stop_when_periodic), ("confirm_irregular", confirm_irregular)
+    ):
         if not isinstance(flag, bool):
             raise ValueError(f"{name} = {flag!r} is out of range: must be True or False")
     if direction not in DIRECTIONS:
@@ -907,8 +917,8 @@ def sweep(
     if warm_start:
         assert grid_shape is not None
         found, interrupted, mapped_executor, mapped_workers = _run_lines(
-            tasks, grid_shape, walks, t_warm_f, warm_tail_f, full_tail, stop_when_periodic, executor, workers,
-            progress, cancel, in_process,
+            tasks, grid_shape, walks, t_warm_f, warm_tail_f, full_tail, stop_when_periodic, confirm_irregular,
+            executor, workers, progress, cancel, in_process,
         )
     else:
         found, interrupted, mapped_executor, mapped_workers = _run_points(
@@ -954,7 +964,7 @@ def sweep(
             "period_rtol": PERIOD_RTOL,
             **(
                 {"warm_start": True, "direction": direction, "t_warm": t_warm_f, "warm_tail": warm_tail_f,
-                 "stop_when_periodic": stop_when_periodic}
+                 "stop_when_periodic": stop_when_periodic, "confirm_irregular": confirm_irregular}
                 if warm_start
                 else {}
             ),

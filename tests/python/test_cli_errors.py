@@ -185,6 +185,22 @@ def test_set_of_a_field_the_axis_only_reads_is_kept(capsys, no_computation):
     assert no_computation == ["computed"]  # the recorder stood in for the sweep: the --set was not refused
 
 
+def test_sweep_warm_start_both_writes_both_walks_and_says_where_they_differ(tmp_path, capsys):
+    csv_path = tmp_path / "w.csv"
+    assert main(["sweep", "beta", "0.6", "0.9", "--n", "4", "--t-end", "20", "--warm-start", "--direction", "both",
+                 "--workers", "2", "--no-progress", "--csv", str(csv_path)]) == 0
+    out = capsys.readouterr().out
+    assert "up and down walks differ at" in out
+    header = csv_path.read_text().splitlines()[0].split(",")
+    assert {"regime", "regime_down", "ok_down", "directions_differ"} <= set(header)
+
+
+def test_sweep_direction_without_warm_start_is_a_user_error(capsys, no_computation):
+    assert main(["sweep", "beta", "0.6", "0.9", "--n", "4", "--direction", "both", "--no-progress"]) == 2
+    _one_line_error(capsys, "--direction", "--warm-start")
+    assert no_computation == []
+
+
 # ------------------------------------------------------------------------------------------- run failures
 
 

@@ -12,8 +12,9 @@ import vibrodrill as vd
 from vibrodrill.sweeps import DIRECTIONS_DIFFER, DOWN_SUFFIX, SweepResult, sweep
 
 KICK = [0.0, -0.06, 0.0, 0.0]  # striker pulled back: oscillation and impacts within a second or two
-#: At these mass ratios the paper's case settles to a periodic stick-slip (period 1) within 20 s from rest.
-PERIODIC_BETA = [0.60, 0.70, 0.80, 0.90]
+#: At these mass ratios the paper's case settles to a periodic stick-slip (period 1) within 30 s from rest; the
+#: transient after a step of 0.05 in beta decays slowly (a multiplier near -0.8), within the default settling.
+PERIODIC_BETA = [0.60, 0.65, 0.70, 0.75, 0.80, 0.85, 0.90]
 
 
 def assert_same(a: SweepResult, b: SweepResult) -> None:
@@ -28,13 +29,13 @@ def assert_same(a: SweepResult, b: SweepResult) -> None:
 
 
 def _warm(**kw) -> SweepResult:
-    args = dict(grid={"beta": PERIODIC_BETA}, t_end=40.0, progress=False, warm_start=True)
+    args = dict(grid={"beta": PERIODIC_BETA}, t_end=60.0, progress=False, warm_start=True)
     args.update(kw)
     return sweep(vd.Params(), **args)
 
 
 def test_warm_points_agree_with_cold_on_a_periodic_regime():
-    cold = sweep(vd.Params(), grid={"beta": PERIODIC_BETA}, t_end=40.0, progress=False, workers=2)
+    cold = sweep(vd.Params(), grid={"beta": PERIODIC_BETA}, t_end=60.0, progress=False, workers=2)
     warm = _warm(workers=2)
     assert cold.ok.all() and warm.ok.all()
     assert set(cold.column("regime")) == {"stick_slip"}
@@ -47,9 +48,10 @@ def test_warm_points_agree_with_cold_on_a_periodic_regime():
     for w, c in zip(warm.section("stick_x1"), cold.section("stick_x1")):
         assert w.size >= 16 and c.size >= 16 and warm.column("impacts_per_cycle").max() == 0
         np.testing.assert_allclose(w[-1], c[-1], atol=1e-4 * p.v / p.omega1)
-    # The first point of the line is the cold one, bit for bit; the others settled at most t_end / 4, measured 5 s.
+    # The first point of the line is the cold one, bit for bit; the others settled at most t_end / 10 and were
+    # measured over a sixth of the cold tail.
     assert warm.column("frequency")[0] == cold.column("frequency")[0]
-    assert warm.settings["t_warm"] == 10.0 and warm.settings["warm_tail"] == 5.0
+    assert warm.settings["t_warm"] == 6.0 and warm.settings["warm_tail"] == 5.0
 
 
 def test_workers_1_and_2_give_the_same_table_bitwise():
@@ -82,12 +84,8 @@ def test_both_keeps_both_walks_and_flags_none_where_the_motion_is_periodic_every
 
 
 def test_both_flags_the_points_where_the_walks_differ():
-    # Stub: the table's flag is the regime or period comparison of the two walks, column by column.
     r = _warm(workers=2, direction="both")
-    expected = r.ok & r.column("ok" + DOWN_SUFFIX) & (
-        (r.column("regime") != r.column("regime" + DOWN_SUFFIX))
-        | (r.column("section_period") != r.column("section_period" + DOWN_SUFFIX))
-    )
+    expected = r.ok & r.column("ok" + DOWN_SUFFIX) & (r.column("regime") != r.column("regime" + DOWN_SUFFIX))
     np.testing.assert_array_equal(r.column(DIRECTIONS_DIFFER), expected)
 
 
@@ -137,6 +135,7 @@ def test_a_warm_result_pickles_with_read_only_arrays():
         (dict(grid={"beta": [0.3]}, warm_start=True, warm_tail=6.0), r"at most a cold tail"),
         (dict(grid={"beta": [0.3]}, warm_tail=1.0), "out of range without warm_start"),
         (dict(grid={"beta": [0.3]}, warm_start=1), "warm_start = 1 is out of range"),
+        (dict(grid={"beta": [0.3]}, warm_start=True, confirm_irregular=None), "confirm_irregular = None is out"),
     ],
 )
 def test_bad_warm_start_arguments_are_refused(kwargs, message):

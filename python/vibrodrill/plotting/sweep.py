@@ -141,7 +141,7 @@ def plot_bifurcation(
             color="tab:purple",
             markersize=4,
             transform=ax.get_xaxis_transform(),
-            label="walks differ (hysteresis)",
+            label="up and down walks differ",
         )
     ax.set_xlabel(xlabel)
     ax.set_ylabel(ylabel)
@@ -149,9 +149,10 @@ def plot_bifurcation(
         pad = 0.01 * float(np.ptp(x))
         ax.set_xlim(float(np.min(x)) - pad, float(np.max(x)) + pad)
     t = sweep_result.settings
-    title = f"Poincare section, t = {t['t_settle']:g}-{t['t_end']:g} s"
+    title = f"section, t = {t['t_settle']:g}-{t['t_end']:g} s" if t.get("warm_start") else (
+        f"Poincare section, t = {t['t_settle']:g}-{t['t_end']:g} s")
     if t.get("warm_start"):
-        title += f" (warm points: {t['warm_tail']:g} s after {t['t_warm']:g} s, or a full tail)"
+        title += f"; warm: {t['warm_tail']:g} s after <= {t['t_warm']:g} s"
     ax.set_title(title, loc="right", fontsize=9)
     ax.legend(
         loc="lower left",
