@@ -27,7 +27,9 @@ def run(args: argparse.Namespace) -> int:
     if args.n < 1:
         raise ValueError(f"--n = {args.n} is out of range: must be >= 1")
     if not args.warm_start and (args.t_warm is not None or args.direction != "up"):
-        raise ValueError(f"--t-warm / --direction = {args.direction} are out of range without --warm-start")
+        raise ValueError(
+            f"--t-warm = {args.t_warm}, --direction = {args.direction} are out of range without --warm-start"
+        )
     refuse_overridden_sets(args.set, [args.param])
     base = base_params(args.set)
     check_outputs(args)
@@ -84,7 +86,8 @@ def register(subparsers: Any) -> None:
         type=finite_number,
         default=None,
         metavar="T",
-        help="simulated time of each warm value [s] (default t_end / 4); needs --warm-start",
+        help="longest settling run of each warm value before its measured tail (a sixth of the cold one) [s] "
+        "(default t_end / 10); needs --warm-start",
     )
     sw.add_argument(
         "--direction",
