@@ -3,7 +3,9 @@ first starting from its neighbour's final state over a shorter settling run; up,
 
 from __future__ import annotations
 
+import multiprocessing
 import pickle
+from concurrent.futures import ProcessPoolExecutor
 
 import numpy as np
 import pytest
@@ -60,6 +62,15 @@ def test_workers_1_and_2_give_the_same_table_bitwise():
     threaded = _warm(grid=grid, t_end=20.0, workers=2, direction="both")
     assert serial.settings["executor"] == "serial" and threaded.settings["executor"] == "ThreadPoolExecutor"
     assert_same(serial, threaded)
+
+
+def test_a_process_pool_gives_the_same_table_bitwise():
+    grid = {"gap": [0.01, 0.02], "beta": PERIODIC_BETA[:3]}
+    threaded = _warm(grid=grid, t_end=20.0, workers=2)
+    with ProcessPoolExecutor(max_workers=2, mp_context=multiprocessing.get_context("spawn")) as ex:
+        in_processes = _warm(grid=grid, t_end=20.0, executor=ex)
+    assert in_processes.settings["executor"] == "ProcessPoolExecutor"
+    assert_same(threaded, in_processes)
 
 
 def test_down_walks_each_line_from_its_last_value():
