@@ -60,3 +60,13 @@ def test_summarize_and_impacts_convert_their_window_strictly():
     with pytest.raises(ValueError, match=r"period = -1.0 is out of range"):
         vd.impacts(r, period=-1.0)
     assert len(vd.impacts(r, t_from=np.float64(1.0))) == len(vd.impacts(r, t_from=1))
+
+
+def test_impacts_refuses_a_window_that_ends_before_it_starts():
+    # It returned 0 impacts without a word for t_from = 2.5, t_to = 0.5 (FINDINGS N14).
+    r = vd.simulate(vd.Params(gap=0.02), t_end=3.0, y0=[0.0, -0.06, 0.0, 0.0])
+    with pytest.raises(ValueError, match=r"t_to = 0.5 is out of range: must be > t_from = 2.5 s"):
+        vd.impacts(r, t_from=2.5, t_to=0.5)
+    with pytest.raises(ValueError, match=r"t_to = 1.0 is out of range: must be > t_from = 1.0 s"):
+        vd.impacts(r, t_from=1.0, t_to=1.0)
+    assert len(vd.impacts(r, t_from=0.5, t_to=2.5)) > 0

@@ -10,7 +10,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from .._checks import check_type, finite_real, positive_real
-from .._fields import to_real
+from .._fields import reject, to_real
 from .._frozen import ReadOnlyArrays
 from ..simulation import STICK, Result
 from .signal import detect_period, fft_frequency, local_maxima, settling_index, upward_crossings
@@ -116,10 +116,14 @@ def impacts(result: Result, t_from: float = 0.0, t_to: float | None = None, peri
     ------
     TypeError
         For ``result`` not a ``Result``.
+    ValueError
+        For ``t_to <= t_from`` (an empty window).
     """
     check_type("result", result, Result)
     t_from = finite_real("t_from", t_from)
     t_to = np.inf if t_to is None else to_real("t_to", t_to)
+    if not t_to > t_from:  # an empty window is a swapped or mistyped bound, not "no impacts"
+        raise reject("t_to", t_to, f"must be > t_from = {t_from!r} s")
     period = None if period is None else positive_real("period", period)
     ev = result.events
     on = np.nonzero((ev.kind == "contact_on") & (ev.t >= t_from) & (ev.t <= t_to))[0]
