@@ -76,10 +76,12 @@ def to_count(name: str, value: Any) -> int:
 
 def to_reals(name: str, value: Any, range_text: str) -> np.ndarray:
     """``value`` as a one-dimensional float64 array, strictly: a sequence or an array of ints, floats or numpy
-    reals. A string, bools, complex numbers, a nested or ragged sequence or any other number of dimensions is out of
-    ``range_text``; the values themselves (finite, ordered, ...) are the core's to check."""
+    reals. A string, bools, complex numbers, a masked array, a nested or ragged sequence or any other number of
+    dimensions is out of ``range_text``; the values themselves (finite, ordered, ...) are the core's to check."""
     if isinstance(value, (str, bytes)):
         raise reject(name, value, range_text)
+    if isinstance(value, np.ma.MaskedArray):  # np.asarray drops the mask: the masked entries would be used
+        raise reject(name, value, f"{range_text}, not a masked array (fill it or drop the masked entries first)")
     try:
         a = np.asarray(value)
     except (ValueError, TypeError):  # a ragged sequence: numpy's own message names nothing

@@ -6,6 +6,8 @@ import copy
 import math
 import pickle
 import signal
+import subprocess
+import sys
 import threading
 import time
 import tracemalloc
@@ -67,6 +69,26 @@ def test_sigint_stops_a_running_simulate_early_with_its_result(sigint_raises, me
     assert len(r.events) == r.stats["events"] > 0 and r.events.t[-1] <= e.t
     assert r.stats["steps"] > 0 and np.all(np.isfinite(r.y_end))
     assert abs(r.energy_end["residual"]) < 1e-6 * r.energy_end["drive_work"]  # the account holds at the stop
+
+
+def test_ctrl_c_during_a_run_that_would_then_hit_its_budget_ends_with_interrupted():
+    # Regression (FINDINGS N11): the run went on to its step budget after the signal, and the pending
+    # KeyboardInterrupt fired while the interpreter printed the BudgetError: a CPython object dump, "lost
+    # sys.stderr". The default budget of this run runs out some seconds after the signal; the signal ends it first.
+    child = ("import sys, vibrodrill as vd; print('ready', flush=True); "
+             "vd.simulate(t_end=1e5, t_eval=[])")
+    proc = subprocess.Popen([sys.executable, "-c", child], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    try:
+        assert proc.stdout is not None and proc.stdout.readline().strip() == "ready"
+        time.sleep(0.5)  # inside simulate
+        proc.send_signal(signal.SIGINT)
+        _, err = proc.communicate(timeout=60.0)  # a hang guard only
+    finally:
+        proc.kill()
+    assert proc.returncode != 0
+    last = err.strip().splitlines()[-1]
+    assert "Interrupted: interrupted at t = " in last  # the traceback ends with the Interrupted
+    assert "object address" not in err and "lost sys.stderr" not in err and "BudgetError" not in err
 
 
 def test_a_signal_handler_that_does_not_raise_lets_the_run_go_on():
@@ -351,6 +373,16 @@ def test_bad_input_is_a_value_error_naming_the_argument_its_value_and_the_range(
     args.update(kwargs)
     with pytest.raises(ValueError, match=message):
         vd.simulate(**args)
+
+
+@pytest.mark.parametrize("name", ["y0", "t_eval"])
+def test_a_masked_array_is_refused_by_name_and_a_float_array_is_not_copied(name):
+    # np.asarray dropped the mask: y0 = masked_array([0, 1, 0, 0], mask=[0, 1, 0, 0]) ran with x2 = 1.0 (FINDINGS N13).
+    masked = np.ma.masked_array([0.0, 1.0, 0.0, 0.0], mask=[0, 1, 0, 0])
+    with pytest.raises(ValueError, match=rf"(?s)^{name} = masked_array\(.* is out of range: .*not a masked array"):
+        vd.simulate(t_end=1.0, **{name: masked})
+    plain = np.linspace(0.0, 1.0, 11)
+    assert vd._fields.to_reals(name, plain, "") is plain  # the zero-copy path for a contiguous float64 array
 
 
 @pytest.mark.parametrize("value, message", [
