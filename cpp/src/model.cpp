@@ -214,11 +214,45 @@ void Model::power(const double* y, const Mode& m, double* out5) const {
   out5[4] = literal_ ? p_.mu * F.contact * y[2] : 0.0;  // power of the literal +Phi force
 }
 
+int Model::section_direction(const double* y, const Mode& m) const {
+  if (!has_contact_guards()) return 0;
+  constexpr double eps = 2.220446049250313e-16;
+  Mode free = m;
+  free.contact = ContactMode::Free;
+  double f[4];
+  rhs(y, free, f);
+  // The root finders' time tolerance at t = 0 is 100 ulps of the first step (CVODE's and ARKODE's ttol); the first
+  // step is bounded by the mode's fastest time scale.
+  const double t_tol = 100.0 * eps / fastest_rate(y, free);
+  // x2 - gap and its derivatives in free flight, from m2 x2'' = -c2 x2' - k2 (x2 - x1) (eq 2) differentiated:
+  // a launch at rest on the gap with x1 = x2 and x1' > 0 only moves in at third order.
+  constexpr int n = 5;
+  double d[n];
+  d[0] = y[1] - p_.gap, d[1] = y[3], d[2] = f[3];
+  d[3] = (-p_.c2 * d[2] - p_.k2 * (d[1] - y[2])) * inv_m2_;
+  d[4] = (-p_.c2 * d[3] - p_.k2 * (d[2] - f[2])) * inv_m2_;
+  // Each derivative's reach within t_tol, |d_k| t_tol^k / k!, and the reach of all those above it.
+  double reach[n], above[n], power = 1.0, sum = 0.0;
+  for (int k = 0; k < n; ++k) reach[k] = std::fabs(d[k]) * power, power *= t_tol / (k + 1);
+  for (int k = n - 1; k >= 0; --k) above[k] = sum, sum += reach[k];
+  const double noise = 64.0 * eps * std::max(p_.gap, std::fabs(y[1]));
+  if (!(reach[0] <= noise + above[0])) return 0;  // not at the gap, nor reaching it within t_tol
+  // The first derivative that outweighs all the higher ones within t_tol gives the direction.
+  for (int k = 1; k < n; ++k)
+    if (reach[k] > above[k]) return d[k] > 0.0 ? 1 : -1;
+  return 0;
+}
+
 Mode Model::initial_mode(const double* y) const {
   Mode m;
   if (p_.impact) {
-    // On the gap exactly and moving in (a state on the contact section) counts as touching.
-    m.contact = (y[1] >= p_.gap && (contact_law(y) > 0.0 || y[3] > 0.0)) ? ContactMode::Touching : ContactMode::Free;
+    // On the contact section (x2 = gap within rounding, or reached within the root finder's tolerance of t = 0)
+    // both contact guards start at zero, where the library drops them: the direction the striker takes decides.
+    const int dir = section_direction(y, m);
+    if (dir != 0)
+      m.contact = dir > 0 ? ContactMode::Touching : ContactMode::Free;
+    else
+      m.contact = (y[1] >= p_.gap && (contact_law(y) > 0.0 || y[3] > 0.0)) ? ContactMode::Touching : ContactMode::Free;
   }
   const double u = y[2] + p_.v;
   if (law_ != Friction::Switched) return reported_mode(y, m);  // no stick branch: the sign of u only

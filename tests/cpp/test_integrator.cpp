@@ -441,3 +441,58 @@ TEST(Integrator, InputsThatNeedTEndAreCheckedNamingThem) {
     EXPECT_TRUE(simulate(p, o, 1e-150, State{0, 0, 0, 0}, {0.0, 1e-150}).complete);  // tiny but valid
   }
 }
+
+namespace {
+
+// The striker on the gap at rest, pulled inward by the bit (x1' = 0.5 stretches spring 6): x2' = 0, x2'' > 0.
+Params on_the_gap_pulled_in() {
+  Params p;
+  p.m1 = 316.0, p.k1 = 1e5, p.k2 = 31623.0, p.c2 = 0.0, p.v = 1.0, p.mu = 0.316, p.v_cr = 1.0;
+  p.gap = 0.0, p.k0 = 1e6, p.c0 = 0.0;
+  return p;
+}
+
+// Whether every sample of a free striker is outside the bit (x2 <= gap + tol).
+bool free_means_outside(const Solution& s, double gap, double tol) {
+  for (std::size_t k = 0; k < s.t.size(); ++k)
+    if (s.contact[k] == static_cast<std::int8_t>(ContactMode::Free) && s.y[4 * k + 1] > gap + tol) return false;
+  return true;
+}
+
+}  // namespace
+
+// Fact: a launch on the gap with x2' = 0 that the forces push inward (x2'' > 0) touches from t = 0; both contact
+// guards start at zero there and the library drops them, and it used to pass 3 cm into the bit untouched.
+TEST(Integrator, ALaunchOnTheGapPulledInwardTouchesAtOnce) {
+  const Params p = on_the_gap_pulled_in();
+  const State y0{0.0, 0.0, 0.5, 0.0};
+  EXPECT_EQ(Model(p).section_direction(y0.data(), Mode{}), 1);
+  EXPECT_EQ(Model(p).initial_mode(y0.data()).contact, ContactMode::Touching);
+  for (Method m : {Method::Bdf, Method::Adams, Method::DormandPrince, Method::Verner}) {
+    Options o;
+    o.method = m;
+    const Solution s = simulate(p, o, 0.5, y0, grid(0.5, 5000));
+    EXPECT_EQ(s.contact[0], static_cast<std::int8_t>(ContactMode::Touching)) << static_cast<int>(m);
+    EXPECT_TRUE(free_means_outside(s, p.gap, 1e-9)) << static_cast<int>(m);
+  }
+  // Pushed outward (x1' = -0.5 compresses spring 6), the same launch starts free.
+  const State out{0.0, 0.0, -0.5, 0.0};
+  EXPECT_EQ(Model(p).initial_mode(out.data()).contact, ContactMode::Free);
+}
+
+// Fact: a launch 1e-300 m below the gap moving in reaches it at t ~ 1e-299 s, inside the root finder's tolerance of
+// t = 0 (where the root was dropped and contact came 4.6 ms late): it touches from t = 0. Far below the gap, or
+// moving out, it is free.
+TEST(Integrator, ALaunchAHairBelowTheGapTouchesAtOnce) {
+  Params p = on_the_gap_pulled_in();
+  p.c0 = 0.1;
+  const Model model(p);
+  EXPECT_EQ(model.initial_mode(State{-0.02694, -1e-300, -0.18187, 0.10045}.data()).contact, ContactMode::Touching);
+  EXPECT_EQ(model.initial_mode(State{-0.02694, -1e-300, -0.18187, -0.10045}.data()).contact, ContactMode::Free);
+  EXPECT_EQ(model.initial_mode(State{-0.02694, -1e-3, -0.18187, 0.10045}.data()).contact, ContactMode::Free);
+  Options o = tol(1e-8, 1e-10);
+  o.method = Method::DormandPrince;
+  const Solution s = simulate(p, o, 0.1, State{-0.02694, -1e-300, -0.18187, 0.10045}, grid(0.1, 1000));
+  EXPECT_EQ(s.contact[0], static_cast<std::int8_t>(ContactMode::Touching));
+  EXPECT_TRUE(free_means_outside(s, p.gap, 1e-9));
+}

@@ -240,9 +240,6 @@ def test_verner_with_the_variational_equations_finishes():
     assert r.phi_end is not None and np.all(np.isfinite(r.phi_end))
 
 
-@pytest.mark.xfail(strict=True, reason="a launch 1e-300 m below the gap moving in: the root at t ~ 1e-299 s is "
-                   "inside the root finder's tolerance of t = 0 and is dropped; contact_on comes 4.6 ms (0.46 mm) "
-                   "late and the energy residual is 2.4e-4 of the drive work")
 def test_a_launch_a_hair_below_the_gap_touches_at_once():
     p = vd.Params(m1=169.05, m2=100.0, k1=233490.0, k2=69689.0, c2=0.0, v=1.0, mu=0.4533, v_cr=1.0, gap=0.0,
                   k0=3.0127e6, c0=0.1, added_friction="literal")
@@ -253,9 +250,6 @@ def test_a_launch_a_hair_below_the_gap_touches_at_once():
     assert np.max(np.abs(r.energy["residual"])) <= ENERGY_BOUND["dopri5"] * 1e-8 * np.max(r.energy["drive_work"])
 
 
-@pytest.mark.xfail(strict=True, reason="a launch with the striker on the gap at rest and pulled inward: both "
-                   "contact guards start at zero and are dropped, and the striker passes 3 cm into the bit "
-                   "untouched for 0.16 s")
 def test_a_launch_on_the_gap_pushed_inward_touches_at_once():
     p = vd.Params(m1=316.0, k1=1e5, k2=31623.0, c2=0.0, v=1.0, mu=0.316, v_cr=1.0, gap=0.0, k0=1e6, c0=0.0)
     r = vd.simulate(p, t_end=0.5, y0=[0.0, 0.0, 0.5, 0.0], t_eval=np.linspace(0.0, 0.5, 5001))

@@ -123,6 +123,14 @@ class Model {
   /// The mode consistent with a state at rest or sliding (used for the initial state).
   Mode initial_mode(const double* y) const;
 
+  /// Where the striker goes from the contact section x2 = gap at y, with bit mode m.bit: +1 into the bit, -1 away
+  /// from it, 0 when y is not on the section (or stays on it to second order). On the section means x2 - gap within
+  /// 64 ulps of the gap, or reaching zero within the root finders' time tolerance of now (100 ulps of a first step
+  /// bounded by 1 / fastest_rate), where a root is dropped. The direction is the sign of the first derivative of
+  /// x2 - gap that outweighs the higher ones within that tolerance: x2', else x2'', x2''', x2'''' of the free
+  /// flight (eq 2). 0 without contact guards.
+  int section_direction(const double* y, const Mode& m) const;
+
   /// The guard slots Model::guards writes: the bit's, and the contact's with impact on.
   int num_primary_guards() const { return p_.impact ? kGuards : kBitGuards; }
   /// Whether the bit guards (Bit, BitBackward) exist: only with Switched friction.

@@ -118,9 +118,12 @@ bool apply_reset(CallbackContext& ctx, double t, double* y, const FiredGuards& f
   bool changed = false;
   if (p.impact) {
     if (mode.contact == ContactMode::Free) {
-      // x2 reached the gap moving in, or (above the gap) the force of eq 6 turned compressive.
+      // x2 reached the gap moving in, or (above the gap) the force of eq 6 turned compressive. A reset that leaves
+      // the state on the section (x2' = 0 there, or x2 within rounding of the gap) starts both contact guards at
+      // zero, where the library drops them: the direction the striker takes from it decides.
       const bool on = (fired[Guard::Contact] && y[3] > 0.0) ||
-                      (fired[Guard::ContactAboveGap] && y[1] >= p.gap && ctx.model.contact_law(y) >= 0.0);
+                      (fired[Guard::ContactAboveGap] && y[1] >= p.gap && ctx.model.contact_law(y) >= 0.0) ||
+                      ctx.model.section_direction(y, mode) > 0;
       if (on) {
         mode.contact = ContactMode::Touching;
         rec.event(EventKind::ContactOn, t, y, recovered);
