@@ -496,3 +496,22 @@ TEST(Integrator, ALaunchAHairBelowTheGapTouchesAtOnce) {
   EXPECT_EQ(s.contact[0], static_cast<std::int8_t>(ContactMode::Touching));
   EXPECT_TRUE(free_means_outside(s, p.gap, 1e-9));
 }
+
+// Fact: a state that overflows is reported as such (which component, when) with what to do, not in the library's
+// words alone ("the right-hand side failed in a recoverable manner, but no recovery is possible").
+TEST(Integrator, AnOverflowSaysTheStateBecameNonFinite) {
+  Params p;
+  p.v_cr = 1e-12;  // eq 1's cubic is 1e36 times the static friction at |u| = 1.5 m/s
+  for (Method m : {Method::DormandPrince, Method::Verner}) {
+    Options o;
+    o.method = m;
+    try {
+      simulate(p, o, 1.0, State{0, 0, 0, 0}, {});
+      ADD_FAILURE() << "no SolverError, method " << static_cast<int>(m);
+    } catch (const SolverError& e) {
+      const std::string what = e.what();
+      EXPECT_NE(what.find("the derivative of the state became non-finite (x1'' = "), std::string::npos) << what;
+      EXPECT_NE(what.find("the scene is unstable, or too stiff for this method"), std::string::npos) << what;
+    }
+  }
+}

@@ -65,6 +65,13 @@ struct CallbackContext {
   bool step_end = false;         ///< the paper's Simulink-style test: guards checked at step ends only
   std::exception_ptr pending;    ///< what a callback caught
   std::string sundials_message;  ///< the library's last error message ("function: message")
+  /// The last right-hand side refused as non-finite (returned as recoverable): where, and what. component < 0: none.
+  struct NonFinite {
+    double t = 0.0;          ///< [s]
+    int component = -1;      ///< 0..3 of the state, or of its derivative
+    bool derivative = false; ///< the derivative overflowed, not the state
+    double value = 0.0;      ///< the non-finite value
+  } non_finite;
 };
 
 }  // namespace vibrodrill::detail
