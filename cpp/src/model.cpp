@@ -98,6 +98,12 @@ double Model::fastest_rate(const double* y, const Mode& m) const {
     const Forces f = forces(y, m);
     rate = std::max(rate, std::fabs(f.threshold) * inv_eps_ * inv_m1_);  // mu N / (eps m1), N with the blow
   }
+  if (!stuck) {
+    // The slope of eq 1's cubic, mu N |shape'(|u|)| / m1: far above v_cr and under a blow's normal force it is the
+    // fastest rate of all (an explicit step past it overflows; found with step-end location, FINDINGS N5).
+    const Forces f = forces(y, m);
+    rate = std::max(rate, std::fabs(f.threshold * shape_slope(std::fabs(y[2] + p_.v))) * inv_m1_);
+  }
   return rate;
 }
 

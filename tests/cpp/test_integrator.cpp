@@ -515,3 +515,21 @@ TEST(Integrator, AnOverflowSaysTheStateBecameNonFinite) {
     }
   }
 }
+
+// Fact: the first step after a switch is capped by the slope of eq 1's cubic too. With step-end location a blow
+// is switched on 2 cm deep at 6 m/s of bit velocity, where mu N shape'(u) / m1 is 100 times the contact's
+// frequency; the cap from the springs alone let Dormand-Prince's first step overflow (ARK_UNREC_RHSFUNC_ERR).
+TEST(Integrator, StepEndSwitchIntoAStiffSlideIsCappedByTheFrictionSlope) {
+  Params p;
+  p.m1 = 125.0, p.m2 = 42.34, p.k1 = 78125.0, p.k2 = 24047.0, p.c2 = 14.14, p.v = 0.559, p.mu = 0.2723;
+  p.v_cr = 1.0, p.gap = 0.000886, p.k0 = 8.12e7, p.c0 = 1.0;
+  const State y{-0.39975, 0.02211, 5.5429, 29.055};  // the state of that switch
+  const Model model(p);
+  const Forces f = model.forces(y.data(), Mode{BitMode::SlipForward, ContactMode::Touching});
+  EXPECT_GE(model.fastest_rate(y.data(), Mode{BitMode::SlipForward, ContactMode::Touching}),
+            f.threshold * model.shape_slope(y[2] + p.v) / p.m1);
+  Options o = tol(4.5e-8, 5.7e-10);
+  o.method = Method::DormandPrince;
+  o.event_location = EventLocation::StepEnd;
+  EXPECT_TRUE(simulate(p, o, 3.0, State{0.0, -0.04457, -0.34, 0.0}, {}).complete);
+}

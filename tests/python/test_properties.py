@@ -44,10 +44,10 @@ from vibrodrill.simulation import ENERGY_COLUMNS, SLIP_BACKWARD, SLIP_FORWARD, S
 # Valid runs
 
 def _runs_today(o: vd.SolverOptions) -> bool:
-    """False for the combinations that fail today, each pinned by its own xfail test below: an explicit pair with
-    step-end event location (test_step_end_with_an_explicit_pair_finishes) and Verner with the variational
-    equations (test_verner_with_the_variational_equations_finishes)."""
-    if o.event_location == "step_end" and o.method in (*EXPLICIT_METHODS, "auto"):
+    """False for the combinations that fail today, each pinned by its own xfail test below: Verner with the
+    variational equations (test_verner_with_the_variational_equations_finishes), and Verner with step-end event
+    location (FINDINGS N6: it fails its error test on a generated scene)."""
+    if o.event_location == "step_end" and o.method == "verner":
         return False
     return not (o.method == "verner" and o.variational)
 
@@ -221,8 +221,6 @@ def test_verner_converges_at_its_order():
     assert math.log2(e[0] / e[1]) > 4.5 and math.log2(e[1] / e[2]) > 4.5
 
 
-@pytest.mark.xfail(strict=True, reason="ERKStep with step-end event location overflows in a stiff contact and "
-                   "cannot retry: SolverError ARK_UNREC_RHSFUNC_ERR on valid input (BDF, Adams, Verner finish)")
 def test_step_end_with_an_explicit_pair_finishes():
     p = vd.Params(m1=125.0, m2=42.34, k1=78125.0, k2=24047.0, c2=14.14, v=0.559, mu=0.2723, v_cr=1.0, gap=0.000886,
                   k0=8.12e7, c0=1.0)
