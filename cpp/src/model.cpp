@@ -220,6 +220,34 @@ void Model::power(const double* y, const Mode& m, double* out5) const {
   out5[4] = literal_ ? p_.mu * F.contact * y[2] : 0.0;  // power of the literal +Phi force
 }
 
+namespace {
+// How far ahead mode_at_rest looks [s].
+constexpr double kRestLookahead = 1e-6;
+}  // namespace
+
+// The force balance a moment ahead, so that a tangency (A touching -threshold and turning back) sticks instead of
+// starting a slide whose exit guard would sit on zero and then leave it on the wrong side unseen.
+BitMode Model::mode_at_rest(ContactMode contact, const double* y) const {
+  const Mode stick{BitMode::Stick, contact};
+  double f[4], g[kGuards], dg[kGuards];
+  rhs(y, stick, f);
+  guards(y, f, stick, g, dg);  // Bit: threshold - A, BitBackward: threshold + A
+  const int fwd = slot(Guard::Bit), back = slot(Guard::BitBackward);
+  // Look ahead by kRestLookahead: a slide that would turn back within it never reaches a bit velocity that
+  // x1' = u - v can even represent (u stays below ~1e-12 m/s next to v), so it is merged into the stick.
+  // The other way round, a force that will exceed the threshold within the window but is still inside it now
+  // (beyond rounding) means a stick first: a slide started now would decelerate, dip below u = 0 and be stopped
+  // at once, the same decision again at the same t, forever (found by a sweep point: the step budget ran out at
+  // a constant t). The stick's exit is its force guard, which leaves zero at a rate, and fires within the window.
+  const double ahead0 = g[fwd] + kRestLookahead * dg[fwd], ahead1 = g[back] + kRestLookahead * dg[back];
+  // Both guards must be inside beyond rounding for that stick (it must start with both exits ahead of it).
+  const double noise = force_noise(y, stick);
+  const bool inside = g[fwd] > noise && g[back] > noise;
+  if (ahead0 < 0.0 && ahead0 <= ahead1) return inside ? BitMode::Stick : BitMode::SlipForward;
+  if (ahead1 < 0.0) return inside ? BitMode::Stick : BitMode::SlipBackward;
+  return BitMode::Stick;
+}
+
 int Model::section_direction(const double* y, const Mode& m) const {
   if (!has_contact_guards()) return 0;
   constexpr double eps = 2.220446049250313e-16;
@@ -267,10 +295,9 @@ Mode Model::initial_mode(const double* y) const {
   } else if (u < 0.0) {
     m.bit = BitMode::SlipBackward;
   } else {
-    m.bit = BitMode::Stick;
-    const Forces F = forces(y, m);
-    if (F.applied > F.threshold) m.bit = BitMode::SlipForward;
-    if (F.applied < -F.threshold) m.bit = BitMode::SlipBackward;
+    // At rest the force balance decides, looking ahead: a threshold reached exactly at t = 0 (its guard on zero,
+    // which the library drops) by a force still rising slips now.
+    m.bit = mode_at_rest(m.contact, y);
   }
   return m;
 }

@@ -533,3 +533,24 @@ TEST(Integrator, StepEndSwitchIntoAStiffSlideIsCappedByTheFrictionSlope) {
   o.event_location = EventLocation::StepEnd;
   EXPECT_TRUE(simulate(p, o, 3.0, State{0.0, -0.04457, -0.34, 0.0}, {}).complete);
 }
+
+// Fact: a launch at rest with the applied force exactly at the threshold and rising slips from t = 0. The stick's
+// exit guard starts on zero there, the library drops it, and the bit stayed stuck for 4.4 ms past its threshold.
+TEST(Integrator, ALaunchAtRestOnItsThresholdWithTheForceRisingSlipsAtOnce) {
+  const Params p;
+  const double threshold = p.mu * (p.m1 * p.g);
+  double x2 = threshold / p.k2;  // x1 = 0: A = k2 x2
+  while (p.k2 * x2 != threshold) x2 = std::nextafter(x2, p.k2 * x2 < threshold ? 1.0 : -1.0);
+  // A' = -(k1 + k2) x1' + k2 x2' with x1' = -v: rising for x2' = 0.5, falling back for x2' = -2 (k1 + k2) v / k2.
+  const State rising{0.0, x2, -p.v, 0.5}, falling{0.0, x2, -p.v, -2.0 * (p.k1 + p.k2) * p.v / p.k2};
+  const Model model(p);
+  EXPECT_EQ(model.initial_mode(rising.data()).bit, BitMode::SlipForward);
+  EXPECT_EQ(model.initial_mode(falling.data()).bit, BitMode::Stick);
+  for (Method m : {Method::Bdf, Method::DormandPrince}) {
+    Options o;
+    o.method = m;
+    const Solution s = simulate(p, o, 0.01, rising, grid(0.01, 10));
+    EXPECT_EQ(s.bit_mode[0], static_cast<std::int8_t>(BitMode::SlipForward)) << static_cast<int>(m);
+    EXPECT_GT(s.y[4 * 1 + 2] + p.v, 0.0) << static_cast<int>(m);  // sliding forward at 1 ms
+  }
+}

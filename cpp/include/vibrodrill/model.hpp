@@ -123,6 +123,10 @@ class Model {
   /// The mode consistent with a state at rest or sliding (used for the initial state).
   Mode initial_mode(const double* y) const;
 
+  /// Which way the bit goes from rest (u = 0) at y with the given contact mode (switched friction): the force
+  /// balance of eq 3 a moment (1 us) ahead, so that a tangency sticks and a threshold being reached slips.
+  BitMode mode_at_rest(ContactMode contact, const double* y) const;
+
   /// Where the striker goes from the contact section x2 = gap at y, with bit mode m.bit: +1 into the bit, -1 away
   /// from it, 0 when y is not on the section (or stays on it to second order). On the section means x2 - gap within
   /// 64 ulps of the gap, or reaching zero within the root finders' time tolerance of now (100 ulps of a first step

@@ -37,32 +37,6 @@ double locate_crossing(const CallbackContext& ctx, Guard guard, double t_lo, dou
   return b;
 }
 
-// Which way the bit goes from rest (u = 0) at state y: the force balance a moment ahead, so that a tangency (A
-// touching -threshold and turning back) sticks instead of starting a slide whose exit guard would sit on zero and
-// then leave it on the wrong side unseen.
-constexpr double kRestLookahead = 1e-6;  // [s]
-
-BitMode mode_at_rest(const Model& model, ContactMode contact, const double* y) {
-  const Mode stick{BitMode::Stick, contact};
-  double f[4], g[kGuards], dg[kGuards];
-  model.rhs(y, stick, f);
-  model.guards(y, f, stick, g, dg);  // Bit: threshold - A, BitBackward: threshold + A
-  const int fwd = slot(Guard::Bit), back = slot(Guard::BitBackward);
-  // Look ahead by kRestLookahead: a slide that would turn back within it never reaches a bit velocity that
-  // x1' = u - v can even represent (u stays below ~1e-12 m/s next to v), so it is merged into the stick.
-  // The other way round, a force that will exceed the threshold within the window but is still inside it now
-  // (beyond rounding) means a stick first: a slide started now would decelerate, dip below u = 0 and be stopped
-  // at once, the same decision again at the same t, forever (found by a sweep point: the step budget ran out at
-  // a constant t). The stick's exit is its force guard, which leaves zero at a rate, and fires within the window.
-  const double ahead0 = g[fwd] + kRestLookahead * dg[fwd], ahead1 = g[back] + kRestLookahead * dg[back];
-  // Both guards must be inside beyond rounding for that stick (it must start with both exits ahead of it).
-  const double noise = model.force_noise(y, stick);
-  const bool inside = g[fwd] > noise && g[back] > noise;
-  if (ahead0 < 0.0 && ahead0 <= ahead1) return inside ? BitMode::Stick : BitMode::SlipForward;
-  if (ahead1 < 0.0) return inside ? BitMode::Stick : BitMode::SlipBackward;
-  return BitMode::Stick;
-}
-
 }  // namespace
 
 FiredGuards primaries_found(const CallbackContext& ctx, const int* found) {
@@ -141,7 +115,7 @@ bool apply_reset(CallbackContext& ctx, double t, double* y, const FiredGuards& f
     case BitMode::SlipBackward:
       if (fired[Guard::Bit]) {
         y[2] = -p.v;  // project onto u = 0 exactly
-        const BitMode next = mode_at_rest(ctx.model, mode.contact, y);
+        const BitMode next = ctx.model.mode_at_rest(mode.contact, y);
         if (next == BitMode::Stick) {
           mode.bit = BitMode::Stick;
           rec.event(EventKind::Stick, t, y, recovered);
@@ -167,7 +141,7 @@ bool apply_reset(CallbackContext& ctx, double t, double* y, const FiredGuards& f
     // Consistency: a stick whose threshold is exceeded, or is being reached (e.g. the contact just changed the
     // threshold), slips at once; a guard that starts on zero is inactive in the library, so that crossing would
     // be lost.
-    const BitMode next = mode_at_rest(ctx.model, mode.contact, y);
+    const BitMode next = ctx.model.mode_at_rest(mode.contact, y);
     if (next != BitMode::Stick) {
       mode.bit = next;
       rec.event(EventKind::Slip, t, y, recovered);
