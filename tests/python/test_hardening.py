@@ -190,6 +190,15 @@ def test_a_solver_error_carries_its_result_and_a_finite_time():
     assert e.result.settings["stopped"].startswith("SolverError: ERKStepEvolve failed")
 
 
+@pytest.mark.parametrize("kwargs", [dict(params=vd.Params(v_cr=1e-12)), dict(y0=[1e150, 0.0, 0.0, 0.0])],
+                         ids=["v_cr=1e-12", "y0=1e150"])
+def test_an_overflow_says_which_component_became_non_finite_and_what_to_do(kwargs):
+    # It read only "the right-hand side failed in a recoverable manner, but no recovery is possible" (FINDINGS N9).
+    with pytest.raises(vd.SolverError, match=r"the derivative of the state became non-finite \(x1'' = -?inf at t = "
+                       r".* s\): the scene is unstable, or too stiff for this method .*try method = 'bdf'"):
+        vd.simulate(t_end=1.0, t_eval=[], method="dopri5", **kwargs)
+
+
 def test_the_default_step_budget_scales_with_the_run_and_max_steps_overrides_it():
     for t_end in (0.5, 100.0):
         r = vd.simulate(t_end=t_end, t_eval=[])
