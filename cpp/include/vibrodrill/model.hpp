@@ -103,8 +103,9 @@ class Model {
 
   /// An upper bound of the fastest rate of mode m at state y [1/s]: the undamped frequencies through the trace
   /// bound omega_max^2 <= k12/m1 (unless stuck) + (k2 + k0 when touching)/m2, the striker's damping rate
-  /// (c2 + c0 when touching)/m2, and the slope of regularised friction mu N/(eps m1) with the current normal
-  /// force. 1 / rate bounds a safe first step after an event.
+  /// (c2 + c0 when touching)/m2, the slope of regularised friction mu N/(eps m1) and, unless stuck, the slope of
+  /// eq 1's cubic mu N |shape'(|u|)|/m1, both with the current normal force. 1 / rate bounds a safe first step
+  /// after an event.
   double fastest_rate(const double* y, const Mode& m) const;
   /// Rounding scale of the bit's force balance at y [N]: 64 ulps of the threshold plus the magnitudes of the
   /// terms of the applied force (so that cancellation in threshold -+ A is covered).
