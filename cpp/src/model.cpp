@@ -98,6 +98,12 @@ double Model::fastest_rate(const double* y, const Mode& m) const {
     const Forces f = forces(y, m);
     rate = std::max(rate, std::fabs(f.threshold) * inv_eps_ * inv_m1_);  // mu N / (eps m1), N with the blow
   }
+  if (!stuck) {
+    // The slope of eq 1's cubic, mu N |shape'(|u|)| / m1: far above v_cr and under a blow's normal force it is the
+    // fastest rate of all (an explicit step past it overflows; found with step-end location, FINDINGS N5).
+    const Forces f = forces(y, m);
+    rate = std::max(rate, std::fabs(f.threshold * shape_slope(std::fabs(y[2] + p_.v))) * inv_m1_);
+  }
   return rate;
 }
 
@@ -214,11 +220,73 @@ void Model::power(const double* y, const Mode& m, double* out5) const {
   out5[4] = literal_ ? p_.mu * F.contact * y[2] : 0.0;  // power of the literal +Phi force
 }
 
+namespace {
+// How far ahead mode_at_rest looks [s].
+constexpr double kRestLookahead = 1e-6;
+}  // namespace
+
+// The force balance a moment ahead, so that a tangency (A touching -threshold and turning back) sticks instead of
+// starting a slide whose exit guard would sit on zero and then leave it on the wrong side unseen.
+BitMode Model::mode_at_rest(ContactMode contact, const double* y) const {
+  const Mode stick{BitMode::Stick, contact};
+  double f[4], g[kGuards], dg[kGuards];
+  rhs(y, stick, f);
+  guards(y, f, stick, g, dg);  // Bit: threshold - A, BitBackward: threshold + A
+  const int fwd = slot(Guard::Bit), back = slot(Guard::BitBackward);
+  // Look ahead by kRestLookahead: a slide that would turn back within it never reaches a bit velocity that
+  // x1' = u - v can even represent (u stays below ~1e-12 m/s next to v), so it is merged into the stick.
+  // The other way round, a force that will exceed the threshold within the window but is still inside it now
+  // (beyond rounding) means a stick first: a slide started now would decelerate, dip below u = 0 and be stopped
+  // at once, the same decision again at the same t, forever (found by a sweep point: the step budget ran out at
+  // a constant t). The stick's exit is its force guard, which leaves zero at a rate, and fires within the window.
+  const double ahead0 = g[fwd] + kRestLookahead * dg[fwd], ahead1 = g[back] + kRestLookahead * dg[back];
+  // Both guards must be inside beyond rounding for that stick (it must start with both exits ahead of it).
+  const double noise = force_noise(y, stick);
+  const bool inside = g[fwd] > noise && g[back] > noise;
+  if (ahead0 < 0.0 && ahead0 <= ahead1) return inside ? BitMode::Stick : BitMode::SlipForward;
+  if (ahead1 < 0.0) return inside ? BitMode::Stick : BitMode::SlipBackward;
+  return BitMode::Stick;
+}
+
+int Model::section_direction(const double* y, const Mode& m) const {
+  if (!has_contact_guards()) return 0;
+  constexpr double eps = 2.220446049250313e-16;
+  Mode free = m;
+  free.contact = ContactMode::Free;
+  double f[4];
+  rhs(y, free, f);
+  // The root finders' time tolerance at t = 0 is 100 ulps of the first step (CVODE's and ARKODE's ttol); the first
+  // step is bounded by the mode's fastest time scale.
+  const double t_tol = 100.0 * eps / fastest_rate(y, free);
+  // x2 - gap and its derivatives in free flight, from m2 x2'' = -c2 x2' - k2 (x2 - x1) (eq 2) differentiated:
+  // a launch at rest on the gap with x1 = x2 and x1' > 0 only moves in at third order.
+  constexpr int n = 5;
+  double d[n];
+  d[0] = y[1] - p_.gap, d[1] = y[3], d[2] = f[3];
+  d[3] = (-p_.c2 * d[2] - p_.k2 * (d[1] - y[2])) * inv_m2_;
+  d[4] = (-p_.c2 * d[3] - p_.k2 * (d[2] - f[2])) * inv_m2_;
+  // Each derivative's reach within t_tol, |d_k| t_tol^k / k!, and the reach of all those above it.
+  double reach[n], above[n], power = 1.0, sum = 0.0;
+  for (int k = 0; k < n; ++k) reach[k] = std::fabs(d[k]) * power, power *= t_tol / (k + 1);
+  for (int k = n - 1; k >= 0; --k) above[k] = sum, sum += reach[k];
+  const double noise = 64.0 * eps * std::max(p_.gap, std::fabs(y[1]));
+  if (!(reach[0] <= noise + above[0])) return 0;  // not at the gap, nor reaching it within t_tol
+  // The first derivative that outweighs all the higher ones within t_tol gives the direction.
+  for (int k = 1; k < n; ++k)
+    if (reach[k] > above[k]) return d[k] > 0.0 ? 1 : -1;
+  return 0;
+}
+
 Mode Model::initial_mode(const double* y) const {
   Mode m;
   if (p_.impact) {
-    // On the gap exactly and moving in (a state on the contact section) counts as touching.
-    m.contact = (y[1] >= p_.gap && (contact_law(y) > 0.0 || y[3] > 0.0)) ? ContactMode::Touching : ContactMode::Free;
+    // On the contact section (x2 = gap within rounding, or reached within the root finder's tolerance of t = 0)
+    // both contact guards start at zero, where the library drops them: the direction the striker takes decides.
+    const int dir = section_direction(y, m);
+    if (dir != 0)
+      m.contact = dir > 0 ? ContactMode::Touching : ContactMode::Free;
+    else
+      m.contact = (y[1] >= p_.gap && (contact_law(y) > 0.0 || y[3] > 0.0)) ? ContactMode::Touching : ContactMode::Free;
   }
   const double u = y[2] + p_.v;
   if (law_ != Friction::Switched) return reported_mode(y, m);  // no stick branch: the sign of u only
@@ -227,10 +295,9 @@ Mode Model::initial_mode(const double* y) const {
   } else if (u < 0.0) {
     m.bit = BitMode::SlipBackward;
   } else {
-    m.bit = BitMode::Stick;
-    const Forces F = forces(y, m);
-    if (F.applied > F.threshold) m.bit = BitMode::SlipForward;
-    if (F.applied < -F.threshold) m.bit = BitMode::SlipBackward;
+    // At rest the force balance decides, looking ahead: a threshold reached exactly at t = 0 (its guard on zero,
+    // which the library drops) by a force still rising slips now.
+    m.bit = mode_at_rest(m.contact, y);
   }
   return m;
 }

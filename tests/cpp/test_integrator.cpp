@@ -441,3 +441,116 @@ TEST(Integrator, InputsThatNeedTEndAreCheckedNamingThem) {
     EXPECT_TRUE(simulate(p, o, 1e-150, State{0, 0, 0, 0}, {0.0, 1e-150}).complete);  // tiny but valid
   }
 }
+
+namespace {
+
+// The striker on the gap at rest, pulled inward by the bit (x1' = 0.5 stretches spring 6): x2' = 0, x2'' > 0.
+Params on_the_gap_pulled_in() {
+  Params p;
+  p.m1 = 316.0, p.k1 = 1e5, p.k2 = 31623.0, p.c2 = 0.0, p.v = 1.0, p.mu = 0.316, p.v_cr = 1.0;
+  p.gap = 0.0, p.k0 = 1e6, p.c0 = 0.0;
+  return p;
+}
+
+// Whether every sample of a free striker is outside the bit (x2 <= gap + tol).
+bool free_means_outside(const Solution& s, double gap, double tol) {
+  for (std::size_t k = 0; k < s.t.size(); ++k)
+    if (s.contact[k] == static_cast<std::int8_t>(ContactMode::Free) && s.y[4 * k + 1] > gap + tol) return false;
+  return true;
+}
+
+}  // namespace
+
+// Fact: a launch on the gap with x2' = 0 that the forces push inward (x2'' > 0) touches from t = 0; both contact
+// guards start at zero there and the library drops them, and it used to pass 3 cm into the bit untouched.
+TEST(Integrator, ALaunchOnTheGapPulledInwardTouchesAtOnce) {
+  const Params p = on_the_gap_pulled_in();
+  const State y0{0.0, 0.0, 0.5, 0.0};
+  EXPECT_EQ(Model(p).section_direction(y0.data(), Mode{}), 1);
+  EXPECT_EQ(Model(p).initial_mode(y0.data()).contact, ContactMode::Touching);
+  for (Method m : {Method::Bdf, Method::Adams, Method::DormandPrince, Method::Verner}) {
+    Options o;
+    o.method = m;
+    const Solution s = simulate(p, o, 0.5, y0, grid(0.5, 5000));
+    EXPECT_EQ(s.contact[0], static_cast<std::int8_t>(ContactMode::Touching)) << static_cast<int>(m);
+    EXPECT_TRUE(free_means_outside(s, p.gap, 1e-9)) << static_cast<int>(m);
+  }
+  // Pushed outward (x1' = -0.5 compresses spring 6), the same launch starts free.
+  const State out{0.0, 0.0, -0.5, 0.0};
+  EXPECT_EQ(Model(p).initial_mode(out.data()).contact, ContactMode::Free);
+}
+
+// Fact: a launch 1e-300 m below the gap moving in reaches it at t ~ 1e-299 s, inside the root finder's tolerance of
+// t = 0 (where the root was dropped and contact came 4.6 ms late): it touches from t = 0. Far below the gap, or
+// moving out, it is free.
+TEST(Integrator, ALaunchAHairBelowTheGapTouchesAtOnce) {
+  Params p = on_the_gap_pulled_in();
+  p.c0 = 0.1;
+  const Model model(p);
+  EXPECT_EQ(model.initial_mode(State{-0.02694, -1e-300, -0.18187, 0.10045}.data()).contact, ContactMode::Touching);
+  EXPECT_EQ(model.initial_mode(State{-0.02694, -1e-300, -0.18187, -0.10045}.data()).contact, ContactMode::Free);
+  EXPECT_EQ(model.initial_mode(State{-0.02694, -1e-3, -0.18187, 0.10045}.data()).contact, ContactMode::Free);
+  Options o = tol(1e-8, 1e-10);
+  o.method = Method::DormandPrince;
+  const Solution s = simulate(p, o, 0.1, State{-0.02694, -1e-300, -0.18187, 0.10045}, grid(0.1, 1000));
+  EXPECT_EQ(s.contact[0], static_cast<std::int8_t>(ContactMode::Touching));
+  EXPECT_TRUE(free_means_outside(s, p.gap, 1e-9));
+}
+
+// Fact: a state that overflows is reported as such (which component, when) with what to do, not in the library's
+// words alone ("the right-hand side failed in a recoverable manner, but no recovery is possible").
+TEST(Integrator, AnOverflowSaysTheStateBecameNonFinite) {
+  Params p;
+  p.v_cr = 1e-12;  // eq 1's cubic is 1e36 times the static friction at |u| = 1.5 m/s
+  for (Method m : {Method::DormandPrince, Method::Verner}) {
+    Options o;
+    o.method = m;
+    try {
+      simulate(p, o, 1.0, State{0, 0, 0, 0}, {});
+      ADD_FAILURE() << "no SolverError, method " << static_cast<int>(m);
+    } catch (const SolverError& e) {
+      const std::string what = e.what();
+      EXPECT_NE(what.find("the derivative of the state became non-finite (x1'' = "), std::string::npos) << what;
+      EXPECT_NE(what.find("the scene is unstable, or too stiff for this method"), std::string::npos) << what;
+    }
+  }
+}
+
+// Fact: the first step after a switch is capped by the slope of eq 1's cubic too. With step-end location a blow
+// is switched on 2 cm deep at 6 m/s of bit velocity, where mu N shape'(u) / m1 is 100 times the contact's
+// frequency; the cap from the springs alone let Dormand-Prince's first step overflow (ARK_UNREC_RHSFUNC_ERR).
+TEST(Integrator, StepEndSwitchIntoAStiffSlideIsCappedByTheFrictionSlope) {
+  Params p;
+  p.m1 = 125.0, p.m2 = 42.34, p.k1 = 78125.0, p.k2 = 24047.0, p.c2 = 14.14, p.v = 0.559, p.mu = 0.2723;
+  p.v_cr = 1.0, p.gap = 0.000886, p.k0 = 8.12e7, p.c0 = 1.0;
+  const State y{-0.39975, 0.02211, 5.5429, 29.055};  // the state of that switch
+  const Model model(p);
+  const Forces f = model.forces(y.data(), Mode{BitMode::SlipForward, ContactMode::Touching});
+  EXPECT_GE(model.fastest_rate(y.data(), Mode{BitMode::SlipForward, ContactMode::Touching}),
+            f.threshold * model.shape_slope(y[2] + p.v) / p.m1);
+  Options o = tol(4.5e-8, 5.7e-10);
+  o.method = Method::DormandPrince;
+  o.event_location = EventLocation::StepEnd;
+  EXPECT_TRUE(simulate(p, o, 3.0, State{0.0, -0.04457, -0.34, 0.0}, {}).complete);
+}
+
+// Fact: a launch at rest with the applied force exactly at the threshold and rising slips from t = 0. The stick's
+// exit guard starts on zero there, the library drops it, and the bit stayed stuck for 4.4 ms past its threshold.
+TEST(Integrator, ALaunchAtRestOnItsThresholdWithTheForceRisingSlipsAtOnce) {
+  const Params p;
+  const double threshold = p.mu * (p.m1 * p.g);
+  double x2 = threshold / p.k2;  // x1 = 0: A = k2 x2
+  while (p.k2 * x2 != threshold) x2 = std::nextafter(x2, p.k2 * x2 < threshold ? 1.0 : -1.0);
+  // A' = -(k1 + k2) x1' + k2 x2' with x1' = -v: rising for x2' = 0.5, falling back for x2' = -2 (k1 + k2) v / k2.
+  const State rising{0.0, x2, -p.v, 0.5}, falling{0.0, x2, -p.v, -2.0 * (p.k1 + p.k2) * p.v / p.k2};
+  const Model model(p);
+  EXPECT_EQ(model.initial_mode(rising.data()).bit, BitMode::SlipForward);
+  EXPECT_EQ(model.initial_mode(falling.data()).bit, BitMode::Stick);
+  for (Method m : {Method::Bdf, Method::DormandPrince}) {
+    Options o;
+    o.method = m;
+    const Solution s = simulate(p, o, 0.01, rising, grid(0.01, 10));
+    EXPECT_EQ(s.bit_mode[0], static_cast<std::int8_t>(BitMode::SlipForward)) << static_cast<int>(m);
+    EXPECT_GT(s.y[4 * 1 + 2] + p.v, 0.0) << static_cast<int>(m);  // sliding forward at 1 ms
+  }
+}

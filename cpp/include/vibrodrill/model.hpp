@@ -103,8 +103,9 @@ class Model {
 
   /// An upper bound of the fastest rate of mode m at state y [1/s]: the undamped frequencies through the trace
   /// bound omega_max^2 <= k12/m1 (unless stuck) + (k2 + k0 when touching)/m2, the striker's damping rate
-  /// (c2 + c0 when touching)/m2, and the slope of regularised friction mu N/(eps m1) with the current normal
-  /// force. 1 / rate bounds a safe first step after an event.
+  /// (c2 + c0 when touching)/m2, the slope of regularised friction mu N/(eps m1) and, unless stuck, the slope of
+  /// eq 1's cubic mu N |shape'(|u|)|/m1, both with the current normal force. 1 / rate bounds a safe first step
+  /// after an event.
   double fastest_rate(const double* y, const Mode& m) const;
   /// Rounding scale of the bit's force balance at y [N]: 64 ulps of the threshold plus the magnitudes of the
   /// terms of the applied force (so that cancellation in threshold -+ A is covered).
@@ -122,6 +123,18 @@ class Model {
 
   /// The mode consistent with a state at rest or sliding (used for the initial state).
   Mode initial_mode(const double* y) const;
+
+  /// Which way the bit goes from rest (u = 0) at y with the given contact mode (switched friction): the force
+  /// balance of eq 3 a moment (1 us) ahead, so that a tangency sticks and a threshold being reached slips.
+  BitMode mode_at_rest(ContactMode contact, const double* y) const;
+
+  /// Where the striker goes from the contact section x2 = gap at y, with bit mode m.bit: +1 into the bit, -1 away
+  /// from it, 0 when y is not on the section (or stays on it to second order). On the section means x2 - gap within
+  /// 64 ulps of the gap, or reaching zero within the root finders' time tolerance of now (100 ulps of a first step
+  /// bounded by 1 / fastest_rate), where a root is dropped. The direction is the sign of the first derivative of
+  /// x2 - gap that outweighs the higher ones within that tolerance: x2', else x2'', x2''', x2'''' of the free
+  /// flight (eq 2). 0 without contact guards.
+  int section_direction(const double* y, const Mode& m) const;
 
   /// The guard slots Model::guards writes: the bit's, and the contact's with impact on.
   int num_primary_guards() const { return p_.impact ? kGuards : kBitGuards; }
