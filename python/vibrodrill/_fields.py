@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import dataclasses
 import math
+import sys
 from collections.abc import Mapping
 from typing import TYPE_CHECKING, Any, TypeVar
 
@@ -23,6 +24,7 @@ if TYPE_CHECKING:
     from _typeshed import DataclassInstance
 
 E = TypeVar("E")
+T = TypeVar("T")
 
 #: The largest count the core's ``long`` holds (LP64).
 _COUNT_MAX = 2**63 - 1
@@ -44,11 +46,24 @@ def reject(name: str, value: Any, range_text: str) -> ValueError:
     return ValueError(f"{name} = {value_text(value)} is out of range: {range_text}")
 
 
-def require(name: str, value: Any, cls: type | tuple[type, ...], what: str) -> None:
-    """Refuse a value of another type than ``cls`` with a ``TypeError`` naming the argument (``what``: the type
-    as the message says it, e.g. ``"a vibrodrill.Params"``)."""
+def require(name: str, value: Any, cls: type[T], what: str | None = None) -> T:
+    """``value`` if it is a ``cls``; else the one ``TypeError`` of the package, naming the argument, the value, its
+    type and the type it must be (``what``, by default ``vibrodrill.X`` for a type the top level exports).
+
+    Without it a ``None`` or a ``dict`` handed to ``summarize`` fails deep inside with an ``AttributeError``.
+    """
     if not isinstance(value, cls):
-        raise TypeError(f"{name} = {value_text(value)} has type {type(value).__name__}: must be {what}")
+        raise TypeError(f"{name} = {value_text(value)} has type {type(value).__name__}: must be "
+                        f"{what or 'a ' + _public_name(cls)}")
+    return value
+
+
+def _public_name(cls: type) -> str:
+    """``vibrodrill.Result`` for a type the top level exports, else its full name (``...paper.scenes.Config``)."""
+    top = sys.modules.get("vibrodrill")
+    if top is not None and getattr(top, cls.__name__, None) is cls:
+        return f"vibrodrill.{cls.__name__}"
+    return f"{cls.__module__}.{cls.__qualname__}"
 
 
 def to_real(name: str, value: Any, range_text: str = "must be finite") -> float:
@@ -158,3 +173,42 @@ def fill(
             value = values[f.name][value]
         setattr(core, f.name, value)
     return core
+
+
+# ---------------------------------------------------------------------------------------------------------------
+# Values only the Python layer takes (a sweep's grid values, a count of grid points, a Newton tolerance): the core
+# never sees them, so their ranges are checked here, in the one message form.
+
+
+def finite_real(name: str, value: Any) -> float:
+    """``value`` as a finite float (strictly converted: a bool, a str or a complex is refused)."""
+    x = to_real(name, value)
+    if not math.isfinite(x):
+        raise ValueError(f"{name} = {value!r} is out of range: must be finite")
+    return x
+
+
+def positive_real(name: str, value: Any) -> float:
+    """``value`` as a finite float > 0."""
+    x = finite_real(name, value)
+    if not x > 0:
+        raise ValueError(f"{name} = {value!r} is out of range: must be finite and > 0")
+    return x
+
+
+def count_at_least(name: str, value: Any, minimum: int) -> int:
+    """``value`` as an int >= ``minimum`` (an int, a numpy integer or an integral float; 2.7 is refused)."""
+    n = to_count(name, value)
+    if n < minimum:
+        raise ValueError(f"{name} = {value!r} is out of range: must be an integer >= {minimum}")
+    return n
+
+
+def finite_reals(name: str, values: Any) -> list[float]:
+    """A one-dimensional sequence of finite reals as floats, each converted strictly (``name[i]`` in messages).
+
+    ``np.asarray(values, dtype=float)`` would take ``"1.5"`` and ``True`` as numbers and flatten a nested list.
+    """
+    if isinstance(values, (str, bytes)) or not hasattr(values, "__len__") or getattr(values, "ndim", 1) != 1:
+        raise ValueError(f"{name} = {values!r} is out of range: must be a 1-D sequence of numbers")
+    return [finite_real(f"{name}[{i}]", v) for i, v in enumerate(values)]

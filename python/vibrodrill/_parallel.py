@@ -16,7 +16,7 @@ from dataclasses import dataclass
 from types import TracebackType
 from typing import Any, Generic, TextIO, TypeVar, Union
 
-from ._checks import count_at_least
+from ._fields import count_at_least
 
 T = TypeVar("T")
 R = TypeVar("R")

@@ -15,7 +15,7 @@ from typing import Any
 
 import numpy as np
 
-from ._checks import check_type, count_at_least, finite_reals
+from ._fields import count_at_least, finite_reals, require
 from ._parallel import ProgressArg
 from .limit_cycle import PeriodicOrbit, find_periodic_orbit
 from .params import DEFAULT_HOLD, Hold, Params
@@ -107,7 +107,7 @@ def design(
         Ctrl-C during one of the sweeps: the search needs every round, so it stops rather than refine a grid
         whose points were not all run.
     """
-    check_type("base", base, Params)
+    require("base", base, Params)
     if not isinstance(bounds, Mapping) or not bounds:
         raise ValueError(f"bounds = {bounds!r} is out of range: give at least one axis with (low, high)")
     lo: dict[str, float] = {}

@@ -20,8 +20,8 @@ from typing import Any
 import numpy as np
 
 from . import _core
-from ._checks import check_type, count_at_least, finite_reals, positive_real
 from ._core import IntegrationError
+from ._fields import count_at_least, finite_reals, positive_real, require
 from ._frozen import ReadOnlyArrays
 from ._parallel import Progress, ProgressArg
 from .options import SolverOptions
@@ -111,7 +111,7 @@ def poincare_map(
     kinds : tuple of str
         Event kinds along the way.
     """
-    p = check_type("params", params, Params)
+    p = require("params", params, Params)
     if not p.impact:
         raise ValueError("params.impact = False is out of range: the contact section needs impact=True")
     zz = _section_point("z", z)
@@ -148,7 +148,7 @@ def finite_difference_jacobian(
     rtol: float = 1e-12, atol: float = 1e-14,
 ) -> np.ndarray:
     """``DP`` by central differences of the Poincare map (an independent check of the variational one)."""
-    check_type("params", params, Params)
+    require("params", params, Params)
     z = _section_point("z", z)
     delta = positive_real("delta", delta)
     J = np.empty((3, 3))
@@ -198,7 +198,7 @@ def find_periodic_orbit(
     ValueError
         Bad input, no impacts in the approach, or no convergence within ``max_iter`` (the message says how far).
     """
-    p = check_type("params", params, Params)
+    p = require("params", params, Params)
     n_impacts = count_at_least("n_impacts", n_impacts, 1)
     t_approach, tol, max_iter = _check_shooting(t_approach, tol, max_iter)
     if z0 is None:
@@ -334,7 +334,7 @@ def continue_orbit(
     are kept, the values not reached have none, ``Branch.interrupted`` is True and a ``RuntimeWarning`` says how
     far it got.
     """
-    check_type("params", params, Params)
+    require("params", params, Params)
     check_axis_names((axis,), "continuation")
     if hold not in HOLDS:
         raise ValueError(f"hold = {hold!r} is out of range: must be one of {list(HOLDS)}")

@@ -114,7 +114,7 @@ def choose_method(params: Params, friction: str = "switched", epsilon: float | N
     TypeError
         When ``params`` is not a ``vibrodrill.Params``.
     """
-    _fields.require("params", params, Params, "a vibrodrill.Params")
+    _fields.require("params", params, Params)
     rho, stiffest = 0.0, ""
     spectra = []
     for name, jac in _free_mode_jacobians(params, friction, epsilon):
@@ -233,7 +233,7 @@ class SolverOptions:
         ``"auto"`` becomes Dormand-Prince for a fixed step or sign friction (which need an explicit pair), else
         what :func:`choose_method` picks for ``params``.
         """
-        _fields.require("params", params, Params, "a vibrodrill.Params")
+        _fields.require("params", params, Params)
         if self.method != "auto":
             return self, None
         self.replace(method="dopri5").to_core()  # the core's checks first: the choice reads rtol and epsilon

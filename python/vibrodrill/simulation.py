@@ -345,9 +345,9 @@ def simulate(
         ``rtol > 1e-10``: measured wrong there (docs/performance.md, section 6).
     """
     p = Params() if params is None else params
-    _fields.require("params", p, Params, "a vibrodrill.Params")
+    _fields.require("params", p, Params)
     if options is not None:
-        _fields.require("options", options, SolverOptions, "a vibrodrill.SolverOptions")
+        _fields.require("options", options, SolverOptions)
     if cancel is not None and not callable(getattr(cancel, "is_set", None)):
         raise TypeError(f"cancel = {_fields.value_text(cancel)} has type {type(cancel).__name__}: must have an "
                         "is_set() method (a threading.Event)")

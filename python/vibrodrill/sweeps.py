@@ -34,8 +34,8 @@ from typing import Any
 
 import numpy as np
 
-from ._checks import check_type, count_at_least, finite_real, finite_reals
 from ._core import IntegrationError
+from ._fields import count_at_least, finite_real, finite_reals, require
 from ._frozen import ReadOnlyArrays
 from ._optional import optional_import
 from ._parallel import Progress, ProgressArg, check_workers, parallel_map
@@ -850,7 +850,7 @@ def sweep(
     """
     wall_start = time.perf_counter()
     # Check everything before the first run.
-    base = Params() if base_params is None else check_type("base_params", base_params, Params)
+    base = Params() if base_params is None else require("base_params", base_params, Params)
     if (grid is None) == (points is None):
         raise ValueError(
             f"grid = {grid!r}, points = {points!r} are out of range: give exactly one of grid and points"

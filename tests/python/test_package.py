@@ -229,12 +229,12 @@ def _door_cases() -> list[tuple[str, object, str]]:
 
 @pytest.mark.parametrize("name, call, argument", _door_cases(), ids=[c[0] for c in _door_cases()])
 def test_public_functions_reject_a_wrong_type_with_a_type_error_naming_the_argument(name, call, argument):
-    with pytest.raises(TypeError, match=rf"^{argument} must be a vibrodrill\.\w+(\.\w+)*, not \w+"):
+    with pytest.raises(TypeError, match=rf"^{argument} = .* has type \w+: must be a vibrodrill\.\w+(\.\w+)*"):
         call()
 
 
 def test_the_type_error_names_the_public_type():
-    with pytest.raises(TypeError, match=r"^result must be a vibrodrill\.Result, not NoneType$"):
+    with pytest.raises(TypeError, match=r"^result = None has type NoneType: must be a vibrodrill\.Result$"):
         vd.summarize(None)
 
 

@@ -5,7 +5,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 from .. import _core
-from .._checks import check_type
+from .._fields import require
 from ..params import Params
 
 
@@ -66,7 +66,7 @@ def natural_frequencies(params: Params | None = None) -> NaturalFrequencies:
     TypeError
         For ``params`` not a ``Params``.
     """
-    p = Params() if params is None else check_type("params", params, Params)
+    p = Params() if params is None else require("params", params, Params)
     a = _core.linear_analysis(p.to_core())
     return NaturalFrequencies(
         undamped=_pair(a.undamped),

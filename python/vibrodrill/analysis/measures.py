@@ -9,8 +9,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .._checks import check_type, finite_real, positive_real
-from .._fields import reject, to_real
+from .._fields import finite_real, positive_real, reject, require, to_real
 from .._frozen import ReadOnlyArrays
 from ..simulation import STICK, Result
 from .signal import detect_period, fft_frequency, local_maxima, settling_index, upward_crossings
@@ -79,7 +78,7 @@ def contact_impulses(result: Result, on: np.ndarray, off: np.ndarray) -> np.ndar
     on, off : ndarray of int
         Indices into ``result.events`` of each contact's ``contact_on`` and ``contact_off``.
     """
-    check_type("result", result, Result)
+    require("result", result, Result)
     if on.size == 0:
         return np.empty(0)
     p = result.params
@@ -119,7 +118,7 @@ def impacts(result: Result, t_from: float = 0.0, t_to: float | None = None, peri
     ValueError
         For ``t_to <= t_from`` (an empty window).
     """
-    check_type("result", result, Result)
+    require("result", result, Result)
     t_from = finite_real("t_from", t_from)
     t_to = np.inf if t_to is None else to_real("t_to", t_to)
     if not t_to > t_from:  # an empty window is a swapped or mistyped bound, not "no impacts"
@@ -281,7 +280,7 @@ def summarize(result: Result, t_from: float | None = None, section_rtol: float =
     ValueError
         For fewer than 3 samples, or ``t_from`` outside the samples.
     """
-    check_type("result", result, Result)
+    require("result", result, Result)
     t = result.t
     if t.size < 3:
         raise ValueError(f"result has {t.size} samples which is out of range: summarize needs >= 3 (pass t_eval)")

@@ -14,7 +14,7 @@ from typing import Any
 
 import numpy as np
 
-from .._checks import check_type
+from .._fields import require
 from .._parallel import Progress, ProgressArg, parallel_map
 from ..params import Params
 from . import figures
@@ -48,7 +48,7 @@ def reproduce(out: str | Path, progress: ProgressArg = True, quick: bool = False
         ``{"figures": [paths], "report": path, "rows": [...], "scenes": {name: Summary},
         "calibrated": {"v_cr": ..., "gap": ...}}``.
     """
-    cfg = check_type("config", config, Config) if config is not None else (Config.quick() if quick else Config())
+    cfg = require("config", config, Config) if config is not None else (Config.quick() if quick else Config())
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
     base = Params()

@@ -7,7 +7,7 @@ from typing import Any
 
 import numpy as np
 
-from .._checks import check_type
+from .._fields import require
 from ..analysis.measures import REGIMES
 from ..sweeps import SweepResult
 from ._mpl import pyplot
@@ -171,7 +171,7 @@ def plot_regime_map(
     -------
     matplotlib Axes
     """
-    check_type("sweep_result", sweep_result, SweepResult)
+    require("sweep_result", sweep_result, SweepResult)
     if x_axis == y_axis:
         raise ValueError(f"y_axis = {y_axis!r} is out of range: must differ from x_axis")
     for arg, name in (("x_axis", x_axis), ("y_axis", y_axis)):

@@ -7,14 +7,14 @@ from typing import Any
 
 import numpy as np
 
-from .._checks import check_type
+from .._fields import require
 from ..simulation import STICK, Result
 from ._mpl import pyplot, save_figure
 
 
 def plot_time_history(result: Result, ax: Any = None, t_from: float = 0.0) -> Any:
     """Bit relative displacement and absolute velocity against time, stick intervals shaded."""
-    check_type("result", result, Result)
+    require("result", result, Result)
     plt = pyplot()
     if ax is None:
         _, ax = plt.subplots(figsize=(9, 3.5))
@@ -42,7 +42,7 @@ def plot_time_history(result: Result, ax: Any = None, t_from: float = 0.0) -> An
 
 def plot_phase(result: Result, ax: Any = None, body: str = "bit", t_from: float = 0.0) -> Any:
     """Phase portrait of the bit (``x1, x'``) or the striker (``x2, x2'``), coloured by time."""
-    check_type("result", result, Result)
+    require("result", result, Result)
     plt = pyplot()
     if body not in ("bit", "striker"):
         raise ValueError(f"body = {body!r} is out of range: must be 'bit' or 'striker'")
@@ -65,7 +65,7 @@ def plot_phase(result: Result, ax: Any = None, body: str = "bit", t_from: float 
 
 def plot_run(result: Result, path: str | Path | None = None, title: str | None = None) -> Any:
     """The main job's figure: time history (whole run and the last second) and both phase portraits."""
-    check_type("result", result, Result)
+    require("result", result, Result)
     if result.t.size == 0:
         raise ValueError("result has 0 samples which is out of range: plot_run needs samples (pass t_eval)")
     plt = pyplot()

@@ -6,7 +6,7 @@ from typing import Any
 
 import numpy as np
 
-from .._checks import check_type
+from .._fields import require
 from ..limit_cycle import Branch
 from ..sweeps import DIRECTIONS_DIFFER, DOWN_SUFFIX, SECTION_AT_SLIP, SECTIONS, SweepResult
 from ._mpl import pyplot
@@ -64,7 +64,7 @@ def plot_bifurcation(
     -------
     matplotlib Axes
     """
-    check_type("sweep_result", sweep_result, SweepResult)
+    require("sweep_result", sweep_result, SweepResult)
     if section not in SECTIONS:
         raise ValueError(f"section = {section!r} is out of range: must be one of {list(SECTIONS)}")
     x, xlabel = _axis(sweep_result, axis, "axis")
@@ -171,9 +171,9 @@ def plot_branch(branch: Branch, ax: Any = None, sweep_result: SweepResult | None
     parameter, solid where the orbit is stable, dashed where unstable, with the detected bifurcations marked; a
     brute-force ``sweep_result`` over the same axis is drawn underneath as dots (its impact section).
     """
-    check_type("branch", branch, Branch)
+    require("branch", branch, Branch)
     if sweep_result is not None:
-        check_type("sweep_result", sweep_result, SweepResult)
+        require("sweep_result", sweep_result, SweepResult)
     plt = pyplot()
     if ax is None:
         _, ax = plt.subplots(figsize=(8, 4.5), constrained_layout=True)
@@ -207,7 +207,7 @@ def plot_branch(branch: Branch, ax: Any = None, sweep_result: SweepResult | None
 def bifurcation_figure(sweep_result: SweepResult, axis: str, section: str = "both") -> Any:
     """A figure of one or both Poincare sections (``"impact_velocity"``, ``"stick_x1"`` or ``"both"``) of a
     sweep over ``axis``, stacked with a shared horizontal axis."""
-    check_type("sweep_result", sweep_result, SweepResult)
+    require("sweep_result", sweep_result, SweepResult)
     if section not in (*SECTIONS, "both"):
         raise ValueError(f"section = {section!r} is out of range: must be one of {[*SECTIONS, 'both']}")
     _axis(sweep_result, axis, "axis")  # before a figure is opened
