@@ -45,8 +45,8 @@ EXPECTED = {
     "sign/no_impact": "0ebcd02b92543bb999eb954107ff66845a98d14d72de3503f864b0fe3ebdf276",
     "step_end/impact": "d6eab832de3f061da4194d4613aed82d413ae35bb6c783affc223937bf8ef76f",
     "step_end/no_impact": "3641b28dfebe2af3bb0b0e6ef58f46691ae21d2f81f37ea4ec6f83decd557509",
-    "verner/impact": "c702e6232b997b3853c5970bc074f56111420a7d118c1d9078d24c77e6f8bc86",
-    "verner/no_impact": "0e19098b3da54425d264d409ebe5a40e300fd91fd5ee89cc88b3ddd5980339d0",
+    "verner/impact": "4ee1804a80c67de6b4c98e61871f00616eba071457990adaee6d5e1fcde15a21",
+    "verner/no_impact": "11f90b40692b8d75b23693de66cfbe23eea05c11af2613d8db331fcb25313ac4",
 }
 
 

@@ -199,13 +199,13 @@ def test_a_tiny_span_is_refused_by_name_or_runs_trivially(t_end: float):
         assert np.all(np.isfinite(r.y_end))
 
 
-def _fixed_step_errors(method: str) -> list[float]:
-    """End-state errors [m, m/s] of fixed steps 4, 2, 1 ms on the smooth no-impact slide (no event in 2 s),
-    against Dormand-Prince at 10 us."""
+def _fixed_step_errors(method: str, steps: tuple[float, ...] = (4e-3, 2e-3, 1e-3)) -> list[float]:
+    """End-state errors [m, m/s] of fixed steps [s] (4, 2, 1 ms unless given) on the smooth no-impact slide (no
+    event in 2 s), against Dormand-Prince at 10 us."""
     p = vd.Params(impact=False)
     ref = vd.simulate(p, t_end=2.0, t_eval=[], method="dopri5", fixed_step=1e-5).y_end
     return [float(np.max(np.abs(vd.simulate(p, t_end=2.0, t_eval=[], method=method, fixed_step=h).y_end - ref)))
-            for h in (4e-3, 2e-3, 1e-3)]
+            for h in steps]
 
 
 def test_dormand_prince_converges_at_its_order():
@@ -213,11 +213,9 @@ def test_dormand_prince_converges_at_its_order():
     assert math.log2(e[0] / e[1]) > 4.5 and math.log2(e[1] / e[2]) > 4.5
 
 
-@pytest.mark.xfail(strict=True, reason="SUNDIALS 6.4's ERKStep treats ARKODE_VERNER_8_5_6 as first-same-as-last "
-                   "(c_8 = 1 although its last row of A is not b; llnl/sundials#311, fixed in 6.6.1): 7 right-hand "
-                   "sides a step instead of 8, and order 3 instead of 6")
 def test_verner_converges_at_its_order():
-    e = _fixed_step_errors("verner")
+    # 16, 8, 4 ms: at 2 and 1 ms a 6th-order pair's error (1e-12, 3e-13) is the reference's own and rounding.
+    e = _fixed_step_errors("verner", (16e-3, 8e-3, 4e-3))
     assert math.log2(e[0] / e[1]) > 4.5 and math.log2(e[1] / e[2]) > 4.5
 
 
@@ -231,8 +229,6 @@ def test_step_end_with_an_explicit_pair_finishes():
     assert np.all(np.isfinite(r.y_end))
 
 
-@pytest.mark.xfail(strict=True, reason="Verner with the variational equations fails its error test repeatedly "
-                   "(SolverError ARK_ERR_FAILURE) where Dormand-Prince, BDF and Verner without them finish")
 def test_verner_with_the_variational_equations_finishes():
     p = vd.Params(gap=0.0, added_friction="literal")
     r = vd.simulate(p, t_end=10.0, y0=[0.0, 0.0, -1.5, 0.0], t_eval=[], method="verner", rtol=1e-9, atol=1e-12,

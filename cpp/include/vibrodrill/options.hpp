@@ -12,7 +12,7 @@ enum class Method : int {
   Bdf = 0,            ///< CVODE BDF (orders 1-5), Newton with the analytic Jacobian: stiff scenes
   Adams = 1,          ///< CVODE Adams-Moulton (orders 1-12), fixed-point iteration: non-stiff scenes
   DormandPrince = 2,  ///< ARKODE ERK Dormand-Prince 5(4), 7 stages FSAL (Simulink's ode45, which the paper used)
-  Verner = 3,         ///< ARKODE ERK Verner 6(5), 8 stages (ARKODE_VERNER_8_5_6)
+  Verner = 3,         ///< ARKODE ERK Verner 6(5), 8 stages, order 6 (ARKODE_VERNER_8_5_6)
 };
 /// True for the explicit Runge-Kutta methods (ARKODE ERKStep).
 inline bool is_explicit(Method m) { return m == Method::DormandPrince || m == Method::Verner; }

@@ -1,15 +1,61 @@
 // ARKODE ERKStep behind the Stepper interface: explicit embedded Runge-Kutta pairs with ARKODE's own root finding
 // and Hermite dense output, adaptive (error-controlled) or with a fixed step.
 #include <arkode/arkode.h>
+#include <arkode/arkode_butcher_erk.h>
 #include <arkode/arkode_erkstep.h>
+#include <sundials/sundials_config.h>
 
 #include <algorithm>
+#include <memory>
+#include <new>
+#include <type_traits>
+#include <vector>
 
 #include "steppers/stepper.hpp"
 #include "sundials/handles.hpp"
 
 namespace vibrodrill::detail {
 namespace {
+
+// SUNDIALS before 6.6.1 takes any ERK table whose last c is 1 for first-same-as-last (llnl/sundials#311): it
+// reuses the last stage as f(t_{n+1}, y_{n+1}) without checking that the last row of A is b. Verner 6(5)
+// (c_8 = 1, row 8 of A not b) then starts each step from a stale derivative and converges at order 3.
+#define VIBRODRILL_ERK_FSAL_BUG                                                                               \
+  (SUNDIALS_VERSION_MAJOR < 6 || (SUNDIALS_VERSION_MAJOR == 6 && (SUNDIALS_VERSION_MINOR < 6 ||            \
+                                                                   (SUNDIALS_VERSION_MINOR == 6 &&         \
+                                                                    SUNDIALS_VERSION_PATCH < 1))))
+
+struct ButcherTableDeleter {
+  void operator()(ARKodeButcherTable b) const { ARKodeButcherTable_Free(b); }
+};
+using ButcherTablePtr = std::unique_ptr<std::remove_pointer_t<ARKodeButcherTable>, ButcherTableDeleter>;
+
+/// Null if the library's table `id` is read right (its last c is not 1, or its last row of A is b). Else the
+/// table with one stage appended that is the step's result itself: c = 1, its row of A = b, zero weights in b and
+/// in the embedding. The method's solution and error estimate are unchanged, and the table is now truly
+/// first-same-as-last, so the check that misfires (c_last = 1) is right: the appended stage is f(t_{n+1},
+/// y_{n+1}) and becomes the next step's first stage. Cost: s new right-hand sides a step, as the original s-stage
+/// pair makes when it is not taken for FSAL.
+ButcherTablePtr with_fsal_stage_if_misread(ARKODE_ERKTableID id) {
+  const ButcherTablePtr b(ARKodeButcherTable_LoadERK(id));
+  if (!b) throw std::bad_alloc();
+  const int s = b->stages;
+  bool last_row_is_b = true;
+  for (int j = 0; j < s; ++j) last_row_is_b = last_row_is_b && b->A[s - 1][j] == b->b[j];
+  if (b->c[s - 1] != 1.0 || last_row_is_b) return nullptr;
+  const std::size_t n = static_cast<std::size_t>(s) + 1;
+  std::vector<double> A(n * n, 0.0), c(n, 0.0), w(n, 0.0), d(n, 0.0);  // A row-major, as Create takes it
+  for (int i = 0; i < s; ++i) {
+    const auto row = static_cast<std::size_t>(i);
+    for (int j = 0; j < i; ++j) A[row * n + static_cast<std::size_t>(j)] = b->A[i][j];
+    c[row] = b->c[i], w[row] = b->b[i], d[row] = b->d[i];
+  }
+  for (int j = 0; j < s; ++j) A[(n - 1) * n + static_cast<std::size_t>(j)] = b->b[j];
+  c[n - 1] = 1.0;
+  ButcherTablePtr out(ARKodeButcherTable_Create(s + 1, b->q, b->p, c.data(), A.data(), w.data(), d.data()));
+  if (!out) throw std::bad_alloc();
+  return out;
+}
 
 class ErkStepper final : public Stepper {
  public:
@@ -20,7 +66,10 @@ class ErkStepper final : public Stepper {
     // Dormand-Prince 5(4): 7 stages, first same as last (MATLAB's ode45); Verner 6(5): 8 stages.
     const ARKODE_ERKTableID table =
         o.method == Method::DormandPrince ? ARKODE_DORMAND_PRINCE_7_4_5 : ARKODE_VERNER_8_5_6;
-    check(ERKStepSetTableNum(mem_, table), "ERKStepSetTableNum");
+    if (const ButcherTablePtr fsal = VIBRODRILL_ERK_FSAL_BUG ? with_fsal_stage_if_misread(table) : nullptr)
+      check(ERKStepSetTable(mem_, fsal.get()), "ERKStepSetTable");  // ERKStep keeps a copy
+    else
+      check(ERKStepSetTableNum(mem_, table), "ERKStepSetTableNum");
     if (o.fixed_step > 0) check(ERKStepSetFixedStep(mem_, o.fixed_step), "ERKStepSetFixedStep");
     configure();
   }
