@@ -93,6 +93,8 @@ void BM_PaperImpact_Dopri5(benchmark::State& s) { paper_run(s, true, Method::Dor
 void BM_PaperNoImpact_Dopri5(benchmark::State& s) { paper_run(s, false, Method::DormandPrince, 1e-8, false); }
 void BM_PaperImpact_Verner(benchmark::State& s) { paper_run(s, true, Method::Verner, 1e-8, false); }
 void BM_PaperNoImpact_Verner(benchmark::State& s) { paper_run(s, false, Method::Verner, 1e-8, false); }
+void BM_PaperImpact_Fehlberg(benchmark::State& s) { paper_run(s, true, Method::Fehlberg, 1e-8, false); }
+void BM_PaperNoImpact_Fehlberg(benchmark::State& s) { paper_run(s, false, Method::Fehlberg, 1e-8, false); }
 Options alternative(Method m, Friction f, double eps, EventLocation where, double h) {
   Options o;
   o.method = m, o.friction = f, o.epsilon = eps, o.event_location = where, o.fixed_step = h;
@@ -154,6 +156,8 @@ BENCHMARK(BM_PaperImpact_Dopri5)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_PaperNoImpact_Dopri5)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_PaperImpact_Verner)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_PaperNoImpact_Verner)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_PaperImpact_Fehlberg)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_PaperNoImpact_Fehlberg)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_PaperNoImpact_RegularisedBdf_eps1e4)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_PaperNoImpact_RegularisedDopri5_eps1e4)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_PaperNoImpact_SignFixedStep_h1e4)->Unit(benchmark::kMillisecond);

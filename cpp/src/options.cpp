@@ -36,7 +36,7 @@ void Options::validate() const {
            "needs friction Switched and event_location Roots (saltation at located events)");
   if (fixed_step > 0.0 && !is_explicit(method))
     reject("fixed_step", format_real(fixed_step),
-           "must be 0 with Bdf or Adams (a fixed step needs DormandPrince or Verner)");
+           "must be 0 with Bdf or Adams (a fixed step needs DormandPrince, Verner or Fehlberg)");
   if (friction == Friction::Sign && !(fixed_step > 0.0))
     reject("fixed_step", format_real(fixed_step),
            "must be > 0 with friction Sign (no event location: only a fixed step)");

@@ -10,7 +10,7 @@ namespace vibrodrill::python {
 
 void bind_params(py::module_& m) {
   bind_enum<AddedFriction>(m, "Reading of eq 4: the blow adds to the normal force, or pushes the bit (as printed).");
-  bind_enum<Method>(m, "Integration method: CVODE BDF / Adams, ARKODE Dormand-Prince 5(4) / Verner 6(5).");
+  bind_enum<Method>(m, "Integration method: CVODE BDF / Adams, ARKODE Dormand-Prince 5(4) / Verner 6(5) / Fehlberg 7(8).");
   bind_enum<Friction>(m, "Formulation of eq 3's dry friction: switched modes, tanh-regularised, or plain sign.");
   bind_enum<EventLocation>(m, "Where guards are checked: root finding, or the signs at step ends only.");
 

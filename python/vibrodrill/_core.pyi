@@ -91,6 +91,7 @@ class Method(metaclass=_pybind11_type):
     Adams: ClassVar[Method]
     DormandPrince: ClassVar[Method]
     Verner: ClassVar[Method]
+    Fehlberg: ClassVar[Method]
     __members__: ClassVar[dict[str, Method]]
     def __init__(self, value: SupportsInt | SupportsIndex) -> None: ...
     def __eq__(self, other: object) -> bool: ...

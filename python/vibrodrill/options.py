@@ -13,7 +13,7 @@ import numpy as np
 from . import _core, _fields
 from .params import Params
 
-MethodName = Literal["bdf", "adams", "dopri5", "verner", "auto"]
+MethodName = Literal["bdf", "adams", "dopri5", "verner", "fehlberg8", "auto"]
 FrictionName = Literal["switched", "regularised", "sign"]
 EventLocationName = Literal["roots", "step_end"]
 
@@ -23,6 +23,7 @@ METHODS: dict[str, _core.Method] = {
     "adams": _core.Method.Adams,
     "dopri5": _core.Method.DormandPrince,
     "verner": _core.Method.Verner,
+    "fehlberg8": _core.Method.Fehlberg,
 }
 FRICTIONS: dict[str, _core.Friction] = {
     "switched": _core.Friction.Switched,
@@ -153,10 +154,11 @@ class SolverOptions:
 
     Parameters
     ----------
-    method : {"auto", "bdf", "adams", "dopri5", "verner"}
+    method : {"auto", "bdf", "adams", "dopri5", "verner", "fehlberg8"}
         ``"bdf"``, ``"adams"``: CVODE's linear multistep families (BDF with Newton and the analytic Jacobian,
         Adams-Moulton with fixed-point iteration). ``"dopri5"``: ARKODE's explicit Dormand-Prince 5(4)
-        (Simulink's ode45, which the paper used); ``"verner"``: ARKODE's explicit Verner 6(5) pair. All locate
+        (Simulink's ode45, which the paper used); ``"verner"``: ARKODE's explicit Verner 6(5) pair;
+        ``"fehlberg8"``: ARKODE's explicit Fehlberg 7(8) pair (13 stages, order 8: tight tolerances). All locate
         events by root finding on their dense output. ``"auto"`` (the default): the cheapest for the scene
         (:func:`choose_method`: Dormand-Prince unless the eigenvalues of the scene make it stiff at this ``rtol``;
         an explicit pair whenever ``fixed_step`` is given or the friction is ``"sign"``), resolved by
@@ -199,7 +201,8 @@ class SolverOptions:
         ``"roots"`` (default): crossings located by root finding. ``"step_end"``: the paper's Simulink-style
         test (section 4.1), the guards' signs checked only at step ends (event times err by up to one step).
     fixed_step : float, optional
-        A fixed step [s] (> 0) for ``"dopri5"`` or ``"verner"`` (no error control); ``None``: adaptive.
+        A fixed step [s] (> 0) for ``"dopri5"``, ``"verner"`` or ``"fehlberg8"`` (no error control); ``None``:
+        adaptive.
     """
 
     method: MethodName = "auto"

@@ -38,6 +38,7 @@ const char* name(Method m) {
     case Method::Adams: return "adams";
     case Method::DormandPrince: return "dopri5";
     case Method::Verner: return "verner";
+    case Method::Fehlberg: return "fehlberg8";
   }
   return "?";
 }

@@ -51,11 +51,12 @@ struct Pair {
 
 // Fact: halving a fixed step divides the end-state error by 2^order (observed order within 0.5 of the pair's),
 // and each step costs the pair's stages: Dormand-Prince 5(4) 6 new right-hand sides (7 stages, the last reused),
-// Verner 6(5) 8 (SUNDIALS 6.4's ERKStep would reuse its last stage although it is not the step's result: 7 a step
-// and order 3).
+// Verner 6(5) 8 and Fehlberg 7(8) 13 (SUNDIALS 6.4's ERKStep would reuse their last stage although it is not
+// the step's result: Verner would make 7 a step and converge at order 3).
 TEST(Order, ExplicitPairsConvergeAtTheirOrder) {
-  for (const Pair& pair : {Pair{Method::DormandPrince, 5, 6, 4e-3}, Pair{Method::Verner, 6, 8, 1e-2}}) {
-    const Solution reference = fixed(Method::Verner, pair.h0 / 64);
+  for (const Pair& pair : {Pair{Method::DormandPrince, 5, 6, 4e-3}, Pair{Method::Verner, 6, 8, 1e-2},
+                           Pair{Method::Fehlberg, 8, 13, 2e-2}}) {
+    const Solution reference = fixed(Method::Fehlberg, pair.h0 / 16);
     std::vector<double> err;
     std::vector<long> rhs, steps;
     for (double h : {pair.h0, pair.h0 / 2, pair.h0 / 4}) {

@@ -25,7 +25,7 @@ _A = 0.1 / 200.0
 _WD = math.sqrt(9e6 / 100.0 - _A * _A)
 T_OFF = T_ON + (math.pi - math.atan(0.1 * _WD / (9e6 - 0.1 * _A))) / _WD
 
-ADAPTIVE = ["bdf", "adams", "dopri5", "verner"]
+ADAPTIVE = ["bdf", "adams", "dopri5", "verner", "fehlberg8"]
 
 
 @pytest.mark.parametrize("method", ADAPTIVE)
@@ -158,3 +158,19 @@ def test_narrow_regularisation_with_bdf_warns_unless_rtol_is_tight():
         tight = vd.simulate(p, t_end=1.0, y0=y0, t_eval=[], method="bdf", friction="regularised", epsilon=1e-7,
                             rtol=1e-10, atol=1e-12)
     assert np.abs(tight.y_end - switched.y_end).max() < 1e-6
+
+
+
+@pytest.mark.parametrize(("method", "order", "steps"), [("dopri5", 5, (4e-3, 2e-3, 1e-3)),
+                                                        ("verner", 6, (1e-2, 5e-3, 2.5e-3)),
+                                                        ("fehlberg8", 8, (2e-2, 1e-2, 5e-3))])
+def test_each_explicit_pair_converges_at_its_order(method, order, steps):
+    # Frictionless and without impact: a smooth scene with no event in 1 s, so a fixed step's end-state error is
+    # the pair's alone; the steps [s] keep it above the reference's (Fehlberg 7(8) at 0.5 ms) and rounding.
+    p, y0 = vd.Params(impact=False, mu=1e-12), [0.01, -0.01, 0.0, 0.0]
+    ref = vd.simulate(p, t_end=1.0, y0=y0, t_eval=[], method="fehlberg8", fixed_step=5e-4).y_end
+    runs = [vd.simulate(p, t_end=1.0, y0=y0, t_eval=[], method=method, fixed_step=h) for h in steps]
+    assert all(len(r.events) == 0 for r in runs)
+    e = [np.max(np.abs(r.y_end - ref)) for r in runs]
+    observed = [math.log2(e[0] / e[1]), math.log2(e[1] / e[2])]
+    assert all(abs(q - order) < 0.6 for q in observed), (e, observed)

@@ -13,9 +13,12 @@ enum class Method : int {
   Adams = 1,          ///< CVODE Adams-Moulton (orders 1-12), fixed-point iteration: non-stiff scenes
   DormandPrince = 2,  ///< ARKODE ERK Dormand-Prince 5(4), 7 stages FSAL (Simulink's ode45, which the paper used)
   Verner = 3,         ///< ARKODE ERK Verner 6(5), 8 stages, order 6 (ARKODE_VERNER_8_5_6)
+  Fehlberg = 4,       ///< ARKODE ERK Fehlberg 7(8), 13 stages, order 8 (ARKODE_FEHLBERG_13_7_8): tight tolerances
 };
 /// True for the explicit Runge-Kutta methods (ARKODE ERKStep).
-inline bool is_explicit(Method m) { return m == Method::DormandPrince || m == Method::Verner; }
+inline bool is_explicit(Method m) {
+  return m == Method::DormandPrince || m == Method::Verner || m == Method::Fehlberg;
+}
 
 /// How the dry friction of eq 3 is formulated.
 enum class Friction : int {
@@ -82,10 +85,11 @@ struct Options {
 template <>
 struct EnumTable<Method> {
   static constexpr const char* name = "Method";
-  static constexpr std::array<Enumerator<Method>, 4> values{{{Method::Bdf, "Bdf"},
+  static constexpr std::array<Enumerator<Method>, 5> values{{{Method::Bdf, "Bdf"},
                                                              {Method::Adams, "Adams"},
                                                              {Method::DormandPrince, "DormandPrince"},
-                                                             {Method::Verner, "Verner"}}};
+                                                             {Method::Verner, "Verner"},
+                                                             {Method::Fehlberg, "Fehlberg"}}};
 };
 
 template <>

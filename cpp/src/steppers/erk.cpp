@@ -19,7 +19,8 @@ namespace {
 
 // SUNDIALS before 6.6.1 takes any ERK table whose last c is 1 for first-same-as-last (llnl/sundials#311): it
 // reuses the last stage as f(t_{n+1}, y_{n+1}) without checking that the last row of A is b. Verner 6(5)
-// (c_8 = 1, row 8 of A not b) then starts each step from a stale derivative and converges at order 3.
+// (c_8 = 1, row 8 of A not b) then starts each step from a stale derivative and converges at order 3; Fehlberg
+// 7(8) (c_13 = 1) likewise.
 #define VIBRODRILL_ERK_FSAL_BUG                                                                               \
   (SUNDIALS_VERSION_MAJOR < 6 || (SUNDIALS_VERSION_MAJOR == 6 && (SUNDIALS_VERSION_MINOR < 6 ||            \
                                                                    (SUNDIALS_VERSION_MINOR == 6 &&         \
@@ -63,9 +64,11 @@ class ErkStepper final : public Stepper {
     const Options& o = *c.options;
     erk_.reset(ERKStepCreate(c.rhs, c.t0, c.y0, c.library->context()));
     attach(erk_.get(), "ERKStepCreate");
-    // Dormand-Prince 5(4): 7 stages, first same as last (MATLAB's ode45); Verner 6(5): 8 stages.
-    const ARKODE_ERKTableID table =
-        o.method == Method::DormandPrince ? ARKODE_DORMAND_PRINCE_7_4_5 : ARKODE_VERNER_8_5_6;
+    // Dormand-Prince 5(4): 7 stages, first same as last (MATLAB's ode45); Verner 6(5): 8 stages; Fehlberg 7(8):
+    // 13 stages, for tight tolerances.
+    const ARKODE_ERKTableID table = o.method == Method::DormandPrince ? ARKODE_DORMAND_PRINCE_7_4_5
+                                    : o.method == Method::Verner      ? ARKODE_VERNER_8_5_6
+                                                                      : ARKODE_FEHLBERG_13_7_8;
     if (const ButcherTablePtr fsal = VIBRODRILL_ERK_FSAL_BUG ? with_fsal_stage_if_misread(table) : nullptr)
       check(ERKStepSetTable(mem_, fsal.get()), "ERKStepSetTable");  // ERKStep keeps a copy
     else
