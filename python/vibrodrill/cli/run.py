@@ -16,6 +16,7 @@ from typing import Any
 from .. import __version__
 from .._core import IntegrationError
 from ..analysis import natural_frequencies, summarize
+from ..options import METHODS
 from ..params import Params
 from ..simulation import Result, simulate
 from ._assign import base_params
@@ -135,7 +136,7 @@ def register(subparsers: Any) -> None:
     run_ = subparsers.add_parser("run", help="simulate the paper's case; write summary.txt/json and run.png")
     run_.add_argument("--t-end", type=finite_number, default=60.0, help="simulated time [s] (default 60)")
     run_.add_argument("--out", default="results", help="output folder (default ./results)")
-    run_.add_argument("--method", choices=("auto", "bdf", "adams", "dopri5", "verner"), default="auto",
+    run_.add_argument("--method", choices=("auto", *METHODS), default="auto",
                       help="integration method (default auto: the cheapest for the scene, recorded in the summary)")
     run_.add_argument("--rtol", type=finite_number, default=1e-8, help="relative tolerance (default 1e-8)")
     run_.add_argument("--atol", type=finite_number, default=1e-10,
