@@ -307,6 +307,13 @@ def _interrupt_after(args: list[str], delay: float, cwd: Path) -> tuple[subproce
     proc = subprocess.Popen([sys.executable, "-m", "vibrodrill", *args], stdout=subprocess.PIPE,
                             stderr=subprocess.PIPE, text=True, cwd=cwd,
                             preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL))
+    # Ctrl-C during the interpreter's start-up or the import is Python's, not the CLI's: wait until the child has
+    # loaded the extension (its mapping shows in /proc) before the delay starts, however loaded the machine is.
+    maps = Path(f"/proc/{proc.pid}/maps")
+    for _ in range(12000):  # a hang guard: 120 s
+        if proc.poll() is not None or (maps.exists() and "_core." in maps.read_text()):
+            break
+        time.sleep(0.01)
     time.sleep(delay)
     proc.send_signal(signal.SIGINT)
     t0 = time.perf_counter()
