@@ -17,7 +17,7 @@ from typing import Any
 
 import numpy as np
 
-from ..params import DEFAULT_HOLD, HOLDS
+from ..params import AXES, DEFAULT_HOLD, HOLDS
 from ..sweeps import DIRECTIONS_DIFFER, SweepResult
 
 #: Exit statuses: success, a run that failed (a solver error, a budget), a user error (bad input, an output path
@@ -106,6 +106,14 @@ def figure_file(path: str | Path, option: str) -> Path:
 
 
 # ----------------------------------------------------------------------------------------- sweep-type commands
+
+
+def add_axis_range(parser: argparse.ArgumentParser, what: str, n_default: int) -> None:
+    """``PARAM START STOP --n N``: the one axis and its range, shared by ``sweep`` and ``continue``."""
+    parser.add_argument("param", choices=AXES, metavar="PARAM", help=f"{what}, one of {', '.join(AXES)}")
+    parser.add_argument("start", type=finite_number, metavar="START", help="first value (SI units)")
+    parser.add_argument("stop", type=finite_number, metavar="STOP", help="last value (SI units)")
+    parser.add_argument("--n", type=int, default=n_default, help=f"number of values (default {n_default})")
 
 
 def add_run_options(p: argparse.ArgumentParser) -> None:

@@ -9,16 +9,15 @@ from typing import Any
 import numpy as np
 
 from ..limit_cycle import continue_orbit
-from ..params import AXES
 from ..sweeps import sweep
 from ._assign import base_params
 from ._common import (
     EXIT_INTERRUPTED,
     EXIT_OK,
+    add_axis_range,
     add_hold_option,
     add_run_options,
     check_outputs,
-    finite_number,
     interrupt_reported_by_the_command,
     refuse_overridden_sets,
     say,
@@ -79,10 +78,7 @@ def register(subparsers: Any) -> None:
         description="Shoot the periodic orbit through the contact section at START (from a simulated approach) "
         "and follow it to STOP, marking stable and unstable parts and bifurcations.",
     )
-    co.add_argument("param", choices=AXES, metavar="PARAM", help=f"parameter, one of {', '.join(AXES)}")
-    co.add_argument("start", type=finite_number, metavar="START", help="first value (SI units)")
-    co.add_argument("stop", type=finite_number, metavar="STOP", help="last value (SI units)")
-    co.add_argument("--n", type=int, default=50, help="number of values (default 50)")
+    add_axis_range(co, "parameter", 50)
     co.add_argument("--with-sweep", action="store_true", help="draw a brute-force sweep underneath")
     add_hold_option(co)
     add_run_options(co)

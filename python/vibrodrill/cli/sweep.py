@@ -7,10 +7,10 @@ from typing import Any
 
 import numpy as np
 
-from ..params import AXES
 from ..sweeps import DIRECTIONS, SECTIONS, sweep
 from ._assign import base_params
 from ._common import (
+    add_axis_range,
     add_hold_option,
     add_run_options,
     check_outputs,
@@ -65,10 +65,7 @@ def register(subparsers: Any) -> None:
         description="Simulate the paper's case at N values of one parameter and draw its bifurcation diagram "
         "(Poincare sections over the settled tail).",
     )
-    sw.add_argument("param", choices=AXES, metavar="PARAM", help=f"swept parameter, one of {', '.join(AXES)}")
-    sw.add_argument("start", type=finite_number, metavar="START", help="first value (SI units)")
-    sw.add_argument("stop", type=finite_number, metavar="STOP", help="last value (SI units)")
-    sw.add_argument("--n", type=int, default=100, help="number of values (default 100)")
+    add_axis_range(sw, "swept parameter", 100)
     sw.add_argument(
         "--section",
         choices=(*SECTIONS, "both"),
