@@ -7,6 +7,7 @@ adversary's report); it turns into a failure the moment its fix lands, and then 
 
 from __future__ import annotations
 
+import inspect
 import math
 import re
 from collections.abc import Callable
@@ -53,7 +54,10 @@ def _runs_today(o: vd.SolverOptions) -> bool:
 
 
 ANY_OPTIONS = solver_options().filter(_runs_today)
-SWITCHED = solver_options(friction="switched", event_location="roots").filter(_runs_today)
+#: Switched friction with located events. Grazing detection stays on (the default): without it a crossing that
+#: starts and ends inside one step is missed by design (the option exists to measure its cost), and the
+#: thorough profile finds such misses (a forward-slip sample at u = -2e-3 m/s with Adams at rtol 1e-6).
+SWITCHED = solver_options(friction="switched", event_location="roots", detect_grazing=True).filter(_runs_today)
 #: The methods whose energy residual the energy property bounds. Verner is left out: SUNDIALS 6.4's ERKStep
 #: takes its Verner 6(5) pair for first-same-as-last, and it converges at order 3 (test_verner_converges_at_its_order).
 ENERGY_METHODS = ("auto", "bdf", "adams", "dopri5")
@@ -322,7 +326,8 @@ def test_bad_sample_times_are_refused_by_name(family: str, data: st.DataObject):
 
 
 @INPUTS
-@given(st.from_regex(r"[a-z_][a-z0-9_]{0,12}", fullmatch=True).filter(lambda s: s not in NAMES))
+@given(st.from_regex(r"[a-z_][a-z0-9_]{0,12}", fullmatch=True).filter(
+    lambda s: s not in NAMES and s not in inspect.signature(vd.simulate).parameters))  # y0, cancel, ... are known
 def test_an_unknown_solver_option_is_a_type_error_naming_it(name: str):
     with pytest.raises(TypeError, match=re.escape(repr(name))):
         vd.simulate(t_end=0.01, t_eval=[], **{name: 1.0})
