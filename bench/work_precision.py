@@ -296,6 +296,7 @@ def methods(quick: bool) -> list[Method]:
         Method("adams", "vibrodrill", tols, vd_runner(method="adams")),
         Method("dopri5", "vibrodrill", tols, vd_runner(method="dopri5")),
         Method("verner", "vibrodrill", tols, vd_runner(method="verner")),
+        Method("fehlberg8", "vibrodrill", tols, vd_runner(method="fehlberg8")),
         Method("regularised bdf (eps sweep, rtol 1e-10)", "regularised", eps,
                vd_runner(method="bdf", friction="regularised", rtol=1e-10, atol=1e-12, _knob="epsilon"),
                knob="epsilon"),
@@ -459,7 +460,7 @@ def targets(rows: list[dict[str, Any]], rhs_ns: float | None) -> dict[str, Any]:
             "default_cpu_s": d, "scipy_cpu_s": sc, "best_scipy": best,
             "speedup": (ok[best] / d) if (best and d) else None,
             "best_vibrodrill": min(((m, interp_cpu_at(rows, scene, m, 1e-8)) for m in
-                                    ("auto (default)", "bdf", "adams", "dopri5", "verner")),
+                                    ("auto (default)", "bdf", "adams", "dopri5", "verner", "fehlberg8")),
                                    key=lambda mc: mc[1] if mc[1] is not None else math.inf),
         }
         cv = interp_cpu_at(rows, scene, CVODE_FROM_PYTHON, 1e-8)
@@ -491,6 +492,7 @@ STYLE = {
     "adams": dict(color="tab:blue", marker="s"),
     "dopri5": dict(color="tab:orange", marker="^"),
     "verner": dict(color="tab:green", marker="v"),
+    "fehlberg8": dict(color="darkgreen", marker="*", ls="-."),
     "regularised bdf (eps sweep, rtol 1e-10)": dict(color="tab:purple", marker="D", ls="--"),
     "regularised dopri5 (eps sweep, rtol 1e-10)": dict(color="tab:pink", marker="D", ls="--"),
     "sign, fixed-step dopri5 (h sweep)": dict(color="tab:brown", marker="P", ls=":"),
