@@ -40,14 +40,16 @@ class ReadOnlyArrays:
     """Mixin of a frozen dataclass whose array fields must stay read-only, through pickling and deep copies."""
 
     def __post_init__(self) -> None:
-        _freeze(self)
+        freeze(self)
 
     def __setstate__(self, state: dict[str, Any]) -> None:
         # pickle and copy.deepcopy restore the fields through here, with writable arrays
         self.__dict__.update(state)
-        _freeze(self)
+        freeze(self)
 
 
-def _freeze(obj: Any) -> None:
+def freeze(obj: Any) -> None:
+    """Make every array a frozen dataclass holds a read-only view (for a type that pickles through its constructor,
+    as ``Result`` does, calling this from ``__post_init__`` is all it needs)."""
     for f in dataclasses.fields(obj):
         object.__setattr__(obj, f.name, readonly(getattr(obj, f.name)))

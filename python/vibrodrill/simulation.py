@@ -13,6 +13,7 @@ import numpy as np
 
 from . import _core, _fields
 from ._core import BudgetError, IntegrationError, Interrupted, SolverError, ZenoError
+from ._frozen import freeze
 from .options import (
     AUTO_STIFFNESS,
     BDF_NARROW_EPSILON,
@@ -108,7 +109,7 @@ class Events:
     phi: np.ndarray | None = None
 
     def __post_init__(self) -> None:
-        _freeze_arrays(self)
+        freeze(self)
 
     def __reduce__(self) -> tuple[Any, ...]:
         return _reduce(self)
@@ -193,7 +194,7 @@ class Result:
     _core_solution: Any = field(repr=False, compare=False, default=None)
 
     def __post_init__(self) -> None:
-        _freeze_arrays(self)
+        freeze(self)
 
     def __reduce__(self) -> tuple[Any, ...]:
         return _reduce(self)
@@ -221,28 +222,11 @@ class Result:
         return np.where(self.mode == STICK, 0.0, u)
 
 
-def _read_only(a: Any) -> Any:
-    """A read-only view of an array (no copy; the caller's own array stays writable), else the value itself."""
-    if isinstance(a, np.ndarray) and a.flags.writeable:
-        a = a.view()
-        a.flags.writeable = False
-    return a
-
-
 def _reduce(obj: Any) -> tuple[Any, ...]:
     """Pickle a frozen result through its constructor, so that its arrays (plain copies in the pickle) come back
     read-only; the core's buffer owner stays behind (the copies no longer need it)."""
     return (type(obj), tuple(None if f.name == "_core_solution" else getattr(obj, f.name)
                              for f in dataclasses.fields(obj)))
-
-
-def _freeze_arrays(obj: Any) -> None:
-    """Make every array field of a frozen result (and the arrays of its dict fields) a read-only view."""
-    for f in dataclasses.fields(obj):
-        value = getattr(obj, f.name)
-        if isinstance(value, dict) and any(isinstance(v, np.ndarray) for v in value.values()):
-            value = {k: _read_only(v) for k, v in value.items()}
-        object.__setattr__(obj, f.name, _read_only(value))
 
 
 class Cancel(Protocol):

@@ -20,7 +20,6 @@ from __future__ import annotations
 import csv
 import dataclasses
 import functools
-import inspect
 import itertools
 import math
 import threading
@@ -34,6 +33,7 @@ from typing import Any
 
 import numpy as np
 
+from . import _core
 from ._core import IntegrationError
 from ._fields import count_at_least, finite_real, finite_reals, require
 from ._frozen import ReadOnlyArrays
@@ -100,8 +100,6 @@ DEFAULT_WARM_TAIL_FRACTION = 1 / 6
 _SOLVER_KEYS = ("method", "rtol", "atol", "max_step", "max_steps", "max_events", "detect_grazing")
 _RESERVED = set(AXES) | set(METRICS) | {SECTION_AT_SLIP, "regime", "ok", "error", DIRECTIONS_DIFFER}
 _FAILURES = (ValueError, ArithmeticError, IntegrationError)
-#: simulate stops a running point when its ``cancel`` event is set (the core's cancellation hook).
-_CANCELLABLE = "cancel" in inspect.signature(simulate).parameters
 
 MetricFn = Callable[[Result], float]
 
@@ -272,12 +270,11 @@ def _evaluate_point(task: _PointTask, cancel: threading.Event | None = None) -> 
     interrupted, with ``vibrodrill.Interrupted``.
     """
     user_names = [name for name, _ in task.metrics]
-    stop: dict[str, Any] = {"cancel": cancel} if cancel is not None and _CANCELLABLE else {}
     try:
         n = _tail_samples(task.t_end, task.t_settle, task.sample_interval)
         t_eval = task.t_settle + task.sample_interval * np.arange(n)
         t_eval = t_eval[t_eval <= task.t_end]
-        r = simulate(task.params, t_end=task.t_end, y0=task.y0, t_eval=t_eval, **dict(task.solver), **stop)
+        r = simulate(task.params, t_end=task.t_end, y0=task.y0, t_eval=t_eval, cancel=cancel, **dict(task.solver))
         return dataclasses.replace(_reduce(task, r), y_end=tuple(float(y) for y in r.y_end))
     except KeyboardInterrupt:
         raise  # Ctrl-C (or the sweep's cancel) stops the sweep: the point is not finished, not failed
@@ -316,7 +313,6 @@ def _settle(point: _PointTask, y_start: tuple[float, ...], line: _LineTask,
     pieces, stopped early (``stop_when_periodic``) once the last ``SETTLE_WINDOW`` values of the event section
     repeat to ``PERIOD_RTOL`` with a period of at most ``PERIOD_MAX``, or when a piece has no stick and no impact
     left to watch (the tail then judges the motion)."""
-    stop: dict[str, Any] = {"cancel": cancel} if cancel is not None and _CANCELLABLE else {}
     solver = dict(point.solver)
     chunk = line.t_warm / SETTLE_CHUNKS
     y = y_start
@@ -326,7 +322,7 @@ def _settle(point: _PointTask, y_start: tuple[float, ...], line: _LineTask,
         c = line.t_warm - done if k == SETTLE_CHUNKS - 1 else chunk
         if c <= 0.0:
             break
-        r = simulate(point.params, t_end=c, y0=y, t_eval=[], **solver, **stop)
+        r = simulate(point.params, t_end=c, y0=y, t_eval=[], cancel=cancel, **solver)
         y = tuple(float(v) for v in r.y_end)
         done += c
         if not line.stop_when_periodic:
@@ -505,7 +501,7 @@ def _check_y0(y0: Sequence[float] | np.ndarray | None) -> tuple[float, ...] | No
     return tuple(values)
 
 
-def _check_solver(solver: Mapping[str, Any] | None, base: Params) -> tuple[dict[str, Any], Any]:
+def _check_solver(solver: Mapping[str, Any] | None, base: Params) -> tuple[dict[str, Any], _core.Options]:
     """The solver options every point passes to ``simulate``, checked once here through ``SolverOptions``
     (a bad value raises ``ValueError`` naming it), and the core's options they make. ``"auto"`` is resolved per
     point by ``simulate``, so it is checked as the method it picks for the base parameters."""
@@ -518,16 +514,16 @@ def _check_solver(solver: Mapping[str, Any] | None, base: Params) -> tuple[dict[
     return solver_d, SolverOptions(**solver_d).resolve(base)[0].to_core()
 
 
-def _check_samples(t_end: float, t_settle: float, dt: float, core_options: Any) -> None:
+def _check_samples(t_end: float, t_settle: float, dt: float, core_options: _core.Options) -> None:
     """Refuse a tail whose samples per point exceed the core's ``max_samples``, before any point runs (each
     point would fail alike, after building its sample times)."""
-    limit = getattr(core_options, "max_samples", None)
+    limit = core_options.max_samples
     n = _tail_samples(t_end, t_settle, dt)
-    if limit is not None and n > limit:
+    if n > limit:
         raise ValueError(
             f"sample_interval = {dt:g} is out of range: the tail [t_settle = {t_settle:g}, t_end = {t_end:g}] s "
-            f"would take {n} samples per point ({n * 8 / 2**20:.3g} MiB of sample times alone), above "
-            f"max_samples = {limit}; raise sample_interval or t_settle"
+            f"would take {n} samples per point ({_core.sample_bytes(float(n), core_options) / 2**20:.3g} MiB), "
+            f"above max_samples = {limit}; raise sample_interval or t_settle"
         )
 
 
@@ -912,7 +908,7 @@ def sweep(
 
     # The runs. Points in this process's threads watch one event that Ctrl-C sets, so the running ones stop too.
     in_process = executor is None or isinstance(executor, ThreadPoolExecutor)
-    cancel = threading.Event() if in_process and _CANCELLABLE else None
+    cancel = threading.Event() if in_process else None
     walks = ("up", "down") if direction == "both" else (direction,)
     if warm_start:
         assert grid_shape is not None

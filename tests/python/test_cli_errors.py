@@ -208,10 +208,9 @@ def test_a_run_failure_is_one_line_and_exit_1_and_keeps_the_partial_run(tmp_path
     out = tmp_path / "res"
     assert main(["run", "--t-end", "5", "--no-plot", "--out", str(out), "--max-steps", "200"]) == 1
     _one_line_error(capsys, "BudgetError", "max_steps = 200")
-    if getattr(vd, "Interrupted", None) is not None:  # errors carry .result (issue 10, item 2)
-        s = json.loads((out / "summary.json").read_text())
-        assert s["complete"] is False and "BudgetError" in s["stopped"]
-        assert 0 < s["t_reached"] < 5
+    s = json.loads((out / "summary.json").read_text())  # errors carry .result: the partial run is written
+    assert s["complete"] is False and "BudgetError" in s["stopped"]
+    assert 0 < s["t_reached"] < 5
 
 
 class _InterruptedWithResult(KeyboardInterrupt):
@@ -329,8 +328,6 @@ def test_run_on_ctrl_c_exits_130_with_one_line_and_no_traceback(tmp_path):
     assert len(r.stderr.strip().splitlines()) == 1, r.stderr
 
 
-@pytest.mark.skipif(getattr(vd, "Interrupted", None) is None,
-                    reason="needs vibrodrill.Interrupted with .result (issue 10, item 1: the core's interrupt)")
 def test_run_on_ctrl_c_writes_the_partial_run_and_says_so(tmp_path):
     r, _ = _interrupt_after(LONG_RUN, 2.0, tmp_path)
     assert r.returncode == 130, r.stderr

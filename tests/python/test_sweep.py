@@ -525,8 +525,6 @@ def _seconds_until_the_workers_stop(since: float, limit: float = 30.0) -> float:
     return time.perf_counter() - since
 
 
-@pytest.mark.skipif(not getattr(__import__("vibrodrill.sweeps").sweeps, "_CANCELLABLE", False),
-                    reason="needs simulate(cancel=...) (issue 10, item 1: the core's cancellation hook)")
 @pytest.mark.parametrize("workers", [1, 2])
 def test_ctrl_c_stops_the_running_points_instead_of_waiting_for_them(sigint_raises, workers):
 
@@ -558,7 +556,6 @@ def test_ctrl_c_sets_the_cancel_event_every_running_point_watches(sigint_raises,
         raise AssertionError("never cancelled")
 
     monkeypatch.setattr(sweeps_module, "simulate", simulate)
-    monkeypatch.setattr(sweeps_module, "_CANCELLABLE", True)
     sent = _sigint_after(0.5)
     with pytest.warns(RuntimeWarning, match="sweep interrupted: 0 of 6 points done"):
         r = sweep(vd.Params(), grid={"m2": np.linspace(90.0, 120.0, 6)}, t_end=2.0, progress=False, workers=2)
@@ -585,8 +582,6 @@ def test_a_process_pool_sweep_gets_no_cancel_event(monkeypatch):
     assert seen == [(sweeps_module._evaluate_point, None)]
 
 
-@pytest.mark.skipif(getattr(vd._core.Options(), "max_samples", None) is None,
-                    reason="needs the core's max_samples option (issue 10, item 3: bounded samples)")
 def test_a_tail_of_more_samples_than_max_samples_is_refused_before_any_point_runs():
     with pytest.raises(ValueError, match=r"sample_interval = 1e-09 is out of range: .* samples per point"):
         sweep(vd.Params(), grid={"m2": [90.0, 100.0]}, t_end=100.0, sample_interval=1e-9, progress=False)
