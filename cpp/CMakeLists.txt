@@ -34,6 +34,7 @@ add_library(vibrodrill_core STATIC
   src/hybrid/callbacks.cpp
   src/hybrid/events.cpp
   src/hybrid/saltation.cpp
+  src/hybrid/lyapunov.cpp
   src/hybrid/recorder.cpp
   src/steppers/stepper.cpp
   src/steppers/cvode.cpp

@@ -34,6 +34,9 @@ void Options::validate() const {
   if (variational && (friction != Friction::Switched || event_location != EventLocation::Roots))
     reject("variational", "True",
            "needs friction Switched and event_location Roots (saltation at located events)");
+  if (lyapunov_interval > 0.0 && !variational)
+    reject("lyapunov_interval", format_real(lyapunov_interval),
+           "must be 0 unless variational is True (the exponents come from the variational equations)");
   if (fixed_step > 0.0 && !is_explicit(method))
     reject("fixed_step", format_real(fixed_step),
            "must be 0 with Bdf or Adams (a fixed step needs DormandPrince, Verner or Fehlberg)");

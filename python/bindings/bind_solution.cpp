@@ -154,6 +154,10 @@ void bind_solution(py::module_& m) {
            "1 where the event was found through a guard's extremum");
   def_view(cls, "event_phi", [](Solution& s) -> auto& { return s.events.phi; }, 16,
            "(n, 16) state-transition matrix after each event, row-major (Options.variational)");
+  def_view(cls, "lyapunov_times", [](Solution& s) -> auto& { return s.lyapunov_times; }, 1,
+           "times of the QR steps [s] (Options.lyapunov_interval)");
+  def_view(cls, "lyapunov_trace", [](Solution& s) -> auto& { return s.lyapunov_trace; }, 4,
+           "(n, 4) running Lyapunov exponents at lyapunov_times [1/s], in Q's column order (Options.lyapunov_interval)");
   cls.def_property_readonly("stats", [](const Solution& s) { return stats_dict(s.stats); },
                             "counters accumulated over all (re)initialisations, and the time per mode [s]")
       .def_readonly("y_end", &Solution::y_end, "state at t_end")

@@ -24,6 +24,7 @@ from ._version import __version__
 from .analysis import Impacts, NaturalFrequencies, Summary, impacts, natural_frequencies, summarize
 from .design_search import Design, design
 from .limit_cycle import Branch, PeriodicOrbit, continue_orbit, find_periodic_orbit
+from .lyapunov import LyapunovSpectrum, lyapunov_exponents
 from .options import SolverOptions
 from .params import Params
 from .simulation import Events, Result, simulate
@@ -59,6 +60,7 @@ __all__ = [
     "Impacts",
     "IntegrationError",
     "Interrupted",
+    "LyapunovSpectrum",
     "NaturalFrequencies",
     "Params",
     "PeriodicOrbit",
@@ -73,6 +75,7 @@ __all__ = [
     "design",
     "find_periodic_orbit",
     "impacts",
+    "lyapunov_exponents",
     "natural_frequencies",
     "plotting",
     "reproduce",

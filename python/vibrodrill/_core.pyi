@@ -175,6 +175,7 @@ class Options(metaclass=_pybind11_type):
     detect_grazing: bool
     energy: bool
     variational: bool
+    lyapunov_interval: float
     friction: Friction
     epsilon: float
     event_location: EventLocation
@@ -216,6 +217,10 @@ class Solution(metaclass=_pybind11_type):
     def event_recovered(self) -> npt.NDArray[np.int8]: ...
     @property
     def event_phi(self) -> npt.NDArray[np.float64]: ...
+    @property
+    def lyapunov_times(self) -> npt.NDArray[np.float64]: ...
+    @property
+    def lyapunov_trace(self) -> npt.NDArray[np.float64]: ...
     @property
     def stats(self) -> dict[str, Any]: ...
     @property

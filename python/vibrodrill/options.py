@@ -189,6 +189,11 @@ class SolverOptions:
         Integrate the variational equations with the saltation matrix at every event: ``events.phi`` and
         ``phi_end`` then hold the hybrid flow's state-transition matrix from ``t = 0`` (switched friction,
         located events only).
+    lyapunov_interval : float, optional
+        Model time [s] (> 0) between re-orthonormalisations of the state-transition matrix (Benettin's QR
+        method), which then holds an orthonormal frame rather than Phi; the running Lyapunov exponents are
+        recorded at each (``Result.lyapunov_times``, ``Result.lyapunov_trace``). Needs ``variational=True``.
+        ``None`` (the default): off. :func:`vibrodrill.lyapunov_exponents` sets both.
     friction : {"switched", "regularised", "sign"}
         ``"switched"`` (default): exact stick / forward / backward slip modes of eq 3, switched at located
         events. ``"regularised"``: ``sgn(x')`` replaced by ``tanh(x'/epsilon)`` in one smooth field, no bit
@@ -215,6 +220,7 @@ class SolverOptions:
     detect_grazing: bool = _CORE.detect_grazing
     energy: bool = _CORE.energy
     variational: bool = _CORE.variational
+    lyapunov_interval: float | None = None
     friction: FrictionName = "switched"
     epsilon: float | None = None
     event_location: EventLocationName = "roots"

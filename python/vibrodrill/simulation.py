@@ -170,6 +170,13 @@ class Result:
         early stop ended it (the ``result`` of ``Interrupted``, ``SolverError``, ``ZenoError``, ``BudgetError``).
     params : Params
         The parameters used.
+    phi_end : ndarray, shape (4, 4), or None
+        With ``variational=True``: the hybrid flow's state-transition matrix from ``t = 0`` to ``t_end`` (with
+        ``lyapunov_interval``, the orthonormal frame that replaced it at the last QR step).
+    lyapunov_times, lyapunov_trace : ndarray or None
+        With ``lyapunov_interval``: the times of the QR steps [s], and the running Lyapunov exponents there
+        (shape (n, 4), 1/s, in the order of the frame's columns; the fourth is ``-inf`` from the first
+        slip -> stick switch on). See :func:`vibrodrill.lyapunov_exponents`.
 
     Every array is read-only: the samples are views on the core's own buffers (no copy), and a ``Result`` is
     frozen. It pickles and deep-copies (its arrays then travel as plain copies, read-only again on arrival), so
@@ -191,6 +198,8 @@ class Result:
     settings: dict[str, Any]
     params: Params
     phi_end: np.ndarray | None = None
+    lyapunov_times: np.ndarray | None = None
+    lyapunov_trace: np.ndarray | None = None
     _core_solution: Any = field(repr=False, compare=False, default=None)
 
     def __post_init__(self) -> None:
@@ -251,6 +260,7 @@ class SolverShortcuts(TypedDict, total=False):
     detect_grazing: bool
     energy: bool
     variational: bool
+    lyapunov_interval: float | None
     friction: FrictionName
     epsilon: float | None
     event_location: EventLocationName
@@ -447,6 +457,7 @@ def _wrap(sol: Any, p: Params, method: str, friction: str = "switched", event_lo
                                and (friction == "switched" or (friction == "regularised" and p.impact))),
         "energy": o.energy,
         "variational": o.variational,
+        "lyapunov_interval": o.lyapunov_interval if o.lyapunov_interval > 0 else None,
         "contact_guards": p.impact and friction != "sign",
         "added_friction": p.added_friction,
         "friction": friction,
@@ -479,5 +490,7 @@ def _wrap(sol: Any, p: Params, method: str, friction: str = "switched", event_lo
         settings=settings,
         params=p,
         phi_end=np.asarray(sol.phi_end).reshape(4, 4) if o_var else None,
+        lyapunov_times=sol.lyapunov_times if o.lyapunov_interval > 0 else None,
+        lyapunov_trace=sol.lyapunov_trace if o.lyapunov_interval > 0 else None,
         _core_solution=sol,
     )

@@ -41,6 +41,7 @@ from ._optional import optional_import
 from ._parallel import Progress, ProgressArg, check_workers, parallel_map
 from .analysis.measures import REGIMES, classify, impacts, summarize
 from .analysis.signal import detect_period, values_at_upward_crossings
+from .lyapunov import LYAPUNOV_INTERVAL
 from .options import SolverOptions
 from .params import AXES, DEFAULT_HOLD, HOLDS, Hold, Params, check_axis_names
 from .simulation import Result, simulate
@@ -56,6 +57,7 @@ METRICS: tuple[str, ...] = (
     "impact_energy",
     "impact_impulse",
     "section_period",
+    "lyapunov",
 )
 #: The integer ones among them (-1 where the point failed); the others are float (NaN where it failed).
 INT_METRICS: tuple[str, ...] = ("cycles", "section_period")
@@ -225,6 +227,8 @@ class _PointTask:
     y0: tuple[float, ...] | None
     solver: tuple[tuple[str, Any], ...]
     metrics: tuple[tuple[str, MetricFn], ...]
+    #: Integrate the variational equations with Benettin's QR steps (the ``lyapunov`` column).
+    lyapunov: bool = False
 
 
 @dataclass(frozen=True)
@@ -274,7 +278,10 @@ def _evaluate_point(task: _PointTask, cancel: threading.Event | None = None) -> 
         n = _tail_samples(task.t_end, task.t_settle, task.sample_interval)
         t_eval = task.t_settle + task.sample_interval * np.arange(n)
         t_eval = t_eval[t_eval <= task.t_end]
-        r = simulate(task.params, t_end=task.t_end, y0=task.y0, t_eval=t_eval, cancel=cancel, **dict(task.solver))
+        solver = dict(task.solver)
+        if task.lyapunov:
+            solver.update(variational=True, lyapunov_interval=LYAPUNOV_INTERVAL)
+        r = simulate(task.params, t_end=task.t_end, y0=task.y0, t_eval=t_eval, cancel=cancel, **solver)
         return dataclasses.replace(_reduce(task, r), y_end=tuple(float(y) for y in r.y_end))
     except KeyboardInterrupt:
         raise  # Ctrl-C (or the sweep's cancel) stops the sweep: the point is not finished, not failed
@@ -351,7 +358,8 @@ def _warm_point(point: _PointTask, y_start: tuple[float, ...], line: _LineTask,
     except _FAILURES as e:
         return _failed(point.index, _error_text(e), [name for name, _ in point.metrics])
     first = _evaluate_point(dataclasses.replace(point, y0=y, t_end=line.warm_tail, t_settle=0.0), cancel)
-    if not line.confirm_irregular or first.error or first.regime != "irregular" or first.y_end is None:
+    if (not line.confirm_irregular or first.error or first.regime not in ("irregular", "quasi_periodic", "chaotic")
+            or first.y_end is None):
         return first
     return _evaluate_point(dataclasses.replace(point, y0=first.y_end, t_end=line.full_tail, t_settle=0.0), cancel)
 
@@ -407,7 +415,8 @@ def _reduce(task: _PointTask, r: Result) -> _PointOutcome:
     period = 0 if (period_x1 == 0 or period_impact == 0) else max(period_x1, period_impact)
     # Stick and impacts from the event log, so a stick shorter than a sample still counts.
     has_stick = bool(np.any(tail & (ev.kind == "stick")))
-    regime = classify(has_stick, len(imp) > 0, period, s.striker_extra_oscillation, oscillating=s.cycles > 0)
+    regime = classify(has_stick, len(imp) > 0, period, s.striker_extra_oscillation, oscillating=s.cycles > 0,
+                      lyapunov=s.lyapunov, lyapunov_spread=s.lyapunov_spread)
 
     floats = {
         "frequency": s.frequency,
@@ -417,6 +426,7 @@ def _reduce(task: _PointTask, r: Result) -> _PointOutcome:
         "reversals_per_cycle": s.reversals_per_cycle,
         "impact_energy": float(np.mean(imp.energy)) if len(imp) else math.nan,
         "impact_impulse": float(np.mean(impulses)) if impulses.size else math.nan,
+        "lyapunov": s.lyapunov,
     }
     for name, fn in task.metrics:
         floats[name] = float(fn(r))
@@ -725,6 +735,7 @@ def sweep(
     stop_when_periodic: bool = True,
     confirm_irregular: bool = False,
     direction: str = "up",
+    lyapunov: bool = False,
 ) -> SweepResult:
     """Simulate many parameter points and reduce each to steady-state metrics and Poincare sections.
 
@@ -804,6 +815,13 @@ def sweep(
         the bool column ``DIRECTIONS_DIFFER``: True where both are ok and their regimes differ (coexisting
         attractors: hysteresis; or irregular motion read as periodic over one walk's short tail). Compare
         ``section_period`` with ``section_period_down`` for coexisting orbits of one regime.
+    lyapunov : bool
+        Also integrate each point's variational equations with Benettin's QR steps every
+        ``lyapunov.LYAPUNOV_INTERVAL`` (0.05 s) and fill the column ``lyapunov``: the largest Lyapunov exponent
+        over the tail [1/s] (``lyapunov.largest_over``; NaN when False). Where the sections do not repeat it
+        splits ``"irregular"`` into ``"chaotic"`` and ``"quasi_periodic"`` (``analysis.classify``). It costs the
+        16 variational states over the whole run, and their error control changes the solver's steps: on chaotic
+        points the other columns then differ from a ``lyapunov=False`` sweep as two runs at the tolerance do.
 
     Returns
     -------
@@ -868,7 +886,8 @@ def sweep(
     user = _check_metrics(metrics)
     check_workers(executor, workers)
     for name, flag in (
-        ("warm_start", warm_start), ("stop_when_periodic", stop_when_periodic), ("confirm_irregular", confirm_irregular)
+        ("warm_start", warm_start), ("stop_when_periodic", stop_when_periodic),
+        ("confirm_irregular", confirm_irregular), ("lyapunov", lyapunov),
     ):
         if not isinstance(flag, bool):
             raise ValueError(f"{name} = {flag!r} is out of range: must be True or False")
@@ -901,7 +920,7 @@ def sweep(
     n = len(values)
     params_list: list[Params | None] = list(_point_params(base, axes, values, hold, grid_shape))
     tasks = [
-        _PointTask(i, p, t_end_f, t_settle_f, dt, int(n_section), y0_t, solver_items, tuple(user.items()))
+        _PointTask(i, p, t_end_f, t_settle_f, dt, int(n_section), y0_t, solver_items, tuple(user.items()), lyapunov)
         for i, p in enumerate(params_list)
         if p is not None
     ]
@@ -958,6 +977,7 @@ def sweep(
             "period_max": PERIOD_MAX,
             "period_window": PERIOD_WINDOW,
             "period_rtol": PERIOD_RTOL,
+            "lyapunov_interval": LYAPUNOV_INTERVAL if lyapunov else None,
             **(
                 {"warm_start": True, "direction": direction, "t_warm": t_warm_f, "warm_tail": warm_tail_f,
                  "stop_when_periodic": stop_when_periodic, "confirm_irregular": confirm_irregular}

@@ -40,7 +40,8 @@ def test_all_holds_entry_points_types_and_errors_only():
         "simulate", "sweep", "summarize", "impacts", "natural_frequencies", "find_periodic_orbit", "continue_orbit",
         "design", "reproduce", "Params", "SolverOptions", "Result", "Events", "Summary", "Impacts",
         "NaturalFrequencies", "SweepResult", "PeriodicOrbit", "Branch", "Design", "IntegrationError", "Interrupted",
-        "SolverError", "ZenoError", "BudgetError", "plotting", "__version__",
+        "SolverError", "ZenoError", "BudgetError", "plotting", "__version__", "lyapunov_exponents",
+        "LyapunovSpectrum",
     }
     assert set(vd.__all__) <= expected and expected - set(vd.__all__) <= {"SolverOptions"}
     for name in vd.__all__:

@@ -70,6 +70,7 @@ struct Options {
   bool detect_grazing = true;
   bool energy = false;
   bool variational = false;
+  double lyapunov_interval = 0.0;
   Friction friction = Friction::Switched;
   double epsilon = 0.0;
   EventLocation event_location = EventLocation::Roots;
@@ -132,6 +133,10 @@ struct FieldTable<Options> {
       field("variational", &Options::variational, "",
             "integrate the variational equations Phi' = J Phi with the saltation matrix at every event "
             "(switched friction, located events): the state-transition matrix of the hybrid flow"),
+      field("lyapunov_interval", &Options::lyapunov_interval, "s",
+            "model time between re-orthonormalisations of the state-transition matrix (Benettin's QR method) for "
+            "the Lyapunov exponents; needs variational",
+            positive_or_zero_for("off")),
       field("friction", &Options::friction, "", "formulation of eq 3's dry friction (Friction)"),
       field("epsilon", &Options::epsilon, "m/s",
             "width of the regularisation tanh(x'/epsilon), > 0 exactly when friction is Regularised",

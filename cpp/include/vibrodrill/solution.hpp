@@ -81,6 +81,11 @@ struct Solution {
   bool complete = false;             ///< whether the run reached t_requested (false in RunStopped::partial)
   std::array<double, kEnergyColumns> energy_end{};  ///< energy columns at t_end (when Options::energy)
   std::array<double, 16> phi_end{};  ///< state-transition matrix from t = 0 to t_end, row-major (Options::variational)
+  /// With Options::lyapunov_interval: the times of the QR steps [s] and, row-major (n x 4), the running Lyapunov
+  /// exponents there [1/s] (the sums of log R_ii over t, in the order of Q's columns; the fourth is -inf from
+  /// the first slip -> stick switch on). phi_end and events.phi then hold the orthonormalised frame, not Phi.
+  std::vector<double> lyapunov_times;
+  std::vector<double> lyapunov_trace;
   Params params;                     ///< the parameters used
   Options options;                   ///< the approximations used
 };

@@ -14,6 +14,7 @@
 #include "hybrid/callbacks.hpp"
 #include "hybrid/context.hpp"
 #include "hybrid/events.hpp"
+#include "hybrid/lyapunov.hpp"
 #include "hybrid/recorder.hpp"
 #include "hybrid/saltation.hpp"
 #include "steppers/stepper.hpp"
@@ -141,6 +142,7 @@ class Run {
   void settle();
   void poll_cancel();
   Solution partial();
+  Solution finish(const double* y, const Mode& m, double t, bool complete);
 
   detail::CallbackContext ctx_;
   double t_end_;
@@ -154,6 +156,7 @@ class Run {
   std::chrono::steady_clock::time_point next_poll_;
   detail::Library lib_;
   detail::VectorPtr y_, work_, atol_;
+  std::unique_ptr<detail::Lyapunov> lyapunov_;  // with Options::lyapunov_interval
   std::unique_ptr<detail::Stepper> stepper_;  // declared last: freed before the vectors and the context
 };
 
@@ -170,6 +173,7 @@ Run::Run(const Params& p, const Options& o, double t_end, const State& y0, const
   y_ = lib_.vector(n), work_ = lib_.vector(n), atol_ = lib_.vector(n);
   set_initial_state(y0);
   settle();
+  if (o.lyapunov_interval > 0.0) lyapunov_ = std::make_unique<detail::Lyapunov>(o.lyapunov_interval, ctx_.mode);
   stepper_ = detail::make_stepper(stepper_config());
 }
 
@@ -242,12 +246,20 @@ Solution Run::integrate() {
     // Without bit modes (regularised or sign friction) the mode only labels the time spent, from the sign of the
     // bit velocity at the step end.
     if (!ctx_.model.has_bit_guards()) ctx_.mode = ctx_.model.reported_mode(state(), ctx_.mode);
+    if (lyapunov_ && lyapunov_->update(t_, ctx_.mode, state() + ctx_.phi0)) reinit(t_);
     settle();
     if (outcome == StepOutcome::StopTime || t_ >= t_end_) break;
   }
   sample_until(t_end_, true);
   stepper_->add_counters(rec_.stats());
-  return rec_.finish(state(), ctx_.mode, t_end_, true);
+  return finish(state(), ctx_.mode, t_end_, true);
+}
+
+// The recorder's Solution, with the Lyapunov trace when one is kept.
+Solution Run::finish(const double* y, const Mode& m, double t, bool complete) {
+  Solution s = rec_.finish(y, m, t, complete);
+  if (lyapunov_) lyapunov_->finish(t, s);
+  return s;
 }
 
 // Remember the state and mode at the last settled time t_, where a partial Solution ends.
@@ -274,7 +286,7 @@ void Run::poll_cancel() {
 // The run up to t_, the last settled time: the samples and events so far, the counters, the state there.
 Solution Run::partial() {
   if (stepper_) stepper_->add_counters(rec_.stats());
-  return rec_.finish(settled_.data(), settled_mode_, t_, false);
+  return finish(settled_.data(), settled_mode_, t_, false);
 }
 
 // The guards that fired in the step just taken, and where: the library's roots (with the extremum recovery), or

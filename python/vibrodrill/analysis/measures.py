@@ -11,6 +11,7 @@ import numpy as np
 
 from .._fields import finite_real, positive_real, reject, require, to_real
 from .._frozen import ReadOnlyArrays
+from ..lyapunov import largest_over
 from ..simulation import STICK, Result
 from .signal import detect_period, fft_frequency, local_maxima, settling_index, upward_crossings
 
@@ -21,9 +22,20 @@ REGIMES: tuple[str, ...] = (
     "periodic_vibro_impact",
     "weak_impact_extra_oscillation",
     "multi_cycle",
+    "quasi_periodic",
+    "chaotic",
     "irregular",
     "failed",
 )
+#: Where the Poincare section does not repeat (``"irregular"``) and the run carries its largest Lyapunov exponent
+#: ``lam`` [1/s] with the spread ``d`` of its running estimate (``lyapunov.largest_over``), the label is
+#: ``"chaotic"`` when ``lam > max(CHAOS_SPREAD_FACTOR d, CHAOS_FLOOR)`` and ``"quasi_periodic"`` otherwise. The
+#: spread is how far the estimate still moves over the second half of its window, so an exponent three times
+#: above it is positive beyond what the trace shows of the convergence; the floor (an e-fold of a separation in
+#: 10 s, about 45 cycles of the paper's case) keeps a converged but tiny exponent, which a window of a few tens
+#: of seconds cannot tell from zero, out of "chaotic". docs/lyapunov.rst gives the measured values behind both.
+CHAOS_SPREAD_FACTOR = 3.0
+CHAOS_FLOOR = 0.1
 
 
 @dataclass(frozen=True)
@@ -202,6 +214,11 @@ class Summary:
         One of ``REGIMES``.
     t_from : float
         Start of the measured window [s].
+    lyapunov : float
+        The largest Lyapunov exponent over the window [1/s] when the run carries a Lyapunov trace
+        (``simulate(..., variational=True, lyapunov_interval=...)``); else NaN.
+    lyapunov_spread : float
+        How far its running estimate strays over the second half of the window [1/s] (NaN without a trace).
     """
 
     frequency: float
@@ -221,6 +238,8 @@ class Summary:
     settling_time: float
     regime: str
     t_from: float
+    lyapunov: float = float("nan")
+    lyapunov_spread: float = float("nan")
 
 
 def failed_summary(t_from: float = float("nan")) -> Summary:
@@ -230,7 +249,8 @@ def failed_summary(t_from: float = float("nan")) -> Summary:
 
 
 def classify(
-    has_stick: bool, has_impacts: bool, period_n: int, extra_oscillation: bool, oscillating: bool = True
+    has_stick: bool, has_impacts: bool, period_n: int, extra_oscillation: bool, oscillating: bool = True,
+    lyapunov: float = float("nan"), lyapunov_spread: float = 0.0,
 ) -> str:
     """The regime label (one of ``REGIMES``) from what the steady window shows.
 
@@ -247,7 +267,23 @@ def classify(
     oscillating : bool
         False when the window holds no full cycle: then steady sliding (``"slip_only"``), or ``"irregular"``
         if it still sticks or strikes (not settled).
+    lyapunov, lyapunov_spread : float
+        The largest Lyapunov exponent over the window and the spread of its running estimate [1/s]. Where the
+        section does not repeat (``period_n == 0`` while oscillating) a finite exponent tells the two readings
+        apart: ``"chaotic"`` above ``max(CHAOS_SPREAD_FACTOR lyapunov_spread, CHAOS_FLOOR)``, else
+        ``"quasi_periodic"`` (a torus, or a periodic orbit longer than the section's window). NaN (not
+        computed): ``"irregular"``.
     """
+    label = _section_label(has_stick, has_impacts, period_n, extra_oscillation, oscillating)
+    if label != "irregular" or not oscillating or not np.isfinite(lyapunov):
+        return label
+    return "chaotic" if lyapunov > max(CHAOS_SPREAD_FACTOR * lyapunov_spread, CHAOS_FLOOR) else "quasi_periodic"
+
+
+def _section_label(
+    has_stick: bool, has_impacts: bool, period_n: int, extra_oscillation: bool, oscillating: bool
+) -> str:
+    """The label the Poincare section and the event log alone give (``classify`` without an exponent)."""
     if not oscillating:
         return "irregular" if (has_stick or has_impacts) else "slip_only"
     if not has_impacts:
@@ -321,6 +357,9 @@ def summarize(result: Result, t_from: float | None = None, section_rtol: float =
     ipc = n_imp / cycles if cycles else float("nan")
     has_stick = bool(stick_fraction > 0)  # False for NaN (no sample in the window)
     has_impacts = bool(np.isfinite(ipc) and ipc > 0)
+    lam = spread = float("nan")
+    if result.lyapunov_times is not None and result.lyapunov_trace is not None:
+        lam, spread = largest_over(result.lyapunov_times, result.lyapunov_trace, t0)
 
     def mean(x: np.ndarray) -> float:
         x = x[np.isfinite(x)]
@@ -342,6 +381,8 @@ def summarize(result: Result, t_from: float | None = None, section_rtol: float =
         striker_extra_oscillation=extra,
         reversals_per_cycle=n_rev / cycles if cycles else float("nan"),
         settling_time=settling_time,
-        regime=classify(has_stick, has_impacts, period_n, extra),
+        regime=classify(has_stick, has_impacts, period_n, extra, lyapunov=lam, lyapunov_spread=spread),
         t_from=t0,
+        lyapunov=lam,
+        lyapunov_spread=spread,
     )

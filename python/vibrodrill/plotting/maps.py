@@ -20,6 +20,8 @@ REGIME_COLORS: dict[str, str] = {
     "periodic_vibro_impact": "#31a354",
     "weak_impact_extra_oscillation": "#a1d99b",
     "multi_cycle": "#756bb1",
+    "quasi_periodic": "#fdd0a2",
+    "chaotic": "#d94801",
     "irregular": "#fd8d3c",
     "failed": "#bdbdbd",
 }

@@ -1,0 +1,50 @@
+#include "hybrid/lyapunov.hpp"
+
+#include <Eigen/Dense>
+#include <cmath>
+#include <limits>
+
+namespace vibrodrill::detail {
+
+Lyapunov::Lyapunov(double interval, const Mode& initial)
+    : interval_(interval), next_(interval), last_bit_(initial.bit) {}
+
+bool Lyapunov::update(double t, const Mode& m, double* phi) {
+  // A run that starts in stick keeps x1' perturbations through it (J's x1' row is zero, Phi's stays as it was):
+  // only a switch into stick, whose saltation zeroes that row, collapses a direction.
+  if (m.bit == BitMode::Stick && last_bit_ != BitMode::Stick) collapsed_ = true;
+  last_bit_ = m.bit;
+  if (t < next_) return false;
+  orthonormalise(t, phi);
+  // The next due time from t, not from next_: a step longer than the interval does not queue QR steps.
+  next_ = t + interval_;
+  return true;
+}
+
+void Lyapunov::orthonormalise(double t, double* phi) {
+  using Matrix = Eigen::Matrix<double, 4, 4, Eigen::RowMajor>;
+  Eigen::Map<Matrix> P(phi);
+  const Eigen::HouseholderQR<Matrix> qr(P);
+  Matrix Q = qr.householderQ();
+  const Matrix& R = qr.matrixQR();
+  for (int i = 0; i < 4; ++i) {
+    const double r = R(i, i);
+    if (r < 0.0) Q.col(i) = -Q.col(i);  // R_ii > 0: the frame turns continuously from one QR step to the next
+    sums_[static_cast<std::size_t>(i)] += std::log(std::fabs(r));  // -inf for an exactly zero R_ii, never NaN
+  }
+  if (collapsed_) sums_[3] = -std::numeric_limits<double>::infinity();
+  P = Q;
+  times_.push_back(t);
+  for (double s : sums_) trace_.push_back(t > 0.0 ? s / t : 0.0);
+}
+
+void Lyapunov::finish(double t, Solution& s) {
+  if (t > 0.0 && (times_.empty() || t > times_.back())) {
+    std::array<double, 16> phi = s.phi_end;
+    orthonormalise(t, phi.data());
+  }
+  s.lyapunov_times = std::move(times_);
+  s.lyapunov_trace = std::move(trace_);
+}
+
+}  // namespace vibrodrill::detail

@@ -1,0 +1,50 @@
+#pragma once
+// Lyapunov exponents by Benettin's re-orthonormalisation (Options::lyapunov_interval): the state-transition matrix
+// Phi of the hybrid flow (variational equations with the saltation at every event) is replaced by the Q of its
+// QR factorisation every interval of model time, and log R_ii accumulated. Private header.
+#include <array>
+#include <vector>
+
+#include "vibrodrill/model.hpp"
+#include "vibrodrill/solution.hpp"
+
+namespace vibrodrill::detail {
+
+/// The running Lyapunov spectrum of one run, from t = 0.
+///
+/// A slip -> stick switch fixes x1' = -v, so its saltation matrix zeroes that row and Phi has rank 3 from then on
+/// (nothing in the smooth flow or a later saltation restores the lost direction). The fourth exponent is then
+/// exactly -inf, decided from the mode sequence (not from the size of R_44, which after the collapse is rounding
+/// residue); the other three are those of the rank-3 product, carried by the first three columns of Q, which the
+/// triangular factorisation keeps independent of the fourth.
+class Lyapunov {
+ public:
+  /// Re-orthonormalise every `interval` [s] of model time (> 0), starting from the mode at t = 0.
+  Lyapunov(double interval, const Mode& initial);
+
+  /// After each settled point t, in mode m after any switch there, with the 4x4 row-major Phi at phi: note a
+  /// stick that began, and replace Phi by Q when an interval has passed. True when Phi changed (the integrator
+  /// must restart there).
+  bool update(double t, const Mode& m, double* phi);
+
+  /// One QR step at t: Phi (row-major 4x4) becomes Q (with R_ii > 0), log R_ii is accumulated, and the running
+  /// exponents at t join the trace.
+  void orthonormalise(double t, double* phi);
+
+  /// Move the trace into s, with a last point at t from s.phi_end (the end of the run or of its partial part).
+  void finish(double t, Solution& s);
+
+  /// The sums of log R_ii so far; index 3 is -inf once a stick has collapsed a direction.
+  const std::array<double, 4>& log_sums() const { return sums_; }
+  bool collapsed() const { return collapsed_; }
+
+ private:
+  double interval_;
+  double next_;
+  BitMode last_bit_;
+  bool collapsed_ = false;
+  std::array<double, 4> sums_{};
+  std::vector<double> times_, trace_;
+};
+
+}  // namespace vibrodrill::detail

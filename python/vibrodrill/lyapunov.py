@@ -1,0 +1,226 @@
+"""Lyapunov exponents of the hybrid flow: Benettin's QR method on the core's variational equations.
+
+The core integrates ``Phi' = J Phi`` (the Jacobian of eqs 2-6 in the current mode) and applies the saltation
+matrix ``S = R + (f+ - R f-) grad(g)^T / (grad(g) . f-)`` at every stick, slip, reversal and contact switch; with
+``lyapunov_interval`` it replaces ``Phi`` by the ``Q`` of its QR factorisation every interval of model time and
+sums ``log R_ii`` (``cpp/src/hybrid/lyapunov.cpp``). This module runs the transient, then that run, and reads
+the spectrum and its convergence.
+
+Sticking: a slip -> stick switch fixes ``x1' = -v``, so its saltation matrix has a zero singular value and
+``Phi`` loses a direction for good. The fourth exponent is then reported as exactly ``-inf`` (decided from the
+mode sequence, never from a rounding residue of ``R_44``); the three others are those of the rank-3 product.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+from dataclasses import dataclass
+from typing import TYPE_CHECKING, Any
+
+import numpy as np
+
+from ._core import IntegrationError, Interrupted
+from ._fields import finite_real, positive_real, reject, require
+from ._frozen import ReadOnlyArrays
+from .options import SolverOptions
+from .params import Params
+from .simulation import Cancel, Result, simulate
+
+if TYPE_CHECKING:
+    from typing_extensions import Unpack
+
+    from .simulation import SolverShortcuts
+
+__all__ = ["LYAPUNOV_INTERVAL", "LyapunovSpectrum", "largest_over", "lyapunov_exponents"]
+
+#: Default model time between QR steps [s]. Measured on the paper's impact scene (largest exponent about
+#: 9 1/s, docs/lyapunov.rst): the exponents agree with those at 0.01 s to 1e-3 1/s, and Phi grows by at most
+#: e^(9 x 0.05) = 1.6 between steps, far from where the error control of its entries would suffer.
+LYAPUNOV_INTERVAL = 0.05
+
+
+@dataclass(frozen=True)
+class LyapunovSpectrum(ReadOnlyArrays):
+    """The Lyapunov spectrum of one trajectory and its convergence (arrays read-only).
+
+    Attributes
+    ----------
+    exponents : ndarray, shape (4,)
+        The exponents [1/s] over the window, in descending order. The fourth is ``-inf`` when the bit switched
+        into stick in the window (sticking contracts a direction completely); one of the others is the flow's
+        own direction (0 on a periodic orbit, to the convergence of the estimate).
+    times : ndarray, shape (n,)
+        Times of the QR steps [s], in ``(t_from, t_to]``.
+    trace : ndarray, shape (n, 4)
+        The running estimate at each of ``times``: the sums of ``log R_ii`` since ``t_from`` over the time
+        elapsed [1/s], in the order of the orthonormal frame's columns (column 0 converges to the largest).
+    params : Params
+        The parameters of the run.
+    t_from, t_to : float
+        The window [s]: after the transient ``t_from`` up to where the run ended (``t_end``, or where an early
+        stop settled).
+    interval : float
+        Model time between QR steps [s].
+    complete : bool
+        False for the partial spectrum an early stop carries.
+    settings : dict
+        The Lyapunov run's ``Result.settings`` (method, tolerances, ...).
+    """
+
+    exponents: np.ndarray
+    times: np.ndarray
+    trace: np.ndarray
+    params: Params
+    t_from: float
+    t_to: float
+    interval: float
+    complete: bool
+    settings: dict[str, Any]
+
+    @property
+    def largest(self) -> float:
+        """The largest exponent [1/s] (NaN when the window holds no QR step)."""
+        return float(self.exponents[0])
+
+    @property
+    def spread(self) -> float:
+        """How far the running estimate of the largest exponent strays from its final value over the second
+        half of the window [1/s] (``largest_over``): the convergence the trace shows."""
+        return largest_over(self.times - self.t_from, self.trace, 0.0)[1]
+
+
+def largest_over(times: np.ndarray, trace: np.ndarray, t_from: float) -> tuple[float, float]:
+    """The largest Lyapunov exponent over ``[t_from, times[-1]]`` from a run's trace, and its spread [1/s].
+
+    Benettin's sums are additive, so the exponent over a window of a run is the growth of the sum of
+    ``log R_11`` across it: ``(s(t_end) - s(t_k)) / (t_end - t_k)`` from the first QR step ``t_k >= t_from``
+    (the frame is aligned by the run before it). The spread is the largest distance of that window's running
+    estimate from its final value over the second half of the window.
+
+    Parameters
+    ----------
+    times : ndarray, shape (n,)
+        QR step times from the start of the run [s] (``Result.lyapunov_times``).
+    trace : ndarray, shape (n, 4)
+        Running exponents from the start of the run [1/s] (``Result.lyapunov_trace``).
+    t_from : float
+        Start of the window [s].
+
+    Returns
+    -------
+    (float, float)
+        The exponent and its spread; NaN and NaN when fewer than two QR steps fall in the window.
+    """
+    times = np.asarray(times, dtype=float)
+    k = int(np.searchsorted(times, t_from))
+    if times.size - k < 2:
+        return math.nan, math.nan
+    sums = trace[k:, 0] * times[k:]
+    elapsed = times[k + 1:] - times[k]
+    running = (sums[1:] - sums[0]) / elapsed
+    estimate = float(running[-1])
+    late = elapsed >= 0.5 * elapsed[-1]
+    return estimate, float(np.max(np.abs(running[late] - estimate)))
+
+
+def _spectrum(r: Result, p: Params, t_from: float, interval: float) -> LyapunovSpectrum:
+    """The spectrum a Lyapunov run (started at t_from) carries, complete or partial."""
+    assert r.lyapunov_times is not None and r.lyapunov_trace is not None  # the run had lyapunov_interval
+    times = t_from + r.lyapunov_times
+    trace = r.lyapunov_trace
+    exponents = np.sort(trace[-1])[::-1].copy() if len(times) else np.full(4, math.nan)
+    return LyapunovSpectrum(
+        exponents=exponents,
+        times=times,
+        trace=trace,
+        params=p,
+        t_from=t_from,
+        t_to=t_from + float(r.settings["t_end"]),
+        interval=interval,
+        complete=r.settings["stopped"] is None,
+        settings=r.settings,
+    )
+
+
+def lyapunov_exponents(
+    params: Params | None,
+    t_end: float,
+    y0: Sequence[float] | np.ndarray | None = None,
+    *,
+    t_transient: float | None = None,
+    interval: float = LYAPUNOV_INTERVAL,
+    options: SolverOptions | None = None,
+    cancel: Cancel | None = None,
+    **shortcuts: Unpack[SolverShortcuts],
+) -> LyapunovSpectrum:
+    """The Lyapunov spectrum of the trajectory from ``y0``, over ``[t_transient, t_end]``.
+
+    A first run (events only, no variational equations) carries the state from ``y0`` through the transient;
+    from there a second run integrates the variational equations with the saltation matrix at every event
+    (eqs 2-6) and re-orthonormalises them every ``interval`` (Benettin's QR method) up to ``t_end``.
+
+    Parameters
+    ----------
+    params : Params or None
+        Model parameters; ``None``: ``Params()`` (the paper's case).
+    t_end : float
+        End of the run [s] (> ``t_transient``).
+    y0 : array_like of 4 floats, optional
+        Initial ``(x1, x2, x1', x2')`` [m, m, m/s, m/s] as in ``simulate`` (default the paper's launch).
+    t_transient : float, optional
+        Time left to the transient before the exponents are measured [s], in ``[0, t_end)``; default
+        ``t_end / 2`` (as ``summarize`` and ``sweep`` measure the second half of a run). The estimate converges
+        like ``1 / (t_end - t_transient)``: the trace shows how far.
+    interval : float
+        Model time between QR steps [s] (> 0, default ``LYAPUNOV_INTERVAL`` = 0.05 s).
+    options : SolverOptions, optional
+        How to integrate (as in ``simulate``); ``variational`` and ``lyapunov_interval`` are set here.
+    cancel : object with ``is_set()``, optional
+        As in ``simulate``: once set, the run stops with ``Interrupted``.
+    **shortcuts
+        Any field of :class:`SolverOptions` by name (``method="bdf"``, ``rtol=1e-10``...).
+
+    Returns
+    -------
+    LyapunovSpectrum
+        ``.exponents`` (4, descending, 1/s; the fourth ``-inf`` once the bit has switched into stick in the
+        window), ``.largest``, ``.times`` and ``.trace`` (the running estimate).
+
+    Raises
+    ------
+    ValueError
+        For an argument out of range (the message names it, its value and the valid range).
+    TypeError
+        As ``simulate``.
+    SolverError, ZenoError, BudgetError, Interrupted
+        As ``simulate`` (Ctrl-C, or ``cancel`` set). Besides ``result`` the exception carries ``spectrum``: the
+        partial ``LyapunovSpectrum`` up to where the run stopped (``complete = False``), or None when it stopped
+        in the transient.
+    """
+    p = Params() if params is None else require("params", params, Params)
+    t_end_f = positive_real("t_end", t_end)
+    t_from = 0.5 * t_end_f if t_transient is None else finite_real("t_transient", t_transient)
+    if not (0.0 <= t_from < t_end_f):
+        raise reject("t_transient", t_transient, f"must lie in [0, t_end = {t_end_f!r})")
+    interval_f = positive_real("interval", interval)
+    for name in ("variational", "lyapunov_interval"):
+        if name in shortcuts:
+            raise TypeError(f"lyapunov_exponents() sets {name} itself: pass interval, not {name}")
+    given = (SolverOptions() if options is None else require("options", options, SolverOptions)).replace(**shortcuts)
+    y = y0
+    if t_from > 0.0:
+        try:
+            warm = simulate(p, t_end=t_from, y0=y0, t_eval=[], options=given, cancel=cancel)
+        except (IntegrationError, Interrupted) as e:
+            e.spectrum = None  # type: ignore[union-attr]
+            raise
+        y = warm.y_end
+    try:
+        r = simulate(p, t_end=t_end_f - t_from, y0=y, t_eval=[], cancel=cancel,
+                     options=given.replace(variational=True, lyapunov_interval=interval_f))
+    except (IntegrationError, Interrupted) as e:
+        partial = getattr(e, "result", None)
+        e.spectrum = None if partial is None else _spectrum(partial, p, t_from, interval_f)  # type: ignore[union-attr]
+        raise
+    return _spectrum(r, p, t_from, interval_f)
