@@ -9,7 +9,8 @@ import numpy as np
 import pytest
 
 import vibrodrill as vd
-from vibrodrill.analysis.measures import CHAOS_FLOOR, REGIMES, classify
+from vibrodrill import _core
+from vibrodrill.analysis.measures import CHAOS_FLOOR, CHAOS_SPREAD_FACTOR, REGIMES, classify
 from vibrodrill.lyapunov import LYAPUNOV_INTERVAL, largest_over
 from vibrodrill.plotting.maps import REGIME_COLORS
 
@@ -74,7 +75,7 @@ def test_classify_splits_irregular_by_the_largest_exponent():
     tolerance of zero quasi-periodic, and without one the label stays irregular; the two labels have colours."""
     assert classify(True, True, 0, False) == "irregular"
     assert classify(True, True, 0, False, lyapunov=5.0, lyapunov_spread=0.5) == "chaotic"
-    assert classify(True, True, 0, False, lyapunov=5.0, lyapunov_spread=2.0) == "quasi_periodic"
+    assert classify(True, True, 0, False, lyapunov=5.0, lyapunov_spread=3.0) == "quasi_periodic"
     assert classify(True, True, 0, False, lyapunov=0.5 * CHAOS_FLOOR, lyapunov_spread=0.0) == "quasi_periodic"
     assert classify(True, True, 1, False, lyapunov=5.0, lyapunov_spread=0.1) == "periodic_vibro_impact"
     assert {"quasi_periodic", "chaotic"} <= set(REGIMES) <= set(REGIME_COLORS)
@@ -93,3 +94,136 @@ def test_sweep_gains_the_lyapunov_column():
     r = vd.simulate(p, 20.0, t_eval=10.0 + 2e-3 * np.arange(5001), variational=True,
                     lyapunov_interval=LYAPUNOV_INTERVAL)
     assert vd.summarize(r, t_from=10.0).lyapunov == pytest.approx(on.column("lyapunov")[1], rel=1e-9)
+
+
+# --------------------------------------------------------------------------------------------------------
+# Physics checks.
+
+
+def test_periodic_orbit_exponents_are_zero_and_the_floquet_rates():
+    """Cross-check (Floquet): on the README's stable period-1 orbit the exponents are 0 along the flow and
+    ln|mu| / period for the nontrivial multipliers of find_periodic_orbit (a complex pair: two equal rates; the
+    stick's zero multiplier: -inf). The estimate converges like 1/T: over T = 120 s the zero exponent and the
+    pair's mean are within 0.03 1/s, each of the pair (whose finite-time values split by the rotation) within
+    0.1 1/s of -8.64 1/s."""
+    orb = vd.find_periodic_orbit(ORBIT_PARAMS)
+    assert orb.stable and "stick" in orb.events
+    rates = np.sort(np.log(np.abs(orb.multipliers[:2])) / orb.period)[::-1]
+    s = vd.lyapunov_exponents(ORBIT_PARAMS, 120.0, y0=orb.state, t_transient=0.0, rtol=1e-10, atol=1e-12)
+    assert abs(s.exponents[0]) < 0.03
+    np.testing.assert_allclose(s.exponents[1:3], rates, atol=0.1)
+    assert abs(s.exponents[1:3].mean() - rates.mean()) < 0.03
+    assert s.exponents[3] == -np.inf
+
+
+def test_exponents_do_not_depend_on_the_interval_or_the_method():
+    """Invariant: the exponents do not depend on how often the frame is re-orthonormalised, nor on the
+    integrator: on the README's orbit, QR steps every 0.01, 0.05 and 0.2 s and BDF against Dormand-Prince agree
+    to 1e-5 1/s (measured: 2e-6)."""
+    orb = vd.find_periodic_orbit(ORBIT_PARAMS)
+    spectra = [
+        vd.lyapunov_exponents(ORBIT_PARAMS, 30.0, y0=orb.state, t_transient=0.0, interval=interval, method=method,
+                              rtol=1e-10, atol=1e-12).exponents[:3]
+        for interval in (0.01, 0.05, 0.2) for method in ("bdf", "dopri5")
+    ]
+    for other in spectra[1:]:
+        np.testing.assert_allclose(other, spectra[0], rtol=0, atol=1e-5)
+
+
+def _two_trajectory_estimate(p: vd.Params, y0: np.ndarray, t_window: float, tau: float, kw: dict) -> float:
+    """Benettin's renormalised separation of two trajectories (no variational equations): every tau the
+    perturbed state is pulled back to a distance d0 along the separation, and the logs of the stretches add up.
+    The first 10 s align the separation with the most unstable direction and are not counted."""
+    d0 = 1e-8  # far above the integration error at rtol 1e-10 (1e-12 m), far below the motion (1e-2 m)
+    y = np.asarray(y0, dtype=float)
+    e = np.array([1.0, -0.5, 0.3, 0.2])
+    z = y + d0 * e / np.linalg.norm(e)
+    total = elapsed = 0.0
+    for k in range(round((t_window + 10.0) / tau)):
+        a = vd.simulate(p, tau, y0=y, t_eval=[], **kw).y_end
+        b = vd.simulate(p, tau, y0=z, t_eval=[], **kw).y_end
+        d = float(np.linalg.norm(b - a))
+        if k * tau >= 10.0:
+            total += np.log(d / d0)
+            elapsed += tau
+        y, z = a, a + d0 * (b - a) / d
+    return total / elapsed
+
+
+def test_largest_exponent_agrees_with_two_trajectories_on_the_paper_impact_scene():
+    """Cross-check (two trajectories): on the paper's impact scene (Params(), irregular: no section repeats) the
+    largest exponent from the variational equations agrees with Benettin's renormalised separation of two nearby
+    trajectories to 10 % over a 300-s window (measured over 600 s: 1.256 against 1.284 1/s; the two follow
+    different realisations of the same chaotic motion, which the finite window averages differently). It is
+    clearly positive: the sweep reads the point as chaotic."""
+    p = vd.Params()
+    kw = {"rtol": 1e-10, "atol": 1e-12, "method": "dopri5"}
+    y60 = vd.simulate(p, 60.0, t_eval=[], **kw).y_end
+    s = vd.lyapunov_exponents(p, 300.0, y0=y60, t_transient=0.0, **kw)
+    two = _two_trajectory_estimate(p, y60, 300.0, 0.2, kw)
+    assert s.largest == pytest.approx(two, rel=0.1)
+    assert s.largest > max(CHAOS_SPREAD_FACTOR * s.spread, CHAOS_FLOOR)
+
+
+def _liouville(p: vd.Params, t_end: float, y0: list[float], dt: float) -> tuple[float, float, float]:
+    """log |det Phi| from the spectrum (the sum of the exponents times the time), the integral of the vector
+    field's divergence (trace of the core's analytic Jacobian, by the trapezoid rule on dt samples), and the
+    sum of log |det S| over the events, S = I + (f+ - f-) grad(g)^T / (grad(g) . f-), so det S =
+    (grad(g) . f+) / (grad(g) . f-), from the core's vector field on either side of each switch."""
+    t = np.minimum(np.arange(0.0, t_end + dt / 2, dt), t_end)
+    r = vd.simulate(p, t_end, y0=y0, t_eval=t, variational=True, lyapunov_interval=LYAPUNOV_INTERVAL,
+                    rtol=1e-10, atol=1e-12)
+    assert r.lyapunov_times is not None and r.lyapunov_trace is not None
+    assert "stick" not in set(r.events.kind)
+    core = p.to_core()
+    div = [np.trace(np.reshape(_core.jacobian(core, y, int(m), bool(c), _core.Friction.Switched, 0.0), (4, 4)))
+           for y, m, c in zip(r.y, r.mode, r.contact)]
+    gradients = {"reversal": [0.0, 0.0, 1.0, 0.0], "contact_on": [0.0, 1.0, 0.0, 0.0],
+                 "contact_off": [0.0, p.k0, 0.0, p.c0]}
+    ev = r.events
+    log_det = 0.0
+    for k in range(len(ev)):
+        before = (r.mode[0], r.contact[0]) if k == 0 else (ev.mode[k - 1], ev.contact[k - 1])
+        f_plus = np.array(_core.vector_field(core, ev.state[k], int(ev.mode[k]), bool(ev.contact[k])))
+        f_minus = np.array(_core.vector_field(core, ev.state[k], int(before[0]), bool(before[1])))
+        g = np.array(gradients[str(ev.kind[k])])
+        log_det += float(np.log(abs(g @ f_plus / (g @ f_minus))))
+    return float(r.lyapunov_trace[-1].sum() * r.lyapunov_times[-1]), float(np.trapezoid(div, r.t)), log_det
+
+
+@pytest.mark.parametrize("gap", [0.03, 0.005])
+def test_sum_of_exponents_is_the_divergence_plus_the_saltation_determinants(gap):
+    """Invariant (Liouville with jumps): without sticking, log |det Phi(T)| = integral of trace J + sum of
+    log |det S|, so the exponents sum to the time average of the divergence plus the saltation determinants'
+    logs per unit time. The scene: the bit launched with its spring stretched 0.15 m on a light friction
+    (mu = 0.1), so it reverses 28 times in 3 s without sticking (each reversal's det S = x1''+ / x1''- != 1); with
+    gap = 0.005 m it also strikes 13 times. Agreement to 1e-6 of the determinant's log (measured 4e-8, 2e-7: the
+    trapezoid rule's error across the events)."""
+    p = vd.Params(mu=0.1, gap=gap, impact=gap < 0.01)
+    total, divergence, log_det = _liouville(p, 3.0, [0.15, 0.0, 0.0, 0.0], 2e-5)
+    assert abs(log_det) > 1.0  # the reversals' saltations change the volume: the check sees them
+    assert total == pytest.approx(divergence + log_det, abs=1e-6 * abs(total))
+
+
+def test_sum_of_exponents_on_the_paper_impact_scene():
+    """Invariant (Liouville): the paper's impact scene never sticks once settled (88 blows in 30 s), and its
+    contact switches keep the volume (det S = 1: the velocities and, at release, the accelerations are
+    continuous), so the exponents sum to the time average of the divergence alone, to 1e-6."""
+    p = vd.Params()
+    y60 = list(vd.simulate(p, 60.0, t_eval=[]).y_end)
+    total, divergence, log_det = _liouville(p, 30.0, y60, 1e-4)
+    assert abs(log_det) < 1e-12
+    assert total == pytest.approx(divergence, abs=1e-6 * abs(total))
+
+
+def test_sweep_reads_the_paper_impact_scene_as_chaotic_and_the_orbit_as_periodic():
+    """Behaviour (the regime labels): the paper's impact scene, irregular by its sections, reads "chaotic" with
+    the exponent (about 1.4 1/s over the 30-s tail); without it, "irregular"; the README's stable orbit stays
+    periodic either way (its section repeats, the exponent is not consulted)."""
+    points = [{"gap": 0.03}]
+    off = vd.sweep(vd.Params(), points=points, t_end=60.0, progress=False, workers=1)
+    on = vd.sweep(vd.Params(), points=points, t_end=60.0, lyapunov=True, progress=False, workers=1)
+    assert off.column("regime")[0] == "irregular" and on.column("regime")[0] == "chaotic"
+    assert on.column("lyapunov")[0] > 1.0
+    orbit = vd.sweep(ORBIT_PARAMS, points=[{"gap": 0.02}], t_end=60.0, lyapunov=True, progress=False, workers=1)
+    assert orbit.column("regime")[0] == "periodic_vibro_impact" and abs(orbit.column("lyapunov")[0]) < 0.2

@@ -30,11 +30,14 @@ REGIMES: tuple[str, ...] = (
 #: Where the Poincare section does not repeat (``"irregular"``) and the run carries its largest Lyapunov exponent
 #: ``lam`` [1/s] with the spread ``d`` of its running estimate (``lyapunov.largest_over``), the label is
 #: ``"chaotic"`` when ``lam > max(CHAOS_SPREAD_FACTOR d, CHAOS_FLOOR)`` and ``"quasi_periodic"`` otherwise. The
-#: spread is how far the estimate still moves over the second half of its window, so an exponent three times
-#: above it is positive beyond what the trace shows of the convergence; the floor (an e-fold of a separation in
-#: 10 s, about 45 cycles of the paper's case) keeps a converged but tiny exponent, which a window of a few tens
-#: of seconds cannot tell from zero, out of "chaotic". docs/lyapunov.rst gives the measured values behind both.
-CHAOS_SPREAD_FACTOR = 3.0
+#: spread is how far the estimate still moves over the second half of its window, so twice it is the most a
+#: finite window makes of a zero exponent. Measured (docs/lyapunov.rst), ``lam / d`` on six consecutive windows of
+#: two chaotic scenes: 4.0-9.0 over 30 s (the tail of a default 60-s sweep), 2.2-4.7 over 15 s, 1.1-2.7 over 5 s;
+#: on the README's stable orbit it is <= 0 over every window (its exponent 0 is estimated at -0.03 to -0.15 1/s
+#: with a spread of at least as much). The floor (an e-fold of a separation in 10 s, about 45 cycles of the
+#: paper's case) keeps a converged but tiny exponent, which a window of a few tens of seconds cannot tell from
+#: zero, out of "chaotic".
+CHAOS_SPREAD_FACTOR = 2.0
 CHAOS_FLOOR = 0.1
 
 
