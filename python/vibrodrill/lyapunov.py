@@ -34,9 +34,10 @@ if TYPE_CHECKING:
 
 __all__ = ["LYAPUNOV_INTERVAL", "LyapunovSpectrum", "largest_over", "lyapunov_exponents"]
 
-#: Default model time between QR steps [s]. Measured on the paper's impact scene (largest exponent about
-#: 9 1/s, docs/lyapunov.rst): the exponents agree with those at 0.01 s to 1e-3 1/s, and Phi grows by at most
-#: e^(9 x 0.05) = 1.6 between steps, far from where the error control of its entries would suffer.
+#: Default model time between QR steps [s]. Measured (docs/lyapunov.rst): on the README's stable orbit the
+#: exponents at 0.01, 0.05 and 0.2 s agree to 2e-6 1/s; on the paper's impact scene (largest exponent about
+#: 1.3 1/s, so Phi stretches by e^(1.3 x 0.05) = 1.07 between steps) the cost is 2.3x a plain run with
+#: Dormand-Prince (2.8x at 0.01 s: every QR step restarts the integrator) and 4.0x with BDF (10x at 0.01 s).
 LYAPUNOV_INTERVAL = 0.05
 
 
