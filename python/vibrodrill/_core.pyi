@@ -179,6 +179,7 @@ class Options(metaclass=_pybind11_type):
     epsilon: float
     event_location: EventLocation
     fixed_step: float
+    reintegrate_events: bool
     optimised_kernels: bool
     def __init__(self) -> None: ...
     @staticmethod

@@ -203,6 +203,11 @@ class SolverOptions:
     fixed_step : float, optional
         A fixed step [s] (> 0) for ``"dopri5"``, ``"verner"`` or ``"fehlberg8"`` (no error control); ``None``:
         adaptive.
+    reintegrate_events : bool
+        Explicit pairs only: the state at a located event from a real step of the method from the step's start,
+        with the event time refined on such steps (on by default: the pairs then keep their order through events,
+        docs/performance.md); ``False`` restarts from ARKODE's dense output at the root, only to measure the
+        difference. CVODE's methods keep their own interpolant either way.
     """
 
     method: MethodName = "auto"
@@ -219,6 +224,7 @@ class SolverOptions:
     epsilon: float | None = None
     event_location: EventLocationName = "roots"
     fixed_step: float | None = None
+    reintegrate_events: bool = _CORE.reintegrate_events
 
     def __post_init__(self) -> None:
         _fields.convert_fields(self, FIELDS, _NAMES)

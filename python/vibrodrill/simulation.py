@@ -255,6 +255,7 @@ class SolverShortcuts(TypedDict, total=False):
     epsilon: float | None
     event_location: EventLocationName
     fixed_step: float | None
+    reintegrate_events: bool
 
 
 def make_options(**options: Any) -> _core.Options:
@@ -454,6 +455,8 @@ def _wrap(sol: Any, p: Params, method: str, friction: str = "switched", event_lo
         "epsilon": o.epsilon if friction == "regularised" else None,
         "event_location": event_location if friction != "sign" else None,
         "fixed_step": o.fixed_step if o.fixed_step > 0 else None,
+        # event states from a real step of the method (explicit pairs; CVODE keeps its own interpolant)
+        "reintegrate_events": bool(o.reintegrate_events and method in ("dopri5", "verner", "fehlberg8")),
         "t_end": sol.t_end,  # where the run ended: t_requested, or where an early stop settled last
         "t_requested": sol.t_requested,
         "stopped": None,

@@ -74,6 +74,7 @@ struct Options {
   double epsilon = 0.0;
   EventLocation event_location = EventLocation::Roots;
   double fixed_step = 0.0;
+  bool reintegrate_events = true;
   bool optimised_kernels = true;
   /// Throws std::invalid_argument naming the field, its value and the valid range (including combinations).
   void validate() const;
@@ -139,6 +140,10 @@ struct FieldTable<Options> {
       field("event_location", &Options::event_location, "", "how guards are located (EventLocation)"),
       field("fixed_step", &Options::fixed_step, "s", "fixed step of an explicit method (no error control)",
             positive_or_zero_for("adaptive")),
+      field("reintegrate_events", &Options::reintegrate_events, "",
+            "explicit pairs: take the state at a located event from a real step of the method from the step's "
+            "start (and refine the event time on such steps), not from the dense output; false only to measure "
+            "the difference"),
       field("optimised_kernels", &Options::optimised_kernels, "",
             "run SUNDIALS' vector, dense-matrix and dense-LU kernels as compiled here (bitwise the same results; "
             "Debian builds the library at -O0); false only to measure the difference"));

@@ -132,6 +132,9 @@ class Run {
 
   Solution integrate();
   Switch find_switch(StepOutcome outcome, double t_step);
+  void reintegrate(Switch& sw);
+  void refine_on_real_steps(Switch& sw, double t_hi);
+  void mark_step_start(double t);
   void recover_crossing_past_extremum(const int* found, double t_step, Switch& sw);
   void advance_to(double t, bool inclusive);
   void sample_until(double t_limit, bool inclusive);
@@ -154,6 +157,8 @@ class Run {
   std::chrono::steady_clock::time_point next_poll_;
   detail::Library lib_;
   detail::VectorPtr y_, work_, atol_;
+  detail::VectorPtr start_;  // the state at t_start_, where the stepper's current step began (exact, not interpolated)
+  double t_start_ = 0.0;
   std::unique_ptr<detail::Stepper> stepper_;  // declared last: freed before the vectors and the context
 };
 
@@ -167,9 +172,10 @@ Run::Run(const Params& p, const Options& o, double t_end, const State& y0, const
       next_poll_(std::chrono::steady_clock::now()),
       lib_(o.optimised_kernels) {
   const int n = ctx_.num_states;
-  y_ = lib_.vector(n), work_ = lib_.vector(n), atol_ = lib_.vector(n);
+  y_ = lib_.vector(n), work_ = lib_.vector(n), atol_ = lib_.vector(n), start_ = lib_.vector(n);
   set_initial_state(y0);
   settle();
+  mark_step_start(0.0);
   stepper_ = detail::make_stepper(stepper_config());
 }
 
@@ -236,9 +242,13 @@ Solution Run::integrate() {
       continue;
     }
     rec_.check_steps(stepper_->steps(), t_step);
-    const Switch sw = find_switch(outcome, t_step);
+    Switch sw = find_switch(outcome, t_step);
+    if (sw.fired.any()) reintegrate(sw);
     advance_to(sw.t, !sw.fired.any());
     if (sw.fired.any()) switch_mode(sw);
+    // A step end the library returned is a real step's state: the next step starts from it. (After a root the
+    // step goes on from the library's own state unless the switch restarted it, which marks its own start.)
+    if (outcome != StepOutcome::Root) mark_step_start(t_);
     // Without bit modes (regularised or sign friction) the mode only labels the time spent, from the sign of the
     // bit velocity at the step end.
     if (!ctx_.model.has_bit_guards()) ctx_.mode = ctx_.model.reported_mode(state(), ctx_.mode);
@@ -318,6 +328,43 @@ void Run::recover_crossing_past_extremum(const int* found, double t_step, Switch
   sw.recovered = true;
 }
 
+// The stepper's current step starts at (t, state()).
+void Run::mark_step_start(double t) {
+  t_start_ = t;
+  N_VScale(1.0, y_.get(), start_.get());
+}
+
+// A switch inside the last step of an explicit pair: the state there from a real step of the method from the step's
+// start, not from the dense output (ARKODE's Hermite interpolant is of degree 5 at most, so event states from it
+// cap every pair near the interpolant's order: a 1e-7 floor on the final state of event-rich runs). CVODE's
+// interpolant is its method's own polynomial, of the method's order: there the stepper declines.
+void Run::reintegrate(Switch& sw) {
+  if (!ctx_.opt.reintegrate_events) return;
+  const double t_hi = stepper_->current_time();  // the end of the step the root search ran on
+  if (!(sw.t > t_start_ && sw.t < t_hi)) return;
+  if (!stepper_->restep(t_start_, start_.get(), sw.t, y_.get(), rec_.stats())) return;
+  refine_on_real_steps(sw, t_hi);
+}
+
+// The root search located the crossing on the interpolant; on the real flow the guard is off zero by the
+// interpolant's error. Newton on the guard of re-stepped states (its time derivative is the guard's rate, exact for
+// the mode's field) until it is within rounding of zero or the time within rounding of its last value; a few
+// iterations at most, each a re-step of one step. The time never leaves the step (t_start_, t_hi].
+void Run::refine_on_real_steps(Switch& sw, double t_hi) {
+  const auto guard = sw.fired.first();
+  if (!guard) return;
+  double g[kGuards], dg[kGuards];
+  for (int it = 0; it < 4; ++it) {
+    ctx_.eval_guards(state(), g, dg);
+    const double gk = g[slot(*guard)], rate = dg[slot(*guard)];
+    if (std::fabs(gk) <= ctx_.guard_noise(*guard, state()) || !(std::fabs(rate) > 0.0)) return;
+    const double t_next = sw.t - gk / rate;
+    if (!(t_next > t_start_ && t_next <= t_hi) || std::fabs(t_next - sw.t) <= 4.0 * kEps * std::fabs(sw.t)) return;
+    if (!stepper_->restep(t_start_, start_.get(), t_next, y_.get(), rec_.stats())) return;
+    sw.t = t_next;
+  }
+}
+
 // Settle the run up to t: the samples before it (and at it, when no event happens there) and the time in the mode.
 void Run::advance_to(double t, bool inclusive) {
   sample_until(t, inclusive);
@@ -364,6 +411,7 @@ void Run::restart_after_close_roots() {
 void Run::reinit(double t) {
   stepper_->reinit(t, y_.get(), rec_.stats(), 1.0 / ctx_.model.fastest_rate(state(), ctx_.mode));
   ++rec_.stats().reinits;
+  mark_step_start(t);
 }
 
 }  // namespace

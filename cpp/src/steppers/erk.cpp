@@ -6,6 +6,7 @@
 #include <sundials/sundials_config.h>
 
 #include <algorithm>
+#include <cmath>
 #include <memory>
 #include <new>
 #include <type_traits>
@@ -64,20 +65,61 @@ class ErkStepper final : public Stepper {
     const Options& o = *c.options;
     erk_.reset(ERKStepCreate(c.rhs, c.t0, c.y0, c.library->context()));
     attach(erk_.get(), "ERKStepCreate");
-    // Dormand-Prince 5(4): 7 stages, first same as last (MATLAB's ode45); Verner 6(5): 8 stages; Fehlberg 7(8):
-    // 13 stages, for tight tolerances.
-    const ARKODE_ERKTableID table = o.method == Method::DormandPrince ? ARKODE_DORMAND_PRINCE_7_4_5
-                                    : o.method == Method::Verner      ? ARKODE_VERNER_8_5_6
-                                                                      : ARKODE_FEHLBERG_13_7_8;
-    if (const ButcherTablePtr fsal = VIBRODRILL_ERK_FSAL_BUG ? with_fsal_stage_if_misread(table) : nullptr)
-      check(ERKStepSetTable(mem_, fsal.get()), "ERKStepSetTable");  // ERKStep keeps a copy
-    else
-      check(ERKStepSetTableNum(mem_, table), "ERKStepSetTableNum");
+    set_table(mem_);
     if (o.fixed_step > 0) check(ERKStepSetFixedStep(mem_, o.fixed_step), "ERKStepSetFixedStep");
     configure();
   }
 
+  // A second ERKStep with the same pair and tolerances and no root functions (so no guard can fire inside the
+  // re-step, and the main integrator's step and dense output stay as they are for the samples before the event).
+  bool restep(double t0, N_Vector y0, double t1, N_Vector out, Stats& totals) override {
+    const double h = t1 - t0;
+    if (!(h > 16.0 * SUN_UNIT_ROUNDOFF * std::max(1.0, std::fabs(t1)))) return false;
+    if (!restep_) {
+      restep_.reset(ERKStepCreate(cfg_.rhs, t0, y0, cfg_.library->context()));
+      if (!restep_) throw std::bad_alloc();
+      void* m = restep_.get();
+      check(ERKStepSetErrHandlerFn(m, cfg_.err, cfg_.user_data), "ERKStepSetErrHandlerFn");
+      set_table(m);
+      check(ERKStepSetUserData(m, cfg_.user_data), "ERKStepSetUserData");
+      check(ERKStepSVtolerances(m, cfg_.options->rtol, cfg_.atol), "ERKStepSVtolerances");
+      check(ERKStepSetMaxNumSteps(m, -1L), "ERKStepSetMaxNumSteps");
+    } else {
+      check(ERKStepReInit(restep_.get(), cfg_.rhs, t0, y0), "ERKStepReInit");
+    }
+    void* m = restep_.get();
+    // One step of exactly h where it passes the error test (h is shorter than the step the main integrator took
+    // and accepted from the same state); with a fixed step, exactly one step of h, as the method would take.
+    if (cfg_.options->fixed_step > 0)
+      check(ERKStepSetFixedStep(m, h), "ERKStepSetFixedStep");
+    else
+      check(ERKStepSetInitStep(m, h), "ERKStepSetInitStep");
+    check(ERKStepSetStopTime(m, t1), "ERKStepSetStopTime");
+    sunrealtype t = t0;
+    const int flag = ERKStepEvolve(m, t1, out, &t, ARK_NORMAL);
+    long steps = 0, rhs = 0, fails = 0;
+    ERKStepGetNumSteps(m, &steps);
+    ERKStepGetNumRhsEvals(m, &rhs);
+    ERKStepGetNumErrTestFails(m, &fails);
+    totals.steps += steps, totals.rhs_evals += rhs, totals.error_test_failures += fails;
+    check(flag, "ERKStepEvolve");
+    return true;
+  }
+
  private:
+  // Dormand-Prince 5(4): 7 stages, first same as last (MATLAB's ode45); Verner 6(5): 8 stages; Fehlberg 7(8):
+  // 13 stages, for tight tolerances.
+  void set_table(void* mem) {
+    const Method m = cfg_.options->method;
+    const ARKODE_ERKTableID table = m == Method::DormandPrince ? ARKODE_DORMAND_PRINCE_7_4_5
+                                    : m == Method::Verner      ? ARKODE_VERNER_8_5_6
+                                                               : ARKODE_FEHLBERG_13_7_8;
+    if (const ButcherTablePtr fsal = VIBRODRILL_ERK_FSAL_BUG ? with_fsal_stage_if_misread(table) : nullptr)
+      check(ERKStepSetTable(mem, fsal.get()), "ERKStepSetTable");  // ERKStep keeps a copy
+    else
+      check(ERKStepSetTableNum(mem, table), "ERKStepSetTableNum");
+  }
+
   void restart(double t, N_Vector y, double h_safe) override {
     // Carry the last step size over the event instead of ARKODE's fresh estimate, capped by the new mode's
     // fastest time scale (a contact switching on can be orders of magnitude stiffer than the free flight before
@@ -91,6 +133,7 @@ class ErkStepper final : public Stepper {
       check(ERKStepSetInitStep(mem_, h_last > 0 ? std::min(h_last, h_safe) : 0.0), "ERKStepSetInitStep");
   }
 
+  ERKStepPtr restep_;  // the re-step integrator, made at the first event that needs it
   ERKStepPtr erk_;
 };
 

@@ -131,6 +131,14 @@ class Stepper {
   /// The size of its last step [s].
   double last_step();
 
+  /// The state at t1 from a real step of the method itself, taken from (t0, y0) (the start of the last step, t0 <
+  /// t1 inside it) with no root functions, into out; its steps and right-hand sides are added to totals. False
+  /// (out untouched) where the stepper keeps its interpolant: CVODE's is of the method's order, and a step shorter
+  /// than rounding gains nothing on it.
+  virtual bool restep(double /*t0*/, N_Vector /*y0*/, double /*t1*/, N_Vector /*out*/, Stats& /*totals*/) {
+    return false;
+  }
+
  protected:
   Stepper(const StepperConfig& c, const StepperApi& api) : cfg_(c), api_(api) {}
 
