@@ -72,6 +72,15 @@ AUTO_STIFFNESS = 3.0
 #: The step the tolerance implies, TOLERANCE_STEP rtol^(1/5) / omega: measured on the paper's scenes,
 #: Dormand-Prince steps 2.1-2.3 rtol^(1/5) / omega at rtol 1e-12 to 1e-8 (omega the bit's frequency).
 TOLERANCE_STEP = 2.0
+#: On a non-stiff scene ``method="auto"`` takes Verner 6(5) below this rtol and Dormand-Prince 5(4) at and above it
+#: (docs/performance.md, "Crossovers"): measured side by side on the paper's stick-slip cycle and the first impact
+#: second, with event states re-integrated, Verner at the same rtol is as accurate as Dormand-Prince (final state,
+#: event times, sampled frequency) and at least 20 % cheaper on both scenes from rtol 1e-9 down (40 % and 22 % at
+#: 1e-10, 49 % and 42 % at 1e-12), while at 1e-8 and looser the difference is within the timing noise on one of them.
+#: Fehlberg 7(8) is the cheapest to a given final-state error below 1e-6 but at the same rtol is less accurate than
+#: Dormand-Prince without impact, and its samples (degree-5 dense output over its long steps) are worse at every
+#: tolerance: it is never picked, only pinned.
+HIGH_ORDER_RTOL = 1e-8
 #: Eigenvalues with a damping ratio ``-Re(lambda) / abs(lambda)`` up to this one (and growing ones) oscillate:
 #: motion the solution follows, unless it dies out faster than the slowest of them turns a radian. The rest are
 #: transients that an implicit method steps over and an explicit one must stay stable on.
@@ -103,8 +112,9 @@ def choose_method(params: Params, friction: str = "switched", epsilon: float | N
     (damping ratio at most ``RESOLVED_DAMPING``, or growing) and live at least about a radian of the slowest of
     them (a striker ringing at 1e5 rad/s that its dashpot stills in 0.1 ms is a transient, not motion to follow).
     When the stability step is more than ``AUTO_STIFFNESS`` times shorter the scene is stiff and BDF steps over
-    what the explicit pair must creep through; otherwise Dormand-Prince, the cheapest method at the default and
-    looser tolerances on the paper's scenes (docs/performance.md). The contact modes are left out on purpose: a
+    what the explicit pair must creep through. Otherwise the explicit pair that is cheapest at this ``rtol`` on the
+    paper's scenes (docs/performance.md, "Crossovers"): Dormand-Prince at ``rtol >= HIGH_ORDER_RTOL`` (1e-8, the
+    default), Verner 6(5) below it. The contact modes are left out on purpose: a
     blow of eq 6 lasts about as long as the contact's own slowest time constant (an overdamped contact lets go
     within a few of its fast ones), so its eigenvalues never make an explicit pair take more steps than the blow
     needs anyway (measured: k0 from 1e3 to 1e12 N/m with c0 up to 1000x critical, Dormand-Prince stays at 0.6x
@@ -140,8 +150,11 @@ def choose_method(params: Params, friction: str = "switched", epsilon: float | N
                f"{stiffness:.3g}")
     if stiffness > AUTO_STIFFNESS:
         return "bdf", f"stiff scene: {numbers} > {AUTO_STIFFNESS:g}"
-    return "dopri5", (f"non-stiff scene, the explicit Dormand-Prince pair (the cheapest at the default and looser "
-                      f"tolerances): {numbers} <= {AUTO_STIFFNESS:g}")
+    if rtol < HIGH_ORDER_RTOL:
+        return "verner", (f"non-stiff scene, the explicit Verner 6(5) pair (the cheapest below rtol "
+                          f"{HIGH_ORDER_RTOL:g}, rtol = {rtol:g}): {numbers} <= {AUTO_STIFFNESS:g}")
+    return "dopri5", (f"non-stiff scene, the explicit Dormand-Prince pair (the cheapest at rtol >= "
+                      f"{HIGH_ORDER_RTOL:g}, rtol = {rtol:g}): {numbers} <= {AUTO_STIFFNESS:g}")
 
 
 @dataclass(frozen=True)
@@ -159,9 +172,11 @@ class SolverOptions:
         Adams-Moulton with fixed-point iteration). ``"dopri5"``: ARKODE's explicit Dormand-Prince 5(4)
         (Simulink's ode45, which the paper used); ``"verner"``: ARKODE's explicit Verner 6(5) pair;
         ``"fehlberg8"``: ARKODE's explicit Fehlberg 7(8) pair (13 stages, order 8: tight tolerances). All locate
-        events by root finding on their dense output. ``"auto"`` (the default): the cheapest for the scene
-        (:func:`choose_method`: Dormand-Prince unless the eigenvalues of the scene make it stiff at this ``rtol``;
-        an explicit pair whenever ``fixed_step`` is given or the friction is ``"sign"``), resolved by
+        events by root finding on their dense output; the explicit pairs then take the state at the event from a
+        real step of the method (``reintegrate_events``). ``"auto"`` (the default): the cheapest for the scene
+        (:func:`choose_method`: BDF where the eigenvalues of the scene make it stiff at this ``rtol``, else
+        Dormand-Prince at ``rtol >= 1e-8`` and Verner below; Dormand-Prince whenever ``fixed_step`` is given or the
+        friction is ``"sign"``), resolved by
         :meth:`resolve`. Pass a method by
         name to pin it (``"bdf"`` was the default before 0.2; pin it for results comparable with earlier runs).
     rtol, atol : float

@@ -137,8 +137,9 @@ def test_switched_runs_keep_modes_and_states_consistent(scene: Scene):
 #: with ``atol = rtol / 100``, the constant ``C`` per method. Measured over about 13,000 generated runs of 1-4 s
 #: (c0 of 0 or 0.1 N s/m, switched and regularised friction, adaptive steps, rtol 1e-6, 1e-8 and 1e-10), the
 #: largest ``C`` seen: 38 (Dormand-Prince), 284 (Adams), 1,245 (BDF, at rtol 1e-10; BDF's constant grows as the
-#: tolerance tightens: medians 5, 40, 80 at rtol 1e-6, 1e-8, 1e-10). The bound leaves a factor 2.5 or more.
-ENERGY_BOUND = {"dopri5": 100.0, "adams": 1000.0, "bdf": 3000.0}
+#: tolerance tightens: medians 5, 40, 80 at rtol 1e-6, 1e-8, 1e-10). The bound leaves a factor 2.5 or more. Verner
+#: 6(5), which "auto" picks below rtol 1e-8: 13.6 over 600 runs of the thorough profile.
+ENERGY_BOUND = {"dopri5": 100.0, "adams": 1000.0, "bdf": 3000.0, "verner": 100.0}
 
 
 @RUNS
