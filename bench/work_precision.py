@@ -4,8 +4,8 @@ Run as ``.venv/bin/python bench/work_precision.py --out bench/results`` (``--qui
 
 Scenes: the paper's case (section 4.2.1 parameters, package defaults) with and without impact, 10 s from a state
 on the attractor (40 s from the paper's zero launch, BDF at rtol 1e-8). Every method runs over a sweep of its
-accuracy knob (tolerance, regularisation width or fixed step). Metrics against a reference (Dormand-Prince
-and Adams at rtol 1e-14 agree; their disagreement is reported, in every metric):
+accuracy knob (tolerance, regularisation width or fixed step). Metrics against a reference (Fehlberg 7(8) and
+Verner 6(5) at rtol 1e-14 agree; their disagreement is reported, in every metric):
 
 * ``final_state``: max over the 4 components of |y(10 s) - y_ref(10 s)| divided by that component's amplitude
   (max |y_ref| over the run) [-];
@@ -297,6 +297,9 @@ def methods(quick: bool) -> list[Method]:
         Method("dopri5", "vibrodrill", tols, vd_runner(method="dopri5")),
         Method("verner", "vibrodrill", tols, vd_runner(method="verner")),
         Method("fehlberg8", "vibrodrill", tols, vd_runner(method="fehlberg8")),
+        # the explicit pairs as before the event re-integration: event states from ARKODE's dense output
+        *[Method(f"{m}, dense-output events", "dense_output", tols, vd_runner(method=m, reintegrate_events=False))
+          for m in ("dopri5", "verner", "fehlberg8")],
         Method("regularised bdf (eps sweep, rtol 1e-10)", "regularised", eps,
                vd_runner(method="bdf", friction="regularised", rtol=1e-10, atol=1e-12, _knob="epsilon"),
                knob="epsilon"),
@@ -319,13 +322,14 @@ def attractor_state(p: vd.Params) -> np.ndarray:
 
 
 def reference(p: vd.Params, y0: np.ndarray, t_eval: np.ndarray) -> tuple[Outcome, Outcome, dict[str, Any]]:
-    """Dormand-Prince at rtol 1e-14 (the reference), checked against Adams at rtol 1e-14. (Verner and BDF at
-    1e-13/1e-14 were tried first: they disagree with these two, and each other, by far more; see the docs.)"""
-    a = vd_runner(method="dopri5")(p, y0, 1e-14, t_eval)
-    b = vd_runner(method="adams")(p, y0, 1e-14, t_eval)
+    """Fehlberg 7(8) at rtol 1e-14 with its event states re-integrated (the reference), checked against Verner
+    6(5) at rtol 1e-14. (Before the re-integration Dormand-Prince and Adams at 1e-14 were the pair; with it the
+    two explicit high-order pairs agree to 8e-12 of the amplitude without impact, against Dormand-Prince's 5e-11.)"""
+    a = vd_runner(method="fehlberg8")(p, y0, 1e-14, t_eval)
+    b = vd_runner(method="verner")(p, y0, 1e-14, t_eval)
     info: dict[str, Any] = {
-        "reference": "dopri5, rtol 1e-14, atol 1e-16",
-        "check": "adams, rtol 1e-14, atol 1e-16",
+        "reference": "fehlberg8, rtol 1e-14, atol 1e-16",
+        "check": "verner, rtol 1e-14, atol 1e-16",
         "same_event_sequence": a.event_kind == b.event_kind,
         "events": len(a.event_kind),
     }
@@ -364,7 +368,7 @@ def study(out: Path, quick: bool) -> dict[str, Any]:
         log(f"== scene {scene}, {horizon:g} s from the attractor state (40 s from the paper's launch)")
         y0 = attractor_state(p)
         ref, check, info = reference(p, y0, t_eval)
-        sampled = vd.simulate(p, t_end=horizon, y0=y0, t_eval=t_eval, method="dopri5", rtol=1e-14, atol=1e-16)
+        sampled = vd.simulate(p, t_end=horizon, y0=y0, t_eval=t_eval, method="fehlberg8", rtol=1e-14, atol=1e-16)
         scale = np.max(np.abs(sampled.y), axis=0)
         info["scale"] = scale.tolist()
         info["disagreement"] = metrics(check, ref, p, scale)  # the reference's own uncertainty, every metric
@@ -405,6 +409,7 @@ def study(out: Path, quick: bool) -> dict[str, Any]:
     report["rhs_cost_ns"] = rhs_cost_ns()
     report["targets"] = targets(rows, report["rhs_cost_ns"])
     write_tables(out, rows)
+    (out / "crossovers.md").write_text(crossovers_md(rows))
     (out / "work_precision.json").write_text(json.dumps(report, indent=1, default=float))
     return report
 
@@ -493,6 +498,9 @@ STYLE = {
     "dopri5": dict(color="tab:orange", marker="^"),
     "verner": dict(color="tab:green", marker="v"),
     "fehlberg8": dict(color="darkgreen", marker="*", ls="-."),
+    "dopri5, dense-output events": dict(color="tab:orange", marker="^", ls=":", mfc="none", alpha=0.7),
+    "verner, dense-output events": dict(color="tab:green", marker="v", ls=":", mfc="none", alpha=0.7),
+    "fehlberg8, dense-output events": dict(color="darkgreen", marker="*", ls=":", mfc="none", alpha=0.7),
     "regularised bdf (eps sweep, rtol 1e-10)": dict(color="tab:purple", marker="D", ls="--"),
     "regularised dopri5 (eps sweep, rtol 1e-10)": dict(color="tab:pink", marker="D", ls="--"),
     "sign, fixed-step dopri5 (h sweep)": dict(color="tab:brown", marker="P", ls=":"),
@@ -549,6 +557,53 @@ def chart(path: Path, scene: str, metric: str, ms: list[Method]) -> None:
     plt.close(fig)
 
 
+CROSSOVER_METHODS = ("bdf", "adams", "dopri5", "verner", "fehlberg8")
+CROSSOVER_SCENES = ("impact_1s", "no_impact")  # the scenes whose final state is predictable (section 2)
+CROSSOVER_TARGETS = (1e-4, 1e-5, 1e-6, 1e-7, 1e-8, 1e-9, 1e-10, 1e-11)
+
+
+def interp_at(rows: list[dict[str, Any]], scene: str, method: str, target: float, key: str) -> float | None:
+    """`key` (cpu or rhs_evals) at final-state error `target`, log-log along the sweep; None if out of reach."""
+    keyed = [dict(r, cpu=r[key]) for r in rows if r["scene"] == scene and r["method"] == method]
+    return interp_cpu_at(keyed, scene, method, target)
+
+
+def crossovers_md(rows: list[dict[str, Any]]) -> str:
+    """Two tables per predictable scene: the cost of each method to reach a final-state error (CPU ms and
+    right-hand sides, interpolated along its sweep), with the cheapest; and each method at the same rtol (CPU ms
+    and the error it delivers), with the cheapest at equal or better accuracy than Dormand-Prince's."""
+    out = []
+    for scene in CROSSOVER_SCENES:
+        if not any(r["scene"] == scene for r in rows):
+            continue
+        out.append(f"### {scene}: cost to reach a final-state error (CPU ms / rhs evaluations)\n")
+        out.append("| error | " + " | ".join(CROSSOVER_METHODS) + " | cheapest (CPU) | cheapest (rhs) |")
+        out.append("|---" * (len(CROSSOVER_METHODS) + 3) + "|")
+        for target in CROSSOVER_TARGETS:
+            cpu = {m: interp_at(rows, scene, m, target, "cpu") for m in CROSSOVER_METHODS}
+            rhs = {m: interp_at(rows, scene, m, target, "rhs_evals") for m in CROSSOVER_METHODS}
+            cells = [f"{cpu[m] * 1e3:.2f} / {rhs[m]:.0f}" if cpu[m] and rhs[m] else "-" for m in CROSSOVER_METHODS]
+            best_cpu = min((m for m in CROSSOVER_METHODS if cpu[m]), key=lambda m: cpu[m], default="-")
+            best_rhs = min((m for m in CROSSOVER_METHODS if rhs[m]), key=lambda m: rhs[m], default="-")
+            out.append(f"| {target:.0e} | " + " | ".join(cells) + f" | {best_cpu} | {best_rhs} |")
+        out.append("")
+        out.append(f"### {scene}: at the same rtol (CPU ms / final-state error)\n")
+        out.append("| rtol | " + " | ".join(CROSSOVER_METHODS) + " | cheapest at <= dopri5's error |")
+        out.append("|---" * (len(CROSSOVER_METHODS) + 2) + "|")
+        rtols = sorted({r["value"] for r in rows if r["scene"] == scene and r["method"] == "dopri5"}, reverse=True)
+        for rtol in rtols:
+            at = {r["method"]: r for r in rows if r["scene"] == scene and r["value"] == rtol
+                  and r["method"] in CROSSOVER_METHODS and r["status"] == "ok"}
+            cells = [f"{at[m]['cpu'] * 1e3:.2f} / {at[m]['final_state']:.1e}" if m in at else "-"
+                     for m in CROSSOVER_METHODS]
+            ref_err = at["dopri5"]["final_state"] if "dopri5" in at else math.inf
+            ok = [m for m in at if at[m]["final_state"] <= ref_err and at[m]["event_sequence"] == "same"]
+            best = min(ok, key=lambda m: at[m]["cpu"], default="-")
+            out.append(f"| {rtol:.0e} | " + " | ".join(cells) + f" | {best} |")
+        out.append("")
+    return "\n".join(out)
+
+
 def write_tables(out: Path, rows: list[dict[str, Any]]) -> None:
     cols = ["scene", "method", "knob", "value", "status", "cpu", "rhs_evals", "steps", "final_state", "event_time",
             "event_sequence", "missed_on_own_trajectory", "frequency", "frequency_value", "stick_fraction",
@@ -602,6 +657,7 @@ def main(argv: list[str] | None = None) -> int:
     if a.table_only:  # tables and charts again from the JSON, without re-running
         rep = json.loads((a.out / "work_precision.json").read_text())
         (a.out / "work_precision_summary.md").write_text(summary_md(rep))
+        (a.out / "crossovers.md").write_text(crossovers_md(rep["rows"]))
         for scene, info in rep["scenes"].items():
             ms = [Method(n, "", [], vd_runner()) for n in info["methods"]]
             for m in ms:
@@ -614,6 +670,7 @@ def main(argv: list[str] | None = None) -> int:
     rep = study(a.out, a.quick)
     (a.out / "work_precision_summary.md").write_text(summary_md(rep))
     log(summary_md(rep))
+    log(crossovers_md(rep["rows"]))
     log(json.dumps(rep["targets"], indent=1, default=float))
     log(f"wrote {a.out}/work_precision.csv, work_precision.json and {len(METRICS) * 3} charts in "
         f"{time.time() - t0:.0f} s")

@@ -75,8 +75,8 @@ TOLERANCE_STEP = 2.0
 #: On a non-stiff scene ``method="auto"`` takes Verner 6(5) below this rtol and Dormand-Prince 5(4) at and above it
 #: (docs/performance.md, "Crossovers"): measured side by side on the paper's stick-slip cycle and the first impact
 #: second, with event states re-integrated, Verner at the same rtol is as accurate as Dormand-Prince (final state,
-#: event times, sampled frequency) and at least 20 % cheaper on both scenes from rtol 1e-9 down (40 % and 22 % at
-#: 1e-10, 49 % and 42 % at 1e-12), while at 1e-8 and looser the difference is within the timing noise on one of them.
+#: event times, sampled frequency) and at least 20 % cheaper on both scenes from rtol 1e-9 down (22-58 % in two runs
+#: of the study), while at 1e-8 and looser the difference is within the timing noise on one of them.
 #: Fehlberg 7(8) is the cheapest to a given final-state error below 1e-6 but at the same rtol is less accurate than
 #: Dormand-Prince without impact, and its samples (degree-5 dense output over its long steps) are worse at every
 #: tolerance: it is never picked, only pinned.
