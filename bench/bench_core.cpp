@@ -114,7 +114,13 @@ void BM_PaperNoImpact_StepEndDopri5(benchmark::State& s) {
   paper_run_with(s, false, alternative(Method::DormandPrince, Friction::Switched, 0, EventLocation::StepEnd, 0),
                  false);
 }
+// 1-ms samples (10 001 over the 10 s) against the events-only runs above: the cost of the samples.
 void BM_PaperImpact_Bdf_Sampled1ms(benchmark::State& s) { paper_run(s, true, Method::Bdf, 1e-8, true); }
+void BM_PaperNoImpact_Bdf_Sampled1ms(benchmark::State& s) { paper_run(s, false, Method::Bdf, 1e-8, true); }
+void BM_PaperImpact_Dopri5_Sampled1ms(benchmark::State& s) { paper_run(s, true, Method::DormandPrince, 1e-8, true); }
+void BM_PaperNoImpact_Dopri5_Sampled1ms(benchmark::State& s) {
+  paper_run(s, false, Method::DormandPrince, 1e-8, true);
+}
 void BM_PaperImpact_Bdf_NoGrazingGuards(benchmark::State& s) {
   const Params p = ref::paper(true);
   Options o;
@@ -163,6 +169,9 @@ BENCHMARK(BM_PaperNoImpact_RegularisedDopri5_eps1e4)->Unit(benchmark::kMilliseco
 BENCHMARK(BM_PaperNoImpact_SignFixedStep_h1e4)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_PaperNoImpact_StepEndDopri5)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_PaperImpact_Bdf_Sampled1ms)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_PaperNoImpact_Bdf_Sampled1ms)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_PaperImpact_Dopri5_Sampled1ms)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_PaperNoImpact_Dopri5_Sampled1ms)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_PaperImpact_Bdf_NoGrazingGuards)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_PaperNoImpact_Bdf_LibraryKernels)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_PaperNoImpact_Dopri5_LibraryKernels)->Unit(benchmark::kMillisecond);

@@ -26,6 +26,18 @@ Recorder::Recorder(const CallbackContext& ctx, double t_end, const std::vector<d
   sol_.params = ctx.model.params();
   sol_.options = ctx.opt;
   sol_.t_requested = t_end;
+  // Every column's length is known: t_eval's (bounded by Options::max_samples before the run). Growing them
+  // sample by sample reallocated and copied each column about 17 times for 60 001 samples and faulted in twice
+  // the final memory: a fifth of the cost of 1-ms samples.
+  const std::size_t n = t_eval.size();
+  sol_.t.reserve(n);
+  sol_.y.reserve(4 * n);
+  sol_.x_abs.reserve(n);
+  sol_.friction.reserve(n);
+  sol_.contact_force.reserve(n);
+  sol_.bit_mode.reserve(n);
+  sol_.contact.reserve(n);
+  if (ctx.opt.energy) sol_.energy.reserve(kEnergyColumns * n);
 }
 
 void Recorder::start(const double* y) { stored0_ = ctx_.model.stored_energy(y, ctx_.mode); }
