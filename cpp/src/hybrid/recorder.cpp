@@ -1,5 +1,10 @@
 #include "hybrid/recorder.hpp"
 
+#if defined(__linux__)
+#include <sys/mman.h>
+#include <unistd.h>
+#endif
+
 #include <algorithm>
 #include <cstdint>
 #include <iterator>
@@ -12,6 +17,21 @@
 namespace vibrodrill::detail {
 namespace {
 
+// Map in the pages of a column's reserved memory in one call (Linux 5.14+) rather than one page fault per 4 kB as
+// the samples first touch them; the contents are unchanged. Without the call, or if it fails, the pages fault in
+// as before.
+template <class T>
+void prefault(const std::vector<T>& v) {
+#if defined(__linux__) && defined(MADV_POPULATE_WRITE)
+  const auto page = static_cast<std::uintptr_t>(sysconf(_SC_PAGESIZE));
+  const auto begin = reinterpret_cast<std::uintptr_t>(v.data());
+  const std::uintptr_t first = (begin + page - 1) / page * page, last = (begin + v.capacity() * sizeof(T)) / page * page;
+  if (last > first) madvise(reinterpret_cast<void*>(first), last - first, MADV_POPULATE_WRITE);
+#else
+  (void)v;
+#endif
+}
+
 // Solver returns a run may take: every step, a few per event (restarts), and some slack; saturated at the largest
 // long (a scaled step budget can be that).
 long returns_budget(const Options& o) {
@@ -22,7 +42,10 @@ long returns_budget(const Options& o) {
 }  // namespace
 
 Recorder::Recorder(const CallbackContext& ctx, double t_end, const std::vector<double>& t_eval)
-    : ctx_(ctx), t_eval_(t_eval), max_returns_(returns_budget(ctx.opt)) {
+    : ctx_(ctx),
+      t_eval_(t_eval),
+      stick_exact_(ctx.model.friction_law() == Friction::Switched),
+      max_returns_(returns_budget(ctx.opt)) {
   sol_.params = ctx.model.params();
   sol_.options = ctx.opt;
   sol_.t_requested = t_end;
@@ -38,31 +61,25 @@ Recorder::Recorder(const CallbackContext& ctx, double t_end, const std::vector<d
   sol_.bit_mode.reserve(n);
   sol_.contact.reserve(n);
   if (ctx.opt.energy) sol_.energy.reserve(kEnergyColumns * n);
+  prefault(sol_.t), prefault(sol_.y), prefault(sol_.x_abs), prefault(sol_.friction), prefault(sol_.contact_force);
+  prefault(sol_.bit_mode), prefault(sol_.contact), prefault(sol_.energy);
 }
 
 void Recorder::start(const double* y) { stored0_ = ctx_.model.stored_energy(y, ctx_.mode); }
 
-bool Recorder::next_sample(double t_limit, bool inclusive, double* tk) {
-  if (next_sample_ >= t_eval_.size()) return false;
-  const double t = t_eval_[next_sample_];
-  if (t > t_limit || (!inclusive && t == t_limit)) return false;
-  *tk = t;
-  ++next_sample_;
-  return true;
-}
-
 void Recorder::sample(double t, const double* y_full) {
   const Model& model = ctx_.model;
   const Mode& mode = ctx_.mode;
+  const double v = model.params().v;
   // In stick the bit moves with the drive exactly (x1' = -v, eq 3's stick branch) and every stepper keeps that
   // state exactly; an explicit pair's Hermite interpolant reproduces the constant only to rounding (its basis
   // weights sum to 1 within an ulp), so the sample restores it.
-  double y[4] = {y_full[0], y_full[1], y_full[2], y_full[3]};
-  if (model.friction_law() == Friction::Switched && mode.bit == BitMode::Stick) y[2] = -model.params().v;
+  const double y[4] = {y_full[0], y_full[1], stick_exact_ && mode.bit == BitMode::Stick ? -v : y_full[2], y_full[3]};
   sol_.t.push_back(t);
-  sol_.y.insert(sol_.y.end(), y, y + 4);
+  // Element by element: a 4-element insert is a call to memmove per sample.
+  for (double yi : y) sol_.y.push_back(yi);
   const Forces f = model.forces(y, mode);
-  sol_.x_abs.push_back(y[0] + model.params().v * t);
+  sol_.x_abs.push_back(y[0] + v * t);
   sol_.friction.push_back(f.friction);
   sol_.contact_force.push_back(std::max(0.0, f.contact));
   const Mode shown = model.reported_mode(y, mode);  // the mode itself with switched friction
@@ -71,7 +88,7 @@ void Recorder::sample(double t, const double* y_full) {
   if (ctx_.opt.energy) {
     double row[kEnergyColumns];
     energy_columns(y_full + 4, model.stored_energy(y, mode), row);
-    sol_.energy.insert(sol_.energy.end(), row, row + kEnergyColumns);
+    for (double e : row) sol_.energy.push_back(e);
   }
 }
 

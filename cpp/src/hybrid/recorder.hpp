@@ -19,7 +19,14 @@ class Recorder {
   /// Take the stored energy at the start (the reference of the energy balance); y: the full initial state.
   void start(const double* y);
   /// The next sample time in (last sample, t_limit], or (.., t_limit) when not inclusive; false when none is left.
-  bool next_sample(double t_limit, bool inclusive, double* tk);
+  bool next_sample(double t_limit, bool inclusive, double* tk) {
+    if (next_sample_ >= t_eval_.size()) return false;
+    const double t = t_eval_[next_sample_];
+    if (t > t_limit || (!inclusive && t == t_limit)) return false;
+    *tk = t;
+    ++next_sample_;
+    return true;
+  }
   /// Record the sample at t from y, the full state there, in the context's current mode.
   void sample(double t, const double* y);
   /// Log an event of the context's current mode (the mode after it) at t; y is the full state after the reset.
@@ -52,6 +59,7 @@ class Recorder {
   const CallbackContext& ctx_;
   const std::vector<double>& t_eval_;
   std::size_t next_sample_ = 0;
+  bool stick_exact_ = false;  // switched friction: a sample in stick carries x1' = -v exactly
   long max_returns_ = 0;
   double stored0_ = 0.0;
   double last_event_t_ = -1.0;
