@@ -180,6 +180,7 @@ class Options(metaclass=_pybind11_type):
     event_location: EventLocation
     fixed_step: float
     optimised_kernels: bool
+    own_dense_output: bool
     def __init__(self) -> None: ...
     @staticmethod
     def fields() -> list[Field]: ...

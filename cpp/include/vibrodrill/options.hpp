@@ -75,6 +75,7 @@ struct Options {
   EventLocation event_location = EventLocation::Roots;
   double fixed_step = 0.0;
   bool optimised_kernels = true;
+  bool own_dense_output = true;
   /// Throws std::invalid_argument naming the field, its value and the valid range (including combinations).
   void validate() const;
   /// The step budget of a run to t_end [s]: max_steps, or when it is 0 (the default) kStepsPerSecond per
@@ -141,7 +142,10 @@ struct FieldTable<Options> {
             positive_or_zero_for("adaptive")),
       field("optimised_kernels", &Options::optimised_kernels, "",
             "run SUNDIALS' vector, dense-matrix and dense-LU kernels as compiled here (bitwise the same results; "
-            "Debian builds the library at -O0); false only to measure the difference"));
+            "Debian builds the library at -O0); false only to measure the difference"),
+      field("own_dense_output", &Options::own_dense_output, "",
+            "evaluate the samples of each step from its dense-output data here instead of one library call "
+            "per sample (bitwise the same samples); false only to measure the difference"));
 };
 
 }  // namespace vibrodrill

@@ -331,7 +331,7 @@ void Run::advance_to(double t, bool inclusive) {
 void Run::sample_until(double t_limit, bool inclusive) {
   detail::Interpolant interpolant = dense();
   for (double tk; rec_.next_sample(t_limit, inclusive, &tk);)
-    rec_.sample(tk, tk == t_limit ? state() : interpolant.at(tk));
+    rec_.sample(tk, tk == t_limit ? state() : interpolant.sample(tk));
 }
 
 // The reset map at sw.t, the jump of the state-transition matrix across it, and the restart.

@@ -58,6 +58,127 @@ ButcherTablePtr with_fsal_stage_if_misread(ARKODE_ERKTableID id) {
   return out;
 }
 
+// ARKODE 6.4's Hermite dense output of the last step, evaluated here. The library's ERKStepGetDky redoes the
+// interpolant's interior right-hand side on every call (its quartic needs f at t_new - h/3, the quintic also at
+// t_new - 2h/3) and runs -O0 code around one linear combination: per 1-ms sample that was about 100 ns and one
+// right-hand side. Here a step's data are completed once, at its first sample, and each sample is one five- or
+// six-term combination. The data are the library's: y and f at both ends of the step (f from the same
+// right-hand side at the same state: ERKStep's first-same-as-last stage is f(t_new, y_new) exactly), the interior
+// f from the same cubic (and quartic); the formulas are arkInterpEvaluate_Hermite's (degrees 4 and 5) term for
+// term, in its order and summed as N_VLinearCombination sums, so every sample is the library's bit for bit
+// (tests/cpp/test_samples.cpp compares whole runs against Options::own_dense_output = false).
+class HermiteSteps {
+ public:
+  HermiteSteps(const StepperConfig& c, int degree) : cfg_(c), degree_(degree) {
+    n_ = static_cast<std::size_t>(N_VGetLength(c.y0));
+    for (VectorPtr* v : {&yold_, &ynew_, &fold_, &fnew_, &fa_, &fb_, &work_}) *v = c.library->vector(N_VGetLength(c.y0));
+    out_.resize(n_);
+  }
+
+  /// (Re)started at (t, y): the first step's old end.
+  void start(double t, N_Vector y) {
+    std::copy_n(N_VGetArrayPointer(y), n_, data(ynew_));
+    tnew_ = t, h_ = 0.0;
+    new_known_ = true, fnew_done_ = false, old_known_ = false;
+    mode_ = *cfg_.mode;
+  }
+
+  /// After a step() return at t with state y; t_cur and h_last: the library's clock and its last step.
+  void on_step(StepOutcome outcome, N_Vector y, double t, double t_cur, double h_last) {
+    if (t_cur != tnew_) {  // a new internal step: its start is the last one's end
+      std::swap(yold_, ynew_), std::swap(fold_, fnew_);
+      old_known_ = new_known_, fold_done_ = fnew_done_, old_mode_ = mode_;
+      told_ = tnew_, tnew_ = t_cur, h_ = h_last;
+      new_known_ = fnew_done_ = interior_done_ = false;
+      mode_ = *cfg_.mode;
+    }
+    // The state at the step's end is returned exactly when the return is there (not at a root inside the step).
+    if (!new_known_ && outcome != StepOutcome::Root && t == tnew_) {
+      std::copy_n(N_VGetArrayPointer(y), n_, data(ynew_));
+      new_known_ = true;
+    }
+  }
+
+  /// The state at t in [t_old, t_new], or null when this step's data are not all known here.
+  const double* at(double t) {
+    if (!(old_known_ && new_known_ && *cfg_.mode == mode_ && t >= told_ && t <= tnew_)) return nullptr;
+    if (!fold_done_) {  // f at the step's start, in the mode the library evaluated it in
+      if (!(old_mode_ == mode_) || !rhs(told_, yold_, fold_)) return nullptr;
+      fold_done_ = true;
+    }
+    if (!fnew_done_) {
+      if (!rhs(tnew_, ynew_, fnew_)) return nullptr;
+      fnew_done_ = true;
+    }
+    if (!interior_done_) {
+      if (!interior()) return nullptr;
+      interior_done_ = true;
+    }
+    evaluate(degree_, (t - tnew_) / h_, out_.data());
+    return out_.data();
+  }
+
+ private:
+  static double* data(const VectorPtr& v) { return N_VGetArrayPointer(v.get()); }
+
+  bool rhs(double t, const VectorPtr& y, const VectorPtr& f) {
+    return cfg_.rhs(t, y.get(), f.get(), cfg_.user_data) == 0;
+  }
+
+  // The interior right-hand sides as the library's recursion leaves them: the quartic's fa at tau = -1/3 from
+  // the cubic; the quintic's fb at tau = -2/3 from the quartic, whose own evaluation recomputes fa from the cubic
+  // last (so the quintic combines that fa).
+  bool interior() {
+    const double third = -1.0 / 3.0, h = h_;
+    evaluate(3, third, data(work_));
+    if (!rhs(tnew_ - h / 3.0, work_, fa_)) return false;
+    if (degree_ < 5) return true;
+    evaluate(4, -2.0 / 3.0, data(work_));
+    return rhs(tnew_ - h * 2.0 / 3.0, work_, fb_);
+  }
+
+  // The Hermite polynomial of degree q at tau = (t - t_new) / h: arkInterpEvaluate_Hermite's d = 0 coefficients.
+  void evaluate(int q, double tau, double* out) const {
+    const double tau2 = tau * tau, tau3 = tau * tau2, tau4 = tau * tau3, tau5 = tau * tau4, h = h_;
+    double a[6];
+    const double* x[6] = {data(yold_), data(ynew_), data(fold_), data(fnew_), data(fa_), data(fb_)};
+    if (q == 3) {
+      a[0] = 3.0 * tau2 + 2.0 * tau3;
+      a[1] = 1.0 - 3.0 * tau2 - 2.0 * tau3;
+      a[2] = h * (tau2 + tau3);
+      a[3] = h * (tau + 2.0 * tau2 + tau3);
+    } else if (q == 4) {
+      a[0] = -6.0 * tau2 - 16.0 * tau3 - 9.0 * tau4;
+      a[1] = 1.0 + 6.0 * tau2 + 16.0 * tau3 + 9.0 * tau4;
+      a[2] = h * 0.25 * (-5.0 * tau2 - 14.0 * tau3 - 9.0 * tau4);
+      a[3] = h * (tau + 2.0 * tau2 + tau3);
+      a[4] = h * 27.0 * 0.25 * (-tau4 - 2.0 * tau3 - tau2);
+    } else {
+      a[0] = 54.0 * tau5 + 135.0 * tau4 + 110.0 * tau3 + 30.0 * tau2;
+      a[1] = 1.0 - a[0];
+      a[2] = h / 4.0 * (27.0 * tau5 + 63.0 * tau4 + 49.0 * tau3 + 13.0 * tau2);
+      a[3] = h / 4.0 * (27.0 * tau5 + 72.0 * tau4 + 67.0 * tau3 + 26.0 * tau2 + 4.0 * tau);
+      a[4] = h / 4.0 * (81.0 * tau5 + 189.0 * tau4 + 135.0 * tau3 + 27.0 * tau2);
+      a[5] = h / 4.0 * (81.0 * tau5 + 216.0 * tau4 + 189.0 * tau3 + 54.0 * tau2);
+    }
+    const int terms = q + 1;
+    for (std::size_t j = 0; j < n_; ++j) {  // N_VLinearCombination's order: a0 x0, then + a_i x_i
+      double z = a[0] * x[0][j];
+      for (int i = 1; i < terms; ++i) z += a[i] * x[i][j];
+      out[j] = z;
+    }
+  }
+
+  const StepperConfig& cfg_;
+  int degree_;
+  std::size_t n_ = 0;
+  VectorPtr yold_, ynew_, fold_, fnew_, fa_, fb_, work_;
+  std::vector<double> out_;
+  double told_ = 0.0, tnew_ = 0.0, h_ = 0.0;
+  bool old_known_ = false, new_known_ = false, fold_done_ = false, fnew_done_ = false, interior_done_ = false;
+  Mode mode_, old_mode_;  // the modes of the step's end and start
+};
+
 class ErkStepper final : public Stepper {
  public:
   explicit ErkStepper(const StepperConfig& c) : Stepper(c, VIBRODRILL_STEPPER_API(ERKStep, ARK_, ERKStepEvolve)) {
@@ -75,7 +196,14 @@ class ErkStepper final : public Stepper {
       check(ERKStepSetTableNum(mem_, table), "ERKStepSetTableNum");
     if (o.fixed_step > 0) check(ERKStepSetFixedStep(mem_, o.fixed_step), "ERKStepSetFixedStep");
     configure();
+    // ERKStep's Hermite degree: the method's order less one, at most 5 (Dormand-Prince 4, Verner and Fehlberg 5).
+    if (o.own_dense_output) {
+      hermite_ = std::make_unique<HermiteSteps>(cfg_, o.method == Method::DormandPrince ? 4 : 5);
+      hermite_->start(c.t0, c.y0);
+    }
   }
+
+  const double* dense_at(double t) override { return hermite_ ? hermite_->at(t) : nullptr; }
 
  private:
   void restart(double t, N_Vector y, double h_safe) override {
@@ -89,8 +217,14 @@ class ErkStepper final : public Stepper {
     // (0 = ARKODE's own estimate: ReInit keeps an initial step set before, which must not outlive its event.)
     if (cfg_.options->fixed_step <= 0)
       check(ERKStepSetInitStep(mem_, h_last > 0 ? std::min(h_last, h_safe) : 0.0), "ERKStepSetInitStep");
+    if (hermite_) hermite_->start(t, y);
   }
 
+  void on_step(StepOutcome outcome, N_Vector y, double t) override {
+    if (hermite_) hermite_->on_step(outcome, y, t, current_time(), last_step());
+  }
+
+  std::unique_ptr<HermiteSteps> hermite_;  // before erk_: freed after the integrator memory, never used by it
   ERKStepPtr erk_;
 };
 

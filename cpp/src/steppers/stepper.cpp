@@ -42,9 +42,11 @@ StepOutcome Stepper::step(double tout, N_Vector y, double* tret) {
   }
   check(flag, api_.evolve.name);
   *tret = t;
-  if (flag == api_.root_return) return StepOutcome::Root;
-  if (flag == api_.tstop_return) return StepOutcome::StopTime;
-  return StepOutcome::Step;
+  const StepOutcome outcome = flag == api_.root_return    ? StepOutcome::Root
+                              : flag == api_.tstop_return ? StepOutcome::StopTime
+                                                          : StepOutcome::Step;
+  on_step(outcome, y, t);
+  return outcome;
 }
 
 void Stepper::root_info(int* found) { call(api_.get_root_info, found); }

@@ -119,6 +119,10 @@ class Stepper {
   void root_info(int* found);
   /// The state at t from the interpolant of the last step.
   void dky(double t, N_Vector out);
+  /// The state at t in the last step, from its dense-output data evaluated in this code rather than by a library
+  /// call per point; the same values as dky(t), bit for bit. Null when the stepper keeps no such data for this
+  /// step (the caller then asks dky). Valid until the next call.
+  virtual const double* dense_at(double /*t*/) { return nullptr; }
   /// Restart at (t, y) after a reset, adding the counters to totals first (ReInit resets the package's), with the
   /// stop time set again. h_safe [s]: a first step that the new mode's fastest rate admits (1 / rate).
   void reinit(double t, N_Vector y, Stats& totals, double h_safe);
@@ -143,6 +147,8 @@ class Stepper {
   virtual void restart(double t, N_Vector y, double h_safe) = 0;
   /// Counters only the package has (CVODE's nonlinear and linear solvers).
   virtual void add_own_counters(Stats& /*totals*/) {}
+  /// After each successful step() return: its outcome and the state y at t it returned.
+  virtual void on_step(StepOutcome /*outcome*/, N_Vector /*y*/, double /*t*/) {}
 
   /// Call f(mem, args...) and check its flag.
   template <class Fn, class... Args>
@@ -191,6 +197,12 @@ class Interpolant {
   const double* at(double t) {
     stepper_.dky(t, work_);
     return N_VGetArrayPointer(work_);
+  }
+  /// The same, through the stepper's own evaluation of the step where it has one (Stepper::dense_at): for the
+  /// samples, many a step.
+  const double* sample(double t) {
+    if (const double* y = stepper_.dense_at(t)) return y;
+    return at(t);
   }
 
  private:
