@@ -88,8 +88,13 @@ TEST_P(OwnDenseOutput, SamplesAreTheLibrarysBitForBit) {
   EXPECT_TRUE(bitwise_equal(a.events.state, b.events.state));
   EXPECT_EQ(std::memcmp(a.y_end.data(), b.y_end.data(), sizeof(a.y_end)), 0);
   EXPECT_EQ(a.stats.steps, b.stats.steps);
-  // The library's interpolant evaluates its interior right-hand side once per sample, the own evaluation once per
-  // step with samples.
+  // The library's quartic (Dormand-Prince) evaluates its interior right-hand side on every call, once per sample;
+  // the own evaluation once per step, uncounted. So the difference counts the samples the own evaluation took:
+  // all but the first sampled step's and those of steps that end at a root.
+  if (s.method == Method::DormandPrince) {
+    const double own_samples = static_cast<double>(b.stats.rhs_evals - a.stats.rhs_evals);
+    EXPECT_GE(own_samples, 0.95 * static_cast<double>(a.t.size())) << own_samples << " of " << a.t.size();
+  }
   if (is_explicit(s.method)) {
     EXPECT_LT(a.stats.rhs_evals, b.stats.rhs_evals);
   }

@@ -6,6 +6,7 @@
 #include <sundials/sundials_config.h>
 
 #include <algorithm>
+#include <limits>
 #include <memory>
 #include <new>
 #include <type_traits>
@@ -75,9 +76,14 @@ class HermiteSteps {
     out_.resize(n_);
   }
 
+  /// Whether the run has asked for a sample: until then the steps are not followed (an events-only run pays
+  /// nothing); the first sampled step is the library's.
+  bool active() const { return active_; }
+
   /// (Re)started at (t, y): the first step's old end.
   void start(double t, N_Vector y) {
-    std::copy_n(N_VGetArrayPointer(y), n_, data(ynew_));
+    if (!active_) return;
+    std::copy_n(NV_DATA_S(y), n_, data(ynew_));
     tnew_ = t, h_ = 0.0;
     new_known_ = true, fnew_done_ = false, old_known_ = false;
     mode_ = *cfg_.mode;
@@ -94,13 +100,18 @@ class HermiteSteps {
     }
     // The state at the step's end is returned exactly when the return is there (not at a root inside the step).
     if (!new_known_ && outcome != StepOutcome::Root && t == tnew_) {
-      std::copy_n(N_VGetArrayPointer(y), n_, data(ynew_));
+      std::copy_n(NV_DATA_S(y), n_, data(ynew_));
       new_known_ = true;
     }
   }
 
   /// The state at t in [t_old, t_new], or null when this step's data are not all known here.
   const double* at(double t) {
+    if (!active_) {
+      active_ = true;
+      new_known_ = false, tnew_ = std::numeric_limits<double>::quiet_NaN();  // the next step's start is unknown
+      return nullptr;
+    }
     if (!(old_known_ && new_known_ && *cfg_.mode == mode_ && t >= told_ && t <= tnew_)) return nullptr;
     if (!fold_done_) {  // f at the step's start, in the mode the library evaluated it in
       if (!(old_mode_ == mode_) || !rhs(told_, yold_, fold_)) return nullptr;
@@ -119,7 +130,8 @@ class HermiteSteps {
   }
 
  private:
-  static double* data(const VectorPtr& v) { return N_VGetArrayPointer(v.get()); }
+  // The serial vectors' data directly: N_VGetArrayPointer is a dispatch through the unoptimised library.
+  static double* data(const VectorPtr& v) { return NV_DATA_S(v.get()); }
 
   bool rhs(double t, const VectorPtr& y, const VectorPtr& f) {
     return cfg_.rhs(t, y.get(), f.get(), cfg_.user_data) == 0;
@@ -175,6 +187,7 @@ class HermiteSteps {
   VectorPtr yold_, ynew_, fold_, fnew_, fa_, fb_, work_;
   std::vector<double> out_;
   double told_ = 0.0, tnew_ = 0.0, h_ = 0.0;
+  bool active_ = false;
   bool old_known_ = false, new_known_ = false, fold_done_ = false, fnew_done_ = false, interior_done_ = false;
   Mode mode_, old_mode_;  // the modes of the step's end and start
 };
@@ -221,7 +234,7 @@ class ErkStepper final : public Stepper {
   }
 
   void on_step(StepOutcome outcome, N_Vector y, double t) override {
-    if (hermite_) hermite_->on_step(outcome, y, t, current_time(), last_step());
+    if (hermite_ && hermite_->active()) hermite_->on_step(outcome, y, t, current_time(), last_step());
   }
 
   std::unique_ptr<HermiteSteps> hermite_;  // before erk_: freed after the integrator memory, never used by it
