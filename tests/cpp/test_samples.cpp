@@ -26,6 +26,7 @@ struct Scene {
   double t_end;
   void (*adjust)(Options&);
   std::size_t min_events = 10;  ///< regularised friction has no bit events
+  double dt = 7e-4;             ///< sample interval [s]
 };
 
 void none(Options&) {}
@@ -63,9 +64,10 @@ TEST_P(OwnDenseOutput, SamplesAreTheLibrarysBitForBit) {
   s.adjust(own);
   Options library = own;
   library.own_dense_output = false;
-  // A grid that is not a multiple of the steps: 0.7 ms, so that samples fall anywhere inside them.
+  // A grid that is not a multiple of the steps (0.7 ms: samples fall anywhere inside them), or a sparse one (the
+  // own evaluation pauses between samples and resumes).
   std::vector<double> t_eval;
-  for (int k = 0; 7e-4 * k <= s.t_end; ++k) t_eval.push_back(7e-4 * k);
+  for (int k = 0; s.dt * k <= s.t_end; ++k) t_eval.push_back(s.dt * k);
   const Solution a = simulate(p, own, s.t_end, State{0, 0, 0, 0}, t_eval);
   const Solution b = simulate(p, library, s.t_end, State{0, 0, 0, 0}, t_eval);
   ASSERT_EQ(a.t.size(), t_eval.size());
@@ -88,15 +90,17 @@ TEST_P(OwnDenseOutput, SamplesAreTheLibrarysBitForBit) {
   EXPECT_TRUE(bitwise_equal(a.events.state, b.events.state));
   EXPECT_EQ(std::memcmp(a.y_end.data(), b.y_end.data(), sizeof(a.y_end)), 0);
   EXPECT_EQ(a.stats.steps, b.stats.steps);
-  // The library's quartic (Dormand-Prince) evaluates its interior right-hand side on every call, once per sample;
-  // the own evaluation once per step, uncounted. So the difference counts the samples the own evaluation took:
-  // all but the first sampled step's and those of steps that end at a root.
-  if (s.method == Method::DormandPrince) {
-    const double own_samples = static_cast<double>(b.stats.rhs_evals - a.stats.rhs_evals);
-    EXPECT_GE(own_samples, 0.95 * static_cast<double>(a.t.size())) << own_samples << " of " << a.t.size();
-  }
-  if (is_explicit(s.method)) {
-    EXPECT_LT(a.stats.rhs_evals, b.stats.rhs_evals);
+  // The right-hand sides the samples cost over the events-only run (the same steps): the library's quartic
+  // (Dormand-Prince) evaluates its interior one on every call, once per sample; the own evaluation two a sampled
+  // step (its end and its interior), about 3 samples apart on this grid. (With the 0.2-ms fixed step the samples
+  // are sparser than the steps, and a sampled step also needs f at its start: 3 there against the library's 1.)
+  if (s.method == Method::DormandPrince && own.fixed_step == 0 && s.dt < 1e-3) {
+    const Solution events_only = simulate(p, own, s.t_end, State{0, 0, 0, 0}, {});
+    ASSERT_EQ(events_only.stats.steps, a.stats.steps);
+    const double own_cost = static_cast<double>(a.stats.rhs_evals - events_only.stats.rhs_evals);
+    const double library_cost = static_cast<double>(b.stats.rhs_evals - events_only.stats.rhs_evals);
+    EXPECT_GE(library_cost, 0.95 * static_cast<double>(a.t.size()));
+    EXPECT_LE(own_cost, 0.8 * library_cost) << own_cost << " against " << library_cost;
   }
 }
 
@@ -105,6 +109,7 @@ INSTANTIATE_TEST_SUITE_P(
     ::testing::Values(Scene{"dopri5_no_impact", false, Method::DormandPrince, 35.0, none},
                       Scene{"dopri5_impact", true, Method::DormandPrince, 30.0, none},
                       Scene{"dopri5_impact_loose", true, Method::DormandPrince, 30.0, loose},
+                      Scene{"dopri5_sparse", true, Method::DormandPrince, 30.0, none, 10, 7.1e-3},
                       Scene{"dopri5_energy", true, Method::DormandPrince, 30.0, energy},
                       Scene{"dopri5_variational", false, Method::DormandPrince, 35.0, variational},
                       Scene{"dopri5_regularised", true, Method::DormandPrince, 30.0, regularised, 2},

@@ -10,6 +10,7 @@
 #include <memory>
 #include <new>
 #include <type_traits>
+#include <utility>
 #include <vector>
 
 #include "steppers/stepper.hpp"
@@ -76,8 +77,12 @@ class HermiteSteps {
     out_.resize(n_);
   }
 
-  /// Whether the run has asked for a sample: until then the steps are not followed (an events-only run pays
-  /// nothing); the first sampled step is the library's.
+  /// The right-hand sides evaluated here since the last call (they count in Stats::rhs_evals like the library's).
+  long take_rhs_evals() { return std::exchange(rhs_evals_, 0L); }
+
+  /// Whether the steps are followed: from a sample on, until kIdleSteps steps have passed without one (an
+  /// events-only run, or samples sparser than the steps, would pay two library queries and a state copy a step
+  /// for little). The first sampled step after a pause is the library's.
   bool active() const { return active_; }
 
   /// (Re)started at (t, y): the first step's old end.
@@ -91,6 +96,10 @@ class HermiteSteps {
 
   /// After a step() return at t with state y; t_cur and h_last: the library's clock and its last step.
   void on_step(StepOutcome outcome, N_Vector y, double t, double t_cur, double h_last) {
+    if (++idle_steps_ > kIdleSteps) {
+      active_ = false;
+      return;
+    }
     if (t_cur != tnew_) {  // a new internal step: its start is the last one's end
       std::swap(yold_, ynew_), std::swap(fold_, fnew_);
       old_known_ = new_known_, fold_done_ = fnew_done_, old_mode_ = mode_;
@@ -107,6 +116,7 @@ class HermiteSteps {
 
   /// The state at t in [t_old, t_new], or null when this step's data are not all known here.
   const double* at(double t) {
+    idle_steps_ = 0;
     if (!active_) {
       active_ = true;
       new_known_ = false, tnew_ = std::numeric_limits<double>::quiet_NaN();  // the next step's start is unknown
@@ -134,6 +144,7 @@ class HermiteSteps {
   static double* data(const VectorPtr& v) { return NV_DATA_S(v.get()); }
 
   bool rhs(double t, const VectorPtr& y, const VectorPtr& f) {
+    ++rhs_evals_;
     return cfg_.rhs(t, y.get(), f.get(), cfg_.user_data) == 0;
   }
 
@@ -187,6 +198,9 @@ class HermiteSteps {
   VectorPtr yold_, ynew_, fold_, fnew_, fa_, fb_, work_;
   std::vector<double> out_;
   double told_ = 0.0, tnew_ = 0.0, h_ = 0.0;
+  static constexpr int kIdleSteps = 4;
+  long rhs_evals_ = 0;
+  int idle_steps_ = 0;  // steps since the last sample
   bool active_ = false;
   bool old_known_ = false, new_known_ = false, fold_done_ = false, fnew_done_ = false, interior_done_ = false;
   Mode mode_, old_mode_;  // the modes of the step's end and start
@@ -231,6 +245,10 @@ class ErkStepper final : public Stepper {
     if (cfg_.options->fixed_step <= 0)
       check(ERKStepSetInitStep(mem_, h_last > 0 ? std::min(h_last, h_safe) : 0.0), "ERKStepSetInitStep");
     if (hermite_) hermite_->start(t, y);
+  }
+
+  void add_own_counters(Stats& s) override {
+    if (hermite_) s.rhs_evals += hermite_->take_rhs_evals();
   }
 
   void on_step(StepOutcome outcome, N_Vector y, double t) override {
