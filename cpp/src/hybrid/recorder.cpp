@@ -25,7 +25,8 @@ void prefault(const std::vector<T>& v) {
 #if defined(__linux__) && defined(MADV_POPULATE_WRITE)
   const auto page = static_cast<std::uintptr_t>(sysconf(_SC_PAGESIZE));
   const auto begin = reinterpret_cast<std::uintptr_t>(v.data());
-  const std::uintptr_t first = (begin + page - 1) / page * page, last = (begin + v.capacity() * sizeof(T)) / page * page;
+  const std::uintptr_t first = (begin + page - 1) / page * page;
+  const std::uintptr_t last = (begin + v.capacity() * sizeof(T)) / page * page;
   if (last > first) madvise(reinterpret_cast<void*>(first), last - first, MADV_POPULATE_WRITE);
 #else
   (void)v;

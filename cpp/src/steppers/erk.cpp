@@ -62,7 +62,7 @@ ButcherTablePtr with_fsal_stage_if_misread(ARKODE_ERKTableID id) {
 
 // ARKODE 6.4's Hermite dense output of the last step, evaluated here. The library's ERKStepGetDky redoes the
 // interpolant's interior right-hand side on every call (its quartic needs f at t_new - h/3, the quintic also at
-// t_new - 2h/3) and runs -O0 code around one linear combination: per 1-ms sample that was about 100 ns and one
+// t_new - 2h/3) and runs -O0 code around one linear combination: per 1-ms sample that was about 80 ns and one
 // right-hand side. Here a step's data are completed once, at its first sample, and each sample is one five- or
 // six-term combination. The data are the library's: y and f at both ends of the step (f from the same
 // right-hand side at the same state: ERKStep's first-same-as-last stage is f(t_new, y_new) exactly), the interior
@@ -72,8 +72,9 @@ ButcherTablePtr with_fsal_stage_if_misread(ARKODE_ERKTableID id) {
 class HermiteSteps {
  public:
   HermiteSteps(const StepperConfig& c, int degree) : cfg_(c), degree_(degree) {
-    n_ = static_cast<std::size_t>(N_VGetLength(c.y0));
-    for (VectorPtr* v : {&yold_, &ynew_, &fold_, &fnew_, &fa_, &fb_, &work_}) *v = c.library->vector(N_VGetLength(c.y0));
+    const sunindextype n = N_VGetLength(c.y0);
+    n_ = static_cast<std::size_t>(n);
+    for (VectorPtr* v : {&yold_, &ynew_, &fold_, &fnew_, &fa_, &fb_, &work_}) *v = c.library->vector(n);
     out_.resize(n_);
   }
 
