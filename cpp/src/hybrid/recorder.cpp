@@ -52,7 +52,7 @@ Recorder::Recorder(const CallbackContext& ctx, double t_end, const std::vector<d
   sol_.t_requested = t_end;
   // Every column's length is known: t_eval's (bounded by Options::max_samples before the run). Growing them
   // sample by sample reallocated and copied each column about 17 times for 60 001 samples and faulted in twice
-  // the final memory: a fifth of the cost of 1-ms samples.
+  // the final memory.
   const std::size_t n = t_eval.size();
   sol_.t.reserve(n);
   sol_.y.reserve(4 * n);
