@@ -182,6 +182,7 @@ class Options(metaclass=_pybind11_type):
     fixed_step: float
     reintegrate_events: bool
     optimised_kernels: bool
+    own_dense_output: bool
     def __init__(self) -> None: ...
     @staticmethod
     def fields() -> list[Field]: ...
