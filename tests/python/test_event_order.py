@@ -61,12 +61,12 @@ def test_fehlberg_from_the_dense_output_stalls_where_the_reintegrated_run_conver
 @pytest.mark.parametrize("method", ["auto", *PAIRS, "adams", "bdf"])
 def test_no_event_is_missed_and_the_sequence_holds_over_the_tolerance_ladder(scene, method):
     # Issue 11's target: no event missed and no change of the event sequence at any tolerance from 1e-4 to 1e-12
-    # on the scenes whose motion is not chaotic; the event times within 100 rtol s of the reference's. BDF is the
-    # exception: at rtol 1e-4 with impact it loses two contacts, so its ladder starts at 1e-5, and its event times
-    # are off by up to 130 rtol at the tight end (less accurate than its tolerance there, docs/performance.md).
+    # on the scenes whose motion is not chaotic; the event times within 100 rtol s of the reference's (BDF's within
+    # 1000 rtol: at the tight end it is off by up to 130 rtol, less accurate than its tolerance there,
+    # docs/performance.md).
     name, p, y0, t_end, ref, _ = scene
-    ladder, slack = (LADDER[1:], 1e3) if method == "bdf" else (LADDER, 100.0)
-    for rtol in ladder:
+    slack = 1e3 if method == "bdf" else 100.0
+    for rtol in LADDER:
         r = vd.simulate(p, t_end=t_end, y0=y0, t_eval=[], method=method, rtol=rtol, atol=1e-2 * rtol)
         assert list(r.events.kind) == list(ref.events.kind), (name, method, rtol, len(r.events), len(ref.events))
         assert np.max(np.abs(r.events.t - ref.events.t)) < slack * rtol, (name, method, rtol)
