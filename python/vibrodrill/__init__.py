@@ -23,9 +23,10 @@ from ._core import BudgetError, IntegrationError, Interrupted, SolverError, Zeno
 from ._version import __version__
 from .analysis import Impacts, NaturalFrequencies, Summary, impacts, natural_frequencies, summarize
 from .design_search import Design, design
-from .limit_cycle import Branch, PeriodicOrbit, continue_orbit, find_periodic_orbit
+from .limit_cycle import BifurcationPoint, Branch, PeriodicOrbit, continue_orbit, find_periodic_orbit
 from .options import SolverOptions
 from .params import Params
+from .regime_boundaries import BoundaryCurve, boundaries, continue_boundary
 from .simulation import Events, Result, simulate
 from .sweeps import SweepResult, sweep
 
@@ -52,6 +53,8 @@ def __dir__() -> list[str]:
 
 
 __all__ = [
+    "BifurcationPoint",
+    "BoundaryCurve",
     "Branch",
     "BudgetError",
     "Design",
@@ -69,6 +72,8 @@ __all__ = [
     "SweepResult",
     "ZenoError",
     "__version__",
+    "boundaries",
+    "continue_boundary",
     "continue_orbit",
     "design",
     "find_periodic_orbit",

@@ -274,6 +274,18 @@ class Branch(ReadOnlyArrays):
         What a ``beta`` axis kept besides ``m1`` (``"k2"`` or ``"frequency_ratio"``).
     interrupted : bool
         A ``KeyboardInterrupt`` (Ctrl-C) stopped the continuation: the values not reached have no orbit.
+    method : str
+        ``"natural"`` (one solve per given value) or ``"arclength"`` (pseudo-arclength: the values are where the
+        steps landed, and they turn back at a fold).
+    arclength : ndarray or None
+        With ``"arclength"``: the arclength of each point along the branch, in the scaled coordinates of
+        :func:`continue_orbit` [-].
+    points : tuple of BifurcationPoint
+        With ``"arclength"``: each bifurcation and switching-sequence change, located on the branch (a start for
+        :func:`vibrodrill.continue_boundary`); for ``"natural"`` empty (its ``bifurcations`` are midpoints).
+    stopped : str
+        With ``"arclength"``: why the branch ended (``"left the range"``, ``"max_points"``, ``"step below
+        min_step"``, ``"interrupted"``).
     """
 
     axis: str
@@ -283,6 +295,10 @@ class Branch(ReadOnlyArrays):
     bifurcations: list[tuple[float, str]]
     hold: str = DEFAULT_HOLD
     interrupted: bool = False
+    method: str = "natural"
+    arclength: np.ndarray | None = None
+    points: tuple[BifurcationPoint, ...] = ()
+    stopped: str = ""
 
 
 def continue_orbit(
@@ -293,12 +309,27 @@ def continue_orbit(
     n_impacts: int = 1,
     progress: ProgressArg = False,
     hold: Hold = DEFAULT_HOLD,
+    method: str = "natural",
+    step: float | None = None,
+    min_step: float | None = None,
+    max_step: float | None = None,
+    max_points: int | None = None,
     **shooting: Any,
 ) -> Branch:
-    """Follow a periodic orbit in ``axis`` over ``values``, each solve started from the previous orbit.
+    """Follow a periodic orbit in ``axis`` over ``values``: natural continuation (each solve started from the
+    previous orbit) or pseudo-arclength continuation (through folds).
 
     Both stable and unstable orbits are found (Newton does not care about stability), so the branch can be
     drawn through a loss of stability; ``Branch.bifurcations`` names where a multiplier crosses the unit circle.
+
+    With ``method="arclength"`` the unknowns are ``u = (z / Z_SCALE, p / |p0|)`` (``Z_SCALE`` = 1 cm, 0.1 m/s,
+    0.1 m/s; ``p0 = values[0]``): from the orbit at ``values[0]`` a tangent predictor and a Newton corrector on
+    the bordered system ``[P(z, p) - z; t . (u - u_pred)] = 0`` (``DP`` from the variational equations, ``dP/dp``
+    by forward differences) follow the branch towards ``values[-1]``, through folds, until it leaves
+    ``[min(values), max(values)]``. Every sign change of a test function (:func:`bifurcation_tests`) between two
+    points is located by regula falsi along the chord and kept in ``Branch.points`` if the multipliers there
+    confirm it; every change of the event sequence is located by bisection (a ``"grazing"`` point, with which of
+    :func:`grazing_margins` changes sign).
 
     Parameters
     ----------
@@ -318,6 +349,14 @@ def continue_orbit(
         A progress bar on stderr (tqdm), nothing, or ``progress(done, total)`` after every value.
     hold : {"k2", "frequency_ratio"}
         What a ``beta`` axis keeps besides ``m1`` (default ``"k2"``, ``params.DEFAULT_HOLD``).
+    method : {"natural", "arclength"}
+        ``"natural"`` (default): one solve at each of ``values``. ``"arclength"``: pseudo-arclength from
+        ``values[0]`` towards ``values[-1]``; the branch's values are where its steps land.
+    step, min_step, max_step : float, optional
+        ``"arclength"`` only: first, smallest and largest step in the scaled unknowns (default 0.02, 1e-5, 0.1):
+        halved when the corrector fails, grown by 1.5 after a step of at most 3 iterations.
+    max_points : int, optional
+        ``"arclength"`` only: the most points on the branch (default 200).
     **shooting
         Passed to :func:`find_periodic_orbit` (``tol``, ``max_iter``, ``rtol``, ``atol``, ``t_approach``).
 
@@ -344,6 +383,17 @@ def continue_orbit(
     n_impacts = count_at_least("n_impacts", n_impacts, 1)
     z = None if z0 is None else _section_point("z0", z0)
     _check_shooting_options(shooting)
+    if method not in ("natural", "arclength"):
+        raise ValueError(f"method = {method!r} is out of range: must be 'natural' or 'arclength'")
+    if method == "arclength":
+        if vals.size < 2 or vals[0] == vals[-1]:
+            raise ValueError(f"values = {values!r} is out of range: method='arclength' needs a start and a "
+                             "different stop")
+        return _arclength_branch(params, axis, vals, z, n_impacts, progress, hold,
+                                 Steps.checked(step, min_step, max_step, max_points), shooting)
+    for name, given in (("step", step), ("min_step", min_step), ("max_step", max_step), ("max_points", max_points)):
+        if given is not None:
+            raise ValueError(f"{name} = {given!r} is out of range: only with method='arclength'")
     orbits: list[PeriodicOrbit | None] = []
     interrupted = False
     with Progress(vals.size, progress, desc="continuation", unit="orbits") as bar:
@@ -381,3 +431,421 @@ def continue_orbit(
         kind = "neimark_sacker" if abs(lead.imag) > 1e-9 else ("period_doubling" if lead.real < 0 else "fold")
         bif.append((0.5 * (vals[i - 1] + vals[i]), kind))
     return Branch(axis, vals, orbits, mm, bif, hold, interrupted)
+
+
+#: Scales of the section point ``(x1, x1', x2')`` in the continuation's unknowns [m, m/s, m/s]: arclength and
+#: step sizes are measured in these units (and a parameter in units of its starting value), so that one step
+#: moves every coordinate by a comparable fraction.
+Z_SCALE = np.array([0.01, 0.1, 0.1])
+#: Relative step of the forward differences for dP/dp: the map is computed to rtol 1e-11, so 1e-6 leaves a
+#: relative error near 1e-5 in the derivative, enough for a Newton corrector that converges linearly at that rate.
+_DP_STEP = 1e-6
+
+
+def adjugate(J: np.ndarray) -> np.ndarray:
+    """The adjugate of a 3x3 matrix (``det(J) inv(J)``, defined also when ``J`` is singular, as in sticking).
+
+    Its eigenvalues are the products ``lambda_i lambda_j`` (i < j) of ``J``'s: for a 3x3 matrix it is the
+    bialternate product ``J (.) J`` up to ordering, which is why it gives the Neimark-Sacker test.
+    """
+    a0, a1, a2 = np.asarray(J, dtype=float)
+    return np.column_stack([np.cross(a1, a2), np.cross(a2, a0), np.cross(a0, a1)])
+
+
+def bifurcation_tests(J: np.ndarray) -> dict[str, float]:
+    """The test functions of the map's Jacobian ``DP`` (3x3), each zero at its bifurcation.
+
+    ``"fold"``: ``det(DP - I)`` (a multiplier at +1); ``"period_doubling"``: ``det(DP + I)`` (at -1);
+    ``"neimark_sacker"``: ``det(adj(DP) - I) = prod_{i<j} (lambda_i lambda_j - 1)``, zero when a complex pair
+    has ``|lambda|^2 = 1``. A polynomial in the entries of ``DP``, it is smooth where an eigenvalue test is not
+    (the leading pair turns real, the ordering swaps); its one false zero, a real pair with product 1 (a neutral
+    saddle), is told apart by looking at the multipliers where it vanishes (:func:`classify_bifurcation`).
+    """
+    eye = np.eye(3)
+    return {"fold": float(np.linalg.det(J - eye)), "period_doubling": float(np.linalg.det(J + eye)),
+            "neimark_sacker": float(np.linalg.det(adjugate(J) - eye))}
+
+
+def classify_bifurcation(multipliers: np.ndarray, kind: str, tol: float = 1e-3) -> bool:
+    """Whether the multipliers at a zero of ``kind``'s test function show that bifurcation (within ``tol``)."""
+    m = np.asarray(multipliers)
+    real = m[np.abs(m.imag) <= 1e-9 * np.maximum(1.0, np.abs(m))].real
+    if kind == "fold":
+        return bool(real.size and np.min(np.abs(real - 1)) < tol)
+    if kind == "period_doubling":
+        return bool(real.size and np.min(np.abs(real + 1)) < tol)
+    if kind == "neimark_sacker":
+        pair = m[m.imag > 1e-9]
+        return bool(pair.size and np.min(np.abs(np.abs(pair) - 1)) < tol)
+    raise ValueError(f"kind = {kind!r} is out of range: must be 'fold', 'period_doubling' or 'neimark_sacker'")
+
+
+def grazing_margins(orbit: PeriodicOrbit, samples: int = 4000) -> dict[str, float]:
+    """How far the orbit is from a new contact or a new stick: each margin crosses zero at a grazing.
+
+    ``"contact"``: the highest free-flight maximum of ``x2`` less the gap [m] (< 0: clear of the bit; it reaches 0
+    where a second contact appears at zero depth; NaN with no free maximum). ``"stick"``: without sticking, the
+    lowest minimum of the bit velocity ``x' = x1' + v`` in forward slip [m/s] (> 0); with sticking,
+    ``-v t_stick / period`` (< 0), so the margin passes through 0 continuously where a stick appears or vanishes.
+    Maxima and minima come from ``samples`` samples over one period, refined by a parabola through three.
+    """
+    p = orbit.params
+    r = simulate(p, t_end=orbit.period, y0=orbit.state, t_eval=np.linspace(0.0, orbit.period, samples),
+                 rtol=1e-11, atol=1e-13)
+    x2, free = r.y[:, 1], ~r.contact
+    contact = _extremum(x2, free, +1)
+    contact = contact - p.gap if math.isfinite(contact) else math.nan
+    t_stick = float(r.stats["time_stick"])
+    if t_stick > 0:
+        stick = -p.v * t_stick / orbit.period
+    else:
+        slip = (r.mode == 1)
+        stick = _extremum(r.bit_velocity, slip, -1)
+        stick = float(np.min(r.bit_velocity[slip])) if not math.isfinite(stick) and slip.any() else stick
+    return {"contact": float(contact), "stick": float(stick)}
+
+
+def _extremum(y: np.ndarray, where: np.ndarray, sign: int) -> float:
+    """The largest (sign +1) or smallest (-1) interior local extremum of samples ``y`` inside the mask, refined by
+    a parabola through the three samples around it; NaN when there is none."""
+    s = sign * np.asarray(y, dtype=float)
+    i = np.arange(1, s.size - 1)
+    ok = where[i - 1] & where[i] & where[i + 1] & (s[i] >= s[i - 1]) & (s[i] >= s[i + 1]) & (s[i] > s[i - 1])
+    if not ok.any():
+        return math.nan
+    best = -math.inf
+    for k in i[ok]:
+        a, b, c = s[k - 1], s[k], s[k + 1]
+        den = a - 2 * b + c
+        best = max(best, b - (a - c) ** 2 / (8 * den) if den < 0 else b)
+    return sign * best
+
+
+@dataclass(frozen=True)
+class BifurcationPoint(ReadOnlyArrays):
+    """A bifurcation or switching-sequence change located on a branch: a start for
+    :func:`vibrodrill.continue_boundary`.
+
+    Attributes
+    ----------
+    kind : str
+        ``"fold"`` (a multiplier through +1), ``"period_doubling"`` (-1), ``"neimark_sacker"`` (a complex pair
+        through the unit circle) or ``"grazing"`` (the sequence of switches along the orbit changes).
+    axis : str
+        The branch's axis.
+    value : float
+        Where it is, on ``axis`` [SI].
+    orbit : PeriodicOrbit
+        The orbit there (for a grazing: the last orbit before the change, within the bisection's width).
+    test : float
+        The test function there: ``det(DP - I)``, ``det(DP + I)``, ``det(adj DP - I)`` (see
+        :func:`bifurcation_tests`), or the grazing margin [m or m/s] (see :func:`grazing_margins`).
+    detail : str
+        For a grazing, the event counts along one period before and after.
+    margin : str
+        For a grazing: ``"contact"`` or ``"stick"`` (which margin of :func:`grazing_margins` crosses zero); or "".
+    hold : str
+        What a ``beta`` axis kept besides ``m1``.
+    """
+
+    kind: str
+    axis: str
+    value: float
+    orbit: PeriodicOrbit
+    test: float
+    detail: str = ""
+    margin: str = ""
+    hold: str = DEFAULT_HOLD
+
+
+class _NoConvergence(Exception):
+    """The corrector did not converge (the caller shrinks the step)."""
+
+
+@dataclass(frozen=True)
+class _Eval:
+    """One evaluation of the map at the continuation's unknowns."""
+
+    params: Params
+    z: np.ndarray
+    residual: np.ndarray  # P(z, q) - z [SI]
+    jacobian: np.ndarray  # DP (3x3)
+    dq: np.ndarray  # dP/dq (3 x k) [SI per unit of each axis]
+    period: float
+    kinds: tuple[str, ...]
+    q: np.ndarray
+
+    def orbit(self, n_impacts: int, iterations: int) -> PeriodicOrbit:
+        ev = _sorted_eigs(self.jacobian)
+        return PeriodicOrbit(self.params, self.z, self.period, n_impacts, self.jacobian, ev,
+                             bool(np.all(np.abs(ev) < 1)), float(np.max(np.abs(self.residual))), iterations,
+                             self.kinds)
+
+
+class OrbitFamily:
+    """The map ``P(z; q)`` over parameter axes ``q``, in the scaled unknowns ``u = (z / Z_SCALE, q / q_scale)``
+    of the pseudo-arclength continuations (one parameter here, two in :mod:`vibrodrill.boundaries`)."""
+
+    def __init__(self, params: Params, axes: Sequence[str], q0: Sequence[float], hold: str, n_impacts: int,
+                 rtol: float = 1e-11, atol: float = 1e-13) -> None:
+        self.base, self.axes, self.hold, self.n_impacts = params, tuple(axes), hold, n_impacts
+        self.rtol, self.atol = rtol, atol
+        self.q_scale = np.array([abs(v) if v != 0 else 1.0 for v in q0], dtype=float)
+        self.t_max = max(5.0, 10.0 * n_impacts)
+        self._period: float | None = None
+
+    def params_at(self, q: np.ndarray) -> Params:
+        return self.base.with_axes({a: float(v) for a, v in zip(self.axes, q)}, self.hold)  # type: ignore[arg-type]
+
+    def pack(self, z: np.ndarray, q: Sequence[float] | np.ndarray) -> np.ndarray:
+        return np.concatenate([np.asarray(z) / Z_SCALE, np.asarray(q, dtype=float) / self.q_scale])
+
+    def unpack(self, u: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        return u[:3] * Z_SCALE, u[3:] * self.q_scale
+
+    def evaluate(self, u: np.ndarray, dq: bool = True) -> _Eval:
+        """``P(z; q) - z``, ``DP`` (variational) and, with ``dq``, ``dP/dq`` (forward differences)."""
+        z, q = self.unpack(u)
+        p = self.params_at(q)
+        zn, period, jac, kinds = poincare_map(p, z, self.n_impacts, self.t_max, self.rtol, self.atol,
+                                              guess_period=self._period)
+        assert jac is not None  # variational=True
+        self._period = period
+        cols = []
+        for j in range(len(q) if dq else 0):
+            h = _DP_STEP * self.q_scale[j]
+            qq = q.copy()
+            qq[j] += h
+            zj = poincare_map(self.params_at(qq), z, self.n_impacts, self.t_max, self.rtol, self.atol,
+                              variational=False, guess_period=period)[0]
+            cols.append((zj - zn) / h)
+        dqm = np.column_stack(cols) if cols else np.zeros((3, 0))
+        return _Eval(p, z, zn - z, jac, dqm, period, kinds, q)
+
+    def scaled_jacobian(self, e: _Eval) -> np.ndarray:
+        """d(residual / Z_SCALE) / du: the rows of the bordered system for ``P(z; q) - z = 0``."""
+        jz = (e.jacobian - np.eye(3)) * Z_SCALE[None, :] / Z_SCALE[:, None]
+        jq = e.dq * self.q_scale[None, :] / Z_SCALE[:, None]
+        return np.hstack([jz, jq])
+
+
+@dataclass(frozen=True)
+class Steps:
+    """Step-size control of a pseudo-arclength continuation, in the scaled unknowns (see ``Z_SCALE``) [-]."""
+
+    initial: float = 0.02
+    minimum: float = 1e-5
+    maximum: float = 0.1
+    max_points: int = 200
+    #: grow after a step the corrector took at most this many iterations for
+    easy: int = 3
+
+    @staticmethod
+    def checked(step: Any, min_step: Any, max_step: Any, max_points: Any) -> Steps:
+        d = Steps()
+        s = Steps(positive_real("step", step) if step is not None else d.initial,
+                  positive_real("min_step", min_step) if min_step is not None else d.minimum,
+                  positive_real("max_step", max_step) if max_step is not None else d.maximum,
+                  count_at_least("max_points", max_points, 2) if max_points is not None else d.max_points)
+        if not s.minimum <= s.initial <= s.maximum:
+            raise ValueError(f"step = {s.initial} is out of range: must be within [min_step, max_step] = "
+                             f"[{s.minimum}, {s.maximum}]")
+        return s
+
+
+def correct(fn: Any, u_pred: np.ndarray, normal: np.ndarray, tol: float, max_iter: int = 8) -> tuple[Any, ...]:
+    """Newton on the bordered system ``[R(u); normal . (u - u_pred)] = 0`` from ``u_pred``.
+
+    ``fn(u)`` returns ``(R, A, error, info)``: the residual, its Jacobian (k x (k+1)), the convergence measure
+    and what to keep. Returns ``(u, A, info, iterations)``; raises ``_NoConvergence``.
+    """
+    u = np.array(u_pred, dtype=float)
+    for it in range(max_iter + 1):
+        try:
+            R, A, err, info = fn(u)
+        except (ValueError, IntegrationError) as exc:  # left the section's side, no return: a failed step
+            raise _NoConvergence(str(exc)) from None
+        if err < tol:
+            return u, A, info, it
+        if it == max_iter:
+            break
+        M = np.vstack([A, normal])
+        rhs = np.concatenate([-R, [-float(normal @ (u - u_pred))]])
+        try:
+            du = np.linalg.solve(M, rhs)
+        except np.linalg.LinAlgError:
+            break
+        if not np.all(np.isfinite(du)):
+            break
+        u = u + du
+    raise _NoConvergence("no convergence")
+
+
+def tangent(A: np.ndarray, previous: np.ndarray) -> np.ndarray:
+    """The unit null vector of ``A`` (k x (k+1)), oriented along ``previous``."""
+    t = np.linalg.svd(A)[2][-1]
+    return t if float(t @ previous) >= 0 else -t
+
+
+def follow(fn: Any, u0: np.ndarray, A0: np.ndarray, info0: Any, direction: np.ndarray, steps: Steps,
+           inside: Any, tol: float, bar: Progress | None = None,
+           max_iter: int = 8) -> tuple[list[np.ndarray], list[Any], str]:
+    """Pseudo-arclength continuation of ``R(u) = 0`` from a solution ``u0``: tangent predictor, bordered Newton
+    corrector, the step halved on a failed correction (or a jump: a corrector that moved more than the step, or
+    a tangent that turned by more than ~37 degrees) and grown by 1.5 after an easy one.
+
+    Returns the points, what ``fn`` kept at each, and why it stopped: the reason ``inside(u, info)`` gave for
+    the last point, which is kept (``inside`` returns "" to go on); ``"max_points"``; ``"step below
+    min_step"``; ``"interrupted"``.
+    """
+    us, infos = [np.asarray(u0, float)], [info0]
+    t = tangent(A0, direction)
+    ds = steps.initial
+    stopped = "max_points"
+    try:
+        while len(us) < steps.max_points:
+            u = us[-1]
+            try:
+                un, An, info, it = correct(fn, u + ds * t, t, tol, max_iter)
+                tn = tangent(An, t)
+                if np.linalg.norm(un - u) > 2.0 * ds or float(tn @ t) < 0.8:
+                    raise _NoConvergence("jumped")
+            except _NoConvergence:
+                ds *= 0.5
+                if ds < steps.minimum:
+                    stopped = "step below min_step"
+                    break
+                continue
+            us.append(un)
+            infos.append(info)
+            t = tn
+            if bar is not None:
+                bar.step()
+            reason = inside(un, info)
+            if reason:
+                stopped = reason
+                break
+            if it <= steps.easy:
+                ds = min(1.5 * ds, steps.maximum)
+    except KeyboardInterrupt:
+        stopped = "interrupted"
+    return us, infos, stopped
+
+
+def _counts(kinds: tuple[str, ...]) -> dict[str, int]:
+    return {k: kinds.count(k) for k in sorted(set(kinds))}
+
+
+def locate_zero(fn: Any, ua: np.ndarray, ub: np.ndarray, g: Any, ga: float, gb: float, tol: float,
+                iterations: int = 24, gtol: float = 1e-10) -> tuple[np.ndarray, np.ndarray, Any, float] | None:
+    """A zero of the scalar ``g(info)`` between two points of a branch: regula falsi (Illinois) on the position
+    along the chord, each trial corrected back onto the branch in the plane normal to the chord."""
+    chord = ub - ua
+    normal = chord / np.linalg.norm(chord)
+    sa, sb, side = 0.0, 1.0, 0
+    best = None
+    for _ in range(iterations):
+        s = (sa * gb - sb * ga) / (gb - ga) if gb != ga else 0.5 * (sa + sb)
+        s = min(max(s, sa + 1e-3 * (sb - sa)), sb - 1e-3 * (sb - sa))
+        try:
+            u, A, info, _ = correct(fn, ua + s * chord, normal, tol)
+        except _NoConvergence:
+            return best
+        gs = float(g(info))
+        best = (u, A, info, gs)
+        if abs(gs) < gtol or sb - sa < 1e-9:
+            break
+        if (gs > 0) == (ga > 0):
+            sa, ga = s, gs
+            if side == -1:
+                gb *= 0.5
+            side = -1
+        else:
+            sb, gb = s, gs
+            if side == +1:
+                ga *= 0.5
+            side = +1
+    return best
+
+
+def locate_change(fn: Any, ua: np.ndarray, ub: np.ndarray, same: Any, tol: float,
+                  iterations: int = 16) -> tuple[np.ndarray, np.ndarray, Any] | None:
+    """The last point before ``same(info)`` turns false between two points of a branch, by bisection along the
+    chord (each trial corrected back onto the branch)."""
+    chord = ub - ua
+    normal = chord / np.linalg.norm(chord)
+    sa, sb = 0.0, 1.0
+    best = None
+    for _ in range(iterations):
+        s = 0.5 * (sa + sb)
+        try:
+            u, A, info, _ = correct(fn, ua + s * chord, normal, tol)
+        except _NoConvergence:
+            sb = s  # the map is not smooth across the change: treat a failure as the other side
+            continue
+        if same(info):
+            sa, best = s, (u, A, info)
+        else:
+            sb = s
+    return best
+
+
+def _arclength_branch(params: Params, axis: str, vals: np.ndarray, z0: np.ndarray | None, n_impacts: int,
+                      progress: ProgressArg, hold: Hold, steps: Steps, shooting: dict[str, Any]) -> Branch:
+    """``continue_orbit(method="arclength")``: see its docstring."""
+    start, stop = float(vals[0]), float(vals[-1])
+    lo, hi = min(start, stop), max(start, stop)
+    first = find_periodic_orbit(params.with_axes({axis: start}, hold), z0, n_impacts, **shooting)
+    tol = float(shooting.get("tol", _SHOOTING.parameters["tol"].default))
+    fam = OrbitFamily(params, (axis,), (start,), hold, n_impacts, shooting.get("rtol", 1e-11),
+                      shooting.get("atol", 1e-13))
+    iters = [0]
+
+    def fn(u: np.ndarray) -> tuple[np.ndarray, np.ndarray, float, _Eval]:
+        e = fam.evaluate(u)
+        return e.residual / Z_SCALE, fam.scaled_jacobian(e), float(np.max(np.abs(e.residual))), e
+
+    def inside(u: np.ndarray, e: _Eval) -> str:
+        return "" if lo <= e.q[0] <= hi else "left the range"
+
+    u0 = fam.pack(first.z, [start])
+    _, A0, _, e0 = fn(u0)
+    direction = np.zeros(4)
+    direction[3] = 1.0 if stop >= start else -1.0
+    with Progress(steps.max_points, progress, desc="arclength", unit="orbits") as bar:
+        bar.step()
+        us, infos, stopped = follow(fn, u0, A0, e0, direction, steps, inside, tol, bar)
+    orbits: list[PeriodicOrbit | None] = [e.orbit(n_impacts, iters[0]) for e in infos]
+    values = np.array([e.q[0] for e in infos])
+    s = np.concatenate([[0.0], np.cumsum(np.linalg.norm(np.diff(np.array(us), axis=0), axis=1))])
+    points: list[BifurcationPoint] = []
+    for i in range(1, len(us)):
+        a, b = infos[i - 1], infos[i]
+        if a.kinds != b.kinds:
+            found = locate_change(fn, us[i - 1], us[i], lambda e, k=a.kinds: e.kinds == k, tol)
+            e = found[2] if found else a
+            ca, cb = _counts(a.kinds), _counts(b.kinds)
+            margin = "stick" if ca.get("stick", 0) != cb.get("stick", 0) else (
+                "contact" if ca.get("contact_on", 0) != cb.get("contact_on", 0) else "")
+            orb = e.orbit(n_impacts, 0)
+            test = grazing_margins(orb)[margin] if margin else math.nan
+            points.append(BifurcationPoint("grazing", axis, float(e.q[0]), orb, test, f"{ca} -> {cb}", margin,
+                                           hold))
+            continue  # across a change of the switching sequence the tests jump: no crossing is read there
+        ta, tb = bifurcation_tests(a.jacobian), bifurcation_tests(b.jacobian)
+        for kind in ("fold", "period_doubling", "neimark_sacker"):
+            if (ta[kind] > 0) == (tb[kind] > 0):
+                continue
+            loc = locate_zero(fn, us[i - 1], us[i], lambda e, k=kind: bifurcation_tests(e.jacobian)[k],
+                              ta[kind], tb[kind], tol)
+            if loc is None:
+                continue
+            orb = loc[2].orbit(n_impacts, 0)
+            if classify_bifurcation(orb.multipliers, kind):
+                points.append(BifurcationPoint(kind, axis, float(loc[2].q[0]), orb, loc[3], "", "", hold))
+    mm = np.array([np.max(np.abs(o.multipliers)) if o else np.nan for o in orbits])
+    bif = [(pt.value, pt.kind) for pt in points]
+    if stopped == "interrupted":
+        warnings.warn(f"continuation interrupted: {len(orbits)} points done", RuntimeWarning, stacklevel=3)
+    return Branch(axis, values, orbits, mm, bif, hold, stopped == "interrupted", "arclength", s, tuple(points),
+                  stopped)

@@ -41,6 +41,7 @@ def test_all_holds_entry_points_types_and_errors_only():
         "design", "reproduce", "Params", "SolverOptions", "Result", "Events", "Summary", "Impacts",
         "NaturalFrequencies", "SweepResult", "PeriodicOrbit", "Branch", "Design", "IntegrationError", "Interrupted",
         "SolverError", "ZenoError", "BudgetError", "plotting", "__version__",
+        "BifurcationPoint", "boundaries", "continue_boundary", "BoundaryCurve",
     }
     assert set(vd.__all__) <= expected and expected - set(vd.__all__) <= {"SolverOptions"}
     for name in vd.__all__:
@@ -51,7 +52,8 @@ def test_all_holds_entry_points_types_and_errors_only():
 
 
 def test_no_module_is_shadowed_by_a_function_of_its_name():
-    for module in ("sweeps", "design_search", "analysis", "plotting", "paper", "cli", "limit_cycle"):
+    for module in ("sweeps", "design_search", "analysis", "plotting", "paper", "cli", "limit_cycle",
+                   "regime_boundaries"):
         assert isinstance(importlib.import_module(f"vibrodrill.{module}"), types.ModuleType)
     assert callable(vd.sweep) and callable(vd.design)
 

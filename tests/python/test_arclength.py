@@ -1,0 +1,72 @@
+"""Pseudo-arclength continuation of periodic orbits (continue_orbit(method="arclength")): bifurcations located on
+the branch, step control, and the arguments."""
+
+import numpy as np
+import pytest
+
+import vibrodrill as vd
+from vibrodrill.limit_cycle import adjugate, bifurcation_tests, continue_orbit
+
+# A period-1 cycle with stick, slip, contact on and off in every period; it period-doubles near gap = 23.3 mm.
+STICK_CYCLE = vd.Params(gap=0.02, v_cr=3.0).with_ratios(beta=0.6, frequency_ratio=0.75)
+
+
+@pytest.fixture(scope="module")
+def pd_branch():
+    return continue_orbit(STICK_CYCLE, "gap", [0.0225, 0.0245], method="arclength")
+
+
+def test_adjugate_has_the_pair_products_as_eigenvalues():
+    # Fact: for a 3x3 matrix, adj(J) = det(J) inv(J) has eigenvalues lambda_i lambda_j (i < j); the Neimark-Sacker
+    # test det(adj J - I) is prod (lambda_i lambda_j - 1), also for a singular J (a sticking orbit).
+    rng = np.random.default_rng(1)
+    for J in (rng.normal(size=(3, 3)), np.diag([0.5, 2.0, 0.0])):
+        lam = np.linalg.eigvals(J)
+        pairs = np.array([lam[0] * lam[1], lam[0] * lam[2], lam[1] * lam[2]])
+        np.testing.assert_allclose(np.sort_complex(np.linalg.eigvals(adjugate(J))), np.sort_complex(pairs),
+                                   atol=1e-12)
+        assert bifurcation_tests(J)["neimark_sacker"] == pytest.approx(float(np.prod(pairs - 1).real), abs=1e-12)
+
+
+def test_arclength_locates_the_period_doubling_that_natural_continuation_brackets(pd_branch):
+    # Cross-check: natural continuation (test_limit_cycle) brackets a period doubling between gap = 22.5 and 24.2
+    # mm; arclength locates it to a point where a multiplier is -1 to within 1e-6, the stable orbit before it and
+    # the unstable one after it on the branch.
+    b = pd_branch
+    assert b.method == "arclength" and b.stopped == "left the range"
+    (pd,) = [pt for pt in b.points if pt.kind == "period_doubling"]
+    assert 0.0225 < pd.value < 0.0242
+    assert np.min(np.abs(pd.orbit.multipliers + 1)) < 1e-6
+    assert abs(pd.test) < 1e-8 and pd.orbit.residual < 1e-9
+    before = [o for v, o in zip(b.values, b.orbits) if v < pd.value]
+    after = [o for v, o in zip(b.values, b.orbits) if v > pd.value]
+    assert all(o.stable for o in before) and not any(o.stable for o in after)
+    assert (pd.value, "period_doubling") in b.bifurcations
+
+
+def test_arclength_branch_is_on_the_orbits_and_its_arclength_grows(pd_branch):
+    # Invariant: every point is a fixed point of the Poincare map at its own parameter, and the arclength
+    # increases strictly along the branch; the branch ends at the first point past the range.
+    b = pd_branch
+    assert all(o is not None and o.residual < 1e-9 for o in b.orbits)
+    assert all(o.params.gap == pytest.approx(v, rel=1e-12) for v, o in zip(b.values, b.orbits))
+    assert np.all(np.diff(b.arclength) > 0) and b.arclength[0] == 0
+    assert b.values[-1] > 0.0245 and np.all(b.values[:-1] <= 0.0245)
+    assert b.values.flags.writeable is False and b.arclength.flags.writeable is False
+
+
+@pytest.mark.parametrize("kwargs, message", [
+    (dict(method="pseudo"), r"method = 'pseudo' is out of range"),
+    (dict(step=0.01), r"step = 0.01 is out of range: only with method='arclength'"),
+    (dict(method="arclength", step=-1.0), r"step = -1.0 is out of range"),
+    (dict(method="arclength", step=0.5, max_step=0.1), r"step = 0.5 is out of range: must be within"),
+    (dict(method="arclength", max_points=1), r"max_points = 1 is out of range"),
+])
+def test_arclength_arguments_are_checked(kwargs, message):
+    with pytest.raises(ValueError, match=message):
+        continue_orbit(STICK_CYCLE, "gap", [0.0225, 0.0245], **kwargs)
+
+
+def test_arclength_needs_a_start_and_a_different_stop():
+    with pytest.raises(ValueError, match="needs a start and a different stop"):
+        continue_orbit(STICK_CYCLE, "gap", [0.0225], method="arclength")
