@@ -653,6 +653,10 @@ class Steps:
         return s
 
 
+#: How often a Newton step that leaves the map's domain is halved before the correction fails.
+_BACKTRACKS = 6
+
+
 def correct(fn: Any, u_pred: np.ndarray, normal: np.ndarray, tol: float, max_iter: int = 8) -> tuple[Any, ...]:
     """Newton on the bordered system ``[R(u); normal . (u - u_pred)] = 0`` from ``u_pred``.
 
@@ -660,11 +664,20 @@ def correct(fn: Any, u_pred: np.ndarray, normal: np.ndarray, tol: float, max_ite
     and what to keep. Returns ``(u, A, info, iterations)``; raises ``_NoConvergence``.
     """
     u = np.array(u_pred, dtype=float)
+    du = np.zeros_like(u)
     for it in range(max_iter + 1):
-        try:
-            R, A, err, info = fn(u)
-        except (ValueError, IntegrationError) as exc:  # left the section's side, no return: a failed step
-            raise _NoConvergence(str(exc)) from None
+        for _ in range(_BACKTRACKS + 1):
+            try:
+                R, A, err, info = fn(u)
+                break
+            except (ValueError, IntegrationError) as exc:  # left the section's side, no return
+                if it == 0 or not np.any(du):
+                    raise _NoConvergence(str(exc)) from None
+                # near a grazing the full Newton step can overshoot to x2' <= 0: go half as far
+                du *= 0.5
+                u = u - du
+        else:
+            raise _NoConvergence("the Newton steps leave the section")
         if err < tol:
             return u, A, info, it
         if it == max_iter:

@@ -23,6 +23,7 @@ equations), so the corrector converges linearly at a rate near the difference er
 from __future__ import annotations
 
 import contextlib
+import dataclasses
 import math
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
@@ -35,11 +36,15 @@ from ._fields import count_at_least, require
 from ._frozen import ReadOnlyArrays
 from ._parallel import Progress, ProgressArg
 from .limit_cycle import (
+    _SECTION_AXES,
     Z_SCALE,
     BifurcationPoint,
     OrbitFamily,
+    PeriodicOrbit,
     Steps,
+    _embed,
     _Eval,
+    _first_touches,
     _NoConvergence,
     bifurcation_tests,
     classify_bifurcation,
@@ -51,6 +56,7 @@ from .limit_cycle import (
     tangent,
 )
 from .params import DEFAULT_HOLD, HOLDS, Hold, Params, check_axis_names
+from .simulation import simulate
 
 #: The kinds of boundary.
 KINDS: tuple[str, ...] = ("fold", "period_doubling", "neimark_sacker", "grazing")
@@ -99,6 +105,56 @@ class BoundaryChecks:
     seeds: int = 1
     seed_distance: float = math.nan
     stopped: tuple[str, ...] = ()
+    sides: tuple[SideCheck, ...] = ()
+
+    @property
+    def sides_agree(self) -> float:
+        """Fraction of the side checks that show the change the curve claims (NaN without side checks)."""
+        return float(np.mean([c.agrees for c in self.sides])) if self.sides else math.nan
+
+
+@dataclass(frozen=True)
+class SideCheck(ReadOnlyArrays):
+    """Simulation on either side of a boundary curve at one of its points (:func:`check_sides`).
+
+    The two sides are the point moved by ``offset`` (relative to each coordinate's value) along the curve's
+    normal, ``-`` and ``+``; each pair below is ``(minus, plus)``.
+
+    Attributes
+    ----------
+    index : int
+        The curve point checked.
+    points : ndarray, shape (2, 2)
+        The two side points in the curve's axes [SI].
+    offset : float
+        Relative distance from the curve [-].
+    stable : tuple of bool
+        Whether the orbit shot on each side is stable (all multipliers inside the unit circle).
+    max_multiplier : tuple of float
+        Its largest multiplier modulus on each side.
+    departure : tuple of float
+        Simulation from the side's orbit, first touch perturbed by ``1e-5`` (scaled by ``Z_SCALE``): the
+        distance of the last first touch from the orbit over the first one's, after ``periods`` periods (< 1:
+        it returns to the orbit, > 1: it leaves it).
+    periods : int
+        Periods simulated on each side.
+    events : tuple of dict
+        For a grazing: the event counts along one period of the orbit on each side.
+    agrees : bool
+        The change the curve claims is seen: for a fold, period doubling or Neimark-Sacker curve the orbit is
+        stable and the simulation returns to it on one side, and unstable and left on the other; for a
+        grazing, the count of the margin's event (``"stick"`` or ``"contact_on"``) differs between the sides.
+    """
+
+    index: int
+    points: np.ndarray
+    offset: float
+    stable: tuple[bool, bool]
+    max_multiplier: tuple[float, float]
+    departure: tuple[float, float]
+    periods: int
+    events: tuple[dict[str, int], ...]
+    agrees: bool
 
 
 @dataclass(frozen=True)
@@ -413,8 +469,86 @@ def boundaries(
 
 
 def _with_checks(c: BoundaryCurve, checks: BoundaryChecks) -> BoundaryCurve:
-    return BoundaryCurve(c.kind, c.axes, c.points, c.z, c.period, c.multipliers, c.test, c.events, c.margin,
-                         c.n_impacts, c.hold, checks, c.start)
+    return dataclasses.replace(c, checks=checks)
 
 
-__all__ = ["KINDS", "BoundaryChecks", "BoundaryCurve", "boundaries", "continue_boundary"]
+#: Relative offsets tried off a curve (doubled until the orbit's multipliers are 2 % clear of the unit circle).
+_OFFSETS = (1e-3, 2e-3, 4e-3, 8e-3, 1.6e-2, 3.2e-2)
+#: The perturbation of the first touch that the side simulations start from, in units of ``Z_SCALE``.
+_KICK = 1e-5
+#: Most periods simulated on a side.
+_MAX_PERIODS = 400
+
+
+def _side_orbit(curve: BoundaryCurve, i: int, x: np.ndarray) -> PeriodicOrbit:
+    p = curve.start.orbit.params.with_axes(dict(zip(curve.axes, map(float, x))), curve.hold)  # type: ignore[arg-type]
+    return find_periodic_orbit(p, curve.z[i], curve.n_impacts)
+
+
+def _departure(orb: PeriodicOrbit, periods: int) -> float:
+    """Distance of the last first touch from the orbit over the first one's, after ``periods`` periods of a
+    simulation from the orbit's first touch kicked by ``_KICK`` (in ``Z_SCALE`` units) along (1, 1, 1)."""
+    kick = _KICK * Z_SCALE
+    r = simulate(orb.params, t_end=periods * orb.period, y0=_embed(orb.params, orb.z + kick), t_eval=[],
+                 rtol=1e-11, atol=1e-13)
+    on = _first_touches(r, orb.params)
+    if on.size == 0:
+        return math.inf  # no longer impacting: it left the orbit
+    last = r.events.state[on[-1]][list(_SECTION_AXES)]
+    return float(np.max(np.abs((last - orb.z) / Z_SCALE)) / _KICK)
+
+
+def check_sides(curve: BoundaryCurve, samples: int = 3) -> BoundaryCurve:
+    """The curve with ``checks.sides``: at ``samples`` points spread along it, shoot and simulate the orbit a small
+    step off the curve on either side (along the normal, in coordinates relative to the point) and record
+    whether the change the curve claims is seen (see :class:`SideCheck`).
+
+    Raises
+    ------
+    ValueError
+        For ``samples`` not an integer >= 1.
+    """
+    curve = require("curve", curve, BoundaryCurve)
+    samples = count_at_least("samples", samples, 1)
+    n = len(curve.points)
+    if n < 2:
+        return curve
+    idx = sorted({round(float(k)) for k in np.linspace(0, n - 1, samples + 2)[1:-1]} or {0})
+    checks = []
+    for i in idx:
+        x = curve.points[i]
+        scale = np.where(x != 0, np.abs(x), 1.0)
+        d = (curve.points[min(i + 1, n - 1)] - curve.points[max(i - 1, 0)]) / scale
+        normal = np.array([-d[1], d[0]]) / np.linalg.norm(d)
+        check = None
+        for off in _OFFSETS:
+            sides = [x - off * normal * scale, x + off * normal * scale]
+            try:
+                orbits = [_side_orbit(curve, i, y) for y in sides]
+            except (ValueError, IntegrationError):
+                continue
+            mm = [float(np.max(np.abs(o.multipliers))) for o in orbits]
+            counts = tuple({k: o.events.count(k) for k in sorted(set(o.events))} for o in orbits)
+            if curve.kind == "grazing":
+                key = "stick" if curve.margin == "stick" else "contact_on"
+                agrees = counts[0].get(key, 0) != counts[1].get(key, 0)
+                check = SideCheck(i, np.array(sides), off, (orbits[0].stable, orbits[1].stable), (mm[0], mm[1]),
+                                  (math.nan, math.nan), 0, counts, agrees)
+                if agrees:
+                    break
+                continue
+            if min(abs(m - 1) for m in mm) < 0.02 and off != _OFFSETS[-1]:
+                continue  # too close to the curve for a simulation of a few hundred periods to tell
+            rate = min(abs(math.log(m)) for m in mm)
+            periods = int(min(_MAX_PERIODS, max(20, math.ceil(5 / max(rate, 1e-12)))))
+            dep = (_departure(orbits[0], periods), _departure(orbits[1], periods))
+            stable = (orbits[0].stable, orbits[1].stable)
+            agrees = stable[0] != stable[1] and all((dp < 1) == st for dp, st in zip(dep, stable))
+            check = SideCheck(i, np.array(sides), off, stable, (mm[0], mm[1]), dep, periods, counts, agrees)
+            break
+        if check is not None:
+            checks.append(check)
+    return _with_checks(curve, dataclasses.replace(curve.checks, sides=tuple(checks)))
+
+
+__all__ = ["KINDS", "BoundaryChecks", "BoundaryCurve", "SideCheck", "boundaries", "check_sides", "continue_boundary"]

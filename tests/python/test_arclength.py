@@ -70,3 +70,29 @@ def test_arclength_arguments_are_checked(kwargs, message):
 def test_arclength_needs_a_start_and_a_different_stop():
     with pytest.raises(ValueError, match="needs a start and a different stop"):
         continue_orbit(STICK_CYCLE, "gap", [0.0225], method="arclength")
+
+
+# A period-1 slip-only cycle (inelastic contact) whose branch in mu folds back at mu = 0.7496.
+SLIP_CYCLE = vd.Params(gap=0.01, c0=60000.0)
+
+
+def test_arclength_passes_the_fold_where_natural_continuation_jumps_off():
+    # Fact: at a fold a real multiplier reaches +1 and the branch turns back, stable on one side and unstable on
+    # the other. Natural continuation in mu cannot pass it: at mu = 0.75 (just past the fold) Newton lands on a
+    # different orbit (its impact velocity jumps from 0.87 to 1.7 m/s). Arclength turns at the fold, locates it,
+    # and returns below it on the unstable branch.
+    natural = continue_orbit(SLIP_CYCLE, "mu", [0.7495, 0.75])
+    jump = np.max(np.abs(natural.orbits[1].z - natural.orbits[0].z))
+    assert jump > 0.3
+
+    b = continue_orbit(SLIP_CYCLE, "mu", [0.72, 0.8], method="arclength", max_points=60, max_step=0.3)
+    (fold,) = [pt for pt in b.points if pt.kind == "fold"]
+    assert fold.value == pytest.approx(0.7496, abs=1e-4) and b.values.max() < fold.value + 1e-6
+    assert np.min(np.abs(fold.orbit.multipliers - 1)) < 1e-6
+    assert b.stopped == "left the range" and b.values[-1] < 0.72  # back below the start, on the other branch
+    turn = int(np.argmax(b.values))
+    assert all(o.stable for o in b.orbits[:turn - 1]) and not any(o.stable for o in b.orbits[turn + 2:])
+    # the two branches are different orbits at the same mu: the one returned to is not the one started from
+    upper = [o for o in b.orbits[turn + 2:] if o.params.mu > 0.73]
+    lower = [o for o in b.orbits[:turn - 1] if o.params.mu > 0.73]
+    assert upper and lower and abs(upper[-1].z[2] - lower[0].z[2]) > 0.05
