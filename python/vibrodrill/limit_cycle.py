@@ -745,6 +745,19 @@ def follow(fn: Any, u0: np.ndarray, A0: np.ndarray, info0: Any, direction: np.nd
     return us, infos, stopped
 
 
+def _grazing_margin_of(before: dict[str, int], after: dict[str, int]) -> str:
+    """Which margin of :func:`grazing_margins` crosses zero at a change of the event counts: ``"stick"`` when a
+    stick (with its slip) appears or vanishes and nothing else changes, ``"contact"`` when a contact does; ""
+    for any other change (e.g. a stick turning into a reversal: the force at zero velocity crossing the static
+    threshold, a sliding bifurcation no margin measures), which is located but not followed."""
+    changed = {k for k in set(before) | set(after) if before.get(k, 0) != after.get(k, 0)}
+    if changed and changed <= {"stick", "slip"}:
+        return "stick"
+    if changed and changed <= {"contact_on", "contact_off"}:
+        return "contact"
+    return ""
+
+
 def _counts(kinds: tuple[str, ...]) -> dict[str, int]:
     return {k: kinds.count(k) for k in sorted(set(kinds))}
 
@@ -838,8 +851,7 @@ def _arclength_branch(params: Params, axis: str, vals: np.ndarray, z0: np.ndarra
             found = locate_change(fn, us[i - 1], us[i], lambda e, k=a.kinds: e.kinds == k, tol)
             e = found[2] if found else a
             ca, cb = _counts(a.kinds), _counts(b.kinds)
-            margin = "stick" if ca.get("stick", 0) != cb.get("stick", 0) else (
-                "contact" if ca.get("contact_on", 0) != cb.get("contact_on", 0) else "")
+            margin = _grazing_margin_of(ca, cb)
             orb = e.orbit(n_impacts, 0)
             test = grazing_margins(orb)[margin] if margin else math.nan
             points.append(BifurcationPoint("grazing", axis, float(e.q[0]), orb, test, f"{ca} -> {cb}", margin,

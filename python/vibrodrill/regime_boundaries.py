@@ -142,8 +142,12 @@ class SideCheck(ReadOnlyArrays):
         For a grazing: the event counts along one period of the orbit on each side.
     agrees : bool
         The change the curve claims is seen: for a fold, period doubling or Neimark-Sacker curve the orbit is
-        stable and the simulation returns to it on one side, and unstable and left on the other; for a
-        grazing, the count of the margin's event (``"stick"`` or ``"contact_on"``) differs between the sides.
+        stable and the simulation returns to it on one side, and unstable and left on the other (for a period
+        doubling, also: the motion left for alternates, ``alternation < 0.1``); for a grazing, the count of the
+        margin's event (``"stick"`` or ``"contact_on"``) differs between the sides.
+    alternation : float
+        On the unstable side, ``|z_k - z_{k-2}| / |z_k - z_{k-1}|`` over the simulation's last three first
+        touches (near 0: a period-2 motion).
     """
 
     index: int
@@ -155,6 +159,7 @@ class SideCheck(ReadOnlyArrays):
     periods: int
     events: tuple[dict[str, int], ...]
     agrees: bool
+    alternation: float = math.nan
 
 
 @dataclass(frozen=True)
@@ -370,6 +375,7 @@ def boundaries(
     n_impacts: int = 1,
     hold: Hold = DEFAULT_HOLD,
     max_points: int = 100,
+    verify: int = 3,
     progress: ProgressArg = True,
 ) -> tuple[BoundaryCurve, ...]:
     """Every fold, period-doubling, Neimark-Sacker and grazing boundary of the period-``n_impacts`` orbit found in
@@ -395,6 +401,8 @@ def boundaries(
         What a ``beta`` axis keeps besides ``m1`` (``params.DEFAULT_HOLD``).
     max_points : int
         The most points of each curve in each direction.
+    verify : int
+        Points of each curve where :func:`check_sides` simulates either side (``checks.sides``); 0: none.
     progress : bool or callable
         Progress bars (tqdm) for the seeding and for the curves, or ``progress(done, total)``.
 
@@ -415,6 +423,7 @@ def boundaries(
     seeds = count_at_least("seeds", seeds, 2)
     n_impacts = count_at_least("n_impacts", n_impacts, 1)
     max_points = count_at_least("max_points", max_points, 2)
+    verify = count_at_least("verify", verify, 0)
     grid = [np.linspace(lo, hi, seeds) for lo, hi in span]
     found: dict[tuple[int, int], Any] = {}
     with Progress(seeds * seeds, progress, desc="boundaries: seeds", unit="orbits") as bar:
@@ -465,6 +474,11 @@ def boundaries(
                     if len(c.points):
                         curves.append(c)
             bar.step()
+    if verify:
+        with Progress(len(curves), progress, desc="boundaries: side checks", unit="curves") as bar:
+            for i, c in enumerate(curves):
+                curves[i] = check_sides(c, verify)
+                bar.step()
     return tuple(sorted(curves, key=lambda c: KINDS.index(c.kind)))
 
 
@@ -485,17 +499,21 @@ def _side_orbit(curve: BoundaryCurve, i: int, x: np.ndarray) -> PeriodicOrbit:
     return find_periodic_orbit(p, curve.z[i], curve.n_impacts)
 
 
-def _departure(orb: PeriodicOrbit, periods: int) -> float:
+def _departure(orb: PeriodicOrbit, periods: int) -> tuple[float, float]:
     """Distance of the last first touch from the orbit over the first one's, after ``periods`` periods of a
-    simulation from the orbit's first touch kicked by ``_KICK`` (in ``Z_SCALE`` units) along (1, 1, 1)."""
+    simulation from the orbit's first touch kicked by ``_KICK`` (in ``Z_SCALE`` units) along (1, 1, 1); and how
+    far the last first touches are from repeating every second one, ``|z_k - z_{k-2}| / |z_k - z_{k-1}|``
+    (small: period 2)."""
     kick = _KICK * Z_SCALE
     r = simulate(orb.params, t_end=periods * orb.period, y0=_embed(orb.params, orb.z + kick), t_eval=[],
                  rtol=1e-11, atol=1e-13)
     on = _first_touches(r, orb.params)
-    if on.size == 0:
-        return math.inf  # no longer impacting: it left the orbit
-    last = r.events.state[on[-1]][list(_SECTION_AXES)]
-    return float(np.max(np.abs((last - orb.z) / Z_SCALE)) / _KICK)
+    if on.size < 3:
+        return math.inf, math.nan  # no longer impacting: it left the orbit
+    z = r.events.state[on[-3:]][:, list(_SECTION_AXES)] / Z_SCALE
+    step1 = float(np.max(np.abs(z[2] - z[1])))
+    alternation = float(np.max(np.abs(z[2] - z[0]))) / step1 if step1 > 0 else math.nan
+    return float(np.max(np.abs(z[2] - orb.z / Z_SCALE))) / _KICK, alternation
 
 
 def check_sides(curve: BoundaryCurve, samples: int = 3) -> BoundaryCurve:
@@ -541,10 +559,15 @@ def check_sides(curve: BoundaryCurve, samples: int = 3) -> BoundaryCurve:
                 continue  # too close to the curve for a simulation of a few hundred periods to tell
             rate = min(abs(math.log(m)) for m in mm)
             periods = int(min(_MAX_PERIODS, max(20, math.ceil(5 / max(rate, 1e-12)))))
-            dep = (_departure(orbits[0], periods), _departure(orbits[1], periods))
+            runs = (_departure(orbits[0], periods), _departure(orbits[1], periods))
+            dep = (runs[0][0], runs[1][0])
             stable = (orbits[0].stable, orbits[1].stable)
             agrees = stable[0] != stable[1] and all((dp < 1) == st for dp, st in zip(dep, stable))
-            check = SideCheck(i, np.array(sides), off, stable, (mm[0], mm[1]), dep, periods, counts, agrees)
+            alternation = runs[0][1] if stable[1] else runs[1][1]  # on the unstable side
+            if curve.kind == "period_doubling":
+                agrees = agrees and alternation < 0.1
+            check = SideCheck(i, np.array(sides), off, stable, (mm[0], mm[1]), dep, periods, counts, agrees,
+                              alternation)
             break
         if check is not None:
             checks.append(check)

@@ -5,7 +5,7 @@ import pytest
 
 import vibrodrill as vd
 from vibrodrill.limit_cycle import continue_orbit
-from vibrodrill.regime_boundaries import _polyline_distance
+from vibrodrill.regime_boundaries import _polyline_distance, check_sides
 
 STICK_CYCLE = vd.Params(gap=0.02, v_cr=3.0).with_ratios(beta=0.6, frequency_ratio=0.75)
 PLANE = ("beta", "frequency_ratio")
@@ -54,6 +54,71 @@ def test_boundaries_of_a_small_box_find_the_period_doubling_curve(pd_curve):
     for c in pds:
         for x in (c.points - lo) / (hi - lo):
             assert _polyline_distance(ref, x) < 1e-4
+
+
+def test_either_side_of_the_period_doubling_curve_simulation_shows_period_one_and_period_two(pd_curve):
+    # The curve's claim, checked by simulation at three points along it: a small step off the curve along its
+    # normal, the period-1 orbit is stable on one side (a kicked run returns to it) and unstable on the other,
+    # where the run leaves it for a motion that repeats every second impact (period 2).
+    c = check_sides(pd_curve, 3)
+    assert len(c.checks.sides) == 3 and c.checks.sides_agree == 1.0
+    for side in c.checks.sides:
+        assert side.stable[0] != side.stable[1]
+        stable, unstable = (0, 1) if side.stable[0] else (1, 0)
+        assert side.departure[stable] < 1 and side.departure[unstable] > 10
+        assert side.alternation < 0.1
+        assert side.max_multiplier[stable] < 1 < side.max_multiplier[unstable]
+
+
+SLIP_CYCLE = vd.Params(gap=0.01, c0=60000.0)
+NS_BOX = {"beta": (0.3, 0.5), "frequency_ratio": (0.65, 0.85)}
+
+
+@pytest.fixture(scope="module")
+def ns_base_and_start():
+    # the slip cycle loses stability through a complex pair when its contact damping falls to c0 = 22.5 kN s/m
+    b = continue_orbit(SLIP_CYCLE, "c0", [60000.0, 20000.0], method="arclength")
+    (ns,) = [pt for pt in b.points if pt.kind == "neimark_sacker"]
+    return ns.orbit.params, ns
+
+
+@pytest.fixture(scope="module")
+def ns_curve(ns_base_and_start):
+    return vd.continue_boundary(ns_base_and_start[1], axes=PLANE, box=NS_BOX, max_points=12)
+
+
+def test_neimark_sacker_curve_keeps_a_complex_pair_on_the_unit_circle(ns_curve):
+    # Invariant: at every point a complex pair of multipliers has modulus 1 (to 1e-6), and the orbit is periodic.
+    c = ns_curve
+    assert c.kind == "neimark_sacker" and len(c.points) >= 10
+    assert c.checks.max_residual < 1e-9 and c.checks.confirmed == 1.0
+    for m in c.multipliers:
+        pair = m[m.imag > 1e-9]
+        assert pair.size == 1 and abs(abs(pair[0]) - 1) < 1e-6
+
+
+def test_either_side_of_the_neimark_sacker_curve_simulation_returns_or_leaves(ns_curve):
+    c = check_sides(ns_curve, 2)
+    assert len(c.checks.sides) == 2 and c.checks.sides_agree == 1.0
+    for side in c.checks.sides:
+        stable, unstable = (0, 1) if side.stable[0] else (1, 0)
+        assert side.departure[stable] < 1 and side.departure[unstable] > 10
+
+
+def test_neimark_sacker_curve_from_a_second_seed_agrees(ns_curve, ns_base_and_start):
+    # Cross-check: the curve followed from a point located on a frequency-ratio run at beta = 0.35 (a different
+    # seed, away from the first start at beta = 0.4) lies on the first curve.
+    base, _ = ns_base_and_start
+    b = continue_orbit(base.with_ratios(beta=0.35), "frequency_ratio", [0.68, 0.76], method="arclength")
+    (ns,) = [pt for pt in b.points if pt.kind == "neimark_sacker"]
+    assert abs(ns.orbit.params.beta - 0.35) < 1e-12
+    other = vd.continue_boundary(ns, axes=PLANE, box=NS_BOX, max_points=12)
+    lo, hi = np.array(list(NS_BOX.values())).T
+    ref = (ns_curve.points - lo) / (hi - lo)
+    overlap = [x for x in (other.points - lo) / (hi - lo) if ref[:, 0].min() <= x[0] <= ref[:, 0].max()]
+    assert len(overlap) >= 3
+    for x in overlap:
+        assert _polyline_distance(ref, x) < 1e-3
 
 
 def test_bad_arguments(pd_start):
