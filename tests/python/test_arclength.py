@@ -96,3 +96,18 @@ def test_arclength_passes_the_fold_where_natural_continuation_jumps_off():
     upper = [o for o in b.orbits[turn + 2:] if o.params.mu > 0.73]
     lower = [o for o in b.orbits[:turn - 1] if o.params.mu > 0.73]
     assert upper and lower and abs(upper[-1].z[2] - lower[0].z[2]) > 0.05
+
+
+def test_continue_cli_with_arclength_prints_the_fold_and_writes_the_branch(tmp_path, capsys):
+    from vibrodrill.cli import main
+
+    png, csv = tmp_path / "fold.png", tmp_path / "fold.csv"
+    args = ["continue", "mu", "0.72", "0.8", "--method", "arclength", "--max-points", "100", "--set", "gap=0.01",
+            "--set", "c0=60000", "--plot", str(png), "--csv", str(csv), "--no-progress"]
+    assert main(args) == 0
+    out = capsys.readouterr().out
+    assert "fold at mu = 0.7496" in out and "stopped: left the range" in out
+    assert png.read_bytes()[:4] == b"\x89PNG"
+    rows = csv.read_text().splitlines()[1:]
+    mus = [float(r.split(",")[0]) for r in rows]
+    assert max(mus) == pytest.approx(0.7496, abs=1e-4) and mus[-1] < 0.72  # out to the fold and back

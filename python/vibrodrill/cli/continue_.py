@@ -1,4 +1,5 @@
-"""``vibrodrill continue PARAM START STOP --n N``: follow a periodic vibro-impact orbit, with its stability."""
+"""``vibrodrill continue PARAM START STOP [--n N | --method arclength]``: follow a periodic vibro-impact orbit, with
+its stability (natural or pseudo-arclength continuation)."""
 
 from __future__ import annotations
 
@@ -35,18 +36,30 @@ def run(args: argparse.Namespace) -> int:
     check_outputs(args)
     values = np.linspace(args.start, args.stop, args.n)
     with interrupt_reported_by_the_command():
-        branch = continue_orbit(base, args.param, values, progress=not args.no_progress, hold=args.hold)
+        if args.method == "arclength":
+            branch = continue_orbit(base, args.param, [args.start, args.stop], progress=not args.no_progress,
+                                    hold=args.hold, method="arclength", max_points=args.max_points)
+        else:
+            branch = continue_orbit(base, args.param, values, progress=not args.no_progress, hold=args.hold)
     found = sum(o is not None for o in branch.orbits)
     stable = sum(bool(o is not None and o.stable) for o in branch.orbits)
-    print(f"continuation of {args.param} over [{args.start:g}, {args.stop:g}]: {found}/{args.n} orbits found, "
-          f"{stable} stable")
-    for v, kind in branch.bifurcations:
-        print(f"  {kind} near {args.param} = {v:.6g}")
+    if branch.method == "arclength":
+        print(f"arclength continuation of {args.param} from {args.start:g} towards {args.stop:g}: {found} orbits "
+              f"over [{np.min(branch.values):g}, {np.max(branch.values):g}], {stable} stable; stopped: "
+              f"{branch.stopped}")
+        for pt in branch.points:
+            what = f" ({pt.detail})" if pt.detail else ""
+            print(f"  {pt.kind} at {args.param} = {pt.value:.8g}{what}")
+    else:
+        print(f"continuation of {args.param} over [{args.start:g}, {args.stop:g}]: {found}/{args.n} orbits found, "
+              f"{stable} stable")
+        for v, kind in branch.bifurcations:
+            print(f"  {kind} near {args.param} = {v:.6g}")
     if args.csv:
         with open(args.csv, "w", newline="") as fh:
             w = csv.writer(fh)
             w.writerow([args.param, "period", "stable", "max_multiplier", "x1", "v1", "v2"])
-            for v, o in zip(values, branch.orbits):
+            for v, o in zip(branch.values, branch.orbits):
                 w.writerow([v] + ([o.period, o.stable, float(np.max(np.abs(o.multipliers))), *o.z] if o else
                                   ["", "", "", "", "", ""]))
         print(f"table: {args.csv}")
@@ -79,6 +92,11 @@ def register(subparsers: Any) -> None:
         "and follow it to STOP, marking stable and unstable parts and bifurcations.",
     )
     add_axis_range(co, "parameter", 50)
+    co.add_argument("--method", choices=("natural", "arclength"), default="natural",
+                    help="natural: shoot at each of --n values (default); arclength: pseudo-arclength from START "
+                    "towards STOP, through folds, with the bifurcations located (--n only sets --with-sweep's grid)")
+    co.add_argument("--max-points", type=int, default=200, metavar="N",
+                    help="arclength: the most points on the branch (default 200)")
     co.add_argument("--with-sweep", action="store_true", help="draw a brute-force sweep underneath")
     add_hold_option(co)
     add_run_options(co)

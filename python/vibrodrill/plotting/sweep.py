@@ -193,9 +193,11 @@ def plot_branch(branch: Branch, ax: Any = None, sweep_result: SweepResult | None
     ax.plot(x, ys, "-", color="tab:blue", lw=1.8, label="periodic orbit, stable")
     ax.plot(x, yu, "--", color="tab:red", lw=1.4, label="periodic orbit, unstable")
     marks = {"period_doubling": "v", "fold": "s", "neimark_sacker": "D", "grazing": "x"}
-    for v, kind in branch.bifurcations:
-        ax.plot(scale * v, np.interp(v, branch.values, np.nan_to_num(y, nan=np.nanmean(y))), marks[kind], color="k",
-                ms=7, label=kind.replace("_", " "))
+    # an arclength branch can fold back (values not monotonic): mark its located points at their own orbits
+    located = [(pt.value, pt.kind, pt.orbit.z[1] + pt.orbit.params.v) for pt in branch.points]
+    for v, kind, yv in located or [(v, k, np.interp(v, branch.values, np.nan_to_num(y, nan=np.nanmean(y))))
+                                   for v, k in branch.bifurcations]:
+        ax.plot(scale * v, yv, marks[kind], color="k", ms=7, label=kind.replace("_", " "))
     ax.set_xlabel(label)
     ax.set_ylabel("bit velocity $\\dot x$ at first touch [m/s]")
     handles, labels = ax.get_legend_handles_labels()
