@@ -480,8 +480,19 @@ def classify_bifurcation(multipliers: np.ndarray, kind: str, tol: float = 1e-3) 
     raise ValueError(f"kind = {kind!r} is out of range: must be 'fold', 'period_doubling' or 'neimark_sacker'")
 
 
+#: The striker's velocity at first touch [m/s] that stands for the grazing of the impact itself (the blow
+#: vanishing, where the impacting orbit is born from or dies into motion clear of the bit). The section needs
+#: ``x2' > 0``, and near zero the map has the square-root singularity of a grazing (``DP`` grows like
+#: ``1 / x2'``), so Newton converges there only below ~1e-4 m/s with ever smaller steps; at 5 mm/s it converges
+#: in a few iterations and the curve lies within ``5 mm/s / |d x2' / d p|`` of the zero-velocity one.
+IMPACT_GRAZING_VELOCITY = 5e-3
+
+
 def grazing_margins(orbit: PeriodicOrbit, samples: int = 4000) -> dict[str, float]:
-    """How far the orbit is from a new contact or a new stick: each margin crosses zero at a grazing.
+    """How far the orbit is from a grazing: each margin crosses zero at one.
+
+    ``"impact"``: the striker's velocity at first touch less ``IMPACT_GRAZING_VELOCITY`` [m/s] (the blow itself
+    vanishing).
 
     ``"contact"``: the highest free-flight maximum of ``x2`` less the gap [m] (< 0: clear of the bit; it reaches 0
     where a second contact appears at zero depth; NaN with no free maximum). ``"stick"``: without sticking, the
@@ -502,7 +513,8 @@ def grazing_margins(orbit: PeriodicOrbit, samples: int = 4000) -> dict[str, floa
         slip = (r.mode == 1)
         stick = _extremum(r.bit_velocity, slip, -1)
         stick = float(np.min(r.bit_velocity[slip])) if not math.isfinite(stick) and slip.any() else stick
-    return {"contact": float(contact), "stick": float(stick)}
+    return {"impact": float(orbit.z[2] - IMPACT_GRAZING_VELOCITY), "contact": float(contact),
+            "stick": float(stick)}
 
 
 def _extremum(y: np.ndarray, where: np.ndarray, sign: int) -> float:
@@ -543,7 +555,8 @@ class BifurcationPoint(ReadOnlyArrays):
     detail : str
         For a grazing, the event counts along one period before and after.
     margin : str
-        For a grazing: ``"contact"`` or ``"stick"`` (which margin of :func:`grazing_margins` crosses zero); or "".
+        For a grazing: ``"impact"``, ``"contact"`` or ``"stick"`` (which margin of :func:`grazing_margins`
+        crosses zero); or "" (a change no margin measures: located, not followed).
     hold : str
         What a ``beta`` axis kept besides ``m1``.
     """
@@ -857,6 +870,13 @@ def _arclength_branch(params: Params, axis: str, vals: np.ndarray, z0: np.ndarra
             points.append(BifurcationPoint("grazing", axis, float(e.q[0]), orb, test, f"{ca} -> {cb}", margin,
                                            hold))
             continue  # across a change of the switching sequence the tests jump: no crossing is read there
+        ga, gb = a.z[2] - IMPACT_GRAZING_VELOCITY, b.z[2] - IMPACT_GRAZING_VELOCITY
+        if (ga > 0) != (gb > 0):
+            loc = locate_zero(fn, us[i - 1], us[i], lambda e: e.z[2] - IMPACT_GRAZING_VELOCITY, ga, gb, tol)
+            if loc is not None:
+                orb = loc[2].orbit(n_impacts, 0)
+                points.append(BifurcationPoint("grazing", axis, float(loc[2].q[0]), orb, loc[3],
+                                               "the impact velocity falls to zero", "impact", hold))
         ta, tb = bifurcation_tests(a.jacobian), bifurcation_tests(b.jacobian)
         for kind in ("fold", "period_doubling", "neimark_sacker"):
             if (ta[kind] > 0) == (tb[kind] > 0):
@@ -872,5 +892,7 @@ def _arclength_branch(params: Params, axis: str, vals: np.ndarray, z0: np.ndarra
     bif = [(pt.value, pt.kind) for pt in points]
     if stopped == "interrupted":
         warnings.warn(f"continuation interrupted: {len(orbits)} points done", RuntimeWarning, stacklevel=3)
+    if stopped == "step below min_step" and infos[-1].z[2] < IMPACT_GRAZING_VELOCITY:
+        stopped += " (the impact velocity falls to zero: a grazing of the impact)"
     return Branch(axis, values, orbits, mm, bif, hold, stopped == "interrupted", "arclength", s, tuple(points),
                   stopped)

@@ -37,6 +37,7 @@ from ._frozen import ReadOnlyArrays
 from ._parallel import Progress, ProgressArg
 from .limit_cycle import (
     _SECTION_AXES,
+    IMPACT_GRAZING_VELOCITY,
     Z_SCALE,
     BifurcationPoint,
     OrbitFamily,
@@ -144,7 +145,9 @@ class SideCheck(ReadOnlyArrays):
         The change the curve claims is seen: for a fold, period doubling or Neimark-Sacker curve the orbit is
         stable and the simulation returns to it on one side, and unstable and left on the other (for a period
         doubling, also: the motion left for alternates, ``alternation < 0.1``); for a grazing, the count of the
-        margin's event (``"stick"`` or ``"contact_on"``) differs between the sides.
+        margin's event (``"stick"`` or ``"contact_on"``) differs between the sides; for the impact's grazing,
+        the orbit strikes faster than ``IMPACT_GRAZING_VELOCITY`` on one side only (on the other it strikes
+        slower or shooting finds no impacting orbit).
     alternation : float
         On the unstable side, ``|z_k - z_{k-2}| / |z_k - z_{k-1}|`` over the simulation's last three first
         touches (near 0: a period-2 motion).
@@ -212,9 +215,11 @@ class BoundaryCurve(ReadOnlyArrays):
 
 def _test_function(kind: str, margin: str, n_impacts: int) -> Any:
     if kind == "grazing":
-        if margin not in ("contact", "stick"):
-            raise ValueError(f"start.margin = {margin!r} is out of range: a grazing boundary needs 'contact' or "
-                             "'stick'")
+        if margin not in ("impact", "contact", "stick"):
+            raise ValueError(f"start.margin = {margin!r} is out of range: a grazing boundary needs 'impact', "
+                             "'contact' or 'stick'")
+        if margin == "impact":
+            return lambda e: e.z[2] - IMPACT_GRAZING_VELOCITY
         return lambda e: grazing_margins(e.orbit(n_impacts, 0))[margin]
     return lambda e: bifurcation_tests(e.jacobian)[kind]
 
@@ -287,12 +292,15 @@ def continue_boundary(
     q0 = [float(getattr(orbit.params, a)) for a in axes_t]
     fam = OrbitFamily(orbit.params, axes_t, q0, start.hold, n)
     g = _test_function(kind, start.margin, n)
+    impact = kind == "grazing" and start.margin == "impact"
 
     def fn(u: np.ndarray) -> tuple[np.ndarray, np.ndarray, float, tuple[_Eval, float]]:
         e = fam.evaluate(u)
         ge = float(g(e))
-        row = np.empty(5)
-        for j in range(5):
+        row = np.zeros(5)
+        if impact:
+            row[2] = Z_SCALE[2]  # g = x2' - const: its row is exact, no differences
+        for j in range(0 if impact else 5):
             uj = u.copy()
             uj[j] += _G_STEP
             row[j] = (float(g(fam.evaluate(uj, dq=False))) - ge) / _G_STEP
@@ -516,6 +524,24 @@ def _departure(orb: PeriodicOrbit, periods: int) -> tuple[float, float]:
     return float(np.max(np.abs(z[2] - orb.z / Z_SCALE))) / _KICK, alternation
 
 
+def _impact_side_check(curve: BoundaryCurve, i: int, sides: list[np.ndarray], off: float) -> SideCheck:
+    """Either side of the impact's grazing: the impacting orbit is there, striking faster than
+    ``IMPACT_GRAZING_VELOCITY``, on one side, and on the other it strikes slower or no longer exists (shooting
+    from the curve's orbit finds none). ``stable`` and ``max_multiplier`` are NaN-free only where an orbit is."""
+    found: list[PeriodicOrbit | None] = []
+    for y in sides:
+        try:
+            found.append(_side_orbit(curve, i, y))
+        except (ValueError, IntegrationError):
+            found.append(None)
+    strikes = [o is not None and o.z[2] > IMPACT_GRAZING_VELOCITY for o in found]
+    mm = tuple(float(np.max(np.abs(o.multipliers))) if o is not None else math.nan for o in found)
+    counts = tuple({k: o.events.count(k) for k in sorted(set(o.events))} if o is not None else {} for o in found)
+    stable = (bool(found[0] and found[0].stable), bool(found[1] and found[1].stable))
+    return SideCheck(i, np.array(sides), off, stable, (mm[0], mm[1]), (math.nan, math.nan), 0, counts,
+                     bool(strikes[0] != strikes[1]))
+
+
 def check_sides(curve: BoundaryCurve, samples: int = 3) -> BoundaryCurve:
     """The curve with ``checks.sides``: at ``samples`` points spread along it, shoot and simulate the orbit a small
     step off the curve on either side (along the normal, in coordinates relative to the point) and record
@@ -541,6 +567,11 @@ def check_sides(curve: BoundaryCurve, samples: int = 3) -> BoundaryCurve:
         check = None
         for off in _OFFSETS:
             sides = [x - off * normal * scale, x + off * normal * scale]
+            if curve.kind == "grazing" and curve.margin == "impact":
+                check = _impact_side_check(curve, i, sides, off)
+                if check.agrees:
+                    break
+                continue
             try:
                 orbits = [_side_orbit(curve, i, y) for y in sides]
             except (ValueError, IntegrationError):

@@ -132,3 +132,22 @@ def test_bad_arguments(pd_start):
         vd.boundaries(STICK_CYCLE, {"beta": (0.5, 0.7)})
     with pytest.raises(ValueError, match="seeds = 1 is out of range"):
         vd.boundaries(STICK_CYCLE, {"beta": (0.5, 0.7), "frequency_ratio": (0.6, 0.9)}, seeds=1)
+
+
+def test_impact_grazing_curve_bounds_the_impacting_orbit():
+    # The slip cycle's blow weakens as the dashpot c2 grows, until the impact velocity falls to zero (the
+    # impacting orbit ends at a grazing of the impact, where arclength stops). Followed in (beta, frequency_ratio)
+    # the grazing curve keeps the impact velocity at IMPACT_GRAZING_VELOCITY exactly (its row is exact), and a
+    # small step off it the impacting orbit strikes on one side and is gone (or strikes slower) on the other.
+    from vibrodrill.limit_cycle import IMPACT_GRAZING_VELOCITY
+
+    b = continue_orbit(SLIP_CYCLE, "c2", [250.0, 750.0], method="arclength")
+    assert b.stopped.startswith("step below min_step (the impact velocity falls to zero")
+    (g,) = [pt for pt in b.points if pt.kind == "grazing" and pt.margin == "impact"]
+    assert 250 < g.value < b.values.max() and abs(g.orbit.z[2] - IMPACT_GRAZING_VELOCITY) < 1e-9
+    c = vd.continue_boundary(g, axes=PLANE, box=NS_BOX, max_points=12)
+    assert c.kind == "grazing" and c.margin == "impact" and len(c.points) >= 10
+    np.testing.assert_allclose(c.z[:, 2], IMPACT_GRAZING_VELOCITY, atol=1e-9)
+    assert c.checks.max_residual < 1e-9
+    c = check_sides(c, 2)
+    assert len(c.checks.sides) == 2 and c.checks.sides_agree == 1.0
