@@ -142,7 +142,10 @@ class SideCheck(ReadOnlyArrays):
     events : tuple of dict
         For a grazing: the event counts along one period of the orbit on each side.
     agrees : bool
-        The change the curve claims is seen: for a fold, period doubling or Neimark-Sacker curve the orbit is
+        The change the curve claims is seen: for a fold, the pair of orbits it joins exists on one side only
+        (shooting from the fold's orbit converges near it there, and fails or lands three times farther away on
+        the other side, where a simulation from the fold's orbit also ends farther from it); for a
+        period doubling or Neimark-Sacker curve the orbit is
         stable and the simulation returns to it on one side, and unstable and left on the other (for a period
         doubling, also: the motion left for alternates, ``alternation < 0.1``); for a grazing, the count of the
         margin's event (``"stick"`` or ``"contact_on"``) differs between the sides; for the impact's grazing,
@@ -542,6 +545,41 @@ def _impact_side_check(curve: BoundaryCurve, i: int, sides: list[np.ndarray], of
                      bool(strikes[0] != strikes[1]))
 
 
+#: A side's orbit is one of the pair the fold joins when it is closer to the fold's orbit than this fraction of
+#: the other side's distance (shooting there fails, or lands on another orbit far away).
+_NEAR_FOLD = 1 / 3
+#: Periods simulated from the fold's orbit on each side of a fold curve.
+_FOLD_PERIODS = 200
+
+
+def _fold_side_check(curve: BoundaryCurve, i: int, sides: list[np.ndarray], off: float) -> SideCheck:
+    """Either side of a fold: on one side the pair of orbits the fold joins is there (shooting from the fold's
+    orbit converges nearby), on the other it is not (shooting fails or lands far away), and a simulation from
+    the fold's orbit ends farther from it there. ``departure`` holds each side's distance of the last first touch
+    from the fold's orbit over the kick."""
+    found: list[PeriodicOrbit | None] = []
+    for y in sides:
+        try:
+            found.append(_side_orbit(curve, i, y))
+        except (ValueError, IntegrationError):
+            found.append(None)
+    dist = [float(np.max(np.abs((o.z - curve.z[i]) / Z_SCALE))) if o is not None else math.inf for o in found]
+    # the pair separates like the square root of the distance from the fold: near is relative to the other side
+    near = [d < _NEAR_FOLD * other for d, other in zip(dist, dist[::-1])]
+    drift = []
+    for y in sides:
+        p = curve.start.orbit.params.with_axes(dict(zip(curve.axes, map(float, y))), curve.hold)  # type: ignore[arg-type]
+        fold_orbit = dataclasses.replace(curve.start.orbit, params=p, z=curve.z[i], period=float(curve.period[i]))
+        drift.append(_departure(fold_orbit, _FOLD_PERIODS)[0])
+    mm = tuple(float(np.max(np.abs(o.multipliers))) if o is not None else math.nan for o in found)
+    counts = tuple({k: o.events.count(k) for k in sorted(set(o.events))} if o is not None else {} for o in found)
+    stable = (bool(found[0] and found[0].stable), bool(found[1] and found[1].stable))
+    with_pair = 0 if near[0] else 1
+    agrees = near[0] != near[1] and drift[1 - with_pair] > drift[with_pair]
+    return SideCheck(i, np.array(sides), off, stable, (mm[0], mm[1]), (drift[0], drift[1]), _FOLD_PERIODS, counts,
+                     bool(agrees))
+
+
 def check_sides(curve: BoundaryCurve, samples: int = 3) -> BoundaryCurve:
     """The curve with ``checks.sides``: at ``samples`` points spread along it, shoot and simulate the orbit a small
     step off the curve on either side (along the normal, in coordinates relative to the point) and record
@@ -569,6 +607,11 @@ def check_sides(curve: BoundaryCurve, samples: int = 3) -> BoundaryCurve:
             sides = [x - off * normal * scale, x + off * normal * scale]
             if curve.kind == "grazing" and curve.margin == "impact":
                 check = _impact_side_check(curve, i, sides, off)
+                if check.agrees:
+                    break
+                continue
+            if curve.kind == "fold":
+                check = _fold_side_check(curve, i, sides, off)
                 if check.agrees:
                     break
                 continue

@@ -151,3 +151,16 @@ def test_impact_grazing_curve_bounds_the_impacting_orbit():
     assert c.checks.max_residual < 1e-9
     c = check_sides(c, 2)
     assert len(c.checks.sides) == 2 and c.checks.sides_agree == 1.0
+
+
+def test_fold_curve_and_either_side_of_it_the_pair_of_orbits_exists_on_one_side_only():
+    # The slip cycle's fold in mu (test_arclength), followed in (beta, frequency_ratio): a multiplier stays at +1
+    # along it, and a small step off it the stable/unstable pair it joins is found by shooting on one side only
+    # (on the other, shooting fails or lands three times farther away, and a simulation drifts farther).
+    b = continue_orbit(SLIP_CYCLE, "mu", [0.72, 0.8], method="arclength", max_step=0.3)
+    (fold,) = [pt for pt in b.points if pt.kind == "fold"]
+    c = vd.continue_boundary(fold, axes=PLANE, box=NS_BOX, max_points=10)
+    assert c.kind == "fold" and len(c.points) >= 10 and c.checks.confirmed == 1.0
+    assert np.all(np.min(np.abs(c.multipliers - 1), axis=1) < 1e-6)
+    c = check_sides(c, 2)
+    assert len(c.checks.sides) == 2 and c.checks.sides_agree == 1.0
