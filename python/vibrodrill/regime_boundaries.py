@@ -24,7 +24,9 @@ from __future__ import annotations
 
 import contextlib
 import dataclasses
+import functools
 import math
+import warnings
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from typing import Any
@@ -34,7 +36,7 @@ import numpy as np
 from ._core import IntegrationError
 from ._fields import count_at_least, require
 from ._frozen import ReadOnlyArrays
-from ._parallel import Progress, ProgressArg
+from ._parallel import Progress, ProgressArg, parallel_map
 from .limit_cycle import (
     _SECTION_AXES,
     IMPACT_GRAZING_VELOCITY,
@@ -387,6 +389,7 @@ def boundaries(
     hold: Hold = DEFAULT_HOLD,
     max_points: int = 100,
     verify: int = 3,
+    workers: int | None = None,
     progress: ProgressArg = True,
 ) -> tuple[BoundaryCurve, ...]:
     """Every fold, period-doubling, Neimark-Sacker and grazing boundary of the period-``n_impacts`` orbit found in
@@ -414,13 +417,22 @@ def boundaries(
         The most points of each curve in each direction.
     verify : int
         Points of each curve where :func:`check_sides` simulates either side (``checks.sides``); 0: none.
+    workers : int, optional
+        Threads for the seeding, the one-parameter runs and the side checks (the solver releases the GIL);
+        default ``os.cpu_count()``. The curves are followed one after the other (each new one is first compared
+        with those found).
     progress : bool or callable
-        Progress bars (tqdm) for the seeding and for the curves, or ``progress(done, total)``.
+        Progress bars (tqdm) for each stage, or ``progress(done, total)``.
 
     Returns
     -------
     tuple of BoundaryCurve
         By kind, in the order of ``KINDS``.
+
+    Notes
+    -----
+    A ``KeyboardInterrupt`` (Ctrl-C) stops the work cleanly: the curves finished so far are returned and a
+    ``RuntimeWarning`` says in which stage it stopped.
     """
     base = require("base", base, Params)
     names = tuple(axes)
@@ -435,61 +447,97 @@ def boundaries(
     n_impacts = count_at_least("n_impacts", n_impacts, 1)
     max_points = count_at_least("max_points", max_points, 2)
     verify = count_at_least("verify", verify, 0)
-    grid = [np.linspace(lo, hi, seeds) for lo, hi in span]
-    found: dict[tuple[int, int], Any] = {}
-    with Progress(seeds * seeds, progress, desc="boundaries: seeds", unit="orbits") as bar:
-        for i, a in enumerate(grid[0]):
-            for j, b in enumerate(grid[1]):
-                with contextlib.suppress(ValueError, IntegrationError):  # no orbit there
-                    found[i, j] = find_periodic_orbit(base.with_axes({names[0]: a, names[1]: b}, hold),
-                                                      n_impacts=n_impacts)
-                bar.step(failed=(i, j) not in found)
-    lines = [(k, fixed, [found[key] for key in sorted(found) if key[1 - k] == fixed])
-             for k in range(2) for fixed in range(seeds)]
-    points: list[BifurcationPoint] = []
-    with Progress(sum(len(orbs) for *_, orbs in lines), progress, desc="boundaries: lines", unit="orbits") as bar:
-        for k, _, orbs in lines:
-            axis, width = names[k], span[k, 1] - span[k, 0]
-            runs: list[np.ndarray] = []  # each run's (parameter / width, z / Z_SCALE) polyline
-            for orb in orbs:
-                here = float(getattr(orb.params, axis))
-                mark = np.concatenate([[here / width], orb.z / Z_SCALE])
-                if not any(_polyline_distance(r, mark) < _SAME_ORBIT for r in runs):
-                    for edge in span[k]:
-                        if edge == here:
-                            continue
-                        with contextlib.suppress(ValueError, IntegrationError):  # a run that cannot start
-                            br = continue_orbit(orb.params, axis, [here, float(edge)], z0=orb.z,
-                                                n_impacts=n_impacts, hold=hold, method="arclength",
-                                                max_points=max_points, t_approach=1.0)
-                            points += list(br.points)
-                            runs.append(np.array([np.concatenate([[v / width], o.z / Z_SCALE])
-                                                  for v, o in zip(br.values, br.orbits) if o is not None]))
-                bar.step()
+    if workers is not None:
+        workers = count_at_least("workers", workers, 1)
+    ticks = [np.linspace(span[k, 0], span[k, 1], seeds) for k in range(2)]
+    grid = [(i, j, float(a), float(b)) for i, a in enumerate(ticks[0]) for j, b in enumerate(ticks[1])]
     curves: list[BoundaryCurve] = []
-    with Progress(len(points), progress, desc="boundaries: curves", unit="seeds") as bar:
-        for pt in sorted(points, key=lambda p: KINDS.index(p.kind)):
-            at = np.array([float(getattr(pt.orbit.params, a)) for a in names])
-            near = [(i, _distance(c, at, span)) for i, c in enumerate(curves)
-                    if c.kind == pt.kind and c.margin == pt.margin]
-            near = [(i, d) for i, d in near if d < _SAME_CURVE]
-            if near:
-                i, d = min(near, key=lambda id_: id_[1])
-                c, ch = curves[i], curves[i].checks
-                dist = d if math.isnan(ch.seed_distance) else max(ch.seed_distance, d)
-                curves[i] = _with_checks(c, BoundaryChecks(
-                    ch.max_residual, ch.max_test, ch.confirmed, ch.seeds + 1, dist, ch.stopped))
-            elif pt.kind != "grazing" or pt.margin:
-                with contextlib.suppress(ValueError):  # a start the extended system cannot hold: no curve
-                    c = continue_boundary(pt, axes=names, box=axes, max_points=max_points)
-                    if len(c.points):
-                        curves.append(c)
-            bar.step()
-    if verify:
-        with Progress(len(curves), progress, desc="boundaries: side checks", unit="curves") as bar:
-            for i, c in enumerate(curves):
-                curves[i] = check_sides(c, verify)
+    shot = parallel_map(functools.partial(_seed, base, names, hold, n_impacts), grid, workers=workers,
+                        progress=progress, desc="boundaries: seeds", unit="orbits", failed=lambda o: o is None)
+    if shot.interrupted:
+        return _interrupted(curves, "seeding")
+    found = {(i, j): o for (i, j, _, _), o in zip(grid, shot.results) if o is not None}
+    lines = [(k, [found[key] for key in sorted(found) if key[1 - k] == fixed])
+             for k in range(2) for fixed in range(seeds)]
+    lines = [line for line in lines if line[1]]
+    ran = parallel_map(functools.partial(_line, names, span, hold, n_impacts, _LINE_POINTS * max_points), lines,
+                       workers=workers, progress=progress, desc="boundaries: lines", unit="lines")
+    if ran.interrupted:
+        return _interrupted(curves, "the one-parameter runs")
+    points = [pt for found_on_line in ran.results if found_on_line for pt in found_on_line]
+    try:
+        with Progress(len(points), progress, desc="boundaries: curves", unit="seeds") as bar:
+            for pt in sorted(points, key=lambda p: KINDS.index(p.kind)):
+                at = np.array([float(getattr(pt.orbit.params, a)) for a in names])
+                near = [(i, _distance(c, at, span)) for i, c in enumerate(curves)
+                        if c.kind == pt.kind and c.margin == pt.margin]
+                near = [(i, d) for i, d in near if d < _SAME_CURVE]
+                if near:
+                    i, d = min(near, key=lambda id_: id_[1])
+                    ch = curves[i].checks
+                    dist = d if math.isnan(ch.seed_distance) else max(ch.seed_distance, d)
+                    curves[i] = _with_checks(curves[i], dataclasses.replace(ch, seeds=ch.seeds + 1,
+                                                                            seed_distance=dist))
+                elif pt.kind != "grazing" or pt.margin:
+                    with contextlib.suppress(ValueError):  # a start the extended system cannot hold: no curve
+                        c = continue_boundary(pt, axes=names, box=axes, max_points=max_points)
+                        if len(c.points):
+                            curves.append(c)
                 bar.step()
+    except KeyboardInterrupt:
+        return _interrupted(curves, "the curves")
+    if verify:
+        checked = parallel_map(functools.partial(check_sides, samples=verify), curves, workers=workers,
+                               progress=progress, desc="boundaries: side checks", unit="curves")
+        curves = [c if r is None else r for c, r in zip(curves, checked.results)]
+        if checked.interrupted:
+            return _interrupted(curves, "the side checks")
+    return tuple(sorted(curves, key=lambda c: KINDS.index(c.kind)))
+
+
+#: The one-parameter runs that seed the curves may take this many times a curve's ``max_points``: near the
+#: impact's grazing their steps shrink many times before the impact velocity reaches 5 mm/s.
+_LINE_POINTS = 3
+
+
+def _seed(base: Params, names: tuple[str, ...], hold: Hold, n_impacts: int,
+          node: tuple[int, int, float, float]) -> PeriodicOrbit | None:
+    """The orbit shot at one node of the seeding grid (from a simulated approach), or None."""
+    try:
+        return find_periodic_orbit(base.with_axes({names[0]: node[2], names[1]: node[3]}, hold),
+                                   n_impacts=n_impacts)
+    except (ValueError, IntegrationError):
+        return None
+
+
+def _line(names: tuple[str, ...], span: np.ndarray, hold: Hold, n_impacts: int, max_points: int,
+          line: tuple[int, list[PeriodicOrbit]]) -> list[BifurcationPoint]:
+    """The points located by arclength runs to both edges of the box along one grid line, from each of its
+    orbits that no earlier run of the line passed through."""
+    k, orbs = line
+    axis, width = names[k], span[k, 1] - span[k, 0]
+    runs: list[np.ndarray] = []  # each run's (parameter / width, z / Z_SCALE) polyline
+    points: list[BifurcationPoint] = []
+    for orb in orbs:
+        here = float(getattr(orb.params, axis))
+        mark = np.concatenate([[here / width], orb.z / Z_SCALE])
+        if any(_polyline_distance(r, mark) < _SAME_ORBIT for r in runs):
+            continue
+        for edge in span[k]:
+            if edge == here:
+                continue
+            with contextlib.suppress(ValueError, IntegrationError):  # a run that cannot start
+                br = continue_orbit(orb.params, axis, [here, float(edge)], z0=orb.z, n_impacts=n_impacts,
+                                    hold=hold, method="arclength", max_points=max_points, t_approach=1.0)
+                points += list(br.points)
+                runs.append(np.array([np.concatenate([[v / width], o.z / Z_SCALE])
+                                      for v, o in zip(br.values, br.orbits) if o is not None]))
+    return points
+
+
+def _interrupted(curves: list[BoundaryCurve], stage: str) -> tuple[BoundaryCurve, ...]:
+    warnings.warn(f"boundaries interrupted during {stage}: returning the {len(curves)} curves finished",
+                  RuntimeWarning, stacklevel=3)
     return tuple(sorted(curves, key=lambda c: KINDS.index(c.kind)))
 
 

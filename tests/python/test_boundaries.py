@@ -1,5 +1,7 @@
 """Two-parameter continuation of the regime boundaries (vd.continue_boundary, vd.boundaries)."""
 
+import dataclasses
+
 import numpy as np
 import pytest
 
@@ -164,3 +166,25 @@ def test_fold_curve_and_either_side_of_it_the_pair_of_orbits_exists_on_one_side_
     assert np.all(np.min(np.abs(c.multipliers - 1), axis=1) < 1e-6)
     c = check_sides(c, 2)
     assert len(c.checks.sides) == 2 and c.checks.sides_agree == 1.0
+
+
+def test_ctrl_c_while_following_the_curves_returns_those_finished(monkeypatch, pd_curve):
+    # A Ctrl-C in the curves stage keeps the curves finished: the first start's curve is kept, the interrupt
+    # on the next start ends the work with a warning that says where.
+    import sys
+
+    rb = sys.modules["vibrodrill.regime_boundaries"]
+    calls = []
+
+    def first_then_interrupt(start, *args, **kwargs):
+        calls.append(1)
+        if len(calls) == 2:
+            raise KeyboardInterrupt  # Ctrl-C while the second curve is followed
+        return dataclasses.replace(pd_curve, points=pd_curve.points[:1] + 5.0)  # far from every other start
+
+    monkeypatch.setattr(rb, "continue_boundary", first_then_interrupt)
+    base = STICK_CYCLE.replace(gap=pd_curve.start.orbit.params.gap)
+    box = {"beta": (0.55, 0.65), "frequency_ratio": (0.72, 0.78)}
+    with pytest.warns(RuntimeWarning, match="boundaries interrupted during the curves: returning the 1 curves"):
+        curves = vd.boundaries(base, box, seeds=3, max_points=10, progress=False, verify=0)
+    assert len(curves) == 1 and len(calls) == 2
