@@ -829,6 +829,34 @@ def locate_change(fn: Any, ua: np.ndarray, ub: np.ndarray, same: Any, tol: float
     return best
 
 
+#: How far past a branch's last point, in multiples of its last step along the secant, the map is tried for a
+#: change of the switching sequence that stopped the corrector.
+_PROBES = (1.0, 3.0, 10.0)
+
+
+def _probe_end(fam: OrbitFamily, us: list[np.ndarray], last: _Eval) -> BifurcationPoint | None:
+    """Where a branch stops because the corrector fails (the steps shrank below ``min_step``) short of the impact's
+    grazing, the map just past its last point usually runs through another switching sequence: a stick or a
+    contact appears at zero depth there and the orbit does not continue smoothly. Return that change as a
+    ``"grazing"`` point at the last orbit (its margin there is near zero), or None when the map past it keeps
+    the sequence."""
+    secant = us[-1] - us[-2]
+    for h in _PROBES:
+        try:
+            e = fam.evaluate(us[-1] + h * secant, dq=False)
+        except (ValueError, IntegrationError):
+            continue
+        if e.kinds != last.kinds:
+            ca, cb = _counts(last.kinds), _counts(e.kinds)
+            margin = _grazing_margin_of(ca, cb)
+            orb = last.orbit(fam.n_impacts, 0)
+            test = grazing_margins(orb)[margin] if margin else math.nan
+            return BifurcationPoint("grazing", fam.axes[0], float(last.q[0]), orb, test,
+                                    f"the branch ends where the sequence changes: {ca} -> {cb}", margin,
+                                    fam.hold)
+    return None
+
+
 def _arclength_branch(params: Params, axis: str, vals: np.ndarray, z0: np.ndarray | None, n_impacts: int,
                       progress: ProgressArg, hold: Hold, steps: Steps, shooting: dict[str, Any]) -> Branch:
     """``continue_orbit(method="arclength")``: see its docstring."""
@@ -889,10 +917,15 @@ def _arclength_branch(params: Params, axis: str, vals: np.ndarray, z0: np.ndarra
             if classify_bifurcation(orb.multipliers, kind):
                 points.append(BifurcationPoint(kind, axis, float(loc[2].q[0]), orb, loc[3], "", "", hold))
     mm = np.array([np.max(np.abs(o.multipliers)) if o else np.nan for o in orbits])
-    bif = [(pt.value, pt.kind) for pt in points]
     if stopped == "interrupted":
         warnings.warn(f"continuation interrupted: {len(orbits)} points done", RuntimeWarning, stacklevel=3)
     if stopped == "step below min_step" and infos[-1].z[2] < IMPACT_GRAZING_VELOCITY:
         stopped += " (the impact velocity falls to zero: a grazing of the impact)"
+    elif stopped == "step below min_step" and len(us) >= 2:
+        end = _probe_end(fam, us, infos[-1])
+        if end is not None:
+            points.append(end)
+            stopped += f" ({end.detail})"
+    bif = [(pt.value, pt.kind) for pt in points]
     return Branch(axis, values, orbits, mm, bif, hold, stopped == "interrupted", "arclength", s, tuple(points),
                   stopped)

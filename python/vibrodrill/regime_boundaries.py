@@ -65,6 +65,9 @@ from .simulation import simulate
 KINDS: tuple[str, ...] = ("fold", "period_doubling", "neimark_sacker", "grazing")
 #: Convergence of a test function on a boundary (determinants are O(1); grazing margins in m or m/s).
 _G_TOL = 1e-9
+#: Samples per period of a grazing margin inside the corrector (a parabola through three refines each extremum,
+#: so 1000 leave an error far below the corrector's tolerance at a quarter of the default's cost).
+_MARGIN_SAMPLES = 1000
 #: Forward-difference step of the test function's row, in the scaled unknowns.
 _G_STEP = 1e-6
 #: Corrector iterations per step: the test function's row comes from differences and near a grazing of the main
@@ -225,7 +228,7 @@ def _test_function(kind: str, margin: str, n_impacts: int) -> Any:
                              "'contact' or 'stick'")
         if margin == "impact":
             return lambda e: e.z[2] - IMPACT_GRAZING_VELOCITY
-        return lambda e: grazing_margins(e.orbit(n_impacts, 0))[margin]
+        return lambda e: grazing_margins(e.orbit(n_impacts, 0), _MARGIN_SAMPLES)[margin]
     return lambda e: bifurcation_tests(e.jacobian)[kind]
 
 
@@ -306,9 +309,14 @@ def continue_boundary(
         if impact:
             row[2] = Z_SCALE[2]  # g = x2' - const: its row is exact, no differences
         for j in range(0 if impact else 5):
-            uj = u.copy()
-            uj[j] += _G_STEP
-            row[j] = (float(g(fam.evaluate(uj, dq=False))) - ge) / _G_STEP
+            # one-sided, on the side with the same switching sequence: at a grazing the margin has a kink
+            for h in (_G_STEP, -_G_STEP):
+                uj = u.copy()
+                uj[j] += h
+                ej = fam.evaluate(uj, dq=False)
+                if ej.kinds == e.kinds:
+                    break
+            row[j] = (float(g(ej)) - ge) / h
         A = np.vstack([fam.scaled_jacobian(e), row])
         R = np.concatenate([e.residual / Z_SCALE, [ge]])
         err = max(float(np.max(np.abs(e.residual))) / _F_TOL, abs(ge) / _G_TOL)
@@ -318,12 +326,20 @@ def continue_boundary(
         e = info[0]
         if bounds is not None and not np.all((bounds[:, 0] <= e.q) & (e.q <= bounds[:, 1])):
             return "left the box"
-        if e.kinds != orbit.events:
+        if _sequence(e.kinds) != sequence:
             return "switching sequence changed"
         if kind == "neimark_sacker" and not classify_bifurcation(np.linalg.eigvals(e.jacobian), kind, 1e-2):
             return "not a complex pair"
         return ""
 
+    # on a grazing curve the events its margin measures come and go at zero depth: the rest must stay
+    ignored = {"stick": {"stick", "slip"}, "contact": {"contact_on", "contact_off"}}.get(
+        start.margin if kind == "grazing" else "", set())
+
+    def _sequence(kinds: tuple[str, ...]) -> tuple[str, ...]:
+        return tuple(k for k in kinds if k not in ignored)
+
+    sequence = _sequence(orbit.events)
     u0 = fam.pack(orbit.z, q0)
     fix_q2 = np.zeros(5)
     fix_q2[4] = 1.0
@@ -384,7 +400,7 @@ def _polyline_distance(pts: np.ndarray, x: np.ndarray) -> float:
 def boundaries(
     base: Params,
     axes: Mapping[str, Sequence[float]],
-    seeds: int = 4,
+    seeds: int = 6,
     n_impacts: int = 1,
     hold: Hold = DEFAULT_HOLD,
     max_points: int = 100,

@@ -111,3 +111,20 @@ def test_continue_cli_with_arclength_prints_the_fold_and_writes_the_branch(tmp_p
     rows = csv.read_text().splitlines()[1:]
     mus = [float(r.split(",")[0]) for r in rows]
     assert max(mus) == pytest.approx(0.7496, abs=1e-4) and mus[-1] < 0.72  # out to the fold and back
+
+
+def test_a_branch_that_stops_at_the_onset_of_sticking_says_so():
+    # The paper's drill at beta = 0.4: following its period-1 impact orbit down in frequency ratio, the bit's
+    # lowest slip velocity falls to zero near omega2/omega1 = 0.721 and a stick appears at zero depth; the orbit
+    # does not continue smoothly past it, so the corrector stops there. The branch's end is reported as a grazing
+    # whose stick margin (the lowest forward-slip bit velocity) is within 1e-5 m/s of zero.
+    from vibrodrill.limit_cycle import grazing_margins
+
+    p = vd.Params().with_axes({"beta": 0.4, "frequency_ratio": 0.775})
+    b = continue_orbit(p, "frequency_ratio", [0.775, 0.6], method="arclength")
+    assert b.stopped.startswith("step below min_step (the branch ends where the sequence changes")
+    end = b.points[-1]
+    assert end.kind == "grazing" and end.margin == "stick" and "'stick': 1" in end.detail
+    assert 0 < end.test < 1e-5 and end.value == pytest.approx(0.721, abs=1e-3)
+    assert grazing_margins(end.orbit)["stick"] == pytest.approx(end.test, abs=1e-8)
+    assert "stick" not in end.orbit.events  # the orbit itself still slips throughout
