@@ -4,8 +4,8 @@ period-1 vibro-impact orbit, followed by pseudo-arclength continuation of an ext
 A point of a boundary solves ``P(z; q1, q2) - z = 0`` (the orbit: 3 equations, see
 :mod:`vibrodrill.limit_cycle`) and ``g(z; q1, q2) = 0`` (the boundary's test function: 1 equation) in the
 5 unknowns ``(z, q1, q2)``, so the solutions form a curve, followed by the same predictor, bordered corrector and
-step control as ``continue_orbit(method="arclength")``. The test functions (:func:`bifurcation_tests`,
-:func:`grazing_margins`):
+step control as ``continue_orbit(method="arclength")``. The test functions
+(:func:`~vibrodrill.limit_cycle.bifurcation_tests`, :func:`~vibrodrill.limit_cycle.grazing_margins`):
 
 * fold: ``det(DP - I)``; period doubling: ``det(DP + I)``;
 * Neimark-Sacker: ``det(adj(DP) - I) = prod_{i<j} (lambda_i lambda_j - 1)``, the bialternate-product test (for a
@@ -56,6 +56,7 @@ from .limit_cycle import (
     find_periodic_orbit,
     follow,
     grazing_margins,
+    poincare_map,
     tangent,
 )
 from .params import DEFAULT_HOLD, HOLDS, Hold, Params, check_axis_names
@@ -65,9 +66,6 @@ from .simulation import simulate
 KINDS: tuple[str, ...] = ("fold", "period_doubling", "neimark_sacker", "grazing")
 #: Convergence of a test function on a boundary (determinants are O(1); grazing margins in m or m/s).
 _G_TOL = 1e-9
-#: Samples per period of a grazing margin inside the corrector (a parabola through three refines each extremum,
-#: so 1000 leave an error far below the corrector's tolerance at a quarter of the default's cost).
-_MARGIN_SAMPLES = 1000
 #: Forward-difference step of the test function's row, in the scaled unknowns.
 _G_STEP = 1e-6
 #: Corrector iterations per step: the test function's row comes from differences and near a grazing of the main
@@ -93,8 +91,9 @@ class BoundaryChecks:
     max_test : float
         Largest ``|g|`` of the test function over the points.
     confirmed : float
-        Fraction of points where the multipliers show the bifurcation (:func:`classify_bifurcation`); for a
-        grazing, where the margin is within 1e-6 of zero.
+        Fraction of points where the multipliers show the bifurcation
+        (:func:`~vibrodrill.limit_cycle.classify_bifurcation`); for a grazing, where the margin is within 1e-6 of
+        zero.
     seeds : int
         How many located bifurcation points of the one-parameter runs fell on this curve (>= 1).
     seed_distance : float
@@ -152,8 +151,9 @@ class SideCheck(ReadOnlyArrays):
         the other side, where a simulation from the fold's orbit also ends farther from it); for a
         period doubling or Neimark-Sacker curve the orbit is
         stable and the simulation returns to it on one side, and unstable and left on the other (for a period
-        doubling, also: the motion left for alternates, ``alternation < 0.1``); for a grazing, the count of the
-        margin's event (``"stick"`` or ``"contact_on"``) differs between the sides; for the impact's grazing,
+        doubling, also: the motion left for alternates, ``alternation < 0.1``); for a grazing, one period
+        simulated from the curve's orbit runs through the margin's event (``"stick"`` or ``"contact_on"``) a
+        different number of times on the two sides; for the impact's grazing,
         the orbit strikes faster than ``IMPACT_GRAZING_VELOCITY`` on one side only (on the other it strikes
         slower or shooting finds no impacting orbit).
     alternation : float
@@ -196,7 +196,8 @@ class BoundaryCurve(ReadOnlyArrays):
     events : tuple of str
         The orbit's switching sequence along one period (the same along the curve).
     margin : str
-        For a grazing: ``"contact"`` or ``"stick"``; else "".
+        For a grazing: ``"impact"``, ``"contact"`` or ``"stick"`` (see
+        :func:`~vibrodrill.limit_cycle.grazing_margins`); else "".
     n_impacts : int
         First touches per period.
     hold : str
@@ -228,7 +229,7 @@ def _test_function(kind: str, margin: str, n_impacts: int) -> Any:
                              "'contact' or 'stick'")
         if margin == "impact":
             return lambda e: e.z[2] - IMPACT_GRAZING_VELOCITY
-        return lambda e: grazing_margins(e.orbit(n_impacts, 0), _MARGIN_SAMPLES)[margin]
+        return lambda e: grazing_margins(e.orbit(n_impacts, 0))[margin]
     return lambda e: bifurcation_tests(e.jacobian)[kind]
 
 
@@ -609,6 +610,33 @@ def _impact_side_check(curve: BoundaryCurve, i: int, sides: list[np.ndarray], of
                      bool(strikes[0] != strikes[1]))
 
 
+def _grazing_side_check(curve: BoundaryCurve, i: int, sides: list[np.ndarray], off: float) -> SideCheck | None:
+    """Either side of a stick or contact grazing: one period simulated from the curve's orbit on each side (the
+    Poincare map's first return; the orbit itself may not continue past the grazing) runs through the margin's
+    event on one side only. ``stable`` and ``max_multiplier`` come from the orbit shot on each side, where it
+    converges."""
+    key = "stick" if curve.margin == "stick" else "contact_on"
+    counts = []
+    for y in sides:
+        p = curve.start.orbit.params.with_axes(dict(zip(curve.axes, map(float, y))), curve.hold)  # type: ignore[arg-type]
+        try:
+            kinds = poincare_map(p, curve.z[i], curve.n_impacts, variational=False,
+                                 guess_period=float(curve.period[i]))[3]
+        except (ValueError, IntegrationError):
+            return None
+        counts.append({k: kinds.count(k) for k in sorted(set(kinds))})
+    found: list[PeriodicOrbit | None] = []
+    for y in sides:
+        try:
+            found.append(_side_orbit(curve, i, y))
+        except (ValueError, IntegrationError):
+            found.append(None)
+    mm = tuple(float(np.max(np.abs(o.multipliers))) if o is not None else math.nan for o in found)
+    stable = (bool(found[0] and found[0].stable), bool(found[1] and found[1].stable))
+    return SideCheck(i, np.array(sides), off, stable, (mm[0], mm[1]), (math.nan, math.nan), 1, tuple(counts),
+                     counts[0].get(key, 0) != counts[1].get(key, 0))
+
+
 #: A side's orbit is one of the pair the fold joins when it is closer to the fold's orbit than this fraction of
 #: the other side's distance (shooting there fails, or lands on another orbit far away).
 _NEAR_FOLD = 1 / 3
@@ -679,20 +707,17 @@ def check_sides(curve: BoundaryCurve, samples: int = 3) -> BoundaryCurve:
                 if check.agrees:
                     break
                 continue
+            if curve.kind == "grazing":
+                check = _grazing_side_check(curve, i, sides, off)
+                if check is not None and check.agrees:
+                    break
+                continue
             try:
                 orbits = [_side_orbit(curve, i, y) for y in sides]
             except (ValueError, IntegrationError):
                 continue
             mm = [float(np.max(np.abs(o.multipliers))) for o in orbits]
             counts = tuple({k: o.events.count(k) for k in sorted(set(o.events))} for o in orbits)
-            if curve.kind == "grazing":
-                key = "stick" if curve.margin == "stick" else "contact_on"
-                agrees = counts[0].get(key, 0) != counts[1].get(key, 0)
-                check = SideCheck(i, np.array(sides), off, (orbits[0].stable, orbits[1].stable), (mm[0], mm[1]),
-                                  (math.nan, math.nan), 0, counts, agrees)
-                if agrees:
-                    break
-                continue
             if min(abs(m - 1) for m in mm) < 0.02 and off != _OFFSETS[-1]:
                 continue  # too close to the curve for a simulation of a few hundred periods to tell
             rate = min(abs(math.log(m)) for m in mm)

@@ -188,3 +188,19 @@ def test_ctrl_c_while_following_the_curves_returns_those_finished(monkeypatch, p
     with pytest.warns(RuntimeWarning, match="boundaries interrupted during the curves: returning the 1 curves"):
         curves = vd.boundaries(base, box, seeds=3, max_points=10, progress=False, verify=0)
     assert len(curves) == 1 and len(calls) == 2
+
+
+def test_stick_grazing_curve_of_the_paper_drill_and_a_stick_on_one_side_only():
+    # The paper's drill at beta = 0.4 stops slipping throughout where its lowest slip velocity reaches zero
+    # (test_arclength). Followed in (beta, frequency_ratio), that margin stays zero along the curve, and one period
+    # simulated from the curve's orbit a small step off it sticks on one side and not on the other.
+    p = vd.Params().with_axes({"beta": 0.4, "frequency_ratio": 0.775})
+    b = continue_orbit(p, "frequency_ratio", [0.775, 0.6], method="arclength")
+    end = b.points[-1]
+    assert end.margin == "stick"
+    c = vd.continue_boundary(end, axes=PLANE, max_points=3)
+    assert c.kind == "grazing" and c.margin == "stick" and len(c.points) >= 3
+    assert np.all(np.abs(c.test) < 1e-9) and c.checks.max_residual < 1e-9
+    c = check_sides(c, 1)
+    (side,) = c.checks.sides
+    assert side.agrees and [("stick" in e) for e in side.events].count(True) == 1
