@@ -606,6 +606,8 @@ class OrbitFamily:
         self.q_scale = np.array([abs(v) if v != 0 else 1.0 for v in q0], dtype=float)
         self.t_max = max(5.0, 10.0 * n_impacts)
         self._period: float | None = None
+        #: central rather than forward differences for dP/dq (twice the maps, error O(h^2) instead of O(h))
+        self.central = False
 
     def params_at(self, q: np.ndarray) -> Params:
         return self.base.with_axes({a: float(v) for a, v in zip(self.axes, q)}, self.hold)  # type: ignore[arg-type]
@@ -617,7 +619,7 @@ class OrbitFamily:
         return u[:3] * Z_SCALE, u[3:] * self.q_scale
 
     def evaluate(self, u: np.ndarray, dq: bool = True) -> _Eval:
-        """``P(z; q) - z``, ``DP`` (variational) and, with ``dq``, ``dP/dq`` (forward differences)."""
+        """``P(z; q) - z``, ``DP`` (variational) and, with ``dq``, ``dP/dq`` (forward or central differences)."""
         z, q = self.unpack(u)
         p = self.params_at(q)
         zn, period, jac, kinds = poincare_map(p, z, self.n_impacts, self.t_max, self.rtol, self.atol,
@@ -627,11 +629,13 @@ class OrbitFamily:
         cols = []
         for j in range(len(q) if dq else 0):
             h = _DP_STEP * self.q_scale[j]
-            qq = q.copy()
-            qq[j] += h
-            zj = poincare_map(self.params_at(qq), z, self.n_impacts, self.t_max, self.rtol, self.atol,
-                              variational=False, guess_period=period)[0]
-            cols.append((zj - zn) / h)
+            ends = []
+            for sign in ((1.0, -1.0) if self.central else (1.0,)):
+                qq = q.copy()
+                qq[j] += sign * h
+                ends.append(poincare_map(self.params_at(qq), z, self.n_impacts, self.t_max, self.rtol, self.atol,
+                                         variational=False, guess_period=period)[0])
+            cols.append((ends[0] - ends[1]) / (2 * h) if self.central else (ends[0] - zn) / h)
         dqm = np.column_stack(cols) if cols else np.zeros((3, 0))
         return _Eval(p, z, zn - z, jac, dqm, period, kinds, q)
 

@@ -72,6 +72,8 @@ _G_STEP = 1e-6
 #: impact (impact velocity -> 0) the map's second derivatives grow like a square root's, so the corrector
 #: converges linearly, at a rate of 0.3-0.6 per iteration there.
 _MAX_ITER = 24
+#: A step of a boundary curve that converged in at most this many iterations lets the next one grow.
+_EASY = 8
 #: Convergence of the orbit on a boundary, |P(z) - z| [SI].
 _F_TOL = 1e-10
 #: A grid orbit this close to a line's earlier run (parameter / box width, z / Z_SCALE) is on that run already.
@@ -295,11 +297,13 @@ def continue_boundary(
         raise ValueError(f"axes = {axes!r} is out of range: must be two different axis names")
     check_axis_names(axes_t, "boundary")
     bounds = _check_box(axes_t, box)
-    steps = Steps.checked(step, min_step, max_step, max_points)
+    # the corrector converges linearly here (see _MAX_ITER), so a step of up to 8 iterations still counts as easy
+    steps = dataclasses.replace(Steps.checked(step, min_step, max_step, max_points), easy=_EASY)
     orbit = start.orbit
     n = orbit.n_impacts
     q0 = [float(getattr(orbit.params, a)) for a in axes_t]
     fam = OrbitFamily(orbit.params, axes_t, q0, start.hold, n)
+    fam.central = True  # near the impact's grazing the forward differences' error slows the corrector 3x
     g = _test_function(kind, start.margin, n)
     impact = kind == "grazing" and start.margin == "impact"
 
