@@ -104,6 +104,10 @@ class BoundaryChecks:
     stopped : tuple of str
         Why each end of the curve stopped (``"left the box"``, ``"step below min_step"``, ``"max_points"``,
         ``"not a complex pair"``, ``"switching sequence changed"``, ``"interrupted"``).
+    sides : tuple of SideCheck
+        The simulations on either side (:func:`check_sides`). A sample point where no offset gives an orbit on
+        both sides (a Neimark-Sacker curve hugging the impact's grazing: one side has no impacting orbit) is
+        left out, so ``sides`` can be shorter than asked, or empty.
     """
 
     max_residual: float
