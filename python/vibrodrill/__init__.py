@@ -23,10 +23,11 @@ from ._core import BudgetError, IntegrationError, Interrupted, SolverError, Zeno
 from ._version import __version__
 from .analysis import Impacts, NaturalFrequencies, Summary, impacts, natural_frequencies, summarize
 from .design_search import Design, design
-from .limit_cycle import Branch, PeriodicOrbit, continue_orbit, find_periodic_orbit
+from .limit_cycle import BifurcationPoint, Branch, PeriodicOrbit, continue_orbit, find_periodic_orbit
 from .lyapunov import LyapunovSpectrum, lyapunov_exponents
 from .options import SolverOptions
 from .params import Params
+from .regime_boundaries import BoundaryCurve, boundaries, continue_boundary
 from .simulation import Events, Result, simulate
 from .sweeps import SweepResult, sweep
 
@@ -53,6 +54,8 @@ def __dir__() -> list[str]:
 
 
 __all__ = [
+    "BifurcationPoint",
+    "BoundaryCurve",
     "Branch",
     "BudgetError",
     "Design",
@@ -71,6 +74,8 @@ __all__ = [
     "SweepResult",
     "ZenoError",
     "__version__",
+    "boundaries",
+    "continue_boundary",
     "continue_orbit",
     "design",
     "find_periodic_orbit",
