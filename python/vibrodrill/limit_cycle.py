@@ -836,6 +836,8 @@ def locate_change(fn: Any, ua: np.ndarray, ub: np.ndarray, same: Any, tol: float
 #: How far past a branch's last point, in multiples of its last step along the secant, the map is tried for a
 #: change of the switching sequence that stopped the corrector.
 _PROBES = (1.0, 3.0, 10.0)
+#: Past a branch's end, a return time that moves by more than this fraction of the period is a new first touch.
+_RETURN_JUMP = 0.1
 
 
 def _probe_end(fam: OrbitFamily, us: list[np.ndarray], last: _Eval) -> BifurcationPoint | None:
@@ -858,6 +860,13 @@ def _probe_end(fam: OrbitFamily, us: list[np.ndarray], last: _Eval) -> Bifurcati
             return BifurcationPoint("grazing", fam.axes[0], float(last.q[0]), orb, test,
                                     f"the branch ends where the sequence changes: {ca} -> {cb}", margin,
                                     fam.hold)
+        if abs(e.period - last.period) > _RETURN_JUMP * last.period:
+            # The same kinds, but the return comes at another time: a touch of the gap that the orbit's free
+            # flight only grazed before now ends the map (a contact appearing at zero depth cuts the return short).
+            orb = last.orbit(fam.n_impacts, 0)
+            return BifurcationPoint("grazing", fam.axes[0], float(last.q[0]), orb, grazing_margins(orb)["contact"],
+                                    f"the branch ends where a new touch of the gap moves the return: period "
+                                    f"{last.period:.6g} s -> {e.period:.6g} s", "contact", fam.hold)
     return None
 
 

@@ -120,11 +120,34 @@ def test_a_branch_that_stops_at_the_onset_of_sticking_says_so():
     # whose stick margin (the lowest forward-slip bit velocity) is within 1e-5 m/s of zero.
     from vibrodrill.limit_cycle import grazing_margins
 
-    p = vd.Params().with_axes({"beta": 0.4, "frequency_ratio": 0.775})
-    b = continue_orbit(p, "frequency_ratio", [0.775, 0.6], method="arclength")
+    # The branch of the orbit of period 0.213 s, found at 0.75 from the default launch. (At 0.775 the shooting from
+    # the default launch may land on another period-1 impact orbit, of period 0.63 s, depending on the transient:
+    # that branch ends at a contact grazing, the next test.)
+    p = vd.Params().with_axes({"beta": 0.4, "frequency_ratio": 0.75})
+    b = continue_orbit(p, "frequency_ratio", [0.75, 0.6], method="arclength")
+    assert b.orbits[0].period == pytest.approx(0.2128, abs=1e-3)
     assert b.stopped.startswith("step below min_step (the branch ends where the sequence changes")
     end = b.points[-1]
     assert end.kind == "grazing" and end.margin == "stick" and "'stick': 1" in end.detail
     assert 0 < end.test < 1e-5 and end.value == pytest.approx(0.721, abs=1e-3)
     assert grazing_margins(end.orbit)["stick"] == pytest.approx(end.test, abs=1e-8)
     assert "stick" not in end.orbit.events  # the orbit itself still slips throughout
+
+
+def test_a_branch_that_stops_at_a_contact_grazing_says_so():
+    # The paper's drill at beta = 0.4 has a second period-1 impact orbit at omega2/omega1 = 0.775, of period 0.63 s
+    # (one blow every three stick-slip cycles). Followed down in frequency ratio, the highest point of the
+    # striker's free flight rises to the gap near 0.7450: a new touch appears at zero depth and, past it, the map
+    # returns at that touch (period 0.24 s), so the branch ends there. Its end is reported as a grazing of the
+    # contact margin (the highest free-flight x2 less the gap), within 1e-5 m of zero.
+    from vibrodrill.limit_cycle import grazing_margins
+
+    p = vd.Params().with_axes({"beta": 0.4, "frequency_ratio": 0.775})
+    b = continue_orbit(p, "frequency_ratio", [0.775, 0.6], method="arclength",
+                       z0=[-0.03555749, -0.46817718, 0.45851184])
+    assert b.orbits[0].period == pytest.approx(0.631, abs=1e-3)
+    assert "a new touch of the gap moves the return" in b.stopped
+    end = b.points[-1]
+    assert end.kind == "grazing" and end.margin == "contact"
+    assert -1e-5 < end.test <= 0 and end.value == pytest.approx(0.7450, abs=1e-3)
+    assert grazing_margins(end.orbit)["contact"] == pytest.approx(end.test, abs=1e-12)

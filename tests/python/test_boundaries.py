@@ -194,8 +194,8 @@ def test_stick_grazing_curve_of_the_paper_drill_and_a_stick_on_one_side_only():
     # The paper's drill at beta = 0.4 stops slipping throughout where its lowest slip velocity reaches zero
     # (test_arclength). Followed in (beta, frequency_ratio), that margin stays zero along the curve, and one period
     # simulated from the curve's orbit a small step off it sticks on one side and not on the other.
-    p = vd.Params().with_axes({"beta": 0.4, "frequency_ratio": 0.775})
-    b = continue_orbit(p, "frequency_ratio", [0.775, 0.6], method="arclength")
+    p = vd.Params().with_axes({"beta": 0.4, "frequency_ratio": 0.75})  # the period-0.213-s orbit (test_arclength)
+    b = continue_orbit(p, "frequency_ratio", [0.75, 0.6], method="arclength")
     end = b.points[-1]
     assert end.margin == "stick"
     c = vd.continue_boundary(end, axes=PLANE, max_points=3)
