@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import dataclasses
+import functools
 import math
 from collections.abc import Mapping
 from dataclasses import dataclass
@@ -256,6 +257,9 @@ class SolverOptions:
         unknown = sorted(set(changes) - set(NAMES))
         if unknown:
             raise TypeError(f"unknown solver option {unknown[0]!r}: the options are {list(NAMES)}")
+        if all(type(v) in _PLAIN for v in changes.values()):
+            # keyed on each value's type and repr, so that True and 1, or 0.0 and -0.0, are different changes
+            return _replaced(self, tuple((k, type(v), repr(v), v) for k, v in changes.items()))
         return dataclasses.replace(self, **changes)
 
     def resolve(self, params: Params) -> tuple[SolverOptions, str | None]:
@@ -267,14 +271,7 @@ class SolverOptions:
         _fields.require("params", params, Params)
         if self.method != "auto":
             return self, None
-        self.replace(method="dopri5").to_core()  # the core's checks first: the choice reads rtol and epsilon
-        if self.friction == "sign":
-            method, reason = "dopri5", "plain sign friction needs an explicit fixed-step method"
-        elif self.fixed_step is not None:
-            method, reason = "dopri5", "a fixed step needs an explicit method"
-        else:
-            method, reason = choose_method(params, self.friction, self.epsilon, self.rtol)
-        return self.replace(method=method), reason
+        return _resolve_auto(self, params)
 
     def to_core(self) -> _core.Options:
         """The C++ options, validated by the core (``ValueError`` naming the option, its value and its range)."""
@@ -284,6 +281,34 @@ class SolverOptions:
         o = _fields.fill(_core.Options(), self, FIELDS, _CORE_VALUES)
         o.validate()
         return o
+
+
+#: The value types a cached ``SolverOptions.replace`` takes (anything else, a numpy scalar, is converted anew).
+_PLAIN = (bool, int, float, str, type(None))
+
+
+@functools.lru_cache(maxsize=1024)
+def _replaced(options: SolverOptions, changes: tuple[tuple[str, type, str, Any], ...]) -> SolverOptions:
+    """``dataclasses.replace`` for ``SolverOptions.replace``, cached: the strict conversion of all sixteen fields
+    costs about as much as the core's set-up of a short run, and the Poincare map, continuation and sweeps ask for
+    the same few changes at every call. A ``ValueError`` is not cached."""
+    return dataclasses.replace(options, **{k: v for k, _, _, v in changes})
+
+
+@functools.lru_cache(maxsize=1024)
+def _resolve_auto(options: SolverOptions, params: Params) -> tuple[SolverOptions, str]:
+    """``SolverOptions.resolve`` for ``method="auto"``: a pure function of two frozen, validated values, cached
+    because the eigenvalues of :func:`choose_method` cost several times the core's own set-up, and a Poincare
+    map, a continuation or a warm sweep asks again for the same scene thousands of times. A ``ValueError`` is
+    not cached (it is raised again on every call)."""
+    options.replace(method="dopri5").to_core()  # the core's checks first: the choice reads rtol and epsilon
+    if options.friction == "sign":
+        method, reason = "dopri5", "plain sign friction needs an explicit fixed-step method"
+    elif options.fixed_step is not None:
+        method, reason = "dopri5", "a fixed step needs an explicit method"
+    else:
+        method, reason = choose_method(params, options.friction, options.epsilon, options.rtol)
+    return options.replace(method=method), reason
 
 
 #: The option names, in order (``simulate``'s keyword shortcuts).

@@ -268,6 +268,10 @@ class SolverShortcuts(TypedDict, total=False):
     reintegrate_events: bool
 
 
+#: ``SolverOptions()``, made once: it is frozen, and converting its fields costs more than the core's set-up.
+_DEFAULT_OPTIONS = SolverOptions()
+
+
 def make_options(**options: Any) -> _core.Options:
     """The core's options for a concrete method: ``SolverOptions(**options).to_core()`` (validated by the core)."""
     return SolverOptions(**options).to_core()
@@ -350,8 +354,8 @@ def simulate(
     if unknown:
         raise TypeError(f"simulate() got an unexpected keyword argument {unknown[0]!r}: the solver options are "
                         f"{list(NAMES)}")
-    given = options if options is not None else SolverOptions()
-    opts, choice = given.replace(**shortcuts).resolve(p)
+    given = options if options is not None else _DEFAULT_OPTIONS
+    opts, choice = (given.replace(**shortcuts) if shortcuts else given).resolve(p)
     _warn_if_bdf_is_measured_wrong(opts)
     core_options = opts.to_core()
     t_end_f = _fields.to_real("t_end", t_end, "must be finite and > 0")  # its range is the core's
