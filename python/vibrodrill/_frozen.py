@@ -14,6 +14,9 @@ from typing import Any
 
 import numpy as np
 
+#: Immutable types ``readonly`` passes through without a look (numpy scalars are immutable too).
+_SCALARS = frozenset({bool, int, float, str, type(None), np.float64, np.int64, np.bool_})
+
 
 def readonly(value: Any) -> Any:
     """``value`` with every ndarray in it, also inside dicts, tuples and lists, a read-only view.
@@ -21,6 +24,8 @@ def readonly(value: Any) -> Any:
     A view rather than the array itself so that an array the caller passed in keeps its own flags; an array
     that is read-only already is kept as it is.
     """
+    if type(value) in _SCALARS:  # most of what a settings or stats dict holds: nothing to do
+        return value
     if isinstance(value, np.ndarray):
         if not value.flags.writeable:
             return value
@@ -28,7 +33,7 @@ def readonly(value: Any) -> Any:
         view.flags.writeable = False
         return view
     if type(value) is dict:
-        return {k: readonly(v) for k, v in value.items()}
+        return {k: v if type(v) in _SCALARS else readonly(v) for k, v in value.items()}
     if type(value) is tuple:
         return tuple(readonly(v) for v in value)
     if type(value) is list:
@@ -51,5 +56,16 @@ class ReadOnlyArrays:
 def freeze(obj: Any) -> None:
     """Make every array a frozen dataclass holds a read-only view (for a type that pickles through its constructor,
     as ``Result`` does, calling this from ``__post_init__`` is all it needs)."""
-    for f in dataclasses.fields(obj):
-        object.__setattr__(obj, f.name, readonly(getattr(obj, f.name)))
+    for name in _field_names(type(obj)):
+        object.__setattr__(obj, name, readonly(getattr(obj, name)))
+
+
+def _field_names(cls: type) -> tuple[str, ...]:
+    """The field names of a dataclass type, looked up once (``dataclasses.fields`` walks the class at every call)."""
+    names = _FIELD_NAMES.get(cls)
+    if names is None:
+        names = _FIELD_NAMES[cls] = tuple(f.name for f in dataclasses.fields(cls))
+    return names
+
+
+_FIELD_NAMES: dict[type, tuple[str, ...]] = {}
