@@ -10,7 +10,9 @@
    runs, 2 threads, swept cold and with ``warm_start=True`` (lines along gap), side by side: wall times, the
    speed-up, and the share of points whose regime agrees, with every disagreement listed by its pair of
    regimes. With ``--both`` also the warm sweep in both directions and the points where the walks differ,
-   drawn to ``OUT/warm_both_gap.png`` for the line with the most of them.
+   drawn to ``OUT/warm_both_gap.png`` for the line with the most of them. With ``--truth N`` also N random
+   points of the grid run cold over 5 t_end (300 s) and read over their last t_end / 2 (30 s): how often the
+   cold 60-s reading and the warm one each agree with that longer one.
 
     .venv/bin/python bench/sweep_bench.py [--out DIR] [--points-m2 40 --points-gap 25] [--t-end 60]
     .venv/bin/python bench/sweep_bench.py --only warm [--both]
@@ -59,6 +61,11 @@ def main() -> int:
     ap.add_argument("--progress", action="store_true", help="show the progress bars")
     ap.add_argument("--only", choices=("threads", "warm"), default=None, help="run one part (default all)")
     ap.add_argument("--both", action="store_true", help="part 3: also the warm sweep in both directions")
+    ap.add_argument("--truth", type=int, default=0, metavar="N",
+                    help="part 3: also N random points (seed 0) run cold over 5 t_end, read over the last t_end/2, "
+                         "as the truth both cold and warm are scored against")
+    ap.add_argument("--truth-lyapunov", action="store_true",
+                    help="with --truth: also every reading with the Lyapunov exponent (chaotic / quasi_periodic)")
     args = ap.parse_args()
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
@@ -198,7 +205,44 @@ def _warm_vs_cold(args: argparse.Namespace, out: Path) -> int:
         fig = bifurcation_figure(line, "gap")
         fig.suptitle(f"warm sweep over the gap both ways, beta = {grid['beta'][i]:.3f}", fontsize=11)
         print(f"   figure: {save_figure(fig, out / 'warm_both_gap.png', dpi=130)}")
+    if args.truth:
+        _against_truth(args, base, grid, cold, warm)
     return 0
+
+
+def _against_truth(args: argparse.Namespace, base: vd.Params, grid: dict[str, np.ndarray], cold: SweepResult,
+                   warm: SweepResult) -> None:
+    """Cold and warm readings scored against cold runs 5x as long read over their last t_end / 2, on a subset."""
+    n = len(cold)
+    pick = np.sort(np.random.default_rng(0).choice(n, size=min(args.truth, n), replace=False))
+    points = [{"beta": float(cold.table["beta"][i]), "gap": float(cold.table["gap"][i])} for i in pick]
+    t_long = 5 * args.t_end
+    labels = [("plain", False)] + ([("lyapunov", True)] if args.truth_lyapunov else [])
+    for label, lyap in labels:
+        c0 = time.process_time()
+        truth = sweep(base, points=points, t_end=t_long, t_settle=t_long - args.t_end / 2, workers=2,
+                      progress=args.progress, lyapunov=lyap)
+        print(_line(f"   truth {label}", len(pick), truth.wall_time, time.process_time() - c0, int(np.sum(truth.ok))))
+        if lyap:
+            cold_l = sweep(base, points=points, t_end=args.t_end, workers=2, progress=args.progress, lyapunov=True)
+            warm_l = sweep(base, grid=grid, t_end=args.t_end, workers=2, progress=args.progress, warm_start=True,
+                           lyapunov=True)
+            rc, rw = cold_l.column("regime"), warm_l.column("regime")[pick]
+        else:
+            rc, rw = cold.column("regime")[pick], warm.column("regime")[pick]
+        rt = truth.column("regime")
+        print(
+            f"   against {t_long:g}-s cold runs read over their last {args.t_end / 2:g} s ({label}, {len(pick)} "
+            f"points): cold {t_long / 5:g} s agrees at {int(np.sum(rc == rt))}, warm at {int(np.sum(rw == rt))}, "
+            f"cold and warm with each other at {int(np.sum(rc == rw))}"
+        )
+        print(f"      truth regimes: {dict(Counter(str(x) for x in rt))}")
+        for who, r in (("cold", rc), ("warm", rw)):
+            miss = Counter(f"{a} -> {b}" for a, b in zip(rt[r != rt], r[r != rt]))
+            print(f"      truth -> {who}: {dict(miss.most_common())}")
+        both_wrong = (rc != rt) & (rw != rt)
+        print(f"      both differ from the truth at {int(np.sum(both_wrong))}; only cold at "
+              f"{int(np.sum((rc != rt) & (rw == rt)))}; only warm at {int(np.sum((rw != rt) & (rc == rt)))}")
 
 
 if __name__ == "__main__":
