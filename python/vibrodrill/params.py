@@ -112,7 +112,24 @@ class Params:
         # Strict conversion into the core's types; every range is the core's (std::invalid_argument arrives as
         # ValueError naming the field).
         _fields.convert_fields(self, FIELDS, _CHOICES)
-        self.to_core().validate()
+        core = self.to_core()
+        core.validate()
+        # kept for simulate, which only reads it: building the struct again costs a tenth of a short run's call
+        object.__setattr__(self, "_core", core)
+
+    def __getstate__(self) -> dict[str, Any]:
+        # the core's struct does not pickle; it is rebuilt on arrival (__setstate__)
+        return {k: v for k, v in self.__dict__.items() if k != "_core"}
+
+    def __setstate__(self, state: dict[str, Any]) -> None:
+        self.__dict__.update(state)
+        object.__setattr__(self, "_core", self.to_core())
+
+    def _core_view(self) -> _core.Params:
+        """The C++ parameter struct made when these parameters were, shared: to be read, never changed (a run
+        reads it; :meth:`to_core` gives a struct of one's own)."""
+        core: _core.Params = self.__dict__["_core"]
+        return core
 
     def replace(self, **changes: Any) -> Params:
         """A copy with some fields changed (validated again)."""

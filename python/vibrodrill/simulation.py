@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import dataclasses
+import functools
 import math
 import warnings
 from collections.abc import Sequence
@@ -357,16 +358,23 @@ def simulate(
     given = options if options is not None else _DEFAULT_OPTIONS
     opts, choice = (given.replace(**shortcuts) if shortcuts else given).resolve(p)
     _warn_if_bdf_is_measured_wrong(opts)
-    core_options = opts.to_core()
+    core_options = _core_options(opts)
     t_end_f = _fields.to_real("t_end", t_end, "must be finite and > 0")  # its range is the core's
     times = _sample_times(t_eval, t_end_f, core_options)
     wrap = _Wrapper(p, opts.method, opts.friction, opts.event_location, choice)
     try:
-        sol = _core.simulate(p.to_core(), core_options, t_end_f, _state(y0), times, cancel)
+        sol = _core.simulate(p._core_view(), core_options, t_end_f, _state(y0), times, cancel)
     except (IntegrationError, Interrupted) as e:
         wrap.attach(e)
         raise
     return wrap(sol)
+
+
+@functools.lru_cache(maxsize=256)
+def _core_options(o: SolverOptions) -> _core.Options:
+    """``o.to_core()``, made once per options value (every field of a ``SolverOptions`` is converted strictly, so
+    equal options make the same struct); only read by a run, never handed out. A ``ValueError`` is not cached."""
+    return o.to_core()
 
 
 def _state(y0: Sequence[float] | np.ndarray | None) -> np.ndarray:

@@ -76,3 +76,22 @@ def test_readonly_copies_containers_and_freezes_arrays_inside() -> None:
     out = readonly(d)
     assert out is not d and out["x"] == 1.0 and out["s"] == "text"
     assert not out["a"].flags.writeable and d["a"].flags.writeable
+
+
+def test_the_shared_core_struct_is_the_params_own() -> None:
+    """Invariant: a run reads the struct of its own Params; a copy, a pickle or a replace carries or makes its own,
+    and a struct from ``to_core`` is the caller's to change without touching later runs."""
+    import copy
+    import pickle
+
+    p = vd.Params(gap=0.0)  # a blow at once, which a gap of 0.5 m has not
+    ref = vd.simulate(p, t_end=0.5, t_eval=[])
+    assert "contact_on" in ref.events.kind
+    mine = p.to_core()
+    mine.gap = 0.5
+    for q in (p, copy.copy(p), copy.deepcopy(p), pickle.loads(pickle.dumps(p))):
+        r = vd.simulate(q, t_end=0.5, t_eval=[])
+        assert np.array_equal(r.events.t, ref.events.t) and np.array_equal(r.y_end, ref.y_end)
+    wide = vd.simulate(p.replace(gap=0.5), t_end=0.5, t_eval=[])
+    assert wide.params.gap == 0.5 and not np.array_equal(wide.y_end, ref.y_end)
+    assert "_core" not in pickle.loads(pickle.dumps(p)).__getstate__()
