@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import dataclasses
+import functools
 import math
 import warnings
 from collections.abc import Sequence
@@ -268,6 +269,10 @@ class SolverShortcuts(TypedDict, total=False):
     reintegrate_events: bool
 
 
+#: ``SolverOptions()``, made once: it is frozen, and converting its fields costs more than the core's set-up.
+_DEFAULT_OPTIONS = SolverOptions()
+
+
 def make_options(**options: Any) -> _core.Options:
     """The core's options for a concrete method: ``SolverOptions(**options).to_core()`` (validated by the core)."""
     return SolverOptions(**options).to_core()
@@ -350,19 +355,26 @@ def simulate(
     if unknown:
         raise TypeError(f"simulate() got an unexpected keyword argument {unknown[0]!r}: the solver options are "
                         f"{list(NAMES)}")
-    given = options if options is not None else SolverOptions()
-    opts, choice = given.replace(**shortcuts).resolve(p)
+    given = options if options is not None else _DEFAULT_OPTIONS
+    opts, choice = (given.replace(**shortcuts) if shortcuts else given).resolve(p)
     _warn_if_bdf_is_measured_wrong(opts)
-    core_options = opts.to_core()
+    core_options = _core_options(opts)
     t_end_f = _fields.to_real("t_end", t_end, "must be finite and > 0")  # its range is the core's
     times = _sample_times(t_eval, t_end_f, core_options)
     wrap = _Wrapper(p, opts.method, opts.friction, opts.event_location, choice)
     try:
-        sol = _core.simulate(p.to_core(), core_options, t_end_f, _state(y0), times, cancel)
+        sol = _core.simulate(p._core_view(), core_options, t_end_f, _state(y0), times, cancel)
     except (IntegrationError, Interrupted) as e:
         wrap.attach(e)
         raise
     return wrap(sol)
+
+
+@functools.lru_cache(maxsize=256)
+def _core_options(o: SolverOptions) -> _core.Options:
+    """``o.to_core()``, made once per options value (every field of a ``SolverOptions`` is converted strictly, so
+    equal options make the same struct); only read by a run, never handed out. A ``ValueError`` is not cached."""
+    return o.to_core()
 
 
 def _state(y0: Sequence[float] | np.ndarray | None) -> np.ndarray:
