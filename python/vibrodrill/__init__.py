@@ -22,6 +22,8 @@ from typing import TYPE_CHECKING, Any
 from ._core import BudgetError, IntegrationError, Interrupted, SolverError, ZenoError
 from ._version import __version__
 from .analysis import Impacts, NaturalFrequencies, Summary, impacts, natural_frequencies, summarize
+from .attractors import Attractor, Basins, basins
+from .design_atlas import Atlas, atlas
 from .design_search import Design, design
 from .limit_cycle import Branch, PeriodicOrbit, continue_orbit, find_periodic_orbit
 from .options import SolverOptions
@@ -52,6 +54,9 @@ def __dir__() -> list[str]:
 
 
 __all__ = [
+    "Atlas",
+    "Attractor",
+    "Basins",
     "Branch",
     "BudgetError",
     "Design",
@@ -69,6 +74,8 @@ __all__ = [
     "SweepResult",
     "ZenoError",
     "__version__",
+    "atlas",
+    "basins",
     "continue_orbit",
     "design",
     "find_periodic_orbit",

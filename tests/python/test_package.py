@@ -41,6 +41,7 @@ def test_all_holds_entry_points_types_and_errors_only():
         "design", "reproduce", "Params", "SolverOptions", "Result", "Events", "Summary", "Impacts",
         "NaturalFrequencies", "SweepResult", "PeriodicOrbit", "Branch", "Design", "IntegrationError", "Interrupted",
         "SolverError", "ZenoError", "BudgetError", "plotting", "__version__",
+        "atlas", "basins", "Atlas", "Attractor", "Basins",
     }
     assert set(vd.__all__) <= expected and expected - set(vd.__all__) <= {"SolverOptions"}
     for name in vd.__all__:
@@ -51,9 +52,10 @@ def test_all_holds_entry_points_types_and_errors_only():
 
 
 def test_no_module_is_shadowed_by_a_function_of_its_name():
-    for module in ("sweeps", "design_search", "analysis", "plotting", "paper", "cli", "limit_cycle"):
+    for module in ("sweeps", "design_search", "analysis", "plotting", "paper", "cli", "limit_cycle", "design_atlas",
+                   "attractors"):
         assert isinstance(importlib.import_module(f"vibrodrill.{module}"), types.ModuleType)
-    assert callable(vd.sweep) and callable(vd.design)
+    assert callable(vd.sweep) and callable(vd.design) and callable(vd.atlas) and callable(vd.basins)
 
 
 def test_optional_import_names_the_feature_and_the_install_command():

@@ -1,5 +1,6 @@
 """Command line: ``vibrodrill run`` (the paper's case: summary and figure), ``paper`` (the reproduction),
-``sweep`` (a bifurcation diagram), ``regime-map`` and ``continue`` (a periodic orbit followed in a parameter).
+``sweep`` (a bifurcation diagram), ``regime-map``, ``continue`` (a periodic orbit followed in a parameter) and
+``atlas`` (the design atlas of the mass and frequency ratios).
 
 One module per command, each with ``register(subparsers)`` and ``run(args)``; ``main(argv)`` is the entry point
 (``vibrodrill = "vibrodrill.cli:main"``). What a user sees when something goes wrong is decided here, once: a user
@@ -19,15 +20,15 @@ from typing import Any, NoReturn, TextIO
 
 from .. import __version__
 from .._core import IntegrationError
-from . import continue_, paper, regime_map, run, sweep
+from . import atlas, continue_, paper, regime_map, run, sweep
 from ._common import EXIT_FAILURE, EXIT_INTERRUPTED, EXIT_USAGE, say
 
 DESCRIPTION = (
     "Simulator of the self-excited percussive-rotary drill: run the paper's case, reproduce the paper's section 4, "
-    "sweep a parameter, map the regimes, follow a periodic orbit."
+    "sweep a parameter, map the regimes, follow a periodic orbit, draw the design atlas."
 )
 #: The sub-commands, in the order ``vibrodrill --help`` lists them.
-COMMANDS = (run, paper, sweep, regime_map, continue_)
+COMMANDS = (run, paper, sweep, regime_map, continue_, atlas)
 _DEBUG_HELP = "on an error, show the Python traceback instead of the one-line message"
 
 

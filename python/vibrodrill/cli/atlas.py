@@ -1,0 +1,98 @@
+"""``vibrodrill atlas``: the design atlas of the (beta, omega2/omega1) plane; writes atlas.png, atlas.json and
+atlas.csv (the sweep's table) to ``--out``."""
+
+from __future__ import annotations
+
+import argparse
+import time
+from typing import Any
+
+from ..design_atlas import DEFAULT_AXES, atlas
+from ._assign import base_params
+from ._common import (
+    EXIT_INTERRUPTED,
+    EXIT_OK,
+    finite_number,
+    interrupt_reported_by_the_command,
+    output_dir,
+    print_sweep_report,
+    refuse_overridden_sets,
+    say,
+)
+
+_FILES = ("atlas.png", "atlas.json", "atlas.csv")
+
+
+def run(args: argparse.Namespace) -> int:
+    """Compute the atlas and write its three files; 130 if Ctrl-C cut it short (the finished cells written)."""
+    nb, nr = args.n
+    if nb < 2 or nr < 2:
+        raise ValueError(f"--n = {nb} {nr} is out of range: both must be >= 2")
+    refuse_overridden_sets(args.set, ["beta", "frequency_ratio"])
+    base = base_params(args.set)
+    out = output_dir(args.out, "--out")
+    t0 = time.perf_counter()
+    with interrupt_reported_by_the_command():
+        a = atlas(
+            base,
+            axes={"beta": tuple(args.beta), "frequency_ratio": tuple(args.ratio)},
+            resolution=(nb, nr),
+            t_end=args.t_end,
+            t_settle=args.t_settle,
+            lyapunov=False if args.no_lyapunov else None,
+            boundaries=False if args.no_boundaries else None,
+            workers=args.workers,
+            progress=not args.no_progress,
+        )
+    wall = time.perf_counter() - t0
+    print_sweep_report(a.sweep, f"atlas over beta [{args.beta[0]:g}, {args.beta[1]:g}] x ratio "
+                                f"[{args.ratio[0]:g}, {args.ratio[1]:g}]")
+    n = a.numbers
+    print(f"stable periodic vibro-impact: {int(n['stable_cells'])} of {int(n['cells'])} cells; paper's box "
+          f"beta {a.box['beta'][0]:g}-{a.box['beta'][1]:g}, ratio {a.box['frequency_ratio'][0]:g}-"
+          f"{a.box['frequency_ratio'][1]:g}: {100 * n['box_share_stable']:.0f} % stable, distance to the stable "
+          f"region {n['box_distance_to_stable']:.3g}, to the nearest non-stable cell "
+          f"{n['box_distance_to_unstable']:.3g}")
+    for key, value in n.items():
+        if key.startswith("box_distance_to_") and key not in ("box_distance_to_stable", "box_distance_to_unstable"):
+            print(f"{key}: {value:.3g}")
+    a.sweep.to_csv(out / "atlas.csv")
+    a.to_json(out / "atlas.json")
+    from ..plotting import plot_atlas, save_figure
+
+    save_figure(plot_atlas(a), out / "atlas.png", dpi=130)
+    print(f"wrote {', '.join(str(out / f) for f in _FILES)} ({wall:.1f} s)")
+    if a.interrupted:
+        done = int(n["cells"])
+        say(f"interrupted: {done} of {len(a.sweep)} cells finished; wrote them to {out} ({', '.join(_FILES)})")
+        return EXIT_INTERRUPTED
+    return EXIT_OK
+
+
+def register(subparsers: Any) -> None:
+    """Add ``atlas`` to ``vibrodrill``'s sub-commands (no ``--hold``: both ratios are axes)."""
+    ap = subparsers.add_parser(
+        "atlas",
+        help="design atlas: stable region of (beta, omega2/omega1), boundaries, Lyapunov, the paper's box",
+        description="Map the regimes of the mass ratio beta = m2/m1 x frequency ratio omega2/omega1 plane, shade the "
+        "region of stable periodic vibro-impact operation, draw the boundary curves, the largest Lyapunov exponent "
+        "and the paper's claimed box, and say how far the box is from the stable region.",
+    )
+    ap.add_argument("--out", default="atlas", help="output folder (default ./atlas)")
+    ap.add_argument("--beta", type=finite_number, nargs=2, default=DEFAULT_AXES["beta"], metavar=("LO", "HI"),
+                    help="mass ratio range (default %(default)s)")
+    ap.add_argument("--ratio", type=finite_number, nargs=2, default=DEFAULT_AXES["frequency_ratio"],
+                    metavar=("LO", "HI"), help="frequency ratio range (default %(default)s)")
+    ap.add_argument("--n", type=int, nargs=2, default=(19, 17), metavar=("NB", "NR"),
+                    help="values of beta and of the ratio (default 19 17)")
+    ap.add_argument("--t-end", type=finite_number, default=60.0, metavar="T",
+                    help="simulated time per cell [s] (default 60)")
+    ap.add_argument("--t-settle", type=finite_number, default=None, metavar="T",
+                    help="start of the measured tail [s] (default t_end / 2)")
+    ap.add_argument("--workers", type=int, default=None, metavar="W", help="threads (default: all cores)")
+    ap.add_argument("--set", action="append", default=[], metavar="NAME=VALUE",
+                    help="override a base parameter, e.g. --set gap=0.02 --set v_cr=3")
+    ap.add_argument("--no-lyapunov", action="store_true", help="skip the Lyapunov-exponent panel")
+    ap.add_argument("--no-boundaries", action="store_true", help="skip the boundary curves")
+    ap.add_argument("--no-progress", action="store_true", help="no progress bar on stderr")
+    ap.set_defaults(func=run)

@@ -1,0 +1,454 @@
+"""The design atlas: the regime map of a design plane, the region of stable periodic vibro-impact operation, the
+computed boundary curves over it, the largest Lyapunov exponent, and how far the paper's claimed box lies from the
+stable region (paper section 3.2.4 and the conclusions, section 5).
+
+The map is one cold :func:`vibrodrill.sweep` over the grid (the regime of every cell from the one classifier,
+``analysis.classify``); the stable region is exactly the cells that sweep calls ``"periodic_vibro_impact"``; the
+paper's box is measured against those cells (:func:`box_numbers`), so every number the atlas reports can be
+recomputed from its table.
+
+>>> import vibrodrill as vd
+>>> a = vd.atlas(vd.Params(), axes={"beta": (0.1, 1.0), "frequency_ratio": (0.6, 1.0)}, resolution=8)  # doctest: +SKIP
+>>> a.numbers["box_share_stable"], a.numbers["box_distance_to_stable"]                                # doctest: +SKIP
+"""
+
+from __future__ import annotations
+
+import importlib
+import inspect
+import json
+import math
+import time
+import warnings
+from collections.abc import Mapping, Sequence
+from concurrent.futures import Executor
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from ._fields import count_at_least, finite_real, require
+from ._frozen import ReadOnlyArrays
+from ._parallel import ProgressArg
+from .params import Params, check_axis_names
+from .sweeps import SweepResult, sweep
+
+#: The regime of stable periodic vibro-impact operation: the bit sticks or slows, the striker hits it once per
+#: cycle and the motion repeats (the paper's "stable vibro-impact process", section 4.2.3).
+STABLE_REGIME = "periodic_vibro_impact"
+#: The paper's claimed design box: ``omega2/omega1`` in 0.75-0.8 (section 3.2.4, eq 7, repeated in section 4.2.2 and
+#: the conclusions; ``paper.scenes.PAPER["ratio_rule"]``, a test holds the two equal: the paper package draws
+#: figures, so the core of the package does not import it) and ``beta`` in 0.25-0.4, the conclusions' (section 5)
+#: "stable operating mode". Section 4.2.3 states the wider 0.25-0.5 for "a stable vibro-impact process"
+#: (``PAPER["beta_stable"]``, the regime map's dashed band); the box is the narrower, final claim.
+PAPER_BOX: dict[str, tuple[float, float]] = {"beta": (0.25, 0.4), "frequency_ratio": (0.75, 0.8)}
+#: The default design plane: the paper's two ratios, around its box.
+DEFAULT_AXES: dict[str, tuple[float, float]] = {"beta": (0.1, 1.0), "frequency_ratio": (0.6, 1.0)}
+
+
+@dataclass(frozen=True, eq=False, repr=False)
+class Atlas(ReadOnlyArrays):
+    """The outcome of :func:`atlas` (every array read-only).
+
+    Attributes
+    ----------
+    axes : tuple of (str, str)
+        The design plane's axes: the first on the horizontal axis (the grid's slow axis), the second vertical.
+    values : tuple of (ndarray, ndarray)
+        The grid values of each axis [SI].
+    sweep : SweepResult
+        The cold sweep of the grid (its table has a ``"lyapunov"`` column [1/s] when the exponent was computed).
+    regimes : ndarray of str, shape (n_x, n_y)
+        Each cell's regime (``"failed"`` where the run raised, ``""`` where Ctrl-C stopped the sweep before it).
+    stable : ndarray of bool, shape (n_x, n_y)
+        The cells of stable periodic vibro-impact operation: ``regime == STABLE_REGIME`` and ok.
+    lyapunov : ndarray of float, shape (n_x, n_y), or None
+        The largest Lyapunov exponent of each cell [1/s] (NaN where it failed); None when not computed.
+    curves : tuple of BoundaryCurve
+        The computed boundary curves in the plane (``vibrodrill.boundaries``); empty when not computed.
+    box : dict of str to (float, float)
+        The paper's claimed box on the plane's axes (``PAPER_BOX``), or the one given.
+    numbers : dict of str to float
+        :func:`box_numbers` of the grid (the box against the stable region), plus ``box_distance_to_<kind>``
+        for each kind of boundary curve: the shortest distance from the box to the curve's points [-].
+    interrupted : bool
+        Ctrl-C stopped the atlas: the cells not reached are ``""``, and what came after the sweep (the boundary
+        curves) may be missing.
+    settings : dict
+        What was computed and how: ``t_end``, ``t_settle``, ``resolution``, ``lyapunov``, ``boundaries`` (and
+        the options passed on), the base parameters.
+    wall_time : float
+        Elapsed time [s].
+    """
+
+    axes: tuple[str, str]
+    values: tuple[np.ndarray, np.ndarray]
+    sweep: SweepResult
+    regimes: np.ndarray
+    stable: np.ndarray
+    lyapunov: np.ndarray | None
+    curves: tuple[Any, ...]
+    box: dict[str, tuple[float, float]]
+    numbers: dict[str, float]
+    interrupted: bool
+    settings: dict[str, Any]
+    wall_time: float
+
+    def __repr__(self) -> str:
+        return (
+            f"Atlas(axes={self.axes}, shape={self.stable.shape}, stable={int(np.sum(self.stable))}, "
+            f"curves={len(self.curves)}, lyapunov={self.lyapunov is not None}, interrupted={self.interrupted})"
+        )
+
+    def summary(self) -> dict[str, Any]:
+        """The atlas's answer as plain data (JSON-ready): the box, the numbers, the stable region's extent, the
+        count of each regime, the curves (kind and points), what was computed and how long it took."""
+        x, y = self.values
+        ix, iy = np.nonzero(self.stable)
+        extent = (
+            {self.axes[0]: [float(x[ix].min()), float(x[ix].max())],
+             self.axes[1]: [float(y[iy].min()), float(y[iy].max())]}
+            if ix.size else {}
+        )
+        counts: dict[str, int] = {}
+        for r in self.regimes.ravel():
+            counts[str(r) or "not_reached"] = counts.get(str(r) or "not_reached", 0) + 1
+        settings = {k: v for k, v in self.settings.items() if k != "base_params"}
+        return {
+            "axes": list(self.axes),
+            "values": {self.axes[0]: [float(v) for v in x], self.axes[1]: [float(v) for v in y]},
+            "box": {k: list(v) for k, v in self.box.items()},
+            "numbers": {k: _json_float(v) for k, v in self.numbers.items()},
+            "stable_extent": extent,
+            "regime_counts": dict(sorted(counts.items())),
+            "curves": [
+                {"kind": str(c.kind), "points": np.asarray(c.points, dtype=float).tolist()} for c in self.curves
+            ],
+            "lyapunov": self.lyapunov is not None,
+            "interrupted": self.interrupted,
+            "settings": _jsonable(settings),
+            "base_params": _jsonable(self.settings.get("base_params").__dict__
+                                     if self.settings.get("base_params") is not None else {}),
+            "wall_time": float(self.wall_time),
+        }
+
+    def to_json(self, path: str | Path) -> None:
+        """Write :meth:`summary` as JSON (NaN written as ``null``)."""
+        Path(path).write_text(json.dumps(self.summary(), indent=2) + "\n")
+
+
+def _json_float(x: float) -> float | None:
+    return float(x) if math.isfinite(x) else None
+
+
+def _jsonable(value: Any) -> Any:
+    if isinstance(value, Mapping):
+        return {str(k): _jsonable(v) for k, v in value.items()}
+    if isinstance(value, (list, tuple)):
+        return [_jsonable(v) for v in value]
+    if isinstance(value, (bool, np.bool_)):
+        return bool(value)
+    if isinstance(value, (int, np.integer)):
+        return int(value)
+    if isinstance(value, (float, np.floating)):
+        return _json_float(float(value))
+    if value is None or isinstance(value, str):
+        return value
+    return repr(value)
+
+
+# ------------------------------------------------------------------------------------------ the box, in numbers
+
+
+def cell_edges(values: np.ndarray) -> np.ndarray:
+    """Edges of the cells of a sorted grid axis, the very cells the regime map draws (``plotting.maps``: half-way
+    between neighbours, the outer ones mirrored), so the box's numbers measure what the figure shows."""
+    from .plotting.maps import _edges  # the plotting package loads no matplotlib until it draws
+
+    return np.asarray(_edges(np.asarray(values, dtype=float)))
+
+
+def _distance_to_box(px: np.ndarray, py: np.ndarray, bx: tuple[float, float], by: tuple[float, float]) -> np.ndarray:
+    dx = np.maximum(np.maximum(bx[0] - px, px - bx[1]), 0.0)
+    dy = np.maximum(np.maximum(by[0] - py, py - by[1]), 0.0)
+    return np.hypot(dx, dy)
+
+
+def box_numbers(
+    x: np.ndarray, y: np.ndarray, stable: np.ndarray, box: tuple[tuple[float, float], tuple[float, float]],
+    reached: np.ndarray | None = None,
+) -> dict[str, float]:
+    """The paper's box against the stable region of a grid, in numbers.
+
+    Parameters
+    ----------
+    x, y : ndarray
+        The sorted grid values of the horizontal and vertical axes [SI].
+    stable : ndarray of bool, shape (x.size, y.size)
+        The stable cells.
+    box : ((float, float), (float, float))
+        The box's ranges on ``x`` and on ``y``.
+    reached : ndarray of bool, optional
+        The cells that were computed (Ctrl-C can stop a sweep before some); the others count for nothing.
+
+    Returns
+    -------
+    dict of str to float
+        ``box_share_stable``: the share of the box's area (the part the grid covers) lying in stable cells [-]
+        (NaN if the grid does not reach the box); ``box_covered``: the share of the box's area the grid covers;
+        ``box_cells`` and ``box_cells_stable``: cells whose centre lies in the box, and how many are stable;
+        ``box_distance_to_stable``: the shortest distance from the box to a stable cell's centre (0 when one lies
+        in the box; NaN when no cell is stable) and ``box_distance_to_unstable``: the same to a cell that is not
+        stable (0 when the box holds one): a box inside the stable region has the first 0 and its margin in the
+        second, a box outside it the reverse. Distances are Euclidean in the axes' units (both ratios are
+        dimensionless); ``stable_cells`` and ``cells``: the stable region's size and the grid's.
+    """
+    x = np.asarray(x, dtype=float)
+    y = np.asarray(y, dtype=float)
+    st = np.asarray(stable, dtype=bool)
+    done = np.ones_like(st) if reached is None else np.asarray(reached, dtype=bool)
+    (bx0, bx1), (by0, by1) = box
+    ex, ey = cell_edges(x), cell_edges(y)
+    ox = np.clip(np.minimum(ex[1:], bx1) - np.maximum(ex[:-1], bx0), 0.0, None)
+    oy = np.clip(np.minimum(ey[1:], by1) - np.maximum(ey[:-1], by0), 0.0, None)
+    overlap = np.outer(ox, oy) * done
+    covered = float(np.sum(overlap))
+    box_area = (bx1 - bx0) * (by1 - by0)
+    X, Y = np.meshgrid(x, y, indexing="ij")
+    inside = (bx0 <= X) & (bx1 >= X) & (by0 <= Y) & (by1 >= Y) & done
+    dist = _distance_to_box(X, Y, (bx0, bx1), (by0, by1))
+    to_stable = dist[st & done]
+    to_unstable = dist[~st & done]
+    return {
+        "box_share_stable": float(np.sum(overlap * st)) / covered if covered > 0 else math.nan,
+        "box_covered": covered / box_area if box_area > 0 else math.nan,
+        "box_cells": float(np.sum(inside)),
+        "box_cells_stable": float(np.sum(inside & st)),
+        "box_distance_to_stable": float(to_stable.min()) if to_stable.size else math.nan,
+        "box_distance_to_unstable": float(to_unstable.min()) if to_unstable.size else math.nan,
+        "stable_cells": float(np.sum(st & done)),
+        "cells": float(np.sum(done)),
+    }
+
+
+def _curve_distances(curves: Sequence[Any], box: tuple[tuple[float, float], tuple[float, float]]) -> dict[str, float]:
+    out: dict[str, float] = {}
+    for c in curves:
+        pts = np.asarray(c.points, dtype=float).reshape(-1, 2)
+        pts = pts[np.all(np.isfinite(pts), axis=1)]
+        if not pts.size:
+            continue
+        d = float(_distance_to_box(pts[:, 0], pts[:, 1], *box).min())
+        key = f"box_distance_to_{c.kind}"
+        out[key] = min(out.get(key, math.inf), d)
+    return out
+
+
+# ------------------------------------------------------------------------------------------------- the atlas
+
+
+def check_range(label: str, rng: Any) -> tuple[float, float]:
+    """A ``(low, high)`` pair of finite reals with ``low < high`` (``label``, e.g. ``axes['beta']``, names it)."""
+    if isinstance(rng, (str, bytes)) or np.ndim(rng) != 1 or len(rng) != 2:
+        raise ValueError(f"{label} = {rng!r} is out of range: must be a pair (low, high)")
+    lo, hi = finite_real(f"{label}[0]", rng[0]), finite_real(f"{label}[1]", rng[1])
+    if not hi > lo:
+        raise ValueError(f"{label} = {rng!r} is out of range: must have low < high")
+    return lo, hi
+
+
+def _check_axes(axes: Any) -> dict[str, tuple[float, float]]:
+    if not isinstance(axes, Mapping) or len(axes) != 2:
+        raise ValueError(f"axes = {axes!r} is out of range: must be a dict of two axis names -> (low, high)")
+    names = tuple(axes)
+    check_axis_names(names, "atlas")
+    return {name: check_range(f"axes[{name!r}]", axes[name]) for name in names}
+
+
+def check_resolution(resolution: Any) -> tuple[int, int]:
+    """Values per axis of a two-axis grid: one int for both, or a pair (each >= 2)."""
+    if isinstance(resolution, (tuple, list)):
+        if len(resolution) != 2:
+            raise ValueError(f"resolution = {resolution!r} is out of range: must be an int or a pair of ints")
+        nx, ny = (count_at_least(f"resolution[{k}]", r, 2) for k, r in enumerate(resolution))
+        return int(nx), int(ny)
+    n = count_at_least("resolution", resolution, 2)
+    return int(n), int(n)
+
+
+def _check_box(box: Any, names: tuple[str, str]) -> dict[str, tuple[float, float]]:
+    if box is None:
+        return {k: v for k, v in PAPER_BOX.items() if k in names}
+    if not isinstance(box, Mapping) or set(box) - set(names):
+        raise ValueError(f"box = {box!r} is out of range: must be a dict whose keys are among the atlas axes "
+                         f"{list(names)} -> (low, high)")
+    return {name: check_range(f"box[{name!r}]", rng) for name, rng in box.items()}
+
+
+def _lyapunov_supported() -> bool:
+    """``sweep(lyapunov=True)`` exists (the Lyapunov-exponent metric of the sweep)."""
+    return "lyapunov" in inspect.signature(sweep).parameters
+
+
+def _boundaries_function() -> Any:
+    """``vibrodrill.boundaries`` (the two-parameter continuation of the boundary curves), or None without it."""
+    return getattr(importlib.import_module(__package__ or "vibrodrill"), "boundaries", None)
+
+
+def _boundaries_supported() -> bool:
+    return _boundaries_function() is not None
+
+
+def atlas(
+    base: Params | None = None,
+    axes: Mapping[str, tuple[float, float]] | None = None,
+    resolution: int | tuple[int, int] = 12,
+    t_end: float = 60.0,
+    *,
+    t_settle: float | None = None,
+    lyapunov: bool | None = None,
+    boundaries: bool | None = None,
+    boundary_options: Mapping[str, Any] | None = None,
+    box: Mapping[str, tuple[float, float]] | None = None,
+    solver: Mapping[str, Any] | None = None,
+    executor: Executor | None = None,
+    workers: int | None = None,
+    progress: ProgressArg = True,
+) -> Atlas:
+    """The regime atlas of a design plane: where the drill hammers periodically and stably, and the paper's box.
+
+    Parameters
+    ----------
+    base : Params, optional
+        Everything but the two axes (default ``Params()``: the paper's case at the default gap and ``v_cr``).
+    axes : dict of two str to (float, float)
+        Axis name -> ``(low, high)`` [SI], any two of ``params.AXES`` (default ``DEFAULT_AXES``: ``beta`` 0.1-1.0
+        and ``frequency_ratio`` 0.6-1.0); the first is drawn horizontally. ``beta = m2/m1`` sets ``m2`` and
+        ``frequency_ratio = omega2/omega1`` sets ``k2`` (:meth:`Params.with_axes`).
+    resolution : int or (int, int)
+        Values per axis, evenly spaced over each range, ends included (>= 2).
+    t_end : float
+        Simulated time of every cell [s], from the paper's launch; measured over ``[t_settle, t_end]``.
+    t_settle : float, optional
+        Start of the measured tail [s] (default ``t_end / 2``).
+    lyapunov : bool, optional
+        Compute the largest Lyapunov exponent of every cell (``sweep(lyapunov=True)``) for the second panel.
+        Default: when the sweep offers it. True where it does not: ``ValueError``.
+    boundaries : bool, optional
+        Compute the boundary curves in the plane (``vibrodrill.boundaries``: fold, period doubling,
+        Neimark-Sacker, grazing). Default: when the package offers it. True where it does not: ``ValueError``.
+    boundary_options : dict, optional
+        Passed on to ``vibrodrill.boundaries`` (its own options, checked there).
+    box : dict of str to (float, float), optional
+        The box to measure (default ``PAPER_BOX`` on the axes it names).
+    solver : dict, optional
+        Solver options of every run, as for :func:`vibrodrill.sweep`.
+    executor, workers, progress
+        Where and how the cells run and what is shown, as for :func:`vibrodrill.sweep`.
+
+    Returns
+    -------
+    Atlas
+
+    Raises
+    ------
+    TypeError
+        For ``base`` not a ``Params``.
+    ValueError
+        For a bad argument: the message names it, its value and the valid range (an unknown axis name, a range
+        with ``low >= high``, a resolution below 2, a value that puts a cell's parameters out of range).
+
+    Notes
+    -----
+    The stable region is the cells the sweep's one classifier calls ``"periodic_vibro_impact"``: impacts in the
+    tail, and both Poincare sections (the bit's ``x1`` at each stick end, the bit velocity at each impact)
+    repeating with period 1 to ``sweeps.PERIOD_RTOL``. That is attraction as simulated from the paper's launch
+    (the cold map), not a proof of uniqueness: a cell can hold a second attractor (:func:`vibrodrill.basins`).
+    A cell that settles slowly reads ``"irregular"`` at a short ``t_end``.
+
+    Ctrl-C stops the atlas cleanly, as it stops a sweep: the finished cells are kept, the others have regime
+    ``""``, the boundary curves are not computed (or those finished are dropped), ``interrupted`` is True and a
+    ``RuntimeWarning`` says so.
+    """
+    wall_start = time.perf_counter()
+    base_p = Params() if base is None else require("base", base, Params)
+    ranges = _check_axes(DEFAULT_AXES if axes is None else axes)
+    names: tuple[str, str] = tuple(ranges)  # type: ignore[assignment]
+    nx, ny = check_resolution(resolution)
+    box_d = _check_box(box, names)
+    for arg, flag in (("lyapunov", lyapunov), ("boundaries", boundaries)):
+        if flag is not None and not isinstance(flag, bool):
+            raise ValueError(f"{arg} = {flag!r} is out of range: must be True, False or None")
+    if lyapunov and not _lyapunov_supported():
+        raise ValueError("lyapunov = True is out of range: this build's sweep has no Lyapunov exponent")
+    if boundaries and not _boundaries_supported():
+        raise ValueError("boundaries = True is out of range: this build has no vibrodrill.boundaries")
+    if boundary_options is not None and not isinstance(boundary_options, Mapping):
+        raise ValueError(f"boundary_options = {boundary_options!r} is out of range: must be a dict")
+    with_lyapunov = _lyapunov_supported() if lyapunov is None else lyapunov
+    with_boundaries = _boundaries_supported() if boundaries is None else boundaries
+    x = np.linspace(*ranges[names[0]], nx)
+    y = np.linspace(*ranges[names[1]], ny)
+
+    extra: dict[str, Any] = {"lyapunov": True} if with_lyapunov else {}
+    with warnings.catch_warnings():
+        warnings.filterwarnings("ignore", message=r"sweep interrupted", category=RuntimeWarning)
+        s = sweep(
+            base_p, grid={names[0]: x, names[1]: y}, t_end=t_end, t_settle=t_settle, solver=solver,
+            executor=executor, workers=workers, progress=progress, **extra,
+        )
+    interrupted = s.interrupted
+    reached = ~(s.column("error") == "interrupted")
+    regimes = np.where(s.ok, s.column("regime"), np.where(reached, "failed", "")).reshape(nx, ny)
+    stable = (s.ok & (s.column("regime") == STABLE_REGIME)).reshape(nx, ny)
+    lyap = np.asarray(s.as_grid("lyapunov"), dtype=float) if with_lyapunov else None
+
+    curves: tuple[Any, ...] = ()
+    if with_boundaries and not interrupted:
+        try:
+            curves = tuple(_boundaries_function()(base_p, axes=ranges, **dict(boundary_options or {})))
+        except KeyboardInterrupt:
+            interrupted = True
+    if interrupted:
+        warnings.warn(
+            f"atlas interrupted: {int(np.sum(reached))} of {reached.size} cells done"
+            + (", boundary curves not computed" if with_boundaries else ""),
+            RuntimeWarning,
+            stacklevel=2,
+        )
+
+    numbers: dict[str, float] = {}
+    if len(box_d) == 2:
+        box_xy = (box_d[names[0]], box_d[names[1]])
+        numbers = box_numbers(x, y, stable, box_xy, reached.reshape(nx, ny))
+        numbers.update(_curve_distances(curves, box_xy))
+    return Atlas(
+        axes=names,
+        values=(x, y),
+        sweep=s,
+        regimes=regimes,
+        stable=stable,
+        lyapunov=lyap,
+        curves=curves,
+        box=box_d,
+        numbers=numbers,
+        interrupted=interrupted,
+        settings={
+            "t_end": s.settings["t_end"],
+            "t_settle": s.settings["t_settle"],
+            "resolution": (nx, ny),
+            "ranges": {k: list(v) for k, v in ranges.items()},
+            "lyapunov": with_lyapunov,
+            "boundaries": with_boundaries,
+            "boundary_options": dict(boundary_options or {}),
+            "solver": s.settings["solver"],
+            "workers": s.settings["workers"],
+            "stable_regime": STABLE_REGIME,
+            "base_params": base_p,
+        },
+        wall_time=time.perf_counter() - wall_start,
+    )
+
+
+__all__ = ["DEFAULT_AXES", "PAPER_BOX", "STABLE_REGIME", "Atlas", "atlas", "box_numbers", "cell_edges"]

@@ -1,0 +1,138 @@
+"""The design atlas: its stable region is the sweep's, its box numbers follow from the table, the figure and the CLI
+write what they say, bad axes are refused by name, Ctrl-C keeps the finished cells."""
+
+import json
+import math
+
+import numpy as np
+import pytest
+
+import vibrodrill as vd
+from vibrodrill.cli import main
+from vibrodrill.design_atlas import PAPER_BOX, STABLE_REGIME, box_numbers, cell_edges
+from vibrodrill.paper.scenes import PAPER
+
+#: The README's scene of a stable period-1 vibro-impact orbit (beta 0.6, ratio 0.75), and a small plane around it
+#: that holds stable cells and others (checked below, so the tests cannot pass on a plane of one kind).
+SCENE = vd.Params(gap=0.02, v_cr=3.0)
+AXES = {"beta": (0.4, 0.6), "frequency_ratio": (0.65, 0.75)}
+
+
+@pytest.fixture(scope="module")
+def small_atlas():
+    return vd.atlas(SCENE, axes=AXES, resolution=(3, 3), t_end=40.0, progress=False, workers=2)
+
+
+def test_the_stable_region_is_exactly_the_cells_the_table_calls_stable_periodic_impact(small_atlas):
+    a = small_atlas
+    table = a.sweep.table
+    expected = (table["ok"] & (table["regime"] == STABLE_REGIME)).reshape(3, 3)
+    assert np.array_equal(a.stable, expected)
+    assert 0 < int(a.stable.sum()) < a.stable.size  # both kinds present: the check can fail
+    assert a.stable[2, 2]  # the README's orbit (beta 0.6, ratio 0.75) is stable periodic impact
+    assert np.array_equal(a.regimes, table["regime"].reshape(3, 3))
+    assert not a.stable.flags.writeable and not a.regimes.flags.writeable
+
+
+def test_the_box_numbers_follow_from_the_table(small_atlas):
+    a = small_atlas
+    x, y = a.values
+    st = a.stable
+    ex, ey = cell_edges(x), cell_edges(y)
+    # a box that is exactly one cell: its share is that cell's stability, and it holds that cell's centre only
+    for i, j in [(0, 0), (2, 2)]:
+        n = box_numbers(x, y, st, ((ex[i], ex[i + 1]), (ey[j], ey[j + 1])))
+        assert n["box_share_stable"] == pytest.approx(float(st[i, j]))
+        assert n["box_cells"] == 1 and n["box_cells_stable"] == float(st[i, j])
+        assert (n["box_distance_to_stable"] == 0) == bool(st[i, j])
+    # a box beyond the grid: its distance to the stable region is the distance to the nearest stable centre
+    bx, by = (0.8, 0.9), (0.9, 1.0)
+    n = box_numbers(x, y, st, (bx, by))
+    assert math.isnan(n["box_share_stable"]) and n["box_covered"] == 0 and n["box_cells"] == 0
+    X, Y = np.meshgrid(x, y, indexing="ij")
+    d = np.hypot(np.maximum(bx[0] - X, 0), np.maximum(by[0] - Y, 0))
+    assert n["box_distance_to_stable"] == pytest.approx(d[st].min())
+    assert n["box_distance_to_unstable"] == pytest.approx(d[~st].min())
+    # the atlas's own numbers: the paper's box on this plane (it overlaps the grid's top-left corner only)
+    own = box_numbers(x, y, st, (a.box["beta"], a.box["frequency_ratio"]))
+    assert a.numbers == pytest.approx(own, nan_ok=True)
+    assert 0 < a.numbers["box_covered"] < 1
+
+
+def test_the_paper_box_is_the_papers_claim():
+    assert PAPER_BOX["frequency_ratio"] == PAPER["ratio_rule"] == (0.75, 0.8)  # section 3.2.4, eq 7
+    assert PAPER_BOX["beta"] == (0.25, 0.4)  # the conclusions (section 5); section 4.2.3 says 0.25-0.5
+    assert PAPER["beta_stable"][0] == PAPER_BOX["beta"][0] and PAPER["beta_stable"][1] > PAPER_BOX["beta"][1]
+
+
+def test_the_figure_hatches_each_stable_cell_and_draws_the_box(small_atlas):
+    from matplotlib.patches import Rectangle
+
+    fig = vd.plotting.plot_atlas(small_atlas)
+    ax = fig.axes[0]
+    hatched = [p for p in ax.patches if isinstance(p, Rectangle) and p.get_hatch()]
+    assert len(hatched) == int(small_atlas.stable.sum())
+    boxes = [p for p in ax.patches if isinstance(p, Rectangle) and not p.get_hatch() and p.get_linewidth() > 2]
+    assert len(boxes) == 1
+    (bx0, bx1), (by0, by1) = small_atlas.box["beta"], small_atlas.box["frequency_ratio"]
+    assert boxes[0].get_x() == pytest.approx(bx0) and boxes[0].get_width() == pytest.approx(bx1 - bx0)
+    assert boxes[0].get_height() == pytest.approx(by1 - by0)
+    vd.plotting.pyplot().close(fig)
+
+
+def test_the_cli_writes_its_files_and_exits_0(tmp_path, capsys):
+    out = tmp_path / "atlas"
+    code = main(["atlas", "--out", str(out), "--n", "3", "3", "--beta", "0.4", "0.6", "--ratio", "0.65", "0.75",
+                 "--t-end", "40", "--workers", "2", "--no-progress", "--set", "gap=0.02", "--set", "v_cr=3"])
+    assert code == 0
+    assert "paper's box" in capsys.readouterr().out
+    png = (out / "atlas.png").read_bytes()
+    assert png[:8] == b"\x89PNG\r\n\x1a\n" and len(png) > 20000
+    summary = json.loads((out / "atlas.json").read_text())
+    rows = (out / "atlas.csv").read_text().splitlines()
+    header = rows[0].split(",")
+    cells = [dict(zip(header, r.split(","))) for r in rows[1:]]
+    assert len(cells) == 9
+    stable = np.array([c["regime"] == STABLE_REGIME and c["ok"] == "true" for c in cells]).reshape(3, 3)
+    x, y = (np.array(summary["values"][k]) for k in ("beta", "frequency_ratio"))
+    again = box_numbers(x, y, stable, (tuple(summary["box"]["beta"]), tuple(summary["box"]["frequency_ratio"])))
+    assert summary["numbers"]["stable_cells"] == stable.sum()
+    for key, value in again.items():
+        assert summary["numbers"][key] == (None if math.isnan(value) else pytest.approx(value))
+
+
+@pytest.mark.parametrize(
+    ("axes", "resolution", "named"),
+    [
+        ({"betta": (0.1, 1.0), "frequency_ratio": (0.6, 1.0)}, 3, "'betta'"),
+        ({"beta": (1.0, 0.1), "frequency_ratio": (0.6, 1.0)}, 3, "axes['beta']"),
+        ({"beta": (0.1, 1.0)}, 3, "axes = "),
+        ({"beta": (0.1, 1.0), "frequency_ratio": (0.6, float("nan"))}, 3, "axes['frequency_ratio'][1]"),
+        ({"beta": (0.1, 1.0), "m2": (10.0, 50.0)}, 3, "'m2'"),
+        ({"beta": (0.1, 1.0), "frequency_ratio": (0.6, 1.0)}, 1, "resolution = 1"),
+        ({"beta": (0.1, 1.0), "frequency_ratio": (0.6, 1.0)}, (3, 3, 3), "resolution = (3, 3, 3)"),
+    ],
+)
+def test_bad_axes_give_a_value_error_naming_them(axes, resolution, named):
+    with pytest.raises(ValueError, match="out of range") as e:
+        vd.atlas(SCENE, axes=axes, resolution=resolution, t_end=5.0, progress=False)
+    assert named in str(e.value)
+
+
+def test_a_box_off_the_axes_is_refused_by_name():
+    with pytest.raises(ValueError, match=r"box = .*'gap'"):
+        vd.atlas(SCENE, axes=AXES, resolution=2, t_end=5.0, box={"gap": (0.0, 0.1)}, progress=False)
+
+
+def test_ctrl_c_keeps_the_finished_cells():
+    def stop_after_three(done, total):
+        if done >= 3:
+            raise KeyboardInterrupt
+
+    with pytest.warns(RuntimeWarning, match="atlas interrupted"):
+        a = vd.atlas(SCENE, axes=AXES, resolution=(3, 3), t_end=20.0, progress=stop_after_three, workers=1)
+    assert a.interrupted and a.curves == ()
+    reached = a.regimes != ""
+    assert 3 <= int(reached.sum()) < 9
+    assert a.numbers["cells"] == reached.sum()
+    assert not np.any(a.stable & ~reached)
