@@ -26,6 +26,7 @@ from .attractors import Attractor, Basins, basins
 from .design_atlas import Atlas, atlas
 from .design_search import Design, design
 from .limit_cycle import Branch, PeriodicOrbit, continue_orbit, find_periodic_orbit
+from .lyapunov import LyapunovSpectrum, lyapunov_exponents
 from .options import SolverOptions
 from .params import Params
 from .simulation import Events, Result, simulate
@@ -64,6 +65,7 @@ __all__ = [
     "Impacts",
     "IntegrationError",
     "Interrupted",
+    "LyapunovSpectrum",
     "NaturalFrequencies",
     "Params",
     "PeriodicOrbit",
@@ -80,6 +82,7 @@ __all__ = [
     "design",
     "find_periodic_orbit",
     "impacts",
+    "lyapunov_exponents",
     "natural_frequencies",
     "plotting",
     "reproduce",
