@@ -31,6 +31,7 @@ from ._frozen import ReadOnlyArrays
 from ._parallel import ProgressArg, check_workers, parallel_map
 from .design_atlas import check_range, check_resolution
 from .limit_cycle import _first_touches
+from .lyapunov import LYAPUNOV_INTERVAL
 from .params import Params
 from .simulation import simulate
 from .sweeps import (
@@ -54,6 +55,8 @@ STATE_COMPONENTS: tuple[str, ...] = ("x1", "x2", "x1'", "x2'")
 #: (``sweeps.PERIOD_RTOL``), so an orbit still converging at the end of one run matches the same orbit reached
 #: sooner from another cell.
 MATCH_RTOL = 10 * PERIOD_RTOL
+#: Regimes without a section point to tell one attractor from another: each forms one attractor of the map.
+SECTIONLESS: tuple[str, ...] = ("irregular", "quasi_periodic", "chaotic", "failed")
 #: Label of a cell that failed (its run raised) or was not reached (Ctrl-C).
 NO_LABEL = -1
 
@@ -109,6 +112,7 @@ class _CellTask:
     t_settle: float
     sample_interval: float
     solver: tuple[tuple[str, Any], ...]
+    lyapunov: bool = False
 
 
 @dataclass(frozen=True)
@@ -135,15 +139,18 @@ def _evaluate_cell(task: _CellTask, cancel: threading.Event | None = None) -> _C
         n = _tail_samples(task.t_end, task.t_settle, task.sample_interval)
         t_eval = task.t_settle + task.sample_interval * np.arange(n)
         t_eval = t_eval[t_eval <= task.t_end]
-        r = simulate(p, t_end=task.t_end, y0=task.y0, t_eval=t_eval, cancel=cancel, **dict(task.solver))
+        solver = dict(task.solver)
+        if task.lyapunov:
+            solver.update(variational=True, lyapunov_interval=LYAPUNOV_INTERVAL)
+        r = simulate(p, t_end=task.t_end, y0=task.y0, t_eval=t_eval, cancel=cancel, **solver)
         point = _PointTask(task.index, p, task.t_end, task.t_settle, task.sample_interval, PERIOD_WINDOW, task.y0,
-                           task.solver, ())
+                           task.solver, (), task.lyapunov)
         o = _reduce(point, r)
     except KeyboardInterrupt:
         raise
     except _FAILURES as e:
         return _CellOutcome(task.index, "failed", 0, "none", np.empty((0, 0)), _error_text(e))
-    if o.regime in ("irregular", "failed"):
+    if o.regime in SECTIONLESS:
         return _CellOutcome(task.index, o.regime, 0, "none", np.empty((0, 0)), "")
     touches = _first_touches(r, p)
     touches = touches[r.events.t[touches] >= task.t_settle][-PERIOD_WINDOW:]
@@ -250,7 +257,7 @@ class Basins(ReadOnlyArrays):
             raise ValueError(f"y0 = {y0!r} is out of range: must be 4 finite numbers (x1, x2, x1', x2')")
         s = self.settings
         o = _evaluate_cell(_CellTask(0, self.params, tuple(y), s["t_end"], s["t_settle"], s["sample_interval"],
-                                     tuple(sorted(s["solver"].items()))))
+                                     tuple(sorted(s["solver"].items())), s["lyapunov"]))
         for a in self.attractors:
             ref = _CellOutcome(0, a.regime, a.period, a.section_kind, a.section, "")
             if not o.error and _same(o, ref, self.params, s["match_rtol"]):
@@ -282,6 +289,7 @@ def basins(
     t_settle: float | None = None,
     sample_interval: float = DEFAULT_SAMPLE_INTERVAL,
     match_rtol: float = MATCH_RTOL,
+    lyapunov: bool = False,
     solver: Mapping[str, Any] | None = None,
     executor: Executor | None = None,
     workers: int | None = None,
@@ -309,6 +317,10 @@ def basins(
     match_rtol : float
         Section points of two cells on one attractor agree to this fraction of ``v`` (velocities) or
         ``v / omega1`` (displacements) (default ``MATCH_RTOL``, > 0).
+    lyapunov : bool
+        Also integrate the variational equations (as ``sweep(lyapunov=True)``), so that motion whose section does
+        not repeat reads ``"chaotic"`` or ``"quasi_periodic"`` instead of ``"irregular"`` (default False: about
+        twice the cost).
     solver : dict, optional
         Solver options of every run, as for :func:`vibrodrill.sweep`.
     executor, workers, progress
@@ -330,8 +342,9 @@ def basins(
     -----
     Periodic attractors are told apart by their period and section points (the first touch of the striker for
     motion with impacts, the bit's ``x1`` at each stick end without). Irregular motion (chaotic, quasi-periodic,
-    or not settled within ``t_end``) has no section point to tell it by: all irregular cells form one attractor,
-    as do all cells sliding steadily. A cell whose run raises is labelled ``NO_LABEL`` with its error.
+    or not settled within ``t_end``) has no section point to tell it by: the cells of each such regime
+    (``SECTIONLESS``) form one attractor, as do all cells sliding steadily. A cell whose run raises is labelled
+    ``NO_LABEL`` with its error.
 
     Ctrl-C stops the map cleanly, as it stops a sweep: the finished cells keep their labels, the others are
     ``NO_LABEL`` with error ``"interrupted"``, ``interrupted`` is True and a ``RuntimeWarning`` says how many
@@ -349,6 +362,8 @@ def basins(
         raise ValueError(f"t_settle = {t_settle!r} is out of range: must lie in [0, t_end - 2 sample_interval = "
                          f"{t_end_f - 2 * dt:g}] s (a tail of at least 3 samples)")
     rtol = positive_real("match_rtol", match_rtol)
+    if not isinstance(lyapunov, bool):
+        raise ValueError(f"lyapunov = {lyapunov!r} is out of range: must be True or False")
     base_y = np.zeros(4) if y0 is None else np.array(finite_reals("y0", y0), dtype=float)
     if base_y.shape != (4,):
         raise ValueError(f"y0 = {y0!r} is out of range: must be 4 finite numbers (x1, x2, x1', x2')")
@@ -364,7 +379,8 @@ def basins(
         for j in range(n1):
             y = base_y.copy()
             y[k0], y[k1] = v0[i], v1[j]
-            tasks.append(_CellTask(i * n1 + j, p, tuple(float(c) for c in y), t_end_f, t_settle_f, dt, solver_items))
+            tasks.append(_CellTask(i * n1 + j, p, tuple(float(c) for c in y), t_end_f, t_settle_f, dt, solver_items,
+                                   lyapunov))
     in_process = executor is None or isinstance(executor, ThreadPoolExecutor)
     cancel = threading.Event() if in_process else None
     fn = _evaluate_cell if cancel is None else functools.partial(_evaluate_cell, cancel=cancel)
@@ -418,6 +434,7 @@ def basins(
             "sample_interval": dt,
             "resolution": (n0, n1),
             "match_rtol": rtol,
+            "lyapunov": lyapunov,
             "solver": dict(solver_items),
             "executor": mapped.executor,
             "workers": mapped.workers,
@@ -426,4 +443,4 @@ def basins(
     )
 
 
-__all__ = ["MATCH_RTOL", "NO_LABEL", "STATE_COMPONENTS", "Attractor", "Basins", "basins"]
+__all__ = ["MATCH_RTOL", "NO_LABEL", "SECTIONLESS", "STATE_COMPONENTS", "Attractor", "Basins", "basins"]

@@ -15,7 +15,6 @@ recomputed from its table.
 from __future__ import annotations
 
 import importlib
-import inspect
 import json
 import math
 import time
@@ -286,11 +285,6 @@ def _check_box(box: Any, names: tuple[str, str]) -> dict[str, tuple[float, float
     return {name: check_range(f"box[{name!r}]", rng) for name, rng in box.items()}
 
 
-def _lyapunov_supported() -> bool:
-    """``sweep(lyapunov=True)`` exists (the Lyapunov-exponent metric of the sweep)."""
-    return "lyapunov" in inspect.signature(sweep).parameters
-
-
 def _boundaries_function() -> Any:
     """``vibrodrill.boundaries`` (the two-parameter continuation of the boundary curves), or None without it."""
     return getattr(importlib.import_module(__package__ or "vibrodrill"), "boundaries", None)
@@ -307,7 +301,7 @@ def atlas(
     t_end: float = 60.0,
     *,
     t_settle: float | None = None,
-    lyapunov: bool | None = None,
+    lyapunov: bool = True,
     boundaries: bool | None = None,
     boundary_options: Mapping[str, Any] | None = None,
     box: Mapping[str, tuple[float, float]] | None = None,
@@ -332,9 +326,9 @@ def atlas(
         Simulated time of every cell [s], from the paper's launch; measured over ``[t_settle, t_end]``.
     t_settle : float, optional
         Start of the measured tail [s] (default ``t_end / 2``).
-    lyapunov : bool, optional
-        Compute the largest Lyapunov exponent of every cell (``sweep(lyapunov=True)``) for the second panel.
-        Default: when the sweep offers it. True where it does not: ``ValueError``.
+    lyapunov : bool
+        Compute the largest Lyapunov exponent of every cell (``sweep(lyapunov=True)``: the second panel, and
+        ``"chaotic"`` or ``"quasi_periodic"`` where the sections alone read irregular). Default True.
     boundaries : bool, optional
         Compute the boundary curves in the plane (``vibrodrill.boundaries``: fold, period doubling,
         Neimark-Sacker, grazing). Default: when the package offers it. True where it does not: ``ValueError``.
@@ -377,26 +371,24 @@ def atlas(
     names: tuple[str, str] = tuple(ranges)  # type: ignore[assignment]
     nx, ny = check_resolution(resolution)
     box_d = _check_box(box, names)
-    for arg, flag in (("lyapunov", lyapunov), ("boundaries", boundaries)):
-        if flag is not None and not isinstance(flag, bool):
-            raise ValueError(f"{arg} = {flag!r} is out of range: must be True, False or None")
-    if lyapunov and not _lyapunov_supported():
-        raise ValueError("lyapunov = True is out of range: this build's sweep has no Lyapunov exponent")
+    if not isinstance(lyapunov, bool):
+        raise ValueError(f"lyapunov = {lyapunov!r} is out of range: must be True or False")
+    if boundaries is not None and not isinstance(boundaries, bool):
+        raise ValueError(f"boundaries = {boundaries!r} is out of range: must be True, False or None")
     if boundaries and not _boundaries_supported():
         raise ValueError("boundaries = True is out of range: this build has no vibrodrill.boundaries")
     if boundary_options is not None and not isinstance(boundary_options, Mapping):
         raise ValueError(f"boundary_options = {boundary_options!r} is out of range: must be a dict")
-    with_lyapunov = _lyapunov_supported() if lyapunov is None else lyapunov
+    with_lyapunov = lyapunov
     with_boundaries = _boundaries_supported() if boundaries is None else boundaries
     x = np.linspace(*ranges[names[0]], nx)
     y = np.linspace(*ranges[names[1]], ny)
 
-    extra: dict[str, Any] = {"lyapunov": True} if with_lyapunov else {}
     with warnings.catch_warnings():
         warnings.filterwarnings("ignore", message=r"sweep interrupted", category=RuntimeWarning)
         s = sweep(
             base_p, grid={names[0]: x, names[1]: y}, t_end=t_end, t_settle=t_settle, solver=solver,
-            executor=executor, workers=workers, progress=progress, **extra,
+            executor=executor, workers=workers, progress=progress, lyapunov=with_lyapunov,
         )
     interrupted = s.interrupted
     reached = ~(s.column("error") == "interrupted")

@@ -32,6 +32,10 @@ def test_the_stable_region_is_exactly_the_cells_the_table_calls_stable_periodic_
     assert a.stable[2, 2]  # the README's orbit (beta 0.6, ratio 0.75) is stable periodic impact
     assert np.array_equal(a.regimes, table["regime"].reshape(3, 3))
     assert not a.stable.flags.writeable and not a.regimes.flags.writeable
+    # the second panel's exponent is the sweep's column, cell by cell; on the stable periodic cells it is ~0 (along
+    # the flow), never clearly positive
+    assert np.array_equal(a.lyapunov, a.sweep.as_grid("lyapunov"), equal_nan=True)
+    assert np.all(a.lyapunov[a.stable] < 0.1)
 
 
 def test_the_box_numbers_follow_from_the_table(small_atlas):
@@ -77,6 +81,7 @@ def test_the_figure_hatches_each_stable_cell_and_draws_the_box(small_atlas):
     (bx0, bx1), (by0, by1) = small_atlas.box["beta"], small_atlas.box["frequency_ratio"]
     assert boxes[0].get_x() == pytest.approx(bx0) and boxes[0].get_width() == pytest.approx(bx1 - bx0)
     assert boxes[0].get_height() == pytest.approx(by1 - by0)
+    assert len(fig.axes) == 3  # the map, the exponent and its colour bar
     vd.plotting.pyplot().close(fig)
 
 

@@ -39,7 +39,7 @@ def run(args: argparse.Namespace) -> int:
             resolution=(nb, nr),
             t_end=args.t_end,
             t_settle=args.t_settle,
-            lyapunov=False if args.no_lyapunov else None,
+            lyapunov=not args.no_lyapunov,
             boundaries=False if args.no_boundaries else None,
             workers=args.workers,
             progress=not args.no_progress,
