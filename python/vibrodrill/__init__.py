@@ -25,10 +25,11 @@ from .analysis import Impacts, NaturalFrequencies, Summary, impacts, natural_fre
 from .attractors import Attractor, Basins, basins
 from .design_atlas import Atlas, atlas
 from .design_search import Design, design
-from .limit_cycle import Branch, PeriodicOrbit, continue_orbit, find_periodic_orbit
+from .limit_cycle import BifurcationPoint, Branch, PeriodicOrbit, continue_orbit, find_periodic_orbit
 from .lyapunov import LyapunovSpectrum, lyapunov_exponents
 from .options import SolverOptions
 from .params import Params
+from .regime_boundaries import BoundaryCurve, boundaries, continue_boundary
 from .simulation import Events, Result, simulate
 from .sweeps import SweepResult, sweep
 
@@ -58,6 +59,8 @@ __all__ = [
     "Atlas",
     "Attractor",
     "Basins",
+    "BifurcationPoint",
+    "BoundaryCurve",
     "Branch",
     "BudgetError",
     "Design",
@@ -78,6 +81,8 @@ __all__ = [
     "__version__",
     "atlas",
     "basins",
+    "boundaries",
+    "continue_boundary",
     "continue_orbit",
     "design",
     "find_periodic_orbit",
