@@ -14,7 +14,6 @@ recomputed from its table.
 
 from __future__ import annotations
 
-import importlib
 import json
 import math
 import time
@@ -31,6 +30,8 @@ from ._fields import count_at_least, finite_real, require
 from ._frozen import ReadOnlyArrays
 from ._parallel import ProgressArg
 from .params import Params, check_axis_names
+from .regime_boundaries import BoundaryCurve
+from .regime_boundaries import boundaries as boundary_curves
 from .sweeps import SweepResult, sweep
 
 #: The regime of stable periodic vibro-impact operation: the bit sticks or slows, the striker hits it once per
@@ -87,7 +88,7 @@ class Atlas(ReadOnlyArrays):
     regimes: np.ndarray
     stable: np.ndarray
     lyapunov: np.ndarray | None
-    curves: tuple[Any, ...]
+    curves: tuple[BoundaryCurve, ...]
     box: dict[str, tuple[float, float]]
     numbers: dict[str, float]
     interrupted: bool
@@ -231,7 +232,9 @@ def box_numbers(
     }
 
 
-def _curve_distances(curves: Sequence[Any], box: tuple[tuple[float, float], tuple[float, float]]) -> dict[str, float]:
+def _curve_distances(
+    curves: Sequence[BoundaryCurve], box: tuple[tuple[float, float], tuple[float, float]]
+) -> dict[str, float]:
     out: dict[str, float] = {}
     for c in curves:
         pts = np.asarray(c.points, dtype=float).reshape(-1, 2)
@@ -285,15 +288,6 @@ def _check_box(box: Any, names: tuple[str, str]) -> dict[str, tuple[float, float
     return {name: check_range(f"box[{name!r}]", rng) for name, rng in box.items()}
 
 
-def _boundaries_function() -> Any:
-    """``vibrodrill.boundaries`` (the two-parameter continuation of the boundary curves), or None without it."""
-    return getattr(importlib.import_module(__package__ or "vibrodrill"), "boundaries", None)
-
-
-def _boundaries_supported() -> bool:
-    return _boundaries_function() is not None
-
-
 def atlas(
     base: Params | None = None,
     axes: Mapping[str, tuple[float, float]] | None = None,
@@ -302,7 +296,7 @@ def atlas(
     *,
     t_settle: float | None = None,
     lyapunov: bool = True,
-    boundaries: bool | None = None,
+    boundaries: bool = True,
     boundary_options: Mapping[str, Any] | None = None,
     box: Mapping[str, tuple[float, float]] | None = None,
     solver: Mapping[str, Any] | None = None,
@@ -329,11 +323,12 @@ def atlas(
     lyapunov : bool
         Compute the largest Lyapunov exponent of every cell (``sweep(lyapunov=True)``: the second panel, and
         ``"chaotic"`` or ``"quasi_periodic"`` where the sections alone read irregular). Default True.
-    boundaries : bool, optional
-        Compute the boundary curves in the plane (``vibrodrill.boundaries``: fold, period doubling,
-        Neimark-Sacker, grazing). Default: when the package offers it. True where it does not: ``ValueError``.
+    boundaries : bool
+        Compute the boundary curves of the period-1 vibro-impact orbit in the plane (:func:`vibrodrill.boundaries`:
+        fold, period doubling, Neimark-Sacker, grazing; each checked by simulation there). Default True; it costs
+        about as much as the map (a minute for the committed atlases).
     boundary_options : dict, optional
-        Passed on to ``vibrodrill.boundaries`` (its own options, checked there).
+        Passed on to :func:`vibrodrill.boundaries` (``seeds``, ``max_points``, ...; checked there).
     box : dict of str to (float, float), optional
         The box to measure (default ``PAPER_BOX`` on the axes it names).
     solver : dict, optional
@@ -373,14 +368,12 @@ def atlas(
     box_d = _check_box(box, names)
     if not isinstance(lyapunov, bool):
         raise ValueError(f"lyapunov = {lyapunov!r} is out of range: must be True or False")
-    if boundaries is not None and not isinstance(boundaries, bool):
-        raise ValueError(f"boundaries = {boundaries!r} is out of range: must be True, False or None")
-    if boundaries and not _boundaries_supported():
-        raise ValueError("boundaries = True is out of range: this build has no vibrodrill.boundaries")
+    if not isinstance(boundaries, bool):
+        raise ValueError(f"boundaries = {boundaries!r} is out of range: must be True or False")
     if boundary_options is not None and not isinstance(boundary_options, Mapping):
         raise ValueError(f"boundary_options = {boundary_options!r} is out of range: must be a dict")
     with_lyapunov = lyapunov
-    with_boundaries = _boundaries_supported() if boundaries is None else boundaries
+    with_boundaries = boundaries
     x = np.linspace(*ranges[names[0]], nx)
     y = np.linspace(*ranges[names[1]], ny)
 
@@ -396,10 +389,11 @@ def atlas(
     stable = (s.ok & (s.column("regime") == STABLE_REGIME)).reshape(nx, ny)
     lyap = np.asarray(s.as_grid("lyapunov"), dtype=float) if with_lyapunov else None
 
-    curves: tuple[Any, ...] = ()
+    curves: tuple[BoundaryCurve, ...] = ()
     if with_boundaries and not interrupted:
         try:
-            curves = tuple(_boundaries_function()(base_p, axes=ranges, **dict(boundary_options or {})))
+            options = {"progress": progress, **dict(boundary_options or {})}
+            curves = tuple(boundary_curves(base_p, axes=ranges, **options))
         except KeyboardInterrupt:
             interrupted = True
     if interrupted:

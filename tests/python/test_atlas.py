@@ -3,6 +3,7 @@ write what they say, bad axes are refused by name, Ctrl-C keeps the finished cel
 
 import json
 import math
+from types import SimpleNamespace
 
 import numpy as np
 import pytest
@@ -20,7 +21,7 @@ AXES = {"beta": (0.4, 0.6), "frequency_ratio": (0.65, 0.75)}
 
 @pytest.fixture(scope="module")
 def small_atlas():
-    return vd.atlas(SCENE, axes=AXES, resolution=(3, 3), t_end=40.0, progress=False, workers=2)
+    return vd.atlas(SCENE, axes=AXES, resolution=(3, 3), t_end=40.0, progress=False, workers=2, boundaries=False)
 
 
 def test_the_stable_region_is_exactly_the_cells_the_table_calls_stable_periodic_impact(small_atlas):
@@ -88,7 +89,8 @@ def test_the_figure_hatches_each_stable_cell_and_draws_the_box(small_atlas):
 def test_the_cli_writes_its_files_and_exits_0(tmp_path, capsys):
     out = tmp_path / "atlas"
     code = main(["atlas", "--out", str(out), "--n", "3", "3", "--beta", "0.4", "0.6", "--ratio", "0.65", "0.75",
-                 "--t-end", "40", "--workers", "2", "--no-progress", "--set", "gap=0.02", "--set", "v_cr=3"])
+                 "--t-end", "40", "--workers", "2", "--no-progress", "--no-boundaries", "--set", "gap=0.02",
+                 "--set", "v_cr=3"])
     assert code == 0
     assert "paper's box" in capsys.readouterr().out
     png = (out / "atlas.png").read_bytes()
@@ -120,13 +122,36 @@ def test_the_cli_writes_its_files_and_exits_0(tmp_path, capsys):
 )
 def test_bad_axes_give_a_value_error_naming_them(axes, resolution, named):
     with pytest.raises(ValueError, match="out of range") as e:
-        vd.atlas(SCENE, axes=axes, resolution=resolution, t_end=5.0, progress=False)
+        vd.atlas(SCENE, axes=axes, resolution=resolution, t_end=5.0, progress=False, boundaries=False)
     assert named in str(e.value)
 
 
 def test_a_box_off_the_axes_is_refused_by_name():
     with pytest.raises(ValueError, match=r"box = .*'gap'"):
-        vd.atlas(SCENE, axes=AXES, resolution=2, t_end=5.0, box={"gap": (0.0, 0.1)}, progress=False)
+        vd.atlas(SCENE, axes=AXES, resolution=2, t_end=5.0, box={"gap": (0.0, 0.1)}, progress=False,
+                 boundaries=False)
+
+
+def test_the_boundary_curves_of_the_plane_are_drawn_and_measured_against_the_box(monkeypatch):
+    # vd.boundaries itself (continuation, and the simulations that confirm each curve) is tested in
+    # test_boundaries.py and takes a minute; here a stand-in curve checks what the atlas does with what it returns
+    asked = {}
+    curve = SimpleNamespace(kind="period_doubling", points=np.array([[0.5, 0.7], [0.55, 0.72]]))
+
+    def fake_boundaries(base, axes, **options):
+        asked.update(base=base, axes=axes, **options)
+        return (curve,)
+
+    monkeypatch.setattr("vibrodrill.design_atlas.boundary_curves", fake_boundaries)
+    a = vd.atlas(SCENE, axes=AXES, resolution=2, t_end=10.0, progress=False, boundary_options={"seeds": 3})
+    assert asked == {"base": SCENE, "axes": AXES, "seeds": 3, "progress": False}
+    assert a.curves == (curve,)
+    # the shortest distance from the paper's box (beta 0.25-0.4, ratio 0.75-0.8) to the curve's points
+    assert a.numbers["box_distance_to_period_doubling"] == pytest.approx(math.hypot(0.1, 0.05))
+    fig = vd.plotting.plot_atlas(a)
+    drawn = [line for line in fig.axes[0].lines if np.array_equal(line.get_xydata(), curve.points)]
+    assert len(drawn) == 1 and drawn[0].get_linestyle() == "--"
+    vd.plotting.pyplot().close(fig)
 
 
 def test_ctrl_c_keeps_the_finished_cells():

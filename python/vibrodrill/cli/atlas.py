@@ -40,7 +40,7 @@ def run(args: argparse.Namespace) -> int:
             t_end=args.t_end,
             t_settle=args.t_settle,
             lyapunov=not args.no_lyapunov,
-            boundaries=False if args.no_boundaries else None,
+            boundaries=not args.no_boundaries,
             workers=args.workers,
             progress=not args.no_progress,
         )

@@ -107,6 +107,7 @@ def plot_atlas(atlas_result: Atlas, title: str | None = None) -> Any:
     matplotlib Figure
     """
     a = require("atlas_result", atlas_result, Atlas)
+    from matplotlib.lines import Line2D
     from matplotlib.patches import Patch
 
     plt = pyplot()
@@ -122,6 +123,11 @@ def plot_atlas(atlas_result: Atlas, title: str | None = None) -> Any:
     _hatch(ax, ex, ey, a.stable)
     handles: list[Any] = [Patch(facecolor="none", edgecolor=_STABLE_EDGE["color"], hatch="///", lw=1.5,
                                 label=f"stable periodic vibro-impact ({int(np.sum(a.stable))})")]
+    impacts = np.nan_to_num(np.asarray(a.sweep.as_grid("impacts_per_cycle"), dtype=float)) > 0
+    if np.any(impacts):  # where the striker hits the bit at all: the regimes alone do not all say
+        ax.plot(sx * X[impacts], sy * Y[impacts], ls="none", marker=".", ms=2.5, color="k", zorder=3)
+        handles.append(Line2D([], [], ls="none", marker=".", ms=5, color="k",
+                              label=f"impacts in the tail ({int(np.sum(impacts))})"))
     _overlays(ax, a, sx, sy, handles)
     if len(a.box) == 2:
         handles.append(Patch(label="paper's box (sec. 3.2.4, 5)", **{k: v for k, v in _BOX.items() if k != "zorder"}))
