@@ -48,3 +48,10 @@ def test_design_example_gives_the_documented_optimum(namespace):
     assert d.objective == pytest.approx(601.0, abs=1.0) and d.stable
     m = np.sort(np.abs(d.orbit.multipliers))
     assert m[0] < 1e-6 and m[1:] == pytest.approx([0.63, 0.63], abs=0.005)
+
+
+def test_atlas_example_gives_the_documented_answer(namespace):
+    a = namespace["atlas"]
+    # "# 0 cells, 0 % of the box" and the regime counts of the 40 cells
+    assert a.numbers["stable_cells"] == 0 and a.numbers["box_share_stable"] == 0 and a.lyapunov is not None
+    assert a.summary()["regime_counts"] == {"quasi_periodic": 6, "slip_only": 6, "stick_slip": 28}

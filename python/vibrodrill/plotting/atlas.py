@@ -65,7 +65,10 @@ def _overlays(ax: Any, a: Atlas, sx: float, sy: float, legend: list[Any]) -> Non
         pts = np.asarray(c.points, dtype=float).reshape(-1, 2)
         style = dict(CURVE_STYLES.get(str(c.kind), {"color": "tab:gray", "ls": "-", "label": str(c.kind)}))
         label = style.pop("label")
-        ax.plot(sx * pts[:, 0], sy * pts[:, 1], lw=2.0, zorder=7, **style)
+        span = np.array([np.ptp(a.values[0]), np.ptp(a.values[1])])
+        # a curve on a sliver of the plane (a grazing of a few points) is drawn as a mark, or it would not show
+        few = bool(np.all(np.ptp(pts, axis=0) < 0.01 * span)) if len(pts) else False
+        ax.plot(sx * pts[:, 0], sy * pts[:, 1], lw=2.0, zorder=7, marker="o" if few else "", ms=5, **style)
         if c.kind not in seen:
             seen.add(str(c.kind))
             legend.append(Line2D([], [], lw=2.0, label=label, **style))
