@@ -72,13 +72,12 @@ def plot_basins(basins_result: Basins, ax: Any = None) -> Any:
     failed = int(np.sum((b.labels == NO_LABEL) & (b.errors != "interrupted")))
     if failed:
         handles.append(Patch(facecolor="white", edgecolor="0.4", lw=0.5, label=f"failed run ({failed})"))
-    ax.legend(handles=handles, loc="lower left", bbox_to_anchor=(0.0, 1.0), fontsize=8, ncol=2, frameon=False,
-              borderaxespad=0.2)
     ax.set_xlabel(xl)
     ax.set_ylabel(yl)
     s = b.settings
-    ax.set_title(f"attractor reached by t = {s['t_end']:g} s (read over {s['t_settle']:g}-{s['t_end']:g} s)",
-                 loc="right", fontsize=8)
+    ax.legend(handles=handles, loc="upper center", bbox_to_anchor=(0.5, -0.1), fontsize=8, ncol=2, frameon=False,
+              title=f"attractor reached by t = {s['t_end']:g} s (read over {s['t_settle']:g}-{s['t_end']:g} s)",
+              title_fontsize=8)
     return ax
 
 
