@@ -480,8 +480,19 @@ def classify_bifurcation(multipliers: np.ndarray, kind: str, tol: float = 1e-3) 
     raise ValueError(f"kind = {kind!r} is out of range: must be 'fold', 'period_doubling' or 'neimark_sacker'")
 
 
+#: The striker's velocity at first touch [m/s] that stands for the grazing of the impact itself (the blow
+#: vanishing, where the impacting orbit is born from or dies into motion clear of the bit). The section needs
+#: ``x2' > 0``, and near zero the map has the square-root singularity of a grazing (``DP`` grows like
+#: ``1 / x2'``), so Newton converges there only below ~1e-4 m/s with ever smaller steps; at 5 mm/s it converges
+#: in a few iterations and the curve lies within ``5 mm/s / |d x2' / d p|`` of the zero-velocity one.
+IMPACT_GRAZING_VELOCITY = 5e-3
+
+
 def grazing_margins(orbit: PeriodicOrbit, samples: int = 4000) -> dict[str, float]:
-    """How far the orbit is from a new contact or a new stick: each margin crosses zero at a grazing.
+    """How far the orbit is from a grazing: each margin crosses zero at one.
+
+    ``"impact"``: the striker's velocity at first touch less ``IMPACT_GRAZING_VELOCITY`` [m/s] (the blow itself
+    vanishing).
 
     ``"contact"``: the highest free-flight maximum of ``x2`` less the gap [m] (< 0: clear of the bit; it reaches 0
     where a second contact appears at zero depth; NaN with no free maximum). ``"stick"``: without sticking, the
@@ -502,7 +513,8 @@ def grazing_margins(orbit: PeriodicOrbit, samples: int = 4000) -> dict[str, floa
         slip = (r.mode == 1)
         stick = _extremum(r.bit_velocity, slip, -1)
         stick = float(np.min(r.bit_velocity[slip])) if not math.isfinite(stick) and slip.any() else stick
-    return {"contact": float(contact), "stick": float(stick)}
+    return {"impact": float(orbit.z[2] - IMPACT_GRAZING_VELOCITY), "contact": float(contact),
+            "stick": float(stick)}
 
 
 def _extremum(y: np.ndarray, where: np.ndarray, sign: int) -> float:
@@ -543,7 +555,8 @@ class BifurcationPoint(ReadOnlyArrays):
     detail : str
         For a grazing, the event counts along one period before and after.
     margin : str
-        For a grazing: ``"contact"`` or ``"stick"`` (which margin of :func:`grazing_margins` crosses zero); or "".
+        For a grazing: ``"impact"``, ``"contact"`` or ``"stick"`` (which margin of :func:`grazing_margins`
+        crosses zero); or "" (a change no margin measures: located, not followed).
     hold : str
         What a ``beta`` axis kept besides ``m1``.
     """
@@ -653,6 +666,10 @@ class Steps:
         return s
 
 
+#: How often a Newton step that leaves the map's domain is halved before the correction fails.
+_BACKTRACKS = 6
+
+
 def correct(fn: Any, u_pred: np.ndarray, normal: np.ndarray, tol: float, max_iter: int = 8) -> tuple[Any, ...]:
     """Newton on the bordered system ``[R(u); normal . (u - u_pred)] = 0`` from ``u_pred``.
 
@@ -660,11 +677,20 @@ def correct(fn: Any, u_pred: np.ndarray, normal: np.ndarray, tol: float, max_ite
     and what to keep. Returns ``(u, A, info, iterations)``; raises ``_NoConvergence``.
     """
     u = np.array(u_pred, dtype=float)
+    du = np.zeros_like(u)
     for it in range(max_iter + 1):
-        try:
-            R, A, err, info = fn(u)
-        except (ValueError, IntegrationError) as exc:  # left the section's side, no return: a failed step
-            raise _NoConvergence(str(exc)) from None
+        for _ in range(_BACKTRACKS + 1):
+            try:
+                R, A, err, info = fn(u)
+                break
+            except (ValueError, IntegrationError) as exc:  # left the section's side, no return
+                if it == 0 or not np.any(du):
+                    raise _NoConvergence(str(exc)) from None
+                # near a grazing the full Newton step can overshoot to x2' <= 0: go half as far
+                du *= 0.5
+                u = u - du
+        else:
+            raise _NoConvergence("the Newton steps leave the section")
         if err < tol:
             return u, A, info, it
         if it == max_iter:
@@ -730,6 +756,19 @@ def follow(fn: Any, u0: np.ndarray, A0: np.ndarray, info0: Any, direction: np.nd
     except KeyboardInterrupt:
         stopped = "interrupted"
     return us, infos, stopped
+
+
+def _grazing_margin_of(before: dict[str, int], after: dict[str, int]) -> str:
+    """Which margin of :func:`grazing_margins` crosses zero at a change of the event counts: ``"stick"`` when a
+    stick (with its slip) appears or vanishes and nothing else changes, ``"contact"`` when a contact does; ""
+    for any other change (e.g. a stick turning into a reversal: the force at zero velocity crossing the static
+    threshold, a sliding bifurcation no margin measures), which is located but not followed."""
+    changed = {k for k in set(before) | set(after) if before.get(k, 0) != after.get(k, 0)}
+    if changed and changed <= {"stick", "slip"}:
+        return "stick"
+    if changed and changed <= {"contact_on", "contact_off"}:
+        return "contact"
+    return ""
 
 
 def _counts(kinds: tuple[str, ...]) -> dict[str, int]:
@@ -825,13 +864,19 @@ def _arclength_branch(params: Params, axis: str, vals: np.ndarray, z0: np.ndarra
             found = locate_change(fn, us[i - 1], us[i], lambda e, k=a.kinds: e.kinds == k, tol)
             e = found[2] if found else a
             ca, cb = _counts(a.kinds), _counts(b.kinds)
-            margin = "stick" if ca.get("stick", 0) != cb.get("stick", 0) else (
-                "contact" if ca.get("contact_on", 0) != cb.get("contact_on", 0) else "")
+            margin = _grazing_margin_of(ca, cb)
             orb = e.orbit(n_impacts, 0)
             test = grazing_margins(orb)[margin] if margin else math.nan
             points.append(BifurcationPoint("grazing", axis, float(e.q[0]), orb, test, f"{ca} -> {cb}", margin,
                                            hold))
             continue  # across a change of the switching sequence the tests jump: no crossing is read there
+        ga, gb = a.z[2] - IMPACT_GRAZING_VELOCITY, b.z[2] - IMPACT_GRAZING_VELOCITY
+        if (ga > 0) != (gb > 0):
+            loc = locate_zero(fn, us[i - 1], us[i], lambda e: e.z[2] - IMPACT_GRAZING_VELOCITY, ga, gb, tol)
+            if loc is not None:
+                orb = loc[2].orbit(n_impacts, 0)
+                points.append(BifurcationPoint("grazing", axis, float(loc[2].q[0]), orb, loc[3],
+                                               "the impact velocity falls to zero", "impact", hold))
         ta, tb = bifurcation_tests(a.jacobian), bifurcation_tests(b.jacobian)
         for kind in ("fold", "period_doubling", "neimark_sacker"):
             if (ta[kind] > 0) == (tb[kind] > 0):
@@ -847,5 +892,7 @@ def _arclength_branch(params: Params, axis: str, vals: np.ndarray, z0: np.ndarra
     bif = [(pt.value, pt.kind) for pt in points]
     if stopped == "interrupted":
         warnings.warn(f"continuation interrupted: {len(orbits)} points done", RuntimeWarning, stacklevel=3)
+    if stopped == "step below min_step" and infos[-1].z[2] < IMPACT_GRAZING_VELOCITY:
+        stopped += " (the impact velocity falls to zero: a grazing of the impact)"
     return Branch(axis, values, orbits, mm, bif, hold, stopped == "interrupted", "arclength", s, tuple(points),
                   stopped)

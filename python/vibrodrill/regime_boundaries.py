@@ -23,7 +23,10 @@ equations), so the corrector converges linearly at a rate near the difference er
 from __future__ import annotations
 
 import contextlib
+import dataclasses
+import functools
 import math
+import warnings
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from typing import Any
@@ -33,13 +36,18 @@ import numpy as np
 from ._core import IntegrationError
 from ._fields import count_at_least, require
 from ._frozen import ReadOnlyArrays
-from ._parallel import Progress, ProgressArg
+from ._parallel import Progress, ProgressArg, parallel_map
 from .limit_cycle import (
+    _SECTION_AXES,
+    IMPACT_GRAZING_VELOCITY,
     Z_SCALE,
     BifurcationPoint,
     OrbitFamily,
+    PeriodicOrbit,
     Steps,
+    _embed,
     _Eval,
+    _first_touches,
     _NoConvergence,
     bifurcation_tests,
     classify_bifurcation,
@@ -51,6 +59,7 @@ from .limit_cycle import (
     tangent,
 )
 from .params import DEFAULT_HOLD, HOLDS, Hold, Params, check_axis_names
+from .simulation import simulate
 
 #: The kinds of boundary.
 KINDS: tuple[str, ...] = ("fold", "period_doubling", "neimark_sacker", "grazing")
@@ -99,6 +108,66 @@ class BoundaryChecks:
     seeds: int = 1
     seed_distance: float = math.nan
     stopped: tuple[str, ...] = ()
+    sides: tuple[SideCheck, ...] = ()
+
+    @property
+    def sides_agree(self) -> float:
+        """Fraction of the side checks that show the change the curve claims (NaN without side checks)."""
+        return float(np.mean([c.agrees for c in self.sides])) if self.sides else math.nan
+
+
+@dataclass(frozen=True)
+class SideCheck(ReadOnlyArrays):
+    """Simulation on either side of a boundary curve at one of its points (:func:`check_sides`).
+
+    The two sides are the point moved by ``offset`` (relative to each coordinate's value) along the curve's
+    normal, ``-`` and ``+``; each pair below is ``(minus, plus)``.
+
+    Attributes
+    ----------
+    index : int
+        The curve point checked.
+    points : ndarray, shape (2, 2)
+        The two side points in the curve's axes [SI].
+    offset : float
+        Relative distance from the curve [-].
+    stable : tuple of bool
+        Whether the orbit shot on each side is stable (all multipliers inside the unit circle).
+    max_multiplier : tuple of float
+        Its largest multiplier modulus on each side.
+    departure : tuple of float
+        Simulation from the side's orbit, first touch perturbed by ``1e-5`` (scaled by ``Z_SCALE``): the
+        distance of the last first touch from the orbit over the first one's, after ``periods`` periods (< 1:
+        it returns to the orbit, > 1: it leaves it).
+    periods : int
+        Periods simulated on each side.
+    events : tuple of dict
+        For a grazing: the event counts along one period of the orbit on each side.
+    agrees : bool
+        The change the curve claims is seen: for a fold, the pair of orbits it joins exists on one side only
+        (shooting from the fold's orbit converges near it there, and fails or lands three times farther away on
+        the other side, where a simulation from the fold's orbit also ends farther from it); for a
+        period doubling or Neimark-Sacker curve the orbit is
+        stable and the simulation returns to it on one side, and unstable and left on the other (for a period
+        doubling, also: the motion left for alternates, ``alternation < 0.1``); for a grazing, the count of the
+        margin's event (``"stick"`` or ``"contact_on"``) differs between the sides; for the impact's grazing,
+        the orbit strikes faster than ``IMPACT_GRAZING_VELOCITY`` on one side only (on the other it strikes
+        slower or shooting finds no impacting orbit).
+    alternation : float
+        On the unstable side, ``|z_k - z_{k-2}| / |z_k - z_{k-1}|`` over the simulation's last three first
+        touches (near 0: a period-2 motion).
+    """
+
+    index: int
+    points: np.ndarray
+    offset: float
+    stable: tuple[bool, bool]
+    max_multiplier: tuple[float, float]
+    departure: tuple[float, float]
+    periods: int
+    events: tuple[dict[str, int], ...]
+    agrees: bool
+    alternation: float = math.nan
 
 
 @dataclass(frozen=True)
@@ -151,9 +220,11 @@ class BoundaryCurve(ReadOnlyArrays):
 
 def _test_function(kind: str, margin: str, n_impacts: int) -> Any:
     if kind == "grazing":
-        if margin not in ("contact", "stick"):
-            raise ValueError(f"start.margin = {margin!r} is out of range: a grazing boundary needs 'contact' or "
-                             "'stick'")
+        if margin not in ("impact", "contact", "stick"):
+            raise ValueError(f"start.margin = {margin!r} is out of range: a grazing boundary needs 'impact', "
+                             "'contact' or 'stick'")
+        if margin == "impact":
+            return lambda e: e.z[2] - IMPACT_GRAZING_VELOCITY
         return lambda e: grazing_margins(e.orbit(n_impacts, 0))[margin]
     return lambda e: bifurcation_tests(e.jacobian)[kind]
 
@@ -226,12 +297,15 @@ def continue_boundary(
     q0 = [float(getattr(orbit.params, a)) for a in axes_t]
     fam = OrbitFamily(orbit.params, axes_t, q0, start.hold, n)
     g = _test_function(kind, start.margin, n)
+    impact = kind == "grazing" and start.margin == "impact"
 
     def fn(u: np.ndarray) -> tuple[np.ndarray, np.ndarray, float, tuple[_Eval, float]]:
         e = fam.evaluate(u)
         ge = float(g(e))
-        row = np.empty(5)
-        for j in range(5):
+        row = np.zeros(5)
+        if impact:
+            row[2] = Z_SCALE[2]  # g = x2' - const: its row is exact, no differences
+        for j in range(0 if impact else 5):
             uj = u.copy()
             uj[j] += _G_STEP
             row[j] = (float(g(fam.evaluate(uj, dq=False))) - ge) / _G_STEP
@@ -314,6 +388,8 @@ def boundaries(
     n_impacts: int = 1,
     hold: Hold = DEFAULT_HOLD,
     max_points: int = 100,
+    verify: int = 3,
+    workers: int | None = None,
     progress: ProgressArg = True,
 ) -> tuple[BoundaryCurve, ...]:
     """Every fold, period-doubling, Neimark-Sacker and grazing boundary of the period-``n_impacts`` orbit found in
@@ -339,13 +415,24 @@ def boundaries(
         What a ``beta`` axis keeps besides ``m1`` (``params.DEFAULT_HOLD``).
     max_points : int
         The most points of each curve in each direction.
+    verify : int
+        Points of each curve where :func:`check_sides` simulates either side (``checks.sides``); 0: none.
+    workers : int, optional
+        Threads for the seeding, the one-parameter runs and the side checks (the solver releases the GIL);
+        default ``os.cpu_count()``. The curves are followed one after the other (each new one is first compared
+        with those found).
     progress : bool or callable
-        Progress bars (tqdm) for the seeding and for the curves, or ``progress(done, total)``.
+        Progress bars (tqdm) for each stage, or ``progress(done, total)``.
 
     Returns
     -------
     tuple of BoundaryCurve
         By kind, in the order of ``KINDS``.
+
+    Notes
+    -----
+    A ``KeyboardInterrupt`` (Ctrl-C) stops the work cleanly: the curves finished so far are returned and a
+    ``RuntimeWarning`` says in which stage it stopped.
     """
     base = require("base", base, Params)
     names = tuple(axes)
@@ -359,62 +446,254 @@ def boundaries(
     seeds = count_at_least("seeds", seeds, 2)
     n_impacts = count_at_least("n_impacts", n_impacts, 1)
     max_points = count_at_least("max_points", max_points, 2)
-    grid = [np.linspace(lo, hi, seeds) for lo, hi in span]
-    found: dict[tuple[int, int], Any] = {}
-    with Progress(seeds * seeds, progress, desc="boundaries: seeds", unit="orbits") as bar:
-        for i, a in enumerate(grid[0]):
-            for j, b in enumerate(grid[1]):
-                with contextlib.suppress(ValueError, IntegrationError):  # no orbit there
-                    found[i, j] = find_periodic_orbit(base.with_axes({names[0]: a, names[1]: b}, hold),
-                                                      n_impacts=n_impacts)
-                bar.step(failed=(i, j) not in found)
-    lines = [(k, fixed, [found[key] for key in sorted(found) if key[1 - k] == fixed])
-             for k in range(2) for fixed in range(seeds)]
-    points: list[BifurcationPoint] = []
-    with Progress(sum(len(orbs) for *_, orbs in lines), progress, desc="boundaries: lines", unit="orbits") as bar:
-        for k, _, orbs in lines:
-            axis, width = names[k], span[k, 1] - span[k, 0]
-            runs: list[np.ndarray] = []  # each run's (parameter / width, z / Z_SCALE) polyline
-            for orb in orbs:
-                here = float(getattr(orb.params, axis))
-                mark = np.concatenate([[here / width], orb.z / Z_SCALE])
-                if not any(_polyline_distance(r, mark) < _SAME_ORBIT for r in runs):
-                    for edge in span[k]:
-                        if edge == here:
-                            continue
-                        with contextlib.suppress(ValueError, IntegrationError):  # a run that cannot start
-                            br = continue_orbit(orb.params, axis, [here, float(edge)], z0=orb.z,
-                                                n_impacts=n_impacts, hold=hold, method="arclength",
-                                                max_points=max_points, t_approach=1.0)
-                            points += list(br.points)
-                            runs.append(np.array([np.concatenate([[v / width], o.z / Z_SCALE])
-                                                  for v, o in zip(br.values, br.orbits) if o is not None]))
-                bar.step()
+    verify = count_at_least("verify", verify, 0)
+    if workers is not None:
+        workers = count_at_least("workers", workers, 1)
+    ticks = [np.linspace(span[k, 0], span[k, 1], seeds) for k in range(2)]
+    grid = [(i, j, float(a), float(b)) for i, a in enumerate(ticks[0]) for j, b in enumerate(ticks[1])]
     curves: list[BoundaryCurve] = []
-    with Progress(len(points), progress, desc="boundaries: curves", unit="seeds") as bar:
-        for pt in sorted(points, key=lambda p: KINDS.index(p.kind)):
-            at = np.array([float(getattr(pt.orbit.params, a)) for a in names])
-            near = [(i, _distance(c, at, span)) for i, c in enumerate(curves)
-                    if c.kind == pt.kind and c.margin == pt.margin]
-            near = [(i, d) for i, d in near if d < _SAME_CURVE]
-            if near:
-                i, d = min(near, key=lambda id_: id_[1])
-                c, ch = curves[i], curves[i].checks
-                dist = d if math.isnan(ch.seed_distance) else max(ch.seed_distance, d)
-                curves[i] = _with_checks(c, BoundaryChecks(
-                    ch.max_residual, ch.max_test, ch.confirmed, ch.seeds + 1, dist, ch.stopped))
-            elif pt.kind != "grazing" or pt.margin:
-                with contextlib.suppress(ValueError):  # a start the extended system cannot hold: no curve
-                    c = continue_boundary(pt, axes=names, box=axes, max_points=max_points)
-                    if len(c.points):
-                        curves.append(c)
-            bar.step()
+    shot = parallel_map(functools.partial(_seed, base, names, hold, n_impacts), grid, workers=workers,
+                        progress=progress, desc="boundaries: seeds", unit="orbits", failed=lambda o: o is None)
+    if shot.interrupted:
+        return _interrupted(curves, "seeding")
+    found = {(i, j): o for (i, j, _, _), o in zip(grid, shot.results) if o is not None}
+    lines = [(k, [found[key] for key in sorted(found) if key[1 - k] == fixed])
+             for k in range(2) for fixed in range(seeds)]
+    lines = [line for line in lines if line[1]]
+    ran = parallel_map(functools.partial(_line, names, span, hold, n_impacts, _LINE_POINTS * max_points), lines,
+                       workers=workers, progress=progress, desc="boundaries: lines", unit="lines")
+    if ran.interrupted:
+        return _interrupted(curves, "the one-parameter runs")
+    points = [pt for found_on_line in ran.results if found_on_line for pt in found_on_line]
+    try:
+        with Progress(len(points), progress, desc="boundaries: curves", unit="seeds") as bar:
+            for pt in sorted(points, key=lambda p: KINDS.index(p.kind)):
+                at = np.array([float(getattr(pt.orbit.params, a)) for a in names])
+                near = [(i, _distance(c, at, span)) for i, c in enumerate(curves)
+                        if c.kind == pt.kind and c.margin == pt.margin]
+                near = [(i, d) for i, d in near if d < _SAME_CURVE]
+                if near:
+                    i, d = min(near, key=lambda id_: id_[1])
+                    ch = curves[i].checks
+                    dist = d if math.isnan(ch.seed_distance) else max(ch.seed_distance, d)
+                    curves[i] = _with_checks(curves[i], dataclasses.replace(ch, seeds=ch.seeds + 1,
+                                                                            seed_distance=dist))
+                elif pt.kind != "grazing" or pt.margin:
+                    with contextlib.suppress(ValueError):  # a start the extended system cannot hold: no curve
+                        c = continue_boundary(pt, axes=names, box=axes, max_points=max_points)
+                        if len(c.points):
+                            curves.append(c)
+                bar.step()
+    except KeyboardInterrupt:
+        return _interrupted(curves, "the curves")
+    if verify:
+        checked = parallel_map(functools.partial(check_sides, samples=verify), curves, workers=workers,
+                               progress=progress, desc="boundaries: side checks", unit="curves")
+        curves = [c if r is None else r for c, r in zip(curves, checked.results)]
+        if checked.interrupted:
+            return _interrupted(curves, "the side checks")
+    return tuple(sorted(curves, key=lambda c: KINDS.index(c.kind)))
+
+
+#: The one-parameter runs that seed the curves may take this many times a curve's ``max_points``: near the
+#: impact's grazing their steps shrink many times before the impact velocity reaches 5 mm/s.
+_LINE_POINTS = 3
+
+
+def _seed(base: Params, names: tuple[str, ...], hold: Hold, n_impacts: int,
+          node: tuple[int, int, float, float]) -> PeriodicOrbit | None:
+    """The orbit shot at one node of the seeding grid (from a simulated approach), or None."""
+    try:
+        return find_periodic_orbit(base.with_axes({names[0]: node[2], names[1]: node[3]}, hold),
+                                   n_impacts=n_impacts)
+    except (ValueError, IntegrationError):
+        return None
+
+
+def _line(names: tuple[str, ...], span: np.ndarray, hold: Hold, n_impacts: int, max_points: int,
+          line: tuple[int, list[PeriodicOrbit]]) -> list[BifurcationPoint]:
+    """The points located by arclength runs to both edges of the box along one grid line, from each of its
+    orbits that no earlier run of the line passed through."""
+    k, orbs = line
+    axis, width = names[k], span[k, 1] - span[k, 0]
+    runs: list[np.ndarray] = []  # each run's (parameter / width, z / Z_SCALE) polyline
+    points: list[BifurcationPoint] = []
+    for orb in orbs:
+        here = float(getattr(orb.params, axis))
+        mark = np.concatenate([[here / width], orb.z / Z_SCALE])
+        if any(_polyline_distance(r, mark) < _SAME_ORBIT for r in runs):
+            continue
+        for edge in span[k]:
+            if edge == here:
+                continue
+            with contextlib.suppress(ValueError, IntegrationError):  # a run that cannot start
+                br = continue_orbit(orb.params, axis, [here, float(edge)], z0=orb.z, n_impacts=n_impacts,
+                                    hold=hold, method="arclength", max_points=max_points, t_approach=1.0)
+                points += list(br.points)
+                runs.append(np.array([np.concatenate([[v / width], o.z / Z_SCALE])
+                                      for v, o in zip(br.values, br.orbits) if o is not None]))
+    return points
+
+
+def _interrupted(curves: list[BoundaryCurve], stage: str) -> tuple[BoundaryCurve, ...]:
+    warnings.warn(f"boundaries interrupted during {stage}: returning the {len(curves)} curves finished",
+                  RuntimeWarning, stacklevel=3)
     return tuple(sorted(curves, key=lambda c: KINDS.index(c.kind)))
 
 
 def _with_checks(c: BoundaryCurve, checks: BoundaryChecks) -> BoundaryCurve:
-    return BoundaryCurve(c.kind, c.axes, c.points, c.z, c.period, c.multipliers, c.test, c.events, c.margin,
-                         c.n_impacts, c.hold, checks, c.start)
+    return dataclasses.replace(c, checks=checks)
 
 
-__all__ = ["KINDS", "BoundaryChecks", "BoundaryCurve", "boundaries", "continue_boundary"]
+#: Relative offsets tried off a curve (doubled until the orbit's multipliers are 2 % clear of the unit circle).
+_OFFSETS = (1e-3, 2e-3, 4e-3, 8e-3, 1.6e-2, 3.2e-2)
+#: The perturbation of the first touch that the side simulations start from, in units of ``Z_SCALE``.
+_KICK = 1e-5
+#: Most periods simulated on a side.
+_MAX_PERIODS = 400
+
+
+def _side_orbit(curve: BoundaryCurve, i: int, x: np.ndarray) -> PeriodicOrbit:
+    p = curve.start.orbit.params.with_axes(dict(zip(curve.axes, map(float, x))), curve.hold)  # type: ignore[arg-type]
+    return find_periodic_orbit(p, curve.z[i], curve.n_impacts)
+
+
+def _departure(orb: PeriodicOrbit, periods: int) -> tuple[float, float]:
+    """Distance of the last first touch from the orbit over the first one's, after ``periods`` periods of a
+    simulation from the orbit's first touch kicked by ``_KICK`` (in ``Z_SCALE`` units) along (1, 1, 1); and how
+    far the last first touches are from repeating every second one, ``|z_k - z_{k-2}| / |z_k - z_{k-1}|``
+    (small: period 2)."""
+    kick = _KICK * Z_SCALE
+    r = simulate(orb.params, t_end=periods * orb.period, y0=_embed(orb.params, orb.z + kick), t_eval=[],
+                 rtol=1e-11, atol=1e-13)
+    on = _first_touches(r, orb.params)
+    if on.size < 3:
+        return math.inf, math.nan  # no longer impacting: it left the orbit
+    z = r.events.state[on[-3:]][:, list(_SECTION_AXES)] / Z_SCALE
+    step1 = float(np.max(np.abs(z[2] - z[1])))
+    alternation = float(np.max(np.abs(z[2] - z[0]))) / step1 if step1 > 0 else math.nan
+    return float(np.max(np.abs(z[2] - orb.z / Z_SCALE))) / _KICK, alternation
+
+
+def _impact_side_check(curve: BoundaryCurve, i: int, sides: list[np.ndarray], off: float) -> SideCheck:
+    """Either side of the impact's grazing: the impacting orbit is there, striking faster than
+    ``IMPACT_GRAZING_VELOCITY``, on one side, and on the other it strikes slower or no longer exists (shooting
+    from the curve's orbit finds none). ``stable`` and ``max_multiplier`` are NaN-free only where an orbit is."""
+    found: list[PeriodicOrbit | None] = []
+    for y in sides:
+        try:
+            found.append(_side_orbit(curve, i, y))
+        except (ValueError, IntegrationError):
+            found.append(None)
+    strikes = [o is not None and o.z[2] > IMPACT_GRAZING_VELOCITY for o in found]
+    mm = tuple(float(np.max(np.abs(o.multipliers))) if o is not None else math.nan for o in found)
+    counts = tuple({k: o.events.count(k) for k in sorted(set(o.events))} if o is not None else {} for o in found)
+    stable = (bool(found[0] and found[0].stable), bool(found[1] and found[1].stable))
+    return SideCheck(i, np.array(sides), off, stable, (mm[0], mm[1]), (math.nan, math.nan), 0, counts,
+                     bool(strikes[0] != strikes[1]))
+
+
+#: A side's orbit is one of the pair the fold joins when it is closer to the fold's orbit than this fraction of
+#: the other side's distance (shooting there fails, or lands on another orbit far away).
+_NEAR_FOLD = 1 / 3
+#: Periods simulated from the fold's orbit on each side of a fold curve.
+_FOLD_PERIODS = 200
+
+
+def _fold_side_check(curve: BoundaryCurve, i: int, sides: list[np.ndarray], off: float) -> SideCheck:
+    """Either side of a fold: on one side the pair of orbits the fold joins is there (shooting from the fold's
+    orbit converges nearby), on the other it is not (shooting fails or lands far away), and a simulation from
+    the fold's orbit ends farther from it there. ``departure`` holds each side's distance of the last first touch
+    from the fold's orbit over the kick."""
+    found: list[PeriodicOrbit | None] = []
+    for y in sides:
+        try:
+            found.append(_side_orbit(curve, i, y))
+        except (ValueError, IntegrationError):
+            found.append(None)
+    dist = [float(np.max(np.abs((o.z - curve.z[i]) / Z_SCALE))) if o is not None else math.inf for o in found]
+    # the pair separates like the square root of the distance from the fold: near is relative to the other side
+    near = [d < _NEAR_FOLD * other for d, other in zip(dist, dist[::-1])]
+    drift = []
+    for y in sides:
+        p = curve.start.orbit.params.with_axes(dict(zip(curve.axes, map(float, y))), curve.hold)  # type: ignore[arg-type]
+        fold_orbit = dataclasses.replace(curve.start.orbit, params=p, z=curve.z[i], period=float(curve.period[i]))
+        drift.append(_departure(fold_orbit, _FOLD_PERIODS)[0])
+    mm = tuple(float(np.max(np.abs(o.multipliers))) if o is not None else math.nan for o in found)
+    counts = tuple({k: o.events.count(k) for k in sorted(set(o.events))} if o is not None else {} for o in found)
+    stable = (bool(found[0] and found[0].stable), bool(found[1] and found[1].stable))
+    with_pair = 0 if near[0] else 1
+    agrees = near[0] != near[1] and drift[1 - with_pair] > drift[with_pair]
+    return SideCheck(i, np.array(sides), off, stable, (mm[0], mm[1]), (drift[0], drift[1]), _FOLD_PERIODS, counts,
+                     bool(agrees))
+
+
+def check_sides(curve: BoundaryCurve, samples: int = 3) -> BoundaryCurve:
+    """The curve with ``checks.sides``: at ``samples`` points spread along it, shoot and simulate the orbit a small
+    step off the curve on either side (along the normal, in coordinates relative to the point) and record
+    whether the change the curve claims is seen (see :class:`SideCheck`).
+
+    Raises
+    ------
+    ValueError
+        For ``samples`` not an integer >= 1.
+    """
+    curve = require("curve", curve, BoundaryCurve)
+    samples = count_at_least("samples", samples, 1)
+    n = len(curve.points)
+    if n < 2:
+        return curve
+    idx = sorted({round(float(k)) for k in np.linspace(0, n - 1, samples + 2)[1:-1]} or {0})
+    checks = []
+    for i in idx:
+        x = curve.points[i]
+        scale = np.where(x != 0, np.abs(x), 1.0)
+        d = (curve.points[min(i + 1, n - 1)] - curve.points[max(i - 1, 0)]) / scale
+        normal = np.array([-d[1], d[0]]) / np.linalg.norm(d)
+        check = None
+        for off in _OFFSETS:
+            sides = [x - off * normal * scale, x + off * normal * scale]
+            if curve.kind == "grazing" and curve.margin == "impact":
+                check = _impact_side_check(curve, i, sides, off)
+                if check.agrees:
+                    break
+                continue
+            if curve.kind == "fold":
+                check = _fold_side_check(curve, i, sides, off)
+                if check.agrees:
+                    break
+                continue
+            try:
+                orbits = [_side_orbit(curve, i, y) for y in sides]
+            except (ValueError, IntegrationError):
+                continue
+            mm = [float(np.max(np.abs(o.multipliers))) for o in orbits]
+            counts = tuple({k: o.events.count(k) for k in sorted(set(o.events))} for o in orbits)
+            if curve.kind == "grazing":
+                key = "stick" if curve.margin == "stick" else "contact_on"
+                agrees = counts[0].get(key, 0) != counts[1].get(key, 0)
+                check = SideCheck(i, np.array(sides), off, (orbits[0].stable, orbits[1].stable), (mm[0], mm[1]),
+                                  (math.nan, math.nan), 0, counts, agrees)
+                if agrees:
+                    break
+                continue
+            if min(abs(m - 1) for m in mm) < 0.02 and off != _OFFSETS[-1]:
+                continue  # too close to the curve for a simulation of a few hundred periods to tell
+            rate = min(abs(math.log(m)) for m in mm)
+            periods = int(min(_MAX_PERIODS, max(20, math.ceil(5 / max(rate, 1e-12)))))
+            runs = (_departure(orbits[0], periods), _departure(orbits[1], periods))
+            dep = (runs[0][0], runs[1][0])
+            stable = (orbits[0].stable, orbits[1].stable)
+            agrees = stable[0] != stable[1] and all((dp < 1) == st for dp, st in zip(dep, stable))
+            alternation = runs[0][1] if stable[1] else runs[1][1]  # on the unstable side
+            if curve.kind == "period_doubling":
+                agrees = agrees and alternation < 0.1
+            check = SideCheck(i, np.array(sides), off, stable, (mm[0], mm[1]), dep, periods, counts, agrees,
+                              alternation)
+            break
+        if check is not None:
+            checks.append(check)
+    return _with_checks(curve, dataclasses.replace(curve.checks, sides=tuple(checks)))
+
+
+__all__ = ["KINDS", "BoundaryChecks", "BoundaryCurve", "SideCheck", "boundaries", "check_sides", "continue_boundary"]
