@@ -73,8 +73,8 @@ class Atlas(ReadOnlyArrays):
         :func:`box_numbers` of the grid (the box against the stable region), plus ``box_distance_to_<kind>``
         for each kind of boundary curve: the shortest distance from the box to the curve's points [-].
     interrupted : bool
-        Ctrl-C stopped the atlas: the cells not reached are ``""``, and what came after the sweep (the boundary
-        curves) may be missing.
+        Ctrl-C stopped the atlas: the cells not reached are ``""``, and the boundary curves are missing (Ctrl-C
+        during the map) or those finished only (during the curves).
     settings : dict
         What was computed and how: ``t_end``, ``t_settle``, ``resolution``, ``lyapunov``, ``boundaries`` (and
         the options passed on), the base parameters.
@@ -334,7 +334,8 @@ def atlas(
     solver : dict, optional
         Solver options of every run, as for :func:`vibrodrill.sweep`.
     executor, workers, progress
-        Where and how the cells run and what is shown, as for :func:`vibrodrill.sweep`.
+        Where and how the cells run and what is shown, as for :func:`vibrodrill.sweep` (``workers`` and
+        ``progress`` also for the boundary curves).
 
     Returns
     -------
@@ -357,8 +358,8 @@ def atlas(
     A cell that settles slowly reads ``"irregular"`` at a short ``t_end``.
 
     Ctrl-C stops the atlas cleanly, as it stops a sweep: the finished cells are kept, the others have regime
-    ``""``, the boundary curves are not computed (or those finished are dropped), ``interrupted`` is True and a
-    ``RuntimeWarning`` says so.
+    ``""``; during the map the boundary curves are not computed, during the curves those finished are kept;
+    ``interrupted`` is True and a ``RuntimeWarning`` says so.
     """
     wall_start = time.perf_counter()
     base_p = Params() if base is None else require("base", base, Params)
@@ -390,16 +391,22 @@ def atlas(
     lyap = np.asarray(s.as_grid("lyapunov"), dtype=float) if with_lyapunov else None
 
     curves: tuple[BoundaryCurve, ...] = ()
+    curves_note = ", boundary curves not computed" if with_boundaries else ""
     if with_boundaries and not interrupted:
-        try:
-            options = {"progress": progress, **dict(boundary_options or {})}
+        options = {"progress": progress, "workers": workers, **dict(boundary_options or {})}
+        with warnings.catch_warnings(record=True) as caught:
+            warnings.simplefilter("always")
             curves = tuple(boundary_curves(base_p, axes=ranges, **options))
-        except KeyboardInterrupt:
-            interrupted = True
+        for w in caught:  # Ctrl-C inside boundaries returns the curves it finished, and says so in a warning
+            if issubclass(w.category, RuntimeWarning) and "boundaries interrupted" in str(w.message):
+                interrupted = True
+                curves_note = f", {len(curves)} boundary curves finished ({w.message})"
+            else:
+                warnings.warn_explicit(w.message, w.category, w.filename, w.lineno)
+        curves_note = curves_note if interrupted else ""
     if interrupted:
         warnings.warn(
-            f"atlas interrupted: {int(np.sum(reached))} of {reached.size} cells done"
-            + (", boundary curves not computed" if with_boundaries else ""),
+            f"atlas interrupted: {int(np.sum(reached))} of {reached.size} cells done" + curves_note,
             RuntimeWarning,
             stacklevel=2,
         )

@@ -3,6 +3,7 @@ write what they say, bad axes are refused by name, Ctrl-C keeps the finished cel
 
 import json
 import math
+import warnings
 from types import SimpleNamespace
 
 import numpy as np
@@ -144,7 +145,7 @@ def test_the_boundary_curves_of_the_plane_are_drawn_and_measured_against_the_box
 
     monkeypatch.setattr("vibrodrill.design_atlas.boundary_curves", fake_boundaries)
     a = vd.atlas(SCENE, axes=AXES, resolution=2, t_end=10.0, progress=False, boundary_options={"seeds": 3})
-    assert asked == {"base": SCENE, "axes": AXES, "seeds": 3, "progress": False}
+    assert asked == {"base": SCENE, "axes": AXES, "seeds": 3, "progress": False, "workers": None}
     assert a.curves == (curve,)
     # the shortest distance from the paper's box (beta 0.25-0.4, ratio 0.75-0.8) to the curve's points
     assert a.numbers["box_distance_to_period_doubling"] == pytest.approx(math.hypot(0.1, 0.05))
@@ -152,6 +153,20 @@ def test_the_boundary_curves_of_the_plane_are_drawn_and_measured_against_the_box
     drawn = [line for line in fig.axes[0].lines if np.array_equal(line.get_xydata(), curve.points)]
     assert len(drawn) == 1 and drawn[0].get_linestyle() == "--"
     vd.plotting.pyplot().close(fig)
+
+
+def test_ctrl_c_during_the_boundary_curves_keeps_the_map_and_the_curves_finished(monkeypatch):
+    curve = SimpleNamespace(kind="fold", points=np.array([[0.45, 0.7]]))
+
+    def interrupted_boundaries(base, axes, **options):  # what vd.boundaries does on Ctrl-C
+        warnings.warn("boundaries interrupted during the one-parameter runs: returning the 1 curves finished",
+                      RuntimeWarning, stacklevel=2)
+        return (curve,)
+
+    monkeypatch.setattr("vibrodrill.design_atlas.boundary_curves", interrupted_boundaries)
+    with pytest.warns(RuntimeWarning, match="atlas interrupted: 4 of 4 cells done, 1 boundary curves finished"):
+        a = vd.atlas(SCENE, axes=AXES, resolution=2, t_end=10.0, progress=False)
+    assert a.interrupted and a.curves == (curve,) and np.all(a.regimes != "")
 
 
 def test_ctrl_c_keeps_the_finished_cells():
