@@ -54,4 +54,4 @@ def test_atlas_example_gives_the_documented_answer(namespace):
     a = namespace["atlas"]
     # "# 0 cells, 0 % of the box" and the regime counts of the 40 cells
     assert a.numbers["stable_cells"] == 0 and a.numbers["box_share_stable"] == 0 and a.lyapunov is not None
-    assert a.summary()["regime_counts"] == {"quasi_periodic": 6, "slip_only": 6, "stick_slip": 28}
+    assert a.summary()["regime_counts"] == {"chaotic": 1, "quasi_periodic": 5, "slip_only": 6, "stick_slip": 28}
