@@ -355,7 +355,8 @@ def atlas(
     tail, and both Poincare sections (the bit's ``x1`` at each stick end, the bit velocity at each impact)
     repeating with period 1 to ``sweeps.PERIOD_RTOL``. That is attraction as simulated from the paper's launch
     (the cold map), not a proof of uniqueness: a cell can hold a second attractor (:func:`vibrodrill.basins`).
-    A cell that settles slowly reads ``"irregular"`` at a short ``t_end``.
+    A cell that settles slowly reads ``"irregular"`` (with the exponent: ``"quasi_periodic"`` or ``"chaotic"``) at
+    a short ``t_end``.
 
     Ctrl-C stops the atlas cleanly, as it stops a sweep: the finished cells are kept, the others have regime
     ``""``; during the map the boundary curves are not computed, during the curves those finished are kept;

@@ -181,3 +181,25 @@ def test_ctrl_c_keeps_the_finished_cells():
     assert 3 <= int(reached.sum()) < 9
     assert a.numbers["cells"] == reached.sum()
     assert not np.any(a.stable & ~reached)
+
+
+def test_the_cli_on_ctrl_c_writes_the_finished_cells_and_exits_130(tmp_path, capsys, monkeypatch):
+    import vibrodrill.cli.atlas as command
+
+    real = command.atlas
+
+    def stop_after_two(done, total):
+        if done >= 2:
+            raise KeyboardInterrupt
+
+    monkeypatch.setattr(command, "atlas", lambda *a, **k: real(*a, **{**k, "progress": stop_after_two, "workers": 1}))
+    out = tmp_path / "atlas"
+    code = main(["atlas", "--out", str(out), "--n", "2", "2", "--t-end", "10", "--no-progress", "--set", "gap=0.02"])
+    assert code == 130
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and "interrupted: 2 of 4 cells finished" in err[0] and "atlas.csv" in err[0]
+    summary = json.loads((out / "atlas.json").read_text())
+    assert summary["interrupted"] is True and summary["regime_counts"]["not_reached"] == 2
+    rows = (out / "atlas.csv").read_text().splitlines()
+    assert len(rows) == 5 and sum("interrupted" in r for r in rows[1:]) == 2
+    assert (out / "atlas.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"

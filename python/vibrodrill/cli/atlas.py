@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import argparse
 import time
+import warnings
 from typing import Any
 
 from ..design_atlas import DEFAULT_AXES, atlas
@@ -32,7 +33,9 @@ def run(args: argparse.Namespace) -> int:
     base = base_params(args.set)
     out = output_dir(args.out, "--out")
     t0 = time.perf_counter()
-    with interrupt_reported_by_the_command():
+    with interrupt_reported_by_the_command(), warnings.catch_warnings():
+        # the command says it was interrupted itself, in one line naming what it wrote
+        warnings.filterwarnings("ignore", message=r"(atlas|boundaries) interrupted", category=RuntimeWarning)
         a = atlas(
             base,
             axes={"beta": tuple(args.beta), "frequency_ratio": tuple(args.ratio)},
