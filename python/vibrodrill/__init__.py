@@ -22,6 +22,8 @@ from typing import TYPE_CHECKING, Any
 from ._core import BudgetError, IntegrationError, Interrupted, SolverError, ZenoError
 from ._version import __version__
 from .analysis import Impacts, NaturalFrequencies, Summary, impacts, natural_frequencies, summarize
+from .attractors import Attractor, Basins, basins
+from .design_atlas import Atlas, atlas
 from .design_search import Design, design
 from .limit_cycle import BifurcationPoint, Branch, PeriodicOrbit, continue_orbit, find_periodic_orbit
 from .lyapunov import LyapunovSpectrum, lyapunov_exponents
@@ -54,6 +56,9 @@ def __dir__() -> list[str]:
 
 
 __all__ = [
+    "Atlas",
+    "Attractor",
+    "Basins",
     "BifurcationPoint",
     "BoundaryCurve",
     "Branch",
@@ -74,6 +79,8 @@ __all__ = [
     "SweepResult",
     "ZenoError",
     "__version__",
+    "atlas",
+    "basins",
     "boundaries",
     "continue_boundary",
     "continue_orbit",
