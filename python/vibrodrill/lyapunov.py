@@ -125,6 +125,19 @@ def largest_over(times: np.ndarray, trace: np.ndarray, t_from: float) -> tuple[f
     return estimate, float(np.max(np.abs(running[late] - estimate)))
 
 
+def _renamed(e: ValueError, names: dict[str, tuple[str, str]]) -> ValueError:
+    """The core's message about one of the runs this module derives (``name = value is out of range: ...``) naming
+    the argument the caller passed instead of the run's own (``t_transient`` for the transient run's ``t_end``,
+    ``interval`` for ``lyapunov_interval``), with what the core checked it as; any other message unchanged."""
+    text = str(e)
+    for core_name, (name, role) in names.items():
+        if text.startswith(core_name + " = "):
+            head, sep, rest = text[len(core_name):].partition(" is out of range: ")
+            if sep:
+                return ValueError(f"{name}{head} is out of range (as {role}): {rest}")
+    return e
+
+
 def _spectrum(r: Result, p: Params, t_from: float, interval: float) -> LyapunovSpectrum:
     """The spectrum a Lyapunov run (started at t_from) carries, complete or partial."""
     assert r.lyapunov_times is not None and r.lyapunov_trace is not None  # the run had lyapunov_interval
@@ -216,10 +229,15 @@ def lyapunov_exponents(
         except (IntegrationError, Interrupted) as e:
             e.spectrum = None  # type: ignore[union-attr]
             raise
+        except ValueError as e:
+            raise _renamed(e, {"t_end": ("t_transient", "the transient run's t_end; 0 skips that run")}) from None
         y = warm.y_end
     try:
         r = simulate(p, t_end=t_end_f - t_from, y0=y, t_eval=[], cancel=cancel,
                      options=given.replace(variational=True, lyapunov_interval=interval_f))
+    except ValueError as e:
+        raise _renamed(e, {"t_end": ("t_end - t_transient", "the Lyapunov run's t_end"),
+                           "lyapunov_interval": ("interval", "the Lyapunov run's lyapunov_interval")}) from None
     except (IntegrationError, Interrupted) as e:
         partial = getattr(e, "result", None)
         e.spectrum = None if partial is None else _spectrum(partial, p, t_from, interval_f)  # type: ignore[union-attr]

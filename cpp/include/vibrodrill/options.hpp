@@ -137,7 +137,8 @@ struct FieldTable<Options> {
             "(switched friction, located events): the state-transition matrix of the hybrid flow"),
       field("lyapunov_interval", &Options::lyapunov_interval, "s",
             "model time between re-orthonormalisations of the state-transition matrix (Benettin's QR method) for "
-            "the Lyapunov exponents; needs variational",
+            "the Lyapunov exponents; needs variational, and at least t_end over the step budget (each QR step "
+            "restarts the integrator)",
             positive_or_zero_for("off")),
       field("friction", &Options::friction, "", "formulation of eq 3's dry friction (Friction)"),
       field("epsilon", &Options::epsilon, "m/s",

@@ -36,6 +36,11 @@ constexpr double kResolvedUlps = 1e6;
 
 std::string text(double v) { return format_real(v); }
 
+// A count for a message: all its digits while they are exact in a double, else as Python writes a float.
+std::string count_text(double n) {
+  return n < 9007199254740992.0 ? std::to_string(static_cast<long long>(n)) : format_real(n);
+}
+
 // The finest step double-precision time can take near t_end and still advance: 64 ulps of t_end.
 double finest_step(double t_end) { return 64.0 * kEps * t_end; }
 
@@ -82,6 +87,21 @@ void check_inputs(const Params& p, const Options& o, double t_end, const State& 
                " s (64 ulps of t_end: a shorter step cannot advance double-precision time there)");
   if (o.fixed_step > t_end)
     reject("fixed_step", text(o.fixed_step), "must be <= t_end = " + text(t_end) + " s (a step inside the run)");
+  // Every QR step replaces Phi and so restarts the integrator, at most one QR step a step; its steps after a restart
+  // grow only from the restart's step, so an interval far below the natural step makes every step a QR step of
+  // about the interval (lyapunov_interval = 1e-12 exhausted 1e6 steps by t = 3.5e-6 s of t_end = 1 s). A run of
+  // more intervals than budgeted steps is refused here instead of ending in a BudgetError.
+  if (o.lyapunov_interval > 0.0) {
+    const double budget = static_cast<double>(o.step_budget(t_end));
+    const double shortest = std::max(finest, t_end / budget);
+    if (o.lyapunov_interval < shortest)
+      reject("lyapunov_interval", text(o.lyapunov_interval),
+             "must be >= " + text(shortest) + " s for t_end = " + text(t_end) + " s and the step budget " +
+                 count_text(budget) +
+                 " (each QR step restarts the integrator: at lyapunov_interval = 1e-12 every step was a QR step "
+                 "and 1e6 steps reached t = 3.5e-6 s; t_end / lyapunov_interval must not exceed the budget: raise "
+                 "max_steps or the interval), or 0 (off)");
+  }
   for (int i = 0; i < 4; ++i)
     if (!std::isfinite(y0[i])) reject(("y0[" + std::to_string(i) + "]").c_str(), text(y0[i]), "must be finite");
   check_sample_count(static_cast<double>(t_eval.size()), o, "t_eval = <" + std::to_string(t_eval.size()) + " times>",
@@ -103,11 +123,6 @@ std::string memory_text(double bytes) {
   os.precision(3);
   os << bytes << " " << units[u];
   return os.str();
-}
-
-// A count for a message: all its digits while they are exact in a double, else as Python writes a float.
-std::string count_text(double n) {
-  return n < 9007199254740992.0 ? std::to_string(static_cast<long long>(n)) : format_real(n);
 }
 
 // Where a step's guards say the mode must switch: the guards that fired, at t, and whether the crossing was

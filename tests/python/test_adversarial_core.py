@@ -1,0 +1,65 @@
+"""Adversarial inputs to the session's core features (Lyapunov exponents, re-integrated event states, cheap
+samples): each test names the fault class it guards against and failed before its fix."""
+
+from __future__ import annotations
+
+import re
+
+import numpy as np
+import pytest
+
+import vibrodrill as vd
+
+# The README's stable period-1 orbit (stick, slip and one impact per period).
+ORBIT_PARAMS = vd.Params(gap=0.02, v_cr=3.0).with_ratios(beta=0.6, frequency_ratio=0.75)
+
+
+@pytest.mark.parametrize("interval", [1e-300, 1e-12, 1e-7])
+def test_a_lyapunov_interval_whose_qr_steps_cannot_fit_the_step_budget_is_refused_up_front(interval):
+    """Behaviour (an input the run cannot finish is refused before it starts): every QR step restarts the
+    integrator, which takes at least one step before the next, so more than max_steps QR steps over t_end cannot
+    finish. Such an interval is a ValueError naming lyapunov_interval, its value and the valid range (t_end / the
+    budget); before, it ran until the step budget stopped it (a BudgetError at t = 3.5e-6 s of 1 s)."""
+    with pytest.raises(ValueError, match=re.escape(f"lyapunov_interval = {interval!r} is out of range: must be >= "
+                                                   "1e-06 s for t_end = 1.0 s and the step budget 1000000")):
+        vd.simulate(vd.Params(), 1.0, t_eval=[], variational=True, lyapunov_interval=interval)
+    # the bound follows the budget given: 2000 steps over 1 s allow an interval of 5e-4 s at the least
+    with pytest.raises(ValueError, match=r"lyapunov_interval = 0\.0001 is out of range: must be >= 0\.0005 s"):
+        vd.simulate(vd.Params(), 1.0, t_eval=[], variational=True, lyapunov_interval=1e-4, max_steps=2000)
+
+
+def test_an_interval_at_the_bound_runs_and_agrees_with_the_default():
+    """Invariant (the exponents do not depend on the QR interval) at the new bound itself (t_end / max_steps =
+    1e-5 s): the spectrum there agrees with the default interval's."""
+    fine = vd.lyapunov_exponents(vd.Params(), 0.5, t_transient=0.0, interval=1e-5, max_steps=50_000,
+                                  method="dopri5")
+    default = vd.lyapunov_exponents(vd.Params(), 0.5, t_transient=0.0)
+    assert fine.complete and fine.times.size > 5000  # a QR step at nearly every one of the run's steps
+    np.testing.assert_allclose(fine.exponents, default.exponents, rtol=1e-5, atol=1e-6)
+
+
+NAMED = [
+    ({"t_transient": 1e-200},
+     r"^t_transient = 1e-200 is out of range \(as the transient run's t_end; 0 skips that run\): must be >= 1e-150 s"),
+    ({"interval": 1e-9},
+     r"^interval = 1e-09 is out of range \(as the Lyapunov run's lyapunov_interval\): must be >= 5e-07 s"),
+    ({"t_transient": 1e-140 * (1 - 2**-52)},
+     r"^t_end - t_transient = 2\.3\d*e-156 is out of range \(as the Lyapunov run's t_end\): must be >= 1e-150 s"),
+]
+
+
+@pytest.mark.parametrize(("kwargs", "message"), NAMED)
+def test_lyapunov_exponents_names_the_argument_the_caller_passed(kwargs, message):
+    """Behaviour (a ValueError names the parameter the caller passed): lyapunov_exponents derives two runs from
+    its arguments; the core's message about the transient run's t_end names t_transient, the one about the
+    window's QR interval names interval (before: "t_end = 1e-200", "lyapunov_interval = 1e-09", which the caller
+    never passed)."""
+    t_end = 1e-140 if kwargs.get("t_transient", 0.0) > 1e-150 else 1.0
+    with pytest.raises(ValueError, match=message):
+        vd.lyapunov_exponents(vd.Params(), t_end, **kwargs)
+
+
+def test_other_messages_of_the_derived_runs_are_unchanged():
+    """Behaviour: only the derived names are renamed; a solver option's message reads as simulate's."""
+    with pytest.raises(ValueError, match=r"^rtol = 1\.0 is out of range: must be <= 0\.001"):
+        vd.lyapunov_exponents(ORBIT_PARAMS, 1.0, rtol=1.0)
