@@ -49,3 +49,30 @@ TEST(Adversarial, LyapunovIntervalBelowTheBudgetsBoundIsRefused) {
   EXPECT_TRUE(s.complete);
   EXPECT_GT(s.lyapunov_times.size(), 5000u);
 }
+
+// Fact: the recorder reserves every column for all of t_eval up front; a run stopped early (here cancelled at
+// its first poll) carries a partial Solution whose columns hold only its samples, not the reservation (before:
+// the capacity of all 2^20 samples for the few taken).
+TEST(Adversarial, PartialSolutionReleasesTheUnusedSampleReservation) {
+  const Params p = ref::paper(true);
+  std::vector<double> t_eval(1u << 20);
+  for (std::size_t k = 0; k < t_eval.size(); ++k) t_eval[k] = 100.0 * static_cast<double>(k) / (t_eval.size() - 1);
+  Options o;
+  o.energy = true;
+  try {
+    simulate(p, o, 100.0, State{}, t_eval, [] { return true; });
+    FAIL() << "a cancel hook returning true must stop the run";
+  } catch (const Interrupted& e) {
+    ASSERT_TRUE(e.partial());
+    const Solution& s = *e.partial();
+    ASSERT_LT(s.t.size(), t_eval.size());
+    EXPECT_EQ(s.t.capacity(), s.t.size());
+    EXPECT_EQ(s.y.capacity(), s.y.size());
+    EXPECT_EQ(s.x_abs.capacity(), s.x_abs.size());
+    EXPECT_EQ(s.friction.capacity(), s.friction.size());
+    EXPECT_EQ(s.contact_force.capacity(), s.contact_force.size());
+    EXPECT_EQ(s.bit_mode.capacity(), s.bit_mode.size());
+    EXPECT_EQ(s.contact.capacity(), s.contact.size());
+    EXPECT_EQ(s.energy.capacity(), s.energy.size());
+  }
+}

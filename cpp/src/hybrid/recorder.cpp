@@ -183,6 +183,14 @@ Solution Recorder::finish(const double* y, const Mode& m, double t, bool complet
   sol_.complete = complete;
   if (ctx_.phi0 >= 0) std::copy(y + ctx_.phi0, y + ctx_.phi0 + 16, sol_.phi_end.begin());
   if (ctx_.opt.energy) energy_columns(y + 4, ctx_.model.stored_energy(y, m), sol_.energy_end.data());
+  // The columns were reserved (and populated) for every sample of t_eval; an early stop has taken fewer, and its
+  // partial Solution, which the caller keeps, would hold the whole reservation (2.5 GB for 11 samples of a
+  // 2^25-sample request interrupted at once). A complete run has filled its columns exactly: nothing to release.
+  if (!complete) {
+    sol_.t.shrink_to_fit(), sol_.y.shrink_to_fit(), sol_.x_abs.shrink_to_fit(), sol_.friction.shrink_to_fit();
+    sol_.contact_force.shrink_to_fit(), sol_.bit_mode.shrink_to_fit(), sol_.contact.shrink_to_fit();
+    sol_.energy.shrink_to_fit();
+  }
   return std::move(sol_);
 }
 
