@@ -21,7 +21,7 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 
 from ._core import IntegrationError, Interrupted
-from ._fields import finite_real, positive_real, reject, require
+from ._fields import finite_real, positive_real, reject, require, to_reals
 from ._frozen import ReadOnlyArrays
 from .options import SolverOptions
 from .params import Params
@@ -112,8 +112,14 @@ def largest_over(times: np.ndarray, trace: np.ndarray, t_from: float) -> tuple[f
     -------
     (float, float)
         The exponent and its spread; NaN and NaN when fewer than two QR steps fall in the window.
+
+    Raises
+    ------
+    ValueError
+        For ``times`` not finite and strictly increasing, ``trace`` not of shape ``(times.size, 4)``, or a
+        ``t_from`` that is not a finite real (the message names it, its value and the valid range).
     """
-    times = np.asarray(times, dtype=float)
+    times, trace, t_from = _checked_trace(times, trace, t_from)
     k = int(np.searchsorted(times, t_from))
     if times.size - k < 2:
         return math.nan, math.nan
@@ -123,6 +129,26 @@ def largest_over(times: np.ndarray, trace: np.ndarray, t_from: float) -> tuple[f
     estimate = float(running[-1])
     late = elapsed >= 0.5 * elapsed[-1]
     return estimate, float(np.max(np.abs(running[late] - estimate)))
+
+
+def _checked_trace(times: Any, trace: Any, t_from: Any) -> tuple[np.ndarray, np.ndarray, float]:
+    """``largest_over``'s arguments, strictly: ``times`` a 1-D array of finite, strictly increasing reals, ``trace``
+    a real array of shape ``(times.size, 4)``, ``t_from`` a finite real (a str compared as NaN before, mismatched
+    lengths failed inside numpy's broadcasting, repeated times divided by zero)."""
+    times_text = "must be a one-dimensional array of finite, strictly increasing QR step times [s]"
+    times_a = to_reals("times", times, times_text)
+    if not (np.all(np.isfinite(times_a)) and np.all(np.diff(times_a) > 0)):
+        raise reject("times", times, times_text)
+    trace_text = f"must be a real array of shape ({times_a.size}, 4): the running exponents at each of times [1/s]"
+    if isinstance(trace, (str, bytes, np.ma.MaskedArray)):
+        raise reject("trace", trace, trace_text)
+    try:
+        trace_a = np.asarray(trace)
+    except (ValueError, TypeError):  # a ragged sequence
+        raise reject("trace", trace, trace_text) from None
+    if trace_a.shape != (times_a.size, 4) or trace_a.dtype.kind not in "iuf":
+        raise reject("trace", trace, trace_text)
+    return times_a, trace_a.astype(np.float64, copy=False), finite_real("t_from", t_from)
 
 
 def _renamed(e: ValueError, names: dict[str, tuple[str, str]]) -> ValueError:

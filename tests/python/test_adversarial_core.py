@@ -9,6 +9,7 @@ import numpy as np
 import pytest
 
 import vibrodrill as vd
+from vibrodrill.lyapunov import largest_over
 
 # The README's stable period-1 orbit (stick, slip and one impact per period).
 ORBIT_PARAMS = vd.Params(gap=0.02, v_cr=3.0).with_ratios(beta=0.6, frequency_ratio=0.75)
@@ -63,3 +64,31 @@ def test_other_messages_of_the_derived_runs_are_unchanged():
     """Behaviour: only the derived names are renamed; a solver option's message reads as simulate's."""
     with pytest.raises(ValueError, match=r"^rtol = 1\.0 is out of range: must be <= 0\.001"):
         vd.lyapunov_exponents(ORBIT_PARAMS, 1.0, rtol=1.0)
+
+
+@pytest.mark.parametrize(("args", "name"), [
+    (([0.1, 0.2, 0.3], np.ones((3, 4)), "a"), "t_from"),
+    (([0.1, 0.2, 0.3], np.ones((3, 4)), float("nan")), "t_from"),
+    (([0.1, 0.2, 0.3], np.ones((3, 4)), True), "t_from"),
+    (([0.1, 0.2], np.ones((3, 4)), 0.0), "trace"),
+    (([0.1, 0.2, 0.3], [[1.0, 0.0, 0.0, 0.0]] * 2, 0.0), "trace"),
+    (([0.1, 0.2, 0.3], np.ones((3, 3)), 0.0), "trace"),
+    (([0.1, 0.2, 0.3], "abc", 0.0), "trace"),
+    (([0.1, 0.1, 0.3], np.ones((3, 4)), 0.0), "times"),
+    (([0.3, 0.2, 0.1], np.ones((3, 4)), 0.0), "times"),
+    (([0.1, float("inf"), 0.3], np.ones((3, 4)), 0.0), "times"),
+    ((np.ones((3, 1)), np.ones((3, 4)), 0.0), "times"),
+])
+def test_largest_over_refuses_malformed_traces_naming_the_argument(args, name):
+    """Behaviour (bad input is a ValueError naming the argument): a str t_from read as NaN, a trace of the wrong
+    length failed inside numpy's broadcasting and repeated times divided by zero (NaN with a RuntimeWarning)."""
+    with pytest.raises(ValueError, match=rf"(?s)^{name} = .* is out of range: must be"):
+        largest_over(*args)
+
+
+def test_largest_over_takes_lists_and_reads_a_linear_growth_exactly():
+    """Analytic: sums growing as 2 t give the exponent 2 over any window, with zero spread; lists are arrays."""
+    times = [0.5, 1.0, 1.5, 2.0, 2.5]
+    trace = [[2.0 - 0.5 / t, 0.0, 0.0, float("-inf")] for t in times]  # sums 2 t - 0.5
+    lam, spread = largest_over(times, trace, 1.0)
+    assert lam == pytest.approx(2.0, rel=1e-14) and spread == pytest.approx(0.0, abs=1e-13)
