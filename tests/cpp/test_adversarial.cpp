@@ -48,6 +48,13 @@ TEST(Adversarial, LyapunovIntervalBelowTheBudgetsBoundIsRefused) {
   const Solution s = simulate(p, o, 0.5, State{}, {});
   EXPECT_TRUE(s.complete);
   EXPECT_GT(s.lyapunov_times.size(), 5000u);
+  // A fixed step takes t_end / fixed_step steps whatever the interval: no bound, a QR step at most each step.
+  Options f = lyapunov_options(1e-6, 5000);
+  f.method = Method::DormandPrince;
+  f.fixed_step = 1e-4;
+  const Solution fixed = simulate(p, f, 0.1, State{}, {});
+  EXPECT_TRUE(fixed.complete);
+  EXPECT_NEAR(static_cast<double>(fixed.lyapunov_times.size()), 1000.0, 2.0);
 }
 
 // Fact: the recorder reserves every column for all of t_eval up front; a run stopped early (here cancelled at

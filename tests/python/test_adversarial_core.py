@@ -49,6 +49,18 @@ NAMED = [
 ]
 
 
+def test_a_fixed_step_run_takes_any_interval_a_qr_step_at_most_each_step():
+    """Behaviour: a fixed step takes t_end / fixed_step steps whatever the interval, so the budget's bound does not
+    apply to it: an interval below a step gives one QR step a step (0.1 s / 1e-4 s = 1000 of them, within a
+    5000-step budget whose bound t_end / max_steps would be 2e-5 s), and the spectrum is that of the default
+    interval on the same fixed step."""
+    fixed = {"method": "dopri5", "fixed_step": 1e-4, "max_steps": 5000}
+    fine = vd.lyapunov_exponents(vd.Params(), 0.1, t_transient=0.0, interval=1e-6, **fixed)
+    coarse = vd.lyapunov_exponents(vd.Params(), 0.1, t_transient=0.0, interval=0.01, **fixed)
+    assert fine.complete and fine.times.size == pytest.approx(1000, abs=2)
+    np.testing.assert_allclose(fine.exponents, coarse.exponents, rtol=1e-6, atol=1e-8)
+
+
 @pytest.mark.parametrize(("kwargs", "message"), NAMED)
 def test_lyapunov_exponents_names_the_argument_the_caller_passed(kwargs, message):
     """Behaviour (a ValueError names the parameter the caller passed): lyapunov_exponents derives two runs from

@@ -90,8 +90,9 @@ void check_inputs(const Params& p, const Options& o, double t_end, const State& 
   // Every QR step replaces Phi and so restarts the integrator, at most one QR step a step; its steps after a restart
   // grow only from the restart's step, so an interval far below the natural step makes every step a QR step of
   // about the interval (lyapunov_interval = 1e-12 exhausted 1e6 steps by t = 3.5e-6 s of t_end = 1 s). A run of
-  // more intervals than budgeted steps is refused here instead of ending in a BudgetError.
-  if (o.lyapunov_interval > 0.0) {
+  // more intervals than budgeted steps is refused here instead of ending in a BudgetError. A fixed step takes
+  // t_end / fixed_step steps whatever the interval (a QR step at most each), so it needs no such bound.
+  if (o.lyapunov_interval > 0.0 && !(o.fixed_step > 0.0)) {
     const double budget = static_cast<double>(o.step_budget(t_end));
     const double shortest = std::max(finest, t_end / budget);
     if (o.lyapunov_interval < shortest)
