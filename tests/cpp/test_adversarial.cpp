@@ -1,10 +1,13 @@
 // Adversarial inputs to the core's Lyapunov option: an input the run cannot finish is refused before it starts.
 #include <gtest/gtest.h>
 
+#include <array>
+#include <cmath>
 #include <stdexcept>
 #include <string>
 #include <vector>
 
+#include "hybrid/lyapunov.hpp"
 #include "reference/problems.hpp"
 #include "vibrodrill/errors.hpp"
 #include "vibrodrill/integrator.hpp"
@@ -82,4 +85,24 @@ TEST(Adversarial, PartialSolutionReleasesTheUnusedSampleReservation) {
     EXPECT_EQ(s.contact.capacity(), s.contact.size());
     EXPECT_EQ(s.energy.capacity(), s.energy.size());
   }
+}
+
+// Fact: a QR step comes as soon as Phi has stretched by kMaxStretch, before its interval is due (the sums are
+// additive, so it changes nothing but rounding), and not otherwise; the log sums stay exact and finite.
+TEST(Adversarial, LyapunovReorthonormalisesAStretchedFrameBeforeItsInterval) {
+  Mode slip;
+  slip.bit = BitMode::SlipForward;
+  detail::Lyapunov l(1e300, slip);
+  std::array<double, 16> phi{};
+  for (int i = 0; i < 4; ++i) phi[static_cast<std::size_t>(5 * i)] = 1.0;
+  phi[0] = 1e7;  // within the bound: no QR step
+  EXPECT_FALSE(l.update(1.0, slip, phi.data()));
+  phi[0] = 1e9;  // beyond it
+  EXPECT_TRUE(l.update(2.0, slip, phi.data()));
+  EXPECT_DOUBLE_EQ(l.log_sums()[0], std::log(1e9));
+  EXPECT_EQ(l.log_sums()[1], 0.0);
+  EXPECT_DOUBLE_EQ(phi[0], 1.0);
+  phi[15] = 1e-9;  // a contracting direction far below the others
+  EXPECT_TRUE(l.update(3.0, slip, phi.data()));
+  EXPECT_DOUBLE_EQ(l.log_sums()[3], std::log(1e-9));
 }

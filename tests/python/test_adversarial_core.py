@@ -104,3 +104,23 @@ def test_largest_over_takes_lists_and_reads_a_linear_growth_exactly():
     trace = [[2.0 - 0.5 / t, 0.0, 0.0, float("-inf")] for t in times]  # sums 2 t - 0.5
     lam, spread = largest_over(times, trace, 1.0)
     assert lam == pytest.approx(2.0, rel=1e-14) and spread == pytest.approx(0.0, abs=1e-13)
+
+
+def test_a_long_interval_neither_overflows_nor_loses_the_smaller_exponents():
+    """Invariant (Benettin's sums are additive: the exponents do not depend on when the QR steps fall) for an
+    interval longer than the run: the frame is re-orthonormalised as soon as Phi has stretched by 1e8, so
+    interval = 1e300 gives the default interval's spectrum on the periodic orbit (to 1e-6), and finite exponents
+    on the paper's chaotic scene over 300 s (before: NaN exponents there, and a SolverError over 800 s once Phi
+    overflowed)."""
+    y0 = vd.simulate(ORBIT_PARAMS, 15.0, t_eval=[]).y_end
+    kw = {"y0": y0, "t_transient": 0.0, "method": "dopri5"}
+    long = vd.lyapunov_exponents(ORBIT_PARAMS, 200.0, interval=1e300, **kw)
+    default = vd.lyapunov_exponents(ORBIT_PARAMS, 200.0, **kw)
+    assert long.exponents[3] == default.exponents[3] == -np.inf  # the orbit sticks
+    np.testing.assert_allclose(long.exponents[:3], default.exponents[:3], rtol=1e-6, atol=1e-6)
+    assert long.times.size > 2  # QR steps the stretch asked for, not only the final one
+    chaotic = vd.lyapunov_exponents(vd.Params(), 300.0, t_transient=0.0, interval=1e300)
+    assert np.all(np.isfinite(chaotic.exponents)) and not np.isnan(chaotic.trace).any()
+    # the paper's impact scene is chaotic (largest exponent about 1.26 1/s at the default interval): another QR
+    # schedule is another rounding of the trajectory, so only the statistics agree
+    assert chaotic.largest == pytest.approx(1.26, abs=0.1)

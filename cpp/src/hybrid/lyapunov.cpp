@@ -2,6 +2,7 @@
 
 #include <Eigen/Dense>
 #include <cmath>
+#include <algorithm>
 #include <limits>
 
 namespace vibrodrill::detail {
@@ -14,11 +15,23 @@ bool Lyapunov::update(double t, const Mode& m, double* phi) {
   // only a switch into stick, whose saltation zeroes that row, collapses a direction.
   if (m.bit == BitMode::Stick && last_bit_ != BitMode::Stick) collapsed_ = true;
   last_bit_ = m.bit;
-  if (t < next_) return false;
+  if (t < next_ && !too_stretched(phi)) return false;
   orthonormalise(t, phi);
   // The next due time from t, not from next_: a step longer than the interval does not queue QR steps.
   next_ = t + interval_;
   return true;
+}
+
+bool Lyapunov::too_stretched(const double* phi) const {
+  using Matrix = Eigen::Matrix<double, 4, 4, Eigen::RowMajor>;
+  const Eigen::Map<const Matrix> P(phi);
+  const Eigen::HouseholderQR<Matrix> qr(P);
+  const Matrix& R = qr.matrixQR();
+  // After a collapse the fourth direction is rounding residue by construction: it is -inf whatever R_44 says.
+  const int n = collapsed_ ? 3 : 4;
+  double lo = std::numeric_limits<double>::infinity(), hi = 0.0;
+  for (int i = 0; i < n; ++i) lo = std::min(lo, std::fabs(R(i, i))), hi = std::max(hi, std::fabs(R(i, i)));
+  return !(hi <= kMaxStretch && lo >= hi / kMaxStretch);
 }
 
 void Lyapunov::orthonormalise(double t, double* phi) {

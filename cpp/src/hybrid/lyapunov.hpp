@@ -23,9 +23,18 @@ class Lyapunov {
   Lyapunov(double interval, const Mode& initial);
 
   /// After each settled point t, in mode m after any switch there, with the 4x4 row-major Phi at phi: note a
-  /// stick that began, and replace Phi by Q when an interval has passed. True when Phi changed (the integrator
-  /// must restart there).
+  /// stick that began, and replace Phi by Q when an interval has passed, or sooner when Phi has stretched too far
+  /// (too_stretched). True when Phi changed (the integrator must restart there).
   bool update(double t, const Mode& m, double* phi);
+
+  /// The largest stretch of Phi's frame between QR steps: a diagonal of its R beyond kMaxStretch, or two that far
+  /// apart. Benettin's sums are additive, so a QR step sooner changes nothing but rounding; waiting longer does:
+  /// past it the columns of Phi turn parallel to within rounding (the smaller exponents are lost) and then
+  /// overflow (interval = 1e300 over 300 s of the paper's case gave NaN exponents, over 800 s a SolverError).
+  static constexpr double kMaxStretch = 1e8;
+  /// True when Phi (row-major 4x4) has stretched beyond kMaxStretch since the last QR step (the fourth direction
+  /// left out once it has collapsed).
+  bool too_stretched(const double* phi) const;
 
   /// One QR step at t: Phi (row-major 4x4) becomes Q (with R_ii > 0), log R_ii is accumulated, and the running
   /// exponents at t join the trace.
