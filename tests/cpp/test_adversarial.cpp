@@ -87,7 +87,7 @@ TEST(Adversarial, PartialSolutionReleasesTheUnusedSampleReservation) {
   }
 }
 
-// Fact: a QR step comes as soon as Phi has stretched by kMaxStretch, before its interval is due (the sums are
+// Fact: a QR step comes once Phi has stretched by kMaxStretch (at the next tested point), before its interval is due (the sums are
 // additive, so it changes nothing but rounding), and not otherwise; the log sums stay exact and finite.
 TEST(Adversarial, LyapunovReorthonormalisesAStretchedFrameBeforeItsInterval) {
   Mode slip;
@@ -95,14 +95,20 @@ TEST(Adversarial, LyapunovReorthonormalisesAStretchedFrameBeforeItsInterval) {
   detail::Lyapunov l(1e300, slip);
   std::array<double, 16> phi{};
   for (int i = 0; i < 4; ++i) phi[static_cast<std::size_t>(5 * i)] = 1.0;
+  // The stretch is tested every kStretchCheck points: true at the first tested point past the bound.
+  const auto points_to_qr = [&](double t0) {
+    for (long k = 1; k <= detail::Lyapunov::kStretchCheck; ++k)
+      if (l.update(t0 + static_cast<double>(k), slip, phi.data())) return k;
+    return 0L;
+  };
   phi[0] = 1e7;  // within the bound: no QR step
-  EXPECT_FALSE(l.update(1.0, slip, phi.data()));
+  EXPECT_EQ(points_to_qr(0.0), 0L);
   phi[0] = 1e9;  // beyond it
-  EXPECT_TRUE(l.update(2.0, slip, phi.data()));
+  EXPECT_EQ(points_to_qr(10.0), detail::Lyapunov::kStretchCheck);
   EXPECT_DOUBLE_EQ(l.log_sums()[0], std::log(1e9));
   EXPECT_EQ(l.log_sums()[1], 0.0);
   EXPECT_DOUBLE_EQ(phi[0], 1.0);
   phi[15] = 1e-9;  // a contracting direction far below the others
-  EXPECT_TRUE(l.update(3.0, slip, phi.data()));
+  EXPECT_EQ(points_to_qr(20.0), detail::Lyapunov::kStretchCheck);
   EXPECT_DOUBLE_EQ(l.log_sums()[3], std::log(1e-9));
 }

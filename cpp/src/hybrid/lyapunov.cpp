@@ -15,7 +15,9 @@ bool Lyapunov::update(double t, const Mode& m, double* phi) {
   // only a switch into stick, whose saltation zeroes that row, collapses a direction.
   if (m.bit == BitMode::Stick && last_bit_ != BitMode::Stick) collapsed_ = true;
   last_bit_ = m.bit;
-  if (t < next_ && !too_stretched(phi)) return false;
+  // The stretch test is a 4x4 QR (about 470 ns, a tenth of a variational step): every kStretchCheck-th point
+  // only, which a stretch of 1e8 cannot outrun by the 1e8 more that would lose the smaller exponents.
+  if (t < next_ && (++points_ % kStretchCheck != 0 || !too_stretched(phi))) return false;
   orthonormalise(t, phi);
   // The next due time from t, not from next_: a step longer than the interval does not queue QR steps.
   next_ = t + interval_;

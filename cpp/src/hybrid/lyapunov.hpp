@@ -24,7 +24,7 @@ class Lyapunov {
 
   /// After each settled point t, in mode m after any switch there, with the 4x4 row-major Phi at phi: note a
   /// stick that began, and replace Phi by Q when an interval has passed, or sooner when Phi has stretched too far
-  /// (too_stretched). True when Phi changed (the integrator must restart there).
+  /// (too_stretched, tested every kStretchCheck points). True when Phi changed (the integrator must restart there).
   bool update(double t, const Mode& m, double* phi);
 
   /// The largest stretch of Phi's frame between QR steps: a diagonal of its R beyond kMaxStretch, or two that far
@@ -32,6 +32,8 @@ class Lyapunov {
   /// past it the columns of Phi turn parallel to within rounding (the smaller exponents are lost) and then
   /// overflow (interval = 1e300 over 300 s of the paper's case gave NaN exponents, over 800 s a SolverError).
   static constexpr double kMaxStretch = 1e8;
+  /// The stretch is tested at every kStretchCheck-th settled point.
+  static constexpr long kStretchCheck = 8;
   /// True when Phi (row-major 4x4) has stretched beyond kMaxStretch since the last QR step (the fourth direction
   /// left out once it has collapsed).
   bool too_stretched(const double* phi) const;
@@ -52,6 +54,7 @@ class Lyapunov {
   double next_;
   BitMode last_bit_;
   bool collapsed_ = false;
+  long points_ = 0;  // settled points seen, for kStretchCheck
   std::array<double, 4> sums_{};
   std::vector<double> times_, trace_;
 };
