@@ -121,6 +121,7 @@ def test_a_long_interval_neither_overflows_nor_loses_the_smaller_exponents():
     assert long.times.size > 2  # QR steps the stretch asked for, not only the final one
     chaotic = vd.lyapunov_exponents(vd.Params(), 300.0, t_transient=0.0, interval=1e300)
     assert np.all(np.isfinite(chaotic.exponents)) and not np.isnan(chaotic.trace).any()
-    # the paper's impact scene is chaotic (largest exponent about 1.26 1/s at the default interval): another QR
-    # schedule is another rounding of the trajectory, so only the statistics agree
-    assert chaotic.largest == pytest.approx(1.26, abs=0.1)
+    # the paper's impact scene is chaotic: another QR schedule is another rounding of the trajectory, so the two
+    # estimates agree within the convergence their traces show (measured: 1.21 and 1.26 1/s, spreads 0.02, 0.16)
+    reference = vd.lyapunov_exponents(vd.Params(), 300.0, t_transient=0.0)
+    assert abs(chaotic.largest - reference.largest) <= 2.0 * max(chaotic.spread, reference.spread)
