@@ -21,7 +21,7 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 
 from ._core import IntegrationError, Interrupted
-from ._fields import finite_real, positive_real, reject, require
+from ._fields import finite_real, positive_real, reject, require, to_reals
 from ._frozen import ReadOnlyArrays
 from .options import SolverOptions
 from .params import Params
@@ -112,8 +112,14 @@ def largest_over(times: np.ndarray, trace: np.ndarray, t_from: float) -> tuple[f
     -------
     (float, float)
         The exponent and its spread; NaN and NaN when fewer than two QR steps fall in the window.
+
+    Raises
+    ------
+    ValueError
+        For ``times`` not finite and strictly increasing, ``trace`` not of shape ``(times.size, 4)``, or a
+        ``t_from`` that is not a finite real (the message names it, its value and the valid range).
     """
-    times = np.asarray(times, dtype=float)
+    times, trace, t_from = _checked_trace(times, trace, t_from)
     k = int(np.searchsorted(times, t_from))
     if times.size - k < 2:
         return math.nan, math.nan
@@ -123,6 +129,39 @@ def largest_over(times: np.ndarray, trace: np.ndarray, t_from: float) -> tuple[f
     estimate = float(running[-1])
     late = elapsed >= 0.5 * elapsed[-1]
     return estimate, float(np.max(np.abs(running[late] - estimate)))
+
+
+def _checked_trace(times: Any, trace: Any, t_from: Any) -> tuple[np.ndarray, np.ndarray, float]:
+    """``largest_over``'s arguments, strictly: ``times`` a 1-D array of finite, strictly increasing reals, ``trace``
+    a real array of shape ``(times.size, 4)``, ``t_from`` a finite real (a str compared as NaN before, mismatched
+    lengths failed inside numpy's broadcasting, repeated times divided by zero)."""
+    times_text = "must be a one-dimensional array of finite, strictly increasing QR step times [s]"
+    times_a = to_reals("times", times, times_text)
+    if not (np.all(np.isfinite(times_a)) and np.all(np.diff(times_a) > 0)):
+        raise reject("times", times, times_text)
+    trace_text = f"must be a real array of shape ({times_a.size}, 4): the running exponents at each of times [1/s]"
+    if isinstance(trace, (str, bytes, np.ma.MaskedArray)):
+        raise reject("trace", trace, trace_text)
+    try:
+        trace_a = np.asarray(trace)
+    except (ValueError, TypeError):  # a ragged sequence
+        raise reject("trace", trace, trace_text) from None
+    if trace_a.shape != (times_a.size, 4) or trace_a.dtype.kind not in "iuf":
+        raise reject("trace", trace, trace_text)
+    return times_a, trace_a.astype(np.float64, copy=False), finite_real("t_from", t_from)
+
+
+def _renamed(e: ValueError, names: dict[str, tuple[str, str]]) -> ValueError:
+    """The core's message about one of the runs this module derives (``name = value is out of range: ...``) naming
+    the argument the caller passed instead of the run's own (``t_transient`` for the transient run's ``t_end``,
+    ``interval`` for ``lyapunov_interval``), with what the core checked it as; any other message unchanged."""
+    text = str(e)
+    for core_name, (name, role) in names.items():
+        if text.startswith(core_name + " = "):
+            head, sep, rest = text[len(core_name):].partition(" is out of range: ")
+            if sep:
+                return ValueError(f"{name}{head} is out of range (as {role}): {rest}")
+    return e
 
 
 def _spectrum(r: Result, p: Params, t_from: float, interval: float) -> LyapunovSpectrum:
@@ -216,10 +255,15 @@ def lyapunov_exponents(
         except (IntegrationError, Interrupted) as e:
             e.spectrum = None  # type: ignore[union-attr]
             raise
+        except ValueError as e:
+            raise _renamed(e, {"t_end": ("t_transient", "the transient run's t_end; 0 skips that run")}) from None
         y = warm.y_end
     try:
         r = simulate(p, t_end=t_end_f - t_from, y0=y, t_eval=[], cancel=cancel,
                      options=given.replace(variational=True, lyapunov_interval=interval_f))
+    except ValueError as e:
+        raise _renamed(e, {"t_end": ("t_end - t_transient", "the Lyapunov run's t_end"),
+                           "lyapunov_interval": ("interval", "the Lyapunov run's lyapunov_interval")}) from None
     except (IntegrationError, Interrupted) as e:
         partial = getattr(e, "result", None)
         e.spectrum = None if partial is None else _spectrum(partial, p, t_from, interval_f)  # type: ignore[union-attr]
