@@ -14,7 +14,6 @@ recomputed from its table.
 
 from __future__ import annotations
 
-import json
 import math
 import time
 import warnings
@@ -28,6 +27,7 @@ import numpy as np
 
 from ._fields import count_at_least, finite_real, require
 from ._frozen import ReadOnlyArrays
+from ._json import json_float, jsonable, write_json
 from ._parallel import ProgressArg
 from .params import Params, check_axis_names
 from .regime_boundaries import BoundaryCurve
@@ -119,7 +119,7 @@ class Atlas(ReadOnlyArrays):
             "axes": list(self.axes),
             "values": {self.axes[0]: [float(v) for v in x], self.axes[1]: [float(v) for v in y]},
             "box": {k: list(v) for k, v in self.box.items()},
-            "numbers": {k: _json_float(v) for k, v in self.numbers.items()},
+            "numbers": {k: json_float(v) for k, v in self.numbers.items()},
             "stable_extent": extent,
             "regime_counts": dict(sorted(counts.items())),
             "curves": [
@@ -127,35 +127,15 @@ class Atlas(ReadOnlyArrays):
             ],
             "lyapunov": self.lyapunov is not None,
             "interrupted": self.interrupted,
-            "settings": _jsonable(settings),
-            "base_params": _jsonable(self.settings.get("base_params").__dict__
+            "settings": jsonable(settings),
+            "base_params": jsonable(self.settings.get("base_params").__dict__
                                      if self.settings.get("base_params") is not None else {}),
             "wall_time": float(self.wall_time),
         }
 
     def to_json(self, path: str | Path) -> None:
-        """Write :meth:`summary` as JSON (NaN written as ``null``)."""
-        Path(path).write_text(json.dumps(self.summary(), indent=2) + "\n")
-
-
-def _json_float(x: float) -> float | None:
-    return float(x) if math.isfinite(x) else None
-
-
-def _jsonable(value: Any) -> Any:
-    if isinstance(value, Mapping):
-        return {str(k): _jsonable(v) for k, v in value.items()}
-    if isinstance(value, (list, tuple)):
-        return [_jsonable(v) for v in value]
-    if isinstance(value, (bool, np.bool_)):
-        return bool(value)
-    if isinstance(value, (int, np.integer)):
-        return int(value)
-    if isinstance(value, (float, np.floating)):
-        return _json_float(float(value))
-    if value is None or isinstance(value, str):
-        return value
-    return repr(value)
+        """Write :meth:`summary` as strict JSON (NaN and infinities written as ``null``)."""
+        write_json(path, self.summary())
 
 
 # ------------------------------------------------------------------------------------------ the box, in numbers

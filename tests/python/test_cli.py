@@ -7,10 +7,17 @@ import sys
 from vibrodrill.cli import main
 
 
+def _reject_constant(name):
+    raise ValueError(f"non-standard JSON constant {name}")
+
+
 def test_run_writes_summary_and_figure(tmp_path):
     out = tmp_path / "res"
     assert main(["run", "--t-end", "6", "--out", str(out)]) == 0
-    s = json.loads((out / "summary.json").read_text())
+    # Fact: the file is strict JSON (no bare NaN / Infinity, which jq and JavaScript reject): the run's
+    # non-finite settings (max_step = inf, "unbounded") are written as null.
+    s = json.loads((out / "summary.json").read_text(), parse_constant=_reject_constant)
+    assert s["settings"]["max_step"] is None
     assert s["natural_frequencies_rad_s"]["undamped"][0] > 29
     assert s["settings"]["method"] == "dopri5" and "non-stiff" in s["settings"]["method_choice"]  # auto
     text = (out / "summary.txt").read_text()

@@ -7,7 +7,6 @@ interrupt carries the ``Result`` up to where it stopped (``.result``), and the s
 from __future__ import annotations
 
 import argparse
-import json
 import time
 from dataclasses import asdict
 from pathlib import Path
@@ -15,6 +14,7 @@ from typing import Any
 
 from .. import __version__
 from .._core import IntegrationError
+from .._json import write_json
 from ..analysis import natural_frequencies, summarize
 from ..options import METHODS
 from ..params import Params
@@ -74,7 +74,7 @@ def _write(r: Result, p: Params, out: Path, args: argparse.Namespace, wall: floa
         f"events: {r.stats['events']}, steps: {r.stats['steps']}, wall time {wall * 1e3:.0f} ms",
         f"method: {r.settings['method']}" + (f" (auto: {choice})" if choice else ""),
     ]
-    (out / "summary.json").write_text(json.dumps(summary, indent=2, default=float))
+    write_json(out / "summary.json", summary)
     (out / "summary.txt").write_text("\n".join(lines) + "\n")
     print("\n".join(lines))
     written = ["summary.txt", "summary.json"]
