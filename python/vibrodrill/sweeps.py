@@ -58,6 +58,7 @@ METRICS: tuple[str, ...] = (
     "impact_impulse",
     "section_period",
     "lyapunov",
+    "lyapunov_spread",
 )
 #: The integer ones among them (-1 where the point failed); the others are float (NaN where it failed).
 INT_METRICS: tuple[str, ...] = ("cycles", "section_period")
@@ -427,6 +428,7 @@ def _reduce(task: _PointTask, r: Result) -> _PointOutcome:
         "impact_energy": float(np.mean(imp.energy)) if len(imp) else math.nan,
         "impact_impulse": float(np.mean(impulses)) if impulses.size else math.nan,
         "lyapunov": s.lyapunov,
+        "lyapunov_spread": s.lyapunov_spread,
     }
     for name, fn in task.metrics:
         floats[name] = float(fn(r))
@@ -818,7 +820,9 @@ def sweep(
     lyapunov : bool
         Also integrate each point's variational equations with Benettin's QR steps every
         ``lyapunov.LYAPUNOV_INTERVAL`` (0.05 s) and fill the column ``lyapunov``: the largest Lyapunov exponent
-        over the tail [1/s] (``lyapunov.largest_over``; NaN when False). Where the sections do not repeat it
+        over the tail [1/s] (``lyapunov.largest_over``; NaN when False), and ``lyapunov_spread``: how far its
+        running estimate still moves over the second half of the tail [1/s], the classifier's yardstick. Where
+        the sections do not repeat it
         splits ``"irregular"`` into ``"chaotic"`` and ``"quasi_periodic"`` (``analysis.classify``). It costs the
         16 variational states over the whole run, and their error control changes the solver's steps: on chaotic
         points the other columns then differ from a ``lyapunov=False`` sweep as two runs at the tolerance do.

@@ -93,7 +93,10 @@ def test_sweep_gains_the_lyapunov_column():
     assert p is not None
     r = vd.simulate(p, 20.0, t_eval=10.0 + 2e-3 * np.arange(5001), variational=True,
                     lyapunov_interval=LYAPUNOV_INTERVAL)
-    assert vd.summarize(r, t_from=10.0).lyapunov == pytest.approx(on.column("lyapunov")[1], rel=1e-9)
+    s = vd.summarize(r, t_from=10.0)
+    assert s.lyapunov == pytest.approx(on.column("lyapunov")[1], rel=1e-9)
+    assert s.lyapunov_spread == pytest.approx(on.column("lyapunov_spread")[1], rel=1e-9)  # the classifier's yardstick
+    assert np.isnan(off.column("lyapunov_spread")).all()
 
 
 # --------------------------------------------------------------------------------------------------------
