@@ -31,9 +31,7 @@ from ._frozen import ReadOnlyArrays
 from ._parallel import ProgressArg, check_workers, parallel_map
 from .design_atlas import check_range, check_resolution
 from .limit_cycle import _first_touches
-from .lyapunov import LYAPUNOV_INTERVAL
 from .params import Params
-from .simulation import simulate
 from .sweeps import (
     _FAILURES,
     DEFAULT_SAMPLE_INTERVAL,
@@ -44,7 +42,7 @@ from .sweeps import (
     _PointTask,
     _reduce,
     _section_period,
-    _tail_samples,
+    _simulate_point,
 )
 
 #: The components of the state a basin's axes can be, in the state's order ``y = (x1, x2, x1', x2')``
@@ -136,15 +134,9 @@ def _evaluate_cell(task: _CellTask, cancel: threading.Event | None = None) -> _C
     """Simulate one cell and read its attractor (picklable in and out; failures recorded, Ctrl-C propagates)."""
     p = task.params
     try:
-        n = _tail_samples(task.t_end, task.t_settle, task.sample_interval)
-        t_eval = task.t_settle + task.sample_interval * np.arange(n)
-        t_eval = t_eval[t_eval <= task.t_end]
-        solver = dict(task.solver)
-        if task.lyapunov:
-            solver.update(variational=True, lyapunov_interval=LYAPUNOV_INTERVAL)
-        r = simulate(p, t_end=task.t_end, y0=task.y0, t_eval=t_eval, cancel=cancel, **solver)
         point = _PointTask(task.index, p, task.t_end, task.t_settle, task.sample_interval, PERIOD_WINDOW, task.y0,
                            task.solver, (), task.lyapunov)
+        r = _simulate_point(point, cancel)
         o = _reduce(point, r)
     except KeyboardInterrupt:
         raise

@@ -266,6 +266,18 @@ def _tail_samples(t_end: float, t_settle: float, sample_interval: float) -> int:
     return math.floor((t_end - t_settle) / sample_interval + 1e-9) + 1
 
 
+def _simulate_point(task: _PointTask, cancel: threading.Event | None = None) -> Result:
+    """The run of one point: from ``task.y0`` to ``t_end``, sampled over the tail from ``t_settle``, with the
+    variational equations and QR steps when ``task.lyapunov`` (the one way a point is run: sweeps and basins)."""
+    n = _tail_samples(task.t_end, task.t_settle, task.sample_interval)
+    t_eval = task.t_settle + task.sample_interval * np.arange(n)
+    t_eval = t_eval[t_eval <= task.t_end]
+    solver = dict(task.solver)
+    if task.lyapunov:
+        solver.update(variational=True, lyapunov_interval=LYAPUNOV_INTERVAL)
+    return simulate(task.params, t_end=task.t_end, y0=task.y0, t_eval=t_eval, cancel=cancel, **solver)
+
+
 def _evaluate_point(task: _PointTask, cancel: threading.Event | None = None) -> _PointOutcome:
     """Run one point and reduce it to metrics and sections (picklable in and out).
 
@@ -276,13 +288,7 @@ def _evaluate_point(task: _PointTask, cancel: threading.Event | None = None) -> 
     """
     user_names = [name for name, _ in task.metrics]
     try:
-        n = _tail_samples(task.t_end, task.t_settle, task.sample_interval)
-        t_eval = task.t_settle + task.sample_interval * np.arange(n)
-        t_eval = t_eval[t_eval <= task.t_end]
-        solver = dict(task.solver)
-        if task.lyapunov:
-            solver.update(variational=True, lyapunov_interval=LYAPUNOV_INTERVAL)
-        r = simulate(task.params, t_end=task.t_end, y0=task.y0, t_eval=t_eval, cancel=cancel, **solver)
+        r = _simulate_point(task, cancel)
         return dataclasses.replace(_reduce(task, r), y_end=tuple(float(y) for y in r.y_end))
     except KeyboardInterrupt:
         raise  # Ctrl-C (or the sweep's cancel) stops the sweep: the point is not finished, not failed
