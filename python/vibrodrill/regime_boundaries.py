@@ -45,6 +45,7 @@ from .limit_cycle import (
     OrbitFamily,
     PeriodicOrbit,
     Steps,
+    _counts,
     _embed,
     _Eval,
     _first_touches,
@@ -600,19 +601,25 @@ def _departure(orb: PeriodicOrbit, periods: int) -> tuple[float, float]:
     return float(np.max(np.abs(z[2] - orb.z / Z_SCALE))) / _KICK, alternation
 
 
-def _impact_side_check(curve: BoundaryCurve, i: int, sides: list[np.ndarray], off: float) -> SideCheck:
-    """Either side of the impact's grazing: the impacting orbit is there, striking faster than
-    ``IMPACT_GRAZING_VELOCITY``, on one side, and on the other it strikes slower or no longer exists (shooting
-    from the curve's orbit finds none). ``stable`` and ``max_multiplier`` are NaN-free only where an orbit is."""
+def _side_orbits(curve: BoundaryCurve, i: int, sides: list[np.ndarray]) -> list[PeriodicOrbit | None]:
+    """The orbit shot from the curve's ``i``-th orbit at each side's parameters, or None where shooting fails."""
     found: list[PeriodicOrbit | None] = []
     for y in sides:
         try:
             found.append(_side_orbit(curve, i, y))
         except (ValueError, IntegrationError):
             found.append(None)
+    return found
+
+
+def _impact_side_check(curve: BoundaryCurve, i: int, sides: list[np.ndarray], off: float) -> SideCheck:
+    """Either side of the impact's grazing: the impacting orbit is there, striking faster than
+    ``IMPACT_GRAZING_VELOCITY``, on one side, and on the other it strikes slower or no longer exists (shooting
+    from the curve's orbit finds none). ``stable`` and ``max_multiplier`` are NaN-free only where an orbit is."""
+    found = _side_orbits(curve, i, sides)
     strikes = [o is not None and o.z[2] > IMPACT_GRAZING_VELOCITY for o in found]
     mm = tuple(float(np.max(np.abs(o.multipliers))) if o is not None else math.nan for o in found)
-    counts = tuple({k: o.events.count(k) for k in sorted(set(o.events))} if o is not None else {} for o in found)
+    counts = tuple(_counts(o.events) if o is not None else {} for o in found)
     stable = (bool(found[0] and found[0].stable), bool(found[1] and found[1].stable))
     return SideCheck(i, np.array(sides), off, stable, (mm[0], mm[1]), (math.nan, math.nan), 0, counts,
                      bool(strikes[0] != strikes[1]))
@@ -632,13 +639,8 @@ def _grazing_side_check(curve: BoundaryCurve, i: int, sides: list[np.ndarray], o
                                  guess_period=float(curve.period[i]))[3]
         except (ValueError, IntegrationError):
             return None
-        counts.append({k: kinds.count(k) for k in sorted(set(kinds))})
-    found: list[PeriodicOrbit | None] = []
-    for y in sides:
-        try:
-            found.append(_side_orbit(curve, i, y))
-        except (ValueError, IntegrationError):
-            found.append(None)
+        counts.append(_counts(kinds))
+    found = _side_orbits(curve, i, sides)
     mm = tuple(float(np.max(np.abs(o.multipliers))) if o is not None else math.nan for o in found)
     stable = (bool(found[0] and found[0].stable), bool(found[1] and found[1].stable))
     return SideCheck(i, np.array(sides), off, stable, (mm[0], mm[1]), (math.nan, math.nan), 1, tuple(counts),
@@ -657,12 +659,7 @@ def _fold_side_check(curve: BoundaryCurve, i: int, sides: list[np.ndarray], off:
     orbit converges nearby), on the other it is not (shooting fails or lands far away), and a simulation from
     the fold's orbit ends farther from it there. ``departure`` holds each side's distance of the last first touch
     from the fold's orbit over the kick."""
-    found: list[PeriodicOrbit | None] = []
-    for y in sides:
-        try:
-            found.append(_side_orbit(curve, i, y))
-        except (ValueError, IntegrationError):
-            found.append(None)
+    found = _side_orbits(curve, i, sides)
     dist = [float(np.max(np.abs((o.z - curve.z[i]) / Z_SCALE))) if o is not None else math.inf for o in found]
     # the pair separates like the square root of the distance from the fold: near is relative to the other side
     near = [d < _NEAR_FOLD * other for d, other in zip(dist, dist[::-1])]
@@ -672,7 +669,7 @@ def _fold_side_check(curve: BoundaryCurve, i: int, sides: list[np.ndarray], off:
         fold_orbit = dataclasses.replace(curve.start.orbit, params=p, z=curve.z[i], period=float(curve.period[i]))
         drift.append(_departure(fold_orbit, _FOLD_PERIODS)[0])
     mm = tuple(float(np.max(np.abs(o.multipliers))) if o is not None else math.nan for o in found)
-    counts = tuple({k: o.events.count(k) for k in sorted(set(o.events))} if o is not None else {} for o in found)
+    counts = tuple(_counts(o.events) if o is not None else {} for o in found)
     stable = (bool(found[0] and found[0].stable), bool(found[1] and found[1].stable))
     with_pair = 0 if near[0] else 1
     agrees = near[0] != near[1] and drift[1 - with_pair] > drift[with_pair]
@@ -725,7 +722,7 @@ def check_sides(curve: BoundaryCurve, samples: int = 3) -> BoundaryCurve:
             except (ValueError, IntegrationError):
                 continue
             mm = [float(np.max(np.abs(o.multipliers))) for o in orbits]
-            counts = tuple({k: o.events.count(k) for k in sorted(set(o.events))} for o in orbits)
+            counts = tuple(_counts(o.events) for o in orbits)
             if min(abs(m - 1) for m in mm) < 0.02 and off != _OFFSETS[-1]:
                 continue  # too close to the curve for a simulation of a few hundred periods to tell
             rate = min(abs(math.log(m)) for m in mm)
