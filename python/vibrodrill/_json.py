@@ -2,7 +2,8 @@
 
 JSON has no NaN or infinity (``json.dumps`` writes the non-standard ``NaN`` / ``Infinity`` by default, which
 ``jq``, JavaScript and strict parsers reject), so a non-finite float is written as ``null``; numpy scalars become
-Python numbers, tuples lists, and anything else its ``repr``.
+Python numbers, tuples and arrays lists; any other type is refused (a ``repr`` would write a memory address or
+an object dump into a file meant to be read and diffed).
 """
 
 from __future__ import annotations
@@ -35,7 +36,7 @@ def jsonable(value: Any) -> Any:
         return json_float(float(value))
     if value is None or isinstance(value, str):
         return value
-    return repr(value)
+    raise TypeError(f"{type(value).__name__} {value!r} has no JSON form: convert it before writing")
 
 
 def write_json(path: str | Path, data: Any) -> None:

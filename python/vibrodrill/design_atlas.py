@@ -14,6 +14,7 @@ recomputed from its table.
 
 from __future__ import annotations
 
+import dataclasses
 import math
 import time
 import warnings
@@ -128,8 +129,8 @@ class Atlas(ReadOnlyArrays):
             "lyapunov": self.lyapunov is not None,
             "interrupted": self.interrupted,
             "settings": jsonable(settings),
-            "base_params": jsonable(self.settings.get("base_params").__dict__
-                                     if self.settings.get("base_params") is not None else {}),
+            "base_params": jsonable(dataclasses.asdict(self.settings["base_params"])
+                                    if self.settings.get("base_params") is not None else {}),
             "wall_time": float(self.wall_time),
         }
 

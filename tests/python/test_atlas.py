@@ -1,6 +1,7 @@
 """The design atlas: its stable region is the sweep's, its box numbers follow from the table, the figure and the CLI
 write what they say, bad axes are refused by name, Ctrl-C keeps the finished cells."""
 
+import dataclasses
 import json
 import math
 import warnings
@@ -96,7 +97,11 @@ def test_the_cli_writes_its_files_and_exits_0(tmp_path, capsys):
     assert "paper's box" in capsys.readouterr().out
     png = (out / "atlas.png").read_bytes()
     assert png[:8] == b"\x89PNG\r\n\x1a\n" and len(png) > 20000
-    summary = json.loads((out / "atlas.json").read_text())
+    text = (out / "atlas.json").read_text()
+    # Fact: strict, reproducible JSON: no NaN / Infinity constants, no repr of an object (a memory address)
+    summary = json.loads(text, parse_constant=lambda c: pytest.fail(f"non-standard JSON constant {c}"))
+    assert " object at 0x" not in text and summary["base_params"]["gap"] == 0.02
+    assert set(summary["base_params"]) == {f.name for f in dataclasses.fields(vd.Params)}
     rows = (out / "atlas.csv").read_text().splitlines()
     header = rows[0].split(",")
     cells = [dict(zip(header, r.split(","))) for r in rows[1:]]
