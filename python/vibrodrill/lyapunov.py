@@ -81,32 +81,40 @@ class LyapunovSpectrum(ReadOnlyArrays):
 
     @property
     def largest(self) -> float:
-        """The largest exponent [1/s] (NaN when the window holds no QR step)."""
+        """The largest exponent [1/s] (NaN when the window holds no QR step): ``exponents[0]``, the largest
+        column of the trace's last row (``largest_over`` picks the largest column the same way, over a window that
+        starts at its first QR step)."""
         return float(self.exponents[0])
 
     @property
     def spread(self) -> float:
         """How far the running estimate of the largest exponent strays from its final value over the second
         half of the window [1/s] (``largest_over``): the convergence the trace shows."""
-        return largest_over(self.times - self.t_from, self.trace, 0.0)[1]
+        return largest_over(self.times, self.trace, self.t_from, origin=self.t_from)[1]
 
 
-def largest_over(times: np.ndarray, trace: np.ndarray, t_from: float) -> tuple[float, float]:
+def largest_over(times: np.ndarray, trace: np.ndarray, t_from: float, origin: float = 0.0) -> tuple[float, float]:
     """The largest Lyapunov exponent over ``[t_from, times[-1]]`` from a run's trace, and its spread [1/s].
 
-    Benettin's sums are additive, so the exponent over a window of a run is the growth of the sum of
-    ``log R_11`` across it: ``(s(t_end) - s(t_k)) / (t_end - t_k)`` from the first QR step ``t_k >= t_from``
-    (the frame is aligned by the run before it). The spread is the largest distance of that window's running
-    estimate from its final value over the second half of the window.
+    Benettin's sums are additive, so the exponent over a window of a run is the growth of a column's sum of
+    ``log R_ii`` across it: ``(s(t_end) - s(t_k)) / (t_end - t_k)`` from the first QR step ``t_k >= t_from``
+    (the frame is aligned by the run before it). The largest is the column whose window estimate is largest
+    (column 0 once the frame has converged; over the whole trace it is ``LyapunovSpectrum.largest``). The
+    spread is the largest distance of that column's running estimate from its final value over the second half
+    of the window.
 
     Parameters
     ----------
     times : ndarray, shape (n,)
-        QR step times from the start of the run [s] (``Result.lyapunov_times``).
+        QR step times [s]: ``Result.lyapunov_times`` (from the start of the run), or
+        ``LyapunovSpectrum.times`` with ``origin = LyapunovSpectrum.t_from``.
     trace : ndarray, shape (n, 4)
-        Running exponents from the start of the run [1/s] (``Result.lyapunov_trace``).
+        Running exponents [1/s]: the sums of ``log R_ii`` since ``origin`` over ``times - origin``
+        (``Result.lyapunov_trace``, ``LyapunovSpectrum.trace``).
     t_from : float
-        Start of the window [s].
+        Start of the window [s], on the clock of ``times``.
+    origin : float
+        Where the trace's sums start, on the clock of ``times`` [s] (0 for a ``Result``'s trace).
 
     Returns
     -------
@@ -120,15 +128,20 @@ def largest_over(times: np.ndarray, trace: np.ndarray, t_from: float) -> tuple[f
         ``t_from`` that is not a finite real (the message names it, its value and the valid range).
     """
     times, trace, t_from = _checked_trace(times, trace, t_from)
+    origin = finite_real("origin", origin)
     k = int(np.searchsorted(times, t_from))
-    if times.size - k < 2:
+    if times.size - k < 2 or not times[k] > origin:
         return math.nan, math.nan
-    sums = trace[k:, 0] * times[k:]
+    finite = np.all(np.isfinite(trace[k:]), axis=0)  # a collapsed direction's column is -inf throughout
+    if not finite.any():
+        return math.nan, math.nan
+    sums = trace[k:, finite] * (times[k:] - origin)[:, None]
     elapsed = times[k + 1:] - times[k]
-    running = (sums[1:] - sums[0]) / elapsed
-    estimate = float(running[-1])
+    running = (sums[1:] - sums[0]) / elapsed[:, None]
+    j = int(np.argmax(running[-1]))
+    estimate = float(running[-1, j])
     late = elapsed >= 0.5 * elapsed[-1]
-    return estimate, float(np.max(np.abs(running[late] - estimate)))
+    return estimate, float(np.max(np.abs(running[late, j] - estimate)))
 
 
 def _checked_trace(times: Any, trace: Any, t_from: Any) -> tuple[np.ndarray, np.ndarray, float]:

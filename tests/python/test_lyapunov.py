@@ -33,6 +33,13 @@ def test_spectrum_is_frozen_descending_and_starts_at_the_transient():
     back = pickle.loads(pickle.dumps(s))
     np.testing.assert_array_equal(back.trace, s.trace)
     assert not back.trace.flags.writeable
+    # largest_over reads the spectrum's own arrays (absolute times, sums since t_from) with origin = t_from: its
+    # spread is .spread, and over a later window it reads what the run's own clock (times - t_from) reads.
+    # (Over the whole window it starts at the first QR step, so it leaves out the first interval, where the
+    # frame turns from the identity, which .largest includes.)
+    assert largest_over(s.times, s.trace, s.t_from, origin=s.t_from)[1] == pytest.approx(s.spread, rel=1e-12)
+    late = largest_over(s.times, s.trace, 45.0, origin=s.t_from)
+    assert late == pytest.approx(largest_over(s.times - s.t_from, s.trace, 15.0), rel=1e-12)
 
 
 def test_bad_arguments_name_themselves():
@@ -67,6 +74,11 @@ def test_largest_over_a_window_uses_the_additive_sums():
     trace = np.column_stack([sums / times, np.zeros_like(times), np.zeros_like(times), np.zeros_like(times)])
     lam, spread = largest_over(times, trace, 5.0)
     assert lam == pytest.approx(2.0, abs=1e-12) and spread == pytest.approx(0.0, abs=1e-12)
+    # the same trace on a clock shifted by 100 s reads the same with origin = 100
+    assert largest_over(times + 100.0, trace, 105.0, origin=100.0) == pytest.approx((lam, spread), abs=1e-12)
+    # the largest is the largest column's window growth, not column 0's when another grows faster
+    swapped = trace[:, [1, 0, 2, 3]]
+    assert largest_over(times, swapped, 5.0)[0] == pytest.approx(2.0, abs=1e-12)
     assert np.isnan(largest_over(times, trace, 11.0)[0])
 
 
