@@ -15,6 +15,7 @@ recomputed from its table.
 from __future__ import annotations
 
 import dataclasses
+import inspect
 import math
 import time
 import warnings
@@ -26,6 +27,7 @@ from typing import Any
 
 import numpy as np
 
+from . import regime_boundaries
 from ._fields import count_at_least, finite_real, require
 from ._frozen import ReadOnlyArrays
 from ._json import json_float, jsonable, write_json
@@ -355,6 +357,13 @@ def atlas(
         raise ValueError(f"boundaries = {boundaries!r} is out of range: must be True or False")
     if boundary_options is not None and not isinstance(boundary_options, Mapping):
         raise ValueError(f"boundary_options = {boundary_options!r} is out of range: must be a dict")
+    # Refused before the sweep, not after minutes of it: only boundaries' own tuning options (the atlas passes
+    # the base, the plane and its progress and workers itself).
+    tunable = sorted(set(inspect.signature(regime_boundaries.boundaries).parameters)
+                     - {"base", "axes", "progress", "workers"})
+    for key in boundary_options or {}:
+        if key not in tunable:
+            raise ValueError(f"boundary_options[{key!r}] is out of range: must be one of {tunable}")
     with_lyapunov = lyapunov
     with_boundaries = boundaries
     x = np.linspace(*ranges[names[0]], nx)

@@ -132,6 +132,21 @@ def test_bad_axes_give_a_value_error_naming_them(axes, resolution, named):
     assert named in str(e.value)
 
 
+@pytest.mark.parametrize("options", [{"nope": 1}, {"axes": {"beta": (0.1, 0.2)}}, {"base": None}])
+def test_unknown_boundary_options_are_refused_before_the_sweep(options, monkeypatch):
+    # Behaviour: a boundary option boundaries() does not take (or one the atlas sets itself) is a ValueError
+    # naming it before any cell runs (it used to be a TypeError after the whole sweep, its work lost).
+    import vibrodrill.design_atlas as da
+
+    def no_sweep(*args, **kwargs):
+        raise AssertionError("the sweep ran before the options were checked")
+
+    monkeypatch.setattr(da, "sweep", no_sweep)
+    key = next(iter(options))
+    with pytest.raises(ValueError, match=rf"boundary_options\['{key}'\] is out of range"):
+        vd.atlas(SCENE, axes=AXES, resolution=2, t_end=5.0, progress=False, boundary_options=options)
+
+
 def test_a_box_off_the_axes_is_refused_by_name():
     with pytest.raises(ValueError, match=r"box = .*'gap'"):
         vd.atlas(SCENE, axes=AXES, resolution=2, t_end=5.0, box={"gap": (0.0, 0.1)}, progress=False,
