@@ -173,7 +173,7 @@ class Result:
         The parameters used.
     phi_end : ndarray, shape (4, 4), or None
         With ``variational=True``: the hybrid flow's state-transition matrix from ``t = 0`` to ``t_end`` (with
-        ``lyapunov_interval``, the orthonormal frame that replaced it at the last QR step).
+        ``lyapunov_interval``, the orthonormal frame at ``t_end``: the last QR step is taken there).
     lyapunov_times, lyapunov_trace : ndarray or None
         With ``lyapunov_interval``: the times of the QR steps [s], and the running Lyapunov exponents there
         (shape (n, 4), 1/s, in the order of the frame's columns; the fourth is ``-inf`` from the first

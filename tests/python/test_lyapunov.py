@@ -242,3 +242,14 @@ def test_sweep_reads_the_paper_impact_scene_as_chaotic_and_the_orbit_as_periodic
     assert on.column("lyapunov")[0] > 1.0
     orbit = vd.sweep(ORBIT_PARAMS, points=[{"gap": 0.02}], t_end=60.0, lyapunov=True, progress=False, workers=1)
     assert orbit.column("regime")[0] == "periodic_vibro_impact" and abs(orbit.column("lyapunov")[0]) < 0.2
+
+
+def test_phi_end_is_the_orthonormal_frame_at_t_end():
+    """Invariant: with lyapunov_interval the last QR step is taken at t_end, so phi_end is orthonormal there
+    (Q^T Q = I), whatever the interval; it used to be the matrix grown since the step before (|Q^T Q - I| = 205
+    with an interval of 0.3 s over 1 s)."""
+    for interval in (0.3, 0.05):
+        r = vd.simulate(vd.Params(), t_end=1.0, t_eval=[], variational=True, lyapunov_interval=interval)
+        q = r.phi_end
+        assert np.max(np.abs(q.T @ q - np.eye(4))) < 1e-12
+        assert r.lyapunov_times[-1] == pytest.approx(1.0)

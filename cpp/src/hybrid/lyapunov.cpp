@@ -54,10 +54,9 @@ void Lyapunov::orthonormalise(double t, double* phi) {
 }
 
 void Lyapunov::finish(double t, Solution& s) {
-  if (t > 0.0 && (times_.empty() || t > times_.back())) {
-    std::array<double, 16> phi = s.phi_end;
-    orthonormalise(t, phi.data());
-  }
+  // The last QR step at t_end itself, written back: phi_end is then the orthonormal frame at t_end (as at every
+  // QR step), not the matrix grown since the step before.
+  if (t > 0.0 && (times_.empty() || t > times_.back())) orthonormalise(t, s.phi_end.data());
   s.lyapunov_times = std::move(times_);
   s.lyapunov_trace = std::move(trace_);
 }
