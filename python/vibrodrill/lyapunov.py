@@ -275,6 +275,11 @@ def lyapunov_exponents(
         r = simulate(p, t_end=t_end_f - t_from, y0=y, t_eval=[], cancel=cancel,
                      options=given.replace(variational=True, lyapunov_interval=interval_f))
     except ValueError as e:
+        if str(e).startswith("variational = "):  # the variational run this function adds, not the caller's option
+            raise ValueError(
+                f"friction = {given.friction!r}, event_location = {given.event_location!r} is out of range: "
+                "lyapunov_exponents needs friction='switched' and event_location='roots' (the exponents come from "
+                "the variational equations with the saltation matrix at every located switch)") from None
         raise _renamed(e, {"t_end": ("t_end - t_transient", "the Lyapunov run's t_end"),
                            "lyapunov_interval": ("interval", "the Lyapunov run's lyapunov_interval")}) from None
     except (IntegrationError, Interrupted) as e:

@@ -253,3 +253,11 @@ def test_phi_end_is_the_orthonormal_frame_at_t_end():
         q = r.phi_end
         assert np.max(np.abs(q.T @ q - np.eye(4))) < 1e-12
         assert r.lyapunov_times[-1] == pytest.approx(1.0)
+
+
+@pytest.mark.parametrize("kw", [{"friction": "regularised", "epsilon": 1e-3}, {"event_location": "step_end"}])
+def test_a_scene_without_located_switches_is_refused_in_the_callers_terms(kw):
+    """Behaviour: the exponents need the saltation matrix at located switches; the refusal names the caller's
+    options and their valid values, not the variational run lyapunov_exponents adds itself."""
+    with pytest.raises(ValueError, match="lyapunov_exponents needs friction='switched' and event_location='roots'"):
+        vd.lyapunov_exponents(vd.Params(), 2.0, **kw)
