@@ -16,6 +16,7 @@ impacts on the sweep's ``stick_x1`` section (``x1`` at each stick end, or at eac
 from __future__ import annotations
 
 import functools
+import math
 import threading
 import time
 import warnings
@@ -130,6 +131,14 @@ def _sorted_section(points: np.ndarray) -> np.ndarray:
     return points[np.argsort(key, kind="stable")]
 
 
+def _joint_period(z: np.ndarray, p: Params) -> int:
+    """The period (in returns) of the section points ``z`` (rows ``(x1, x1', x2')`` at successive first touches):
+    the least common multiple of its columns' periods (0 when one does not repeat), since all three must repeat."""
+    scales = (p.v / p.omega1, p.v, p.v)
+    periods = [_section_period(z[:, j], PERIOD_RTOL * s) for j, s in enumerate(scales)]
+    return 0 if min(periods) == 0 else math.lcm(*periods)
+
+
 def _evaluate_cell(task: _CellTask, cancel: threading.Event | None = None) -> _CellOutcome:
     """Simulate one cell and read its attractor (picklable in and out; failures recorded, Ctrl-C propagates)."""
     p = task.params
@@ -148,9 +157,7 @@ def _evaluate_cell(task: _CellTask, cancel: threading.Event | None = None) -> _C
     touches = touches[r.events.t[touches] >= task.t_settle][-PERIOD_WINDOW:]
     if touches.size:
         z = r.events.state[touches][:, [0, 2, 3]]
-        scales = (p.v / p.omega1, p.v, p.v)
-        periods = [_section_period(z[:, j], PERIOD_RTOL * s) for j, s in enumerate(scales)]
-        q = 0 if min(periods) == 0 else max(periods)
+        q = _joint_period(z, p)
         if q == 0 or z.shape[0] < q:
             return _CellOutcome(task.index, o.regime, 0, "none", np.empty((0, 0)), "")
         return _CellOutcome(task.index, o.regime, q, "contact", _sorted_section(z[-q:]), "")

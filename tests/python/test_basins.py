@@ -100,3 +100,17 @@ def test_ctrl_c_keeps_the_finished_cells():
     done = b.errors != "interrupted"
     assert 2 <= int(done.sum()) < 9
     assert np.all(b.labels[~done] == NO_LABEL) and np.all(b.labels[done] >= 0)
+
+
+def test_the_contact_section_period_is_the_common_period_of_its_columns():
+    # Fact: a section whose x1 repeats every 2 returns and whose velocities repeat every 3 repeats every 6
+    # (the least common multiple), not every 3 (the largest): a 3-point window would split one attractor by phase.
+    from vibrodrill.attractors import _joint_period
+
+    p = vd.Params()
+    k = np.arange(24)
+    z = np.column_stack([1e-3 * (k % 2), 0.1 * (k % 3), 0.2 + 0.1 * (k % 3)])
+    assert _joint_period(z, p) == 6
+    assert _joint_period(z[:, [0, 0, 0]], p) == 2
+    z[:, 1] = np.linspace(0.0, 1.0, k.size)  # one column that never repeats: no period
+    assert _joint_period(z, p) == 0
