@@ -223,3 +223,11 @@ def test_the_cli_on_ctrl_c_writes_the_finished_cells_and_exits_130(tmp_path, cap
     rows = (out / "atlas.csv").read_text().splitlines()
     assert len(rows) == 5 and sum("interrupted" in r for r in rows[1:]) == 2
     assert (out / "atlas.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+
+
+def test_the_cli_says_when_the_paper_box_lies_outside_the_plane(tmp_path, capsys):
+    # Behaviour: a plane that does not reach the paper's box (beta 0.25-0.4) reports that, not "nan % stable"
+    code = main(["atlas", "--out", str(tmp_path / "a"), "--n", "2", "2", "--beta", "1.0", "1.2", "--ratio", "0.6",
+                 "0.7", "--t-end", "5", "--workers", "1", "--no-progress", "--no-boundaries"])
+    out = capsys.readouterr().out
+    assert code == 0 and "the box lies outside the plane" in out and "nan %" not in out

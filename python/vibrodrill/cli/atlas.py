@@ -4,6 +4,7 @@ atlas.csv (the sweep's table) to ``--out``."""
 from __future__ import annotations
 
 import argparse
+import math
 import time
 import warnings
 from typing import Any
@@ -51,9 +52,11 @@ def run(args: argparse.Namespace) -> int:
     print_sweep_report(a.sweep, f"atlas over beta [{args.beta[0]:g}, {args.beta[1]:g}] x ratio "
                                 f"[{args.ratio[0]:g}, {args.ratio[1]:g}]")
     n = a.numbers
+    share = n["box_share_stable"]
+    inside = f"{100 * share:.0f} % stable" if math.isfinite(share) else "the box lies outside the plane"
     print(f"stable periodic vibro-impact: {int(n['stable_cells'])} of {int(n['cells'])} cells; paper's box "
           f"beta {a.box['beta'][0]:g}-{a.box['beta'][1]:g}, ratio {a.box['frequency_ratio'][0]:g}-"
-          f"{a.box['frequency_ratio'][1]:g}: {100 * n['box_share_stable']:.0f} % stable, distance to the stable "
+          f"{a.box['frequency_ratio'][1]:g}: {inside}, distance to the stable "
           f"region {n['box_distance_to_stable']:.3g}, to the nearest non-stable cell "
           f"{n['box_distance_to_unstable']:.3g}")
     for key, value in n.items():
