@@ -719,16 +719,16 @@ def tangent(A: np.ndarray, previous: np.ndarray) -> np.ndarray:
 
 def follow(fn: Any, u0: np.ndarray, A0: np.ndarray, info0: Any, direction: np.ndarray, steps: Steps,
            inside: Any, tol: float, bar: Progress | None = None,
-           max_iter: int = 8) -> tuple[list[np.ndarray], list[Any], str]:
+           max_iter: int = 8) -> tuple[list[np.ndarray], list[Any], str, list[int]]:
     """Pseudo-arclength continuation of ``R(u) = 0`` from a solution ``u0``: tangent predictor, bordered Newton
     corrector, the step halved on a failed correction (or a jump: a corrector that moved more than the step, or
     a tangent that turned by more than ~37 degrees) and grown by 1.5 after an easy one.
 
-    Returns the points, what ``fn`` kept at each, and why it stopped: the reason ``inside(u, info)`` gave for
+    Returns the points, what ``fn`` kept at each, why it stopped (the reason ``inside(u, info)`` gave for
     the last point, which is kept (``inside`` returns "" to go on); ``"max_points"``; ``"step below
-    min_step"``; ``"interrupted"``.
+    min_step"``; ``"interrupted"``) and the corrector's iterations at each point (0 at ``u0``).
     """
-    us, infos = [np.asarray(u0, float)], [info0]
+    us, infos, iterations = [np.asarray(u0, float)], [info0], [0]
     t = tangent(A0, direction)
     ds = steps.initial
     stopped = "max_points"
@@ -748,6 +748,7 @@ def follow(fn: Any, u0: np.ndarray, A0: np.ndarray, info0: Any, direction: np.nd
                 continue
             us.append(un)
             infos.append(info)
+            iterations.append(it)
             t = tn
             if bar is not None:
                 bar.step()
@@ -759,7 +760,7 @@ def follow(fn: Any, u0: np.ndarray, A0: np.ndarray, info0: Any, direction: np.nd
                 ds = min(1.5 * ds, steps.maximum)
     except KeyboardInterrupt:
         stopped = "interrupted"
-    return us, infos, stopped
+    return us, infos, stopped, iterations
 
 
 def _grazing_margin_of(before: dict[str, int], after: dict[str, int]) -> str:
@@ -870,35 +871,11 @@ def _probe_end(fam: OrbitFamily, us: list[np.ndarray], last: _Eval) -> Bifurcati
     return None
 
 
-def _arclength_branch(params: Params, axis: str, vals: np.ndarray, z0: np.ndarray | None, n_impacts: int,
-                      progress: ProgressArg, hold: Hold, steps: Steps, shooting: dict[str, Any]) -> Branch:
-    """``continue_orbit(method="arclength")``: see its docstring."""
-    start, stop = float(vals[0]), float(vals[-1])
-    lo, hi = min(start, stop), max(start, stop)
-    first = find_periodic_orbit(params.with_axes({axis: start}, hold), z0, n_impacts, **shooting)
-    tol = float(shooting.get("tol", _SHOOTING.parameters["tol"].default))
-    fam = OrbitFamily(params, (axis,), (start,), hold, n_impacts, shooting.get("rtol", 1e-11),
-                      shooting.get("atol", 1e-13))
-    iters = [0]
-
-    def fn(u: np.ndarray) -> tuple[np.ndarray, np.ndarray, float, _Eval]:
-        e = fam.evaluate(u)
-        return e.residual / Z_SCALE, fam.scaled_jacobian(e), float(np.max(np.abs(e.residual))), e
-
-    def inside(u: np.ndarray, e: _Eval) -> str:
-        return "" if lo <= e.q[0] <= hi else "left the range"
-
-    u0 = fam.pack(first.z, [start])
-    _, A0, _, e0 = fn(u0)
-    direction = np.zeros(4)
-    direction[3] = 1.0 if stop >= start else -1.0
-    with Progress(steps.max_points, progress, desc="arclength", unit="orbits") as bar:
-        bar.step()
-        us, infos, stopped = follow(fn, u0, A0, e0, direction, steps, inside, tol, bar)
-    orbits: list[PeriodicOrbit | None] = [e.orbit(n_impacts, iters[0]) for e in infos]
-    values = np.array([e.q[0] for e in infos])
-    s = np.concatenate([[0.0], np.cumsum(np.linalg.norm(np.diff(np.array(us), axis=0), axis=1))])
-    points: list[BifurcationPoint] = []
+def _locate_points(fn: Any, us: list[np.ndarray], infos: list[_Eval], n_impacts: int, axis: str, hold: Hold,
+                   tol: float, points: list[BifurcationPoint]) -> None:
+    """Locate, between consecutive points of an arclength branch, every change of the switching sequence, zero
+    of the impact velocity and bifurcation, appending each to ``points`` as it is found (so that an interrupt
+    keeps those located)."""
     for i in range(1, len(us)):
         a, b = infos[i - 1], infos[i]
         if a.kinds != b.kinds:
@@ -929,16 +906,54 @@ def _arclength_branch(params: Params, axis: str, vals: np.ndarray, z0: np.ndarra
             orb = loc[2].orbit(n_impacts, 0)
             if classify_bifurcation(orb.multipliers, kind):
                 points.append(BifurcationPoint(kind, axis, float(loc[2].q[0]), orb, loc[3], "", "", hold))
+
+
+def _arclength_branch(params: Params, axis: str, vals: np.ndarray, z0: np.ndarray | None, n_impacts: int,
+                      progress: ProgressArg, hold: Hold, steps: Steps, shooting: dict[str, Any]) -> Branch:
+    """``continue_orbit(method="arclength")``: see its docstring."""
+    start, stop = float(vals[0]), float(vals[-1])
+    lo, hi = min(start, stop), max(start, stop)
+    first = find_periodic_orbit(params.with_axes({axis: start}, hold), z0, n_impacts, **shooting)
+    tol = float(shooting.get("tol", _SHOOTING.parameters["tol"].default))
+    fam = OrbitFamily(params, (axis,), (start,), hold, n_impacts, shooting.get("rtol", 1e-11),
+                      shooting.get("atol", 1e-13))
+
+    def fn(u: np.ndarray) -> tuple[np.ndarray, np.ndarray, float, _Eval]:
+        e = fam.evaluate(u)
+        return e.residual / Z_SCALE, fam.scaled_jacobian(e), float(np.max(np.abs(e.residual))), e
+
+    def inside(u: np.ndarray, e: _Eval) -> str:
+        return "" if lo <= e.q[0] <= hi else "left the range"
+
+    u0 = fam.pack(first.z, [start])
+    _, A0, _, e0 = fn(u0)
+    direction = np.zeros(4)
+    direction[3] = 1.0 if stop >= start else -1.0
+    with Progress(steps.max_points, progress, desc="arclength", unit="orbits") as bar:
+        bar.step()
+        us, infos, stopped, iters = follow(fn, u0, A0, e0, direction, steps, inside, tol, bar)
+    iters[0] = first.iterations
+    orbits: list[PeriodicOrbit | None] = [e.orbit(n_impacts, it) for e, it in zip(infos, iters)]
+    values = np.array([e.q[0] for e in infos])
+    s = np.concatenate([[0.0], np.cumsum(np.linalg.norm(np.diff(np.array(us), axis=0), axis=1))])
+    points: list[BifurcationPoint] = []
+    # once interrupted, the locating (many shooting solves per interval) is skipped; a second Ctrl-C during it
+    # keeps the branch and the points located so far
+    if stopped != "interrupted":
+        try:
+            _locate_points(fn, us, infos, n_impacts, axis, hold, tol, points)
+            if stopped == "step below min_step" and infos[-1].z[2] < IMPACT_GRAZING_VELOCITY:
+                stopped += " (the impact velocity falls to zero: a grazing of the impact)"
+            elif stopped == "step below min_step" and len(us) >= 2:
+                end = _probe_end(fam, us, infos[-1])
+                if end is not None:
+                    points.append(end)
+                    stopped += f" ({end.detail})"
+        except KeyboardInterrupt:
+            stopped = "interrupted"
     mm = np.array([np.max(np.abs(o.multipliers)) if o else np.nan for o in orbits])
     if stopped == "interrupted":
         warnings.warn(f"continuation interrupted: {len(orbits)} points done", RuntimeWarning, stacklevel=3)
-    if stopped == "step below min_step" and infos[-1].z[2] < IMPACT_GRAZING_VELOCITY:
-        stopped += " (the impact velocity falls to zero: a grazing of the impact)"
-    elif stopped == "step below min_step" and len(us) >= 2:
-        end = _probe_end(fam, us, infos[-1])
-        if end is not None:
-            points.append(end)
-            stopped += f" ({end.detail})"
     bif = [(pt.value, pt.kind) for pt in points]
     return Branch(axis, values, orbits, mm, bif, hold, stopped == "interrupted", "arclength", s, tuple(points),
                   stopped)

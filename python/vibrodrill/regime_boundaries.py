@@ -288,6 +288,12 @@ def continue_boundary(
     -------
     BoundaryCurve
 
+    Notes
+    -----
+    A ``KeyboardInterrupt`` (Ctrl-C) stops the continuation: the points followed so far are returned, the
+    interrupted direction (and the backward one, when the forward one was interrupted) has ``"interrupted"`` in
+    ``checks.stopped``, and a ``RuntimeWarning`` says how many points were done.
+
     Raises
     ------
     ValueError
@@ -360,13 +366,18 @@ def continue_boundary(
                          f"did not converge there ({exc})") from None
     t0 = tangent(A0, np.eye(5)[3])
     with Progress(2 * steps.max_points, progress, desc=f"{kind} curve", unit="points") as bar:
-        _, fwd_info, fwd_stop = follow(fn, u0, A0, info0, t0, steps, inside, 1.0, bar, _MAX_ITER)
-        _, bwd_info, bwd_stop = follow(fn, u0, A0, info0, -t0, steps, inside, 1.0, bar, _MAX_ITER)
+        _, fwd_info, fwd_stop, _ = follow(fn, u0, A0, info0, t0, steps, inside, 1.0, bar, _MAX_ITER)
+        if fwd_stop == "interrupted":  # Ctrl-C: the backward half is not followed
+            bwd_info, bwd_stop = [info0], "interrupted"
+        else:
+            _, bwd_info, bwd_stop, _ = follow(fn, u0, A0, info0, -t0, steps, inside, 1.0, bar, _MAX_ITER)
     infos = bwd_info[:0:-1] + fwd_info
     stops = (bwd_stop, fwd_stop)
     keep = [i for i, (e, _) in enumerate(infos)
             if bounds is None or np.all((bounds[:, 0] <= e.q) & (e.q <= bounds[:, 1]))]
     infos = [infos[i] for i in keep]
+    if "interrupted" in stops:
+        warnings.warn(f"boundary continuation interrupted: {len(infos)} points done", RuntimeWarning, stacklevel=2)
     return _curve(kind, axes_t, infos, orbit.events, start, n, stops)
 
 
@@ -457,8 +468,9 @@ def boundaries(
 
     Notes
     -----
-    A ``KeyboardInterrupt`` (Ctrl-C) stops the work cleanly: the curves finished so far are returned and a
-    ``RuntimeWarning`` says in which stage it stopped.
+    A ``KeyboardInterrupt`` (Ctrl-C) stops the work cleanly: the curves finished so far (and the part followed
+    of the one it cut short, ``"interrupted"`` in its ``checks.stopped``) are returned and a ``RuntimeWarning``
+    says in which stage it stopped.
     """
     base = require("base", base, Params)
     names = tuple(axes)
@@ -506,9 +518,13 @@ def boundaries(
                                                                             seed_distance=dist))
                 elif pt.kind != "grazing" or pt.margin:
                     with contextlib.suppress(ValueError):  # a start the extended system cannot hold: no curve
-                        c = continue_boundary(pt, axes=names, box=axes, max_points=max_points)
+                        with warnings.catch_warnings():  # the interrupt is reported once, for the whole stage
+                            warnings.filterwarnings("ignore", "boundary continuation interrupted", RuntimeWarning)
+                            c = continue_boundary(pt, axes=names, box=axes, max_points=max_points)
                         if len(c.points):
                             curves.append(c)
+                        if "interrupted" in c.checks.stopped:
+                            return _interrupted(curves, "the curves")
                 bar.step()
     except KeyboardInterrupt:
         return _interrupted(curves, "the curves")
@@ -555,6 +571,8 @@ def _line(names: tuple[str, ...], span: np.ndarray, hold: Hold, n_impacts: int, 
             with contextlib.suppress(ValueError, IntegrationError):  # a run that cannot start
                 br = continue_orbit(orb.params, axis, [here, float(edge)], z0=orb.z, n_impacts=n_impacts,
                                     hold=hold, method="arclength", max_points=max_points, t_approach=1.0)
+                if br.interrupted:  # the Ctrl-C fell in this run (lines run in the calling thread): end the stage
+                    raise KeyboardInterrupt
                 points += list(br.points)
                 runs.append(np.array([np.concatenate([[v / width], o.z / Z_SCALE])
                                       for v, o in zip(br.values, br.orbits) if o is not None]))
@@ -562,7 +580,9 @@ def _line(names: tuple[str, ...], span: np.ndarray, hold: Hold, n_impacts: int, 
 
 
 def _interrupted(curves: list[BoundaryCurve], stage: str) -> tuple[BoundaryCurve, ...]:
-    warnings.warn(f"boundaries interrupted during {stage}: returning the {len(curves)} curves finished",
+    cut = bool(curves) and "interrupted" in curves[-1].checks.stopped
+    warnings.warn(f"boundaries interrupted during {stage}: returning the {len(curves)} curves finished"
+                  + (" (the last one cut short: its checks.stopped says 'interrupted')" if cut else ""),
                   RuntimeWarning, stacklevel=3)
     return tuple(sorted(curves, key=lambda c: KINDS.index(c.kind)))
 

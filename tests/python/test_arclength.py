@@ -1,6 +1,8 @@
 """Pseudo-arclength continuation of periodic orbits (continue_orbit(method="arclength")): bifurcations located on
 the branch, step control, and the arguments."""
 
+import sys
+
 import numpy as np
 import pytest
 
@@ -151,3 +153,71 @@ def test_a_branch_that_stops_at_a_contact_grazing_says_so():
     assert end.kind == "grazing" and end.margin == "contact"
     assert -1e-5 < end.test <= 0 and end.value == pytest.approx(0.7450, abs=1e-3)
     assert grazing_margins(end.orbit)["contact"] == pytest.approx(end.test, abs=1e-12)
+
+
+def test_arclength_orbits_report_the_correctors_iterations(pd_branch):
+    # Fact: each orbit of the branch carries the Newton iterations that put it on the branch: the first one
+    # those of the shooting that found it, every later one those of the bordered corrector (at least one: the
+    # tangent predictor is off the curved branch; at most its 8).
+    from vibrodrill.limit_cycle import find_periodic_orbit
+
+    first = find_periodic_orbit(STICK_CYCLE.replace(gap=0.0225))
+    its = [o.iterations for o in pd_branch.orbits]
+    assert its[0] == first.iterations > 0
+    assert all(1 <= it <= 8 for it in its[1:])
+
+
+def _interrupt_follow_past(monkeypatch, gap):
+    """Ctrl-C (``_thread.interrupt_main``, the SIGINT path) once the arclength corrector reaches ``gap``; returns
+    the calls of the locating helpers made after it."""
+    import _thread
+
+    lc = sys.modules["vibrodrill.limit_cycle"]
+    real_follow, calls = lc.follow, []
+
+    def follow(fn, *args, **kwargs):
+        def fn_with_ctrl_c(u):
+            out = fn(u)
+            if out[3].q[0] > gap:
+                _thread.interrupt_main()
+            return out
+        return real_follow(fn_with_ctrl_c, *args, **kwargs)
+
+    def counted(name):
+        real = getattr(lc, name)
+        return lambda *a, **k: (calls.append(name), real(*a, **k))[1]
+
+    monkeypatch.setattr(lc, "follow", follow)
+    for name in ("locate_zero", "locate_change", "_probe_end"):
+        monkeypatch.setattr(lc, name, counted(name))
+    return calls
+
+
+def test_ctrl_c_during_arclength_skips_the_locating_and_keeps_the_branch(monkeypatch):
+    # A Ctrl-C past the period doubling (gap = 23.3 mm) ends the branch there: the orbits followed are kept and
+    # marked interrupted, and none of the shooting solves that locate the crossings runs after it.
+    calls = _interrupt_follow_past(monkeypatch, 0.0236)
+    with pytest.warns(RuntimeWarning, match=r"continuation interrupted: \d+ points done"):
+        b = continue_orbit(STICK_CYCLE, "gap", [0.0225, 0.0245], method="arclength")
+    assert b.interrupted and b.stopped == "interrupted" and calls == [] and b.points == ()
+    assert len(b.orbits) >= 3 and all(o is not None and o.residual < 1e-9 for o in b.orbits)
+    assert b.values.max() > 0.0233  # past the crossing that would have been located
+
+
+def test_second_ctrl_c_while_locating_keeps_the_branch(monkeypatch):
+    # A Ctrl-C that lands while the period doubling is being located (after the branch was followed) does not
+    # escape: the branch comes back whole, marked interrupted.
+    import _thread
+
+    lc = sys.modules["vibrodrill.limit_cycle"]
+    real = lc.locate_zero
+
+    def locate_zero_with_ctrl_c(*args, **kwargs):
+        _thread.interrupt_main()
+        return real(*args, **kwargs)
+
+    monkeypatch.setattr(lc, "locate_zero", locate_zero_with_ctrl_c)
+    with pytest.warns(RuntimeWarning, match=r"continuation interrupted: \d+ points done"):
+        b = continue_orbit(STICK_CYCLE, "gap", [0.0225, 0.0245], method="arclength")
+    assert b.interrupted and b.stopped == "interrupted"
+    assert b.values[-1] > 0.0245 and all(o is not None and o.residual < 1e-9 for o in b.orbits)

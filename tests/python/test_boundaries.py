@@ -204,3 +204,90 @@ def test_stick_grazing_curve_of_the_paper_drill_and_a_stick_on_one_side_only():
     c = check_sides(c, 1)
     (side,) = c.checks.sides
     assert side.agrees and [("stick" in e) for e in side.events].count(True) == 1
+
+
+def _ctrl_c_in_follow(monkeypatch, after):
+    """Ctrl-C (``_thread.interrupt_main``, the SIGINT path) at the ``after``-th corrector evaluation of
+    continue_boundary's directions; returns the list of the directions followed."""
+    import _thread
+    import sys
+
+    rb = sys.modules["vibrodrill.regime_boundaries"]
+    real_follow, followed, n = rb.follow, [], [0]
+
+    def follow(fn, *args, **kwargs):
+        followed.append(1)
+
+        def fn_with_ctrl_c(u):
+            n[0] += 1
+            if n[0] == after:
+                _thread.interrupt_main()
+            return fn(u)
+        return real_follow(fn_with_ctrl_c, *args, **kwargs)
+
+    monkeypatch.setattr(rb, "follow", follow)
+    return followed
+
+
+def test_ctrl_c_during_continue_boundary_returns_the_points_followed(monkeypatch, pd_start):
+    # A Ctrl-C in the first direction ends the curve there: the backward direction is not followed, the points
+    # found are kept (each still on the period-doubling curve) and both ends say "interrupted".
+    followed = _ctrl_c_in_follow(monkeypatch, 10)
+    with pytest.warns(RuntimeWarning, match=r"boundary continuation interrupted: \d+ points done"):
+        c = vd.continue_boundary(pd_start, axes=PLANE, max_points=50)
+    assert followed == [1] and c.checks.stopped == ("interrupted", "interrupted")
+    assert len(c.points) >= 2 and c.checks.max_residual < 1e-9
+    assert np.all(np.min(np.abs(c.multipliers + 1), axis=1) < 1e-6)
+    start = np.array([pd_start.orbit.params.beta, pd_start.orbit.params.frequency_ratio])
+    np.testing.assert_allclose(c.points[0], start, atol=1e-9)  # the curve starts at its start: one direction
+
+
+def test_ctrl_c_during_a_curve_stops_boundaries_at_that_curve(monkeypatch, pd_curve):
+    # A real Ctrl-C inside a curve's continuation ends the curves stage: no later seed starts a curve, and
+    # boundaries returns the curves finished and the part followed of the one cut short, with the warning the
+    # atlas reads.
+    import sys
+
+    rb = sys.modules["vibrodrill.regime_boundaries"]
+    _ctrl_c_in_follow(monkeypatch, 30)
+    real, stops = rb.continue_boundary, []
+
+    def continue_boundary(*args, **kwargs):
+        c = real(*args, **kwargs)
+        stops.append(c.checks.stopped)
+        return c
+
+    monkeypatch.setattr(rb, "continue_boundary", continue_boundary)
+    base = STICK_CYCLE.replace(gap=pd_curve.start.orbit.params.gap)
+    box = {"beta": (0.55, 0.65), "frequency_ratio": (0.72, 0.78)}
+    with pytest.warns(RuntimeWarning, match=r"boundaries interrupted during the curves: returning the \d+ curves "
+                                            r"finished [(]the last one cut short"):
+        curves = vd.boundaries(base, box, seeds=3, max_points=10, progress=False, verify=0)
+    assert "interrupted" in stops[-1] and not any("interrupted" in st for st in stops[:-1])
+    assert curves and sum("interrupted" in c.checks.stopped for c in curves) == 1
+
+
+def test_ctrl_c_during_the_one_parameter_runs_stops_boundaries_there(monkeypatch, pd_curve):
+    # With one worker the seeding lines run in the calling thread, where a Ctrl-C lands inside an arclength run
+    # (which keeps its branch); that still ends boundaries in the lines stage: no curve is started after it.
+    import _thread
+    import sys
+
+    lc, rb = sys.modules["vibrodrill.limit_cycle"], sys.modules["vibrodrill.regime_boundaries"]
+    real_follow, n, starts = lc.follow, [0], []
+
+    def follow(fn, *args, **kwargs):
+        def fn_with_ctrl_c(u):
+            n[0] += 1
+            if n[0] == 5:
+                _thread.interrupt_main()
+            return fn(u)
+        return real_follow(fn_with_ctrl_c, *args, **kwargs)
+
+    monkeypatch.setattr(lc, "follow", follow)
+    monkeypatch.setattr(rb, "continue_boundary", lambda *a, **k: starts.append(1))
+    base = STICK_CYCLE.replace(gap=pd_curve.start.orbit.params.gap)
+    box = {"beta": (0.55, 0.65), "frequency_ratio": (0.72, 0.78)}
+    with pytest.warns(RuntimeWarning, match="boundaries interrupted during the one-parameter runs"):
+        curves = vd.boundaries(base, box, seeds=3, max_points=10, progress=False, verify=0, workers=1)
+    assert curves == () and starts == []
