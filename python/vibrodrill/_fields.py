@@ -212,3 +212,13 @@ def finite_reals(name: str, values: Any) -> list[float]:
     if isinstance(values, (str, bytes)) or not hasattr(values, "__len__") or getattr(values, "ndim", 1) != 1:
         raise ValueError(f"{name} = {values!r} is out of range: must be a 1-D sequence of numbers")
     return [finite_real(f"{name}[{i}]", v) for i, v in enumerate(values)]
+
+
+def check_range(label: str, rng: Any) -> tuple[float, float]:
+    """A ``(low, high)`` pair of finite reals with ``low < high`` (``label``, e.g. ``axes['beta']``, names it)."""
+    if isinstance(rng, (str, bytes)) or np.ndim(rng) != 1 or len(rng) != 2:
+        raise ValueError(f"{label} = {rng!r} is out of range: must be a pair (low, high)")
+    lo, hi = finite_real(f"{label}[0]", rng[0]), finite_real(f"{label}[1]", rng[1])
+    if not hi > lo:
+        raise ValueError(f"{label} = {rng!r} is out of range: must have low < high")
+    return lo, hi

@@ -26,10 +26,10 @@ from typing import Any
 
 import numpy as np
 
-from ._fields import finite_real, finite_reals, positive_real, require
+from ._fields import check_range, finite_real, finite_reals, positive_real, require
 from ._frozen import ReadOnlyArrays
 from ._parallel import ProgressArg, check_workers, parallel_map
-from .design_atlas import check_range, check_resolution
+from .design_atlas import check_resolution
 from .limit_cycle import _first_touches
 from .params import Params
 from .sweeps import (

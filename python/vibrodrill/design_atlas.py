@@ -26,7 +26,7 @@ from typing import Any
 
 import numpy as np
 
-from ._fields import count_at_least, finite_real, require
+from ._fields import check_range, count_at_least, require
 from ._frozen import ReadOnlyArrays
 from ._json import json_float, jsonable, write_json
 from ._parallel import ProgressArg
@@ -229,16 +229,6 @@ def _curve_distances(
 
 
 # ------------------------------------------------------------------------------------------------- the atlas
-
-
-def check_range(label: str, rng: Any) -> tuple[float, float]:
-    """A ``(low, high)`` pair of finite reals with ``low < high`` (``label``, e.g. ``axes['beta']``, names it)."""
-    if isinstance(rng, (str, bytes)) or np.ndim(rng) != 1 or len(rng) != 2:
-        raise ValueError(f"{label} = {rng!r} is out of range: must be a pair (low, high)")
-    lo, hi = finite_real(f"{label}[0]", rng[0]), finite_real(f"{label}[1]", rng[1])
-    if not hi > lo:
-        raise ValueError(f"{label} = {rng!r} is out of range: must have low < high")
-    return lo, hi
 
 
 def _check_axes(axes: Any) -> dict[str, tuple[float, float]]:

@@ -34,7 +34,7 @@ from typing import Any
 import numpy as np
 
 from ._core import IntegrationError
-from ._fields import count_at_least, require
+from ._fields import check_range, count_at_least, require
 from ._frozen import ReadOnlyArrays
 from ._parallel import Progress, ProgressArg, parallel_map
 from .limit_cycle import (
@@ -240,18 +240,13 @@ def _test_function(kind: str, margin: str, n_impacts: int) -> Any:
     return lambda e: bifurcation_tests(e.jacobian)[kind]
 
 
-def _check_box(axes: tuple[str, ...], box: Mapping[str, Sequence[float]] | None) -> np.ndarray | None:
+def _check_box(label: str, axes: tuple[str, ...], box: Any) -> np.ndarray | None:
+    """The ``(lo, hi)`` of each axis, one row per axis, from ``{axis: (lo, hi)}`` (``label``: the argument)."""
     if box is None:
         return None
-    if set(box) != set(axes):
-        raise ValueError(f"box = {dict(box)!r} is out of range: must give (lo, hi) for exactly the axes {axes}")
-    out = np.empty((2, 2))
-    for i, a in enumerate(axes):
-        lo, hi = (float(v) for v in box[a])
-        if not (math.isfinite(lo) and math.isfinite(hi) and lo < hi):
-            raise ValueError(f"box[{a!r}] = {box[a]!r} is out of range: must be finite (lo, hi) with lo < hi")
-        out[i] = lo, hi
-    return out
+    if not isinstance(box, Mapping) or set(box) != set(axes):
+        raise ValueError(f"{label} = {box!r} is out of range: must give (lo, hi) for exactly the axes {axes}")
+    return np.array([check_range(f"{label}[{a!r}]", box[a]) for a in axes])
 
 
 def continue_boundary(
@@ -307,7 +302,7 @@ def continue_boundary(
     if len(axes_t) != 2 or axes_t[0] == axes_t[1]:
         raise ValueError(f"axes = {axes!r} is out of range: must be two different axis names")
     check_axis_names(axes_t, "boundary")
-    bounds = _check_box(axes_t, box)
+    bounds = _check_box("box", axes_t, box)
     # the corrector converges linearly here (see _MAX_ITER), so a step of up to 8 iterations still counts as easy
     steps = dataclasses.replace(Steps.checked(step, min_step, max_step, max_points), easy=_EASY)
     orbit = start.orbit
@@ -479,7 +474,7 @@ def boundaries(
     check_axis_names(names, "boundaries")
     if hold not in HOLDS:
         raise ValueError(f"hold = {hold!r} is out of range: must be one of {list(HOLDS)}")
-    span = _check_box(names, axes)
+    span = _check_box("axes", names, axes)
     assert span is not None
     seeds = count_at_least("seeds", seeds, 2)
     n_impacts = count_at_least("n_impacts", n_impacts, 1)

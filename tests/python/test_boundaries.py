@@ -291,3 +291,19 @@ def test_ctrl_c_during_the_one_parameter_runs_stops_boundaries_there(monkeypatch
     with pytest.warns(RuntimeWarning, match="boundaries interrupted during the one-parameter runs"):
         curves = vd.boundaries(base, box, seeds=3, max_points=10, progress=False, verify=0, workers=1)
     assert curves == () and starts == []
+
+
+@pytest.mark.parametrize("box, message", [
+    ({"beta": (0.5, 0.6, 0.7), "frequency_ratio": (0.6, 0.9)}, r"box\['beta'\] = \(0.5, 0.6, 0.7\) is out of range"),
+    ({"beta": 0.5, "frequency_ratio": (0.6, 0.9)}, r"box\['beta'\] = 0.5 is out of range: must be a pair"),
+    ({"beta": ("a", 0.7), "frequency_ratio": (0.6, 0.9)}, r"box\['beta'\]\[0\] = 'a' is out of range"),
+    ({"beta": (True, 0.7), "frequency_ratio": (0.6, 0.9)}, r"box\['beta'\]\[0\] = True is out of range"),
+    ({"beta": (0.7, 0.5), "frequency_ratio": (0.6, 0.9)}, r"box\['beta'\] = \(0.7, 0.5\) is out of .* low < high"),
+])
+def test_a_bad_box_or_axes_range_names_the_argument_its_value_and_the_valid_range(pd_start, box, message):
+    # Behaviour: the one strict range check (_fields.check_range) for continue_boundary's box and for the axes of
+    # vd.boundaries, each error naming the argument it came from.
+    with pytest.raises(ValueError, match=message):
+        vd.continue_boundary(pd_start, axes=PLANE, box=box)
+    with pytest.raises(ValueError, match=message.replace("box", "axes", 1)):
+        vd.boundaries(STICK_CYCLE, box)
