@@ -34,7 +34,7 @@ from typing import Any
 import numpy as np
 
 from ._core import IntegrationError
-from ._fields import count_at_least, require
+from ._fields import check_range, count_at_least, require
 from ._frozen import ReadOnlyArrays
 from ._parallel import Progress, ProgressArg, parallel_map
 from .limit_cycle import (
@@ -240,18 +240,13 @@ def _test_function(kind: str, margin: str, n_impacts: int) -> Any:
     return lambda e: bifurcation_tests(e.jacobian)[kind]
 
 
-def _check_box(axes: tuple[str, ...], box: Mapping[str, Sequence[float]] | None) -> np.ndarray | None:
+def _check_box(label: str, axes: tuple[str, ...], box: Any) -> np.ndarray | None:
+    """The ``(lo, hi)`` of each axis, one row per axis, from ``{axis: (lo, hi)}`` (``label``: the argument)."""
     if box is None:
         return None
-    if set(box) != set(axes):
-        raise ValueError(f"box = {dict(box)!r} is out of range: must give (lo, hi) for exactly the axes {axes}")
-    out = np.empty((2, 2))
-    for i, a in enumerate(axes):
-        lo, hi = (float(v) for v in box[a])
-        if not (math.isfinite(lo) and math.isfinite(hi) and lo < hi):
-            raise ValueError(f"box[{a!r}] = {box[a]!r} is out of range: must be finite (lo, hi) with lo < hi")
-        out[i] = lo, hi
-    return out
+    if not isinstance(box, Mapping) or set(box) != set(axes):
+        raise ValueError(f"{label} = {box!r} is out of range: must give (lo, hi) for exactly the axes {axes}")
+    return np.array([check_range(f"{label}[{a!r}]", box[a]) for a in axes])
 
 
 def continue_boundary(
@@ -288,6 +283,12 @@ def continue_boundary(
     -------
     BoundaryCurve
 
+    Notes
+    -----
+    A ``KeyboardInterrupt`` (Ctrl-C) stops the continuation: the points followed so far are returned, the
+    interrupted direction (and the backward one, when the forward one was interrupted) has ``"interrupted"`` in
+    ``checks.stopped``, and a ``RuntimeWarning`` says how many points were done.
+
     Raises
     ------
     ValueError
@@ -301,7 +302,7 @@ def continue_boundary(
     if len(axes_t) != 2 or axes_t[0] == axes_t[1]:
         raise ValueError(f"axes = {axes!r} is out of range: must be two different axis names")
     check_axis_names(axes_t, "boundary")
-    bounds = _check_box(axes_t, box)
+    bounds = _check_box("box", axes_t, box)
     # the corrector converges linearly here (see _MAX_ITER), so a step of up to 8 iterations still counts as easy
     steps = dataclasses.replace(Steps.checked(step, min_step, max_step, max_points), easy=_EASY)
     orbit = start.orbit
@@ -360,13 +361,18 @@ def continue_boundary(
                          f"did not converge there ({exc})") from None
     t0 = tangent(A0, np.eye(5)[3])
     with Progress(2 * steps.max_points, progress, desc=f"{kind} curve", unit="points") as bar:
-        _, fwd_info, fwd_stop = follow(fn, u0, A0, info0, t0, steps, inside, 1.0, bar, _MAX_ITER)
-        _, bwd_info, bwd_stop = follow(fn, u0, A0, info0, -t0, steps, inside, 1.0, bar, _MAX_ITER)
+        _, fwd_info, fwd_stop, _ = follow(fn, u0, A0, info0, t0, steps, inside, 1.0, bar, _MAX_ITER)
+        if fwd_stop == "interrupted":  # Ctrl-C: the backward half is not followed
+            bwd_info, bwd_stop = [info0], "interrupted"
+        else:
+            _, bwd_info, bwd_stop, _ = follow(fn, u0, A0, info0, -t0, steps, inside, 1.0, bar, _MAX_ITER)
     infos = bwd_info[:0:-1] + fwd_info
     stops = (bwd_stop, fwd_stop)
     keep = [i for i, (e, _) in enumerate(infos)
             if bounds is None or np.all((bounds[:, 0] <= e.q) & (e.q <= bounds[:, 1]))]
     infos = [infos[i] for i in keep]
+    if "interrupted" in stops:
+        warnings.warn(f"boundary continuation interrupted: {len(infos)} points done", RuntimeWarning, stacklevel=2)
     return _curve(kind, axes_t, infos, orbit.events, start, n, stops)
 
 
@@ -457,8 +463,9 @@ def boundaries(
 
     Notes
     -----
-    A ``KeyboardInterrupt`` (Ctrl-C) stops the work cleanly: the curves finished so far are returned and a
-    ``RuntimeWarning`` says in which stage it stopped.
+    A ``KeyboardInterrupt`` (Ctrl-C) stops the work cleanly: the curves finished so far (and the part followed
+    of the one it cut short, ``"interrupted"`` in its ``checks.stopped``) are returned and a ``RuntimeWarning``
+    says in which stage it stopped.
     """
     base = require("base", base, Params)
     names = tuple(axes)
@@ -467,7 +474,7 @@ def boundaries(
     check_axis_names(names, "boundaries")
     if hold not in HOLDS:
         raise ValueError(f"hold = {hold!r} is out of range: must be one of {list(HOLDS)}")
-    span = _check_box(names, axes)
+    span = _check_box("axes", names, axes)
     assert span is not None
     seeds = count_at_least("seeds", seeds, 2)
     n_impacts = count_at_least("n_impacts", n_impacts, 1)
@@ -506,9 +513,13 @@ def boundaries(
                                                                             seed_distance=dist))
                 elif pt.kind != "grazing" or pt.margin:
                     with contextlib.suppress(ValueError):  # a start the extended system cannot hold: no curve
-                        c = continue_boundary(pt, axes=names, box=axes, max_points=max_points)
+                        with warnings.catch_warnings():  # the interrupt is reported once, for the whole stage
+                            warnings.filterwarnings("ignore", "boundary continuation interrupted", RuntimeWarning)
+                            c = continue_boundary(pt, axes=names, box=axes, max_points=max_points)
                         if len(c.points):
                             curves.append(c)
+                        if "interrupted" in c.checks.stopped:
+                            return _interrupted(curves, "the curves")
                 bar.step()
     except KeyboardInterrupt:
         return _interrupted(curves, "the curves")
@@ -555,6 +566,8 @@ def _line(names: tuple[str, ...], span: np.ndarray, hold: Hold, n_impacts: int, 
             with contextlib.suppress(ValueError, IntegrationError):  # a run that cannot start
                 br = continue_orbit(orb.params, axis, [here, float(edge)], z0=orb.z, n_impacts=n_impacts,
                                     hold=hold, method="arclength", max_points=max_points, t_approach=1.0)
+                if br.interrupted:  # the Ctrl-C fell in this run (lines run in the calling thread): end the stage
+                    raise KeyboardInterrupt
                 points += list(br.points)
                 runs.append(np.array([np.concatenate([[v / width], o.z / Z_SCALE])
                                       for v, o in zip(br.values, br.orbits) if o is not None]))
@@ -562,7 +575,9 @@ def _line(names: tuple[str, ...], span: np.ndarray, hold: Hold, n_impacts: int, 
 
 
 def _interrupted(curves: list[BoundaryCurve], stage: str) -> tuple[BoundaryCurve, ...]:
-    warnings.warn(f"boundaries interrupted during {stage}: returning the {len(curves)} curves finished",
+    cut = bool(curves) and "interrupted" in curves[-1].checks.stopped
+    warnings.warn(f"boundaries interrupted during {stage}: returning the {len(curves)} curves finished"
+                  + (" (the last one cut short: its checks.stopped says 'interrupted')" if cut else ""),
                   RuntimeWarning, stacklevel=3)
     return tuple(sorted(curves, key=lambda c: KINDS.index(c.kind)))
 
