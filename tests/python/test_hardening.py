@@ -74,13 +74,23 @@ def test_sigint_stops_a_running_simulate_early_with_its_result(sigint_raises, me
 def test_ctrl_c_during_a_run_that_would_then_hit_its_budget_ends_with_interrupted():
     # Regression (FINDINGS N11): the run went on to its step budget after the signal, and the pending
     # KeyboardInterrupt fired while the interpreter printed the BudgetError: a CPython object dump, "lost
-    # sys.stderr". The default budget of this run runs out some seconds after the signal; the signal ends it first.
-    child = ("import sys, vibrodrill as vd; print('ready', flush=True); "
-             "vd.simulate(t_end=1e5, t_eval=[])")
+    # sys.stderr". The budget of this run (4e6 steps) runs out about 3.5 s of CPU after it starts; the signal ends
+    # it first. The child says "ready" from the run's own first cancellation poll, so the signal always arrives
+    # inside simulate, however loaded the machine (a "ready" printed before the call let a slow child take the
+    # signal in Python code, before the run).
+    child = ("import vibrodrill as vd\n"
+             "class Ready:\n"
+             "    said = False\n"
+             "    def is_set(self):\n"
+             "        if not self.said:\n"
+             "            print('ready', flush=True)\n"
+             "            self.said = True\n"
+             "        return False\n"
+             "vd.simulate(t_end=1e5, t_eval=[], max_steps=4_000_000, cancel=Ready())\n")
     proc = subprocess.Popen([sys.executable, "-c", child], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
     try:
         assert proc.stdout is not None and proc.stdout.readline().strip() == "ready"
-        time.sleep(0.5)  # inside simulate
+        time.sleep(0.2)  # inside simulate, well before its budget
         proc.send_signal(signal.SIGINT)
         _, err = proc.communicate(timeout=60.0)  # a hang guard only
     finally:
