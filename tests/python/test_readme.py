@@ -34,6 +34,15 @@ def test_sweep_example_has_one_row_per_point(namespace):
     assert len(res) == 25 * 3 and res.ok.all()
 
 
+def test_lyapunov_example_gives_the_floquet_rates_of_the_orbit(namespace):
+    # "0.02, -8.56, -8.67, -inf 1/s: 0 along the flow, ln|mu|/T = -8.64 twice, and the stick's direction"
+    orb, spec = namespace["orb"], namespace["spec"]
+    rate = float(np.log(np.max(np.abs(orb.multipliers))) / orb.period)
+    assert rate == pytest.approx(-8.64, abs=0.01)
+    assert abs(spec.exponents[0]) < 0.05 and spec.exponents[3] == -np.inf
+    np.testing.assert_allclose(spec.exponents[1:3], rate, atol=0.1)
+
+
 def test_limit_cycle_example_gives_the_documented_orbit(namespace):
     orb = namespace["orb"]
     assert orb.period == pytest.approx(0.199, abs=5e-4) and orb.stable  # "# 0.199 s; |multipliers| 0.18, 0.18, ~0"
