@@ -152,6 +152,7 @@ class Run {
   void reintegrate(Switch& sw);
   void refine_on_real_steps(Switch& sw, double t_hi);
   void mark_step_start(double t);
+  bool reintegrates() const;
   void recover_crossing_past_extremum(const int* found, double t_step, Switch& sw);
   void advance_to(double t, bool inclusive);
   void sample_until(double t_limit, bool inclusive);
@@ -358,16 +359,21 @@ void Run::recover_crossing_past_extremum(const int* found, double t_step, Switch
 
 // The stepper's current step starts at (t, state()).
 void Run::mark_step_start(double t) {
+  if (!reintegrates()) return;  // a copy of the state every step, kept only for a run that re-steps to events
   t_start_ = t;
   N_VScale(1.0, y_.get(), start_.get());
 }
+
+// Event states from a real step: the explicit pairs with Options::reintegrate_events (CVODE's BDF and Adams keep
+// their own interpolant, of the method's order).
+bool Run::reintegrates() const { return ctx_.opt.reintegrate_events && is_explicit(ctx_.opt.method); }
 
 // A switch inside the last step of an explicit pair: the state there from a real step of the method from the step's
 // start, not from the dense output (ARKODE's Hermite interpolant is of degree 5 at most, so event states from it
 // cap every pair near the interpolant's order: a 1e-7 floor on the final state of event-rich runs). CVODE's
 // interpolant is its method's own polynomial, of the method's order: there the stepper declines.
 void Run::reintegrate(Switch& sw) {
-  if (!ctx_.opt.reintegrate_events) return;
+  if (!reintegrates()) return;
   const double t_hi = stepper_->current_time();  // the end of the step the root search ran on
   if (!(sw.t > t_start_ && sw.t < t_hi)) return;
   if (!stepper_->restep(t_start_, start_.get(), sw.t, y_.get(), rec_.stats())) return;
