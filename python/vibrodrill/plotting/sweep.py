@@ -109,40 +109,12 @@ def plot_bifurcation(
         )
         ax.plot([], [], ls="none", marker=".", markersize=6, color=color, label=label)  # legend entry
     empty = np.array([s.size == 0 for s in samples], dtype=bool)
-    if np.any(ok & empty):
-        ax.plot(
-            x[ok & empty],
-            np.full(int(np.sum(ok & empty)), 0.03),
-            ls="none",
-            marker="|",
-            color="tab:gray",
-            markersize=5,
-            transform=ax.get_xaxis_transform(),
-            label="no impact" if section == "impact_velocity" else "no cycle (steady sliding)",
-        )
-    if np.any(~ok):
-        ax.plot(
-            x[~ok],
-            np.full(int(np.sum(~ok)), 0.02),
-            ls="none",
-            marker="x",
-            color="tab:red",
-            markersize=4,
-            transform=ax.get_xaxis_transform(),
-            label="failed run",
-        )
-    if DIRECTIONS_DIFFER in sweep_result.table and np.any(sweep_result.column(DIRECTIONS_DIFFER)):
-        differ = np.asarray(sweep_result.column(DIRECTIONS_DIFFER), dtype=bool)
-        ax.plot(
-            x[differ],
-            np.full(int(np.sum(differ)), 0.97),
-            ls="none",
-            marker="v",
-            color="tab:purple",
-            markersize=4,
-            transform=ax.get_xaxis_transform(),
-            label="up and down walks differ",
-        )
+    _mark(ax, x, ok & empty, 0.03, "|", "tab:gray", 5,
+          "no impact" if section == "impact_velocity" else "no cycle (steady sliding)")
+    _mark(ax, x, ~ok, 0.02, "x", "tab:red", 4, "failed run")
+    if DIRECTIONS_DIFFER in sweep_result.table:
+        _mark(ax, x, np.asarray(sweep_result.column(DIRECTIONS_DIFFER), dtype=bool), 0.97, "v", "tab:purple", 4,
+              "up and down walks differ")
     ax.set_xlabel(xlabel)
     ax.set_ylabel(ylabel)
     if x.size > 1 and np.ptp(x) > 0:
@@ -229,3 +201,11 @@ def bifurcation_figure(sweep_result: SweepResult, axis: str, section: str = "bot
         for ax in axs[:-1, 0]:
             ax.set_xlabel("")
     return fig
+
+
+def _mark(ax: Any, x: np.ndarray, where: np.ndarray, height: float, marker: str, color: str, size: float,
+          label: str) -> None:
+    """Markers at the points ``x[where]``, at ``height`` of the axes (0 bottom, 1 top), when there are any."""
+    if np.any(where):
+        ax.plot(x[where], np.full(int(np.sum(where)), height), ls="none", marker=marker, color=color,
+                markersize=size, transform=ax.get_xaxis_transform(), label=label)
