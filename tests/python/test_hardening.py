@@ -345,7 +345,10 @@ def test_auto_finishes_whenever_bdf_or_dopri5_does_at_no_more_than_3x_the_better
     auto, picked = _cost(p, "auto", kw)
     finished = [c for c in (bdf, dopri5) if c is not None]
     if not finished:
-        pytest.skip(f"{name}: neither method finishes within {AUTO_BUDGET} steps")
+        # Nothing to compare the cost with: then auto, like both methods, must stop with a typed
+        # IntegrationError within the budget (any other exception fails inside _cost), not finish by luck or hang.
+        assert auto is None, f"{name}: auto ({picked}) finished where neither bdf nor dopri5 did"
+        return
     assert auto is not None, f"{name}: auto ({picked}) did not finish"
     assert auto <= 3 * min(finished), (name, picked, auto, bdf, dopri5)
 
