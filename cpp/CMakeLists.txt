@@ -49,5 +49,6 @@ target_link_libraries(vibrodrill_core
           $<TARGET_NAME_IF_EXISTS:vibrodrill_fast_kernels>)
 # sundials/library.cpp is the one place that installs the kernels, when they are built.
 target_compile_definitions(vibrodrill_core PRIVATE VIBRODRILL_FAST_KERNELS=$<BOOL:${VIBRODRILL_FAST_KERNELS}>)
+target_link_libraries(vibrodrill_core PRIVATE ${CMAKE_DL_LIBS})
 target_compile_options(vibrodrill_core PRIVATE ${_vibrodrill_warnings})
 add_library(vibrodrill::core ALIAS vibrodrill_core)

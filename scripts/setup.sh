@@ -1,13 +1,18 @@
 #!/usr/bin/env bash
 # Set up a fresh Debian 12 machine: system libraries (SUNDIALS 6.4, Eigen, GoogleTest, Google Benchmark),
-# a virtual environment in .venv, and vibrodrill installed into it with its test extras (pytest and the tools of
-# the gates in scripts/test.sh: ruff, mypy with stubtest, Sphinx with numpydoc and myst-parser).
+# SUNDIALS once more from Debian's source package of the installed version, built as Debian meant it (-O2;
+# scripts/build_sundials.sh, once, into ~/.cache/vibrodrill; without network the system's -O0 library is used and
+# configure says so), a virtual environment in .venv, and vibrodrill installed into it with its test extras
+# (pytest and the tools of the gates in scripts/test.sh: ruff, mypy with stubtest, Sphinx with numpydoc and
+# myst-parser).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 SUDO=""
 if [ "$(id -u)" -ne 0 ]; then SUDO="sudo"; fi
 need=()
-for pkg in libsundials-dev libeigen3-dev libgtest-dev libbenchmark-dev ninja-build cmake g++ python3-venv; do
+# dpkg-dev, gcc and xz-utils fetch, unpack and compile SUNDIALS' source package.
+for pkg in libsundials-dev libeigen3-dev libgtest-dev libbenchmark-dev ninja-build cmake g++ gcc dpkg-dev xz-utils \
+  python3-venv; do
   dpkg -s "$pkg" >/dev/null 2>&1 || need+=("$pkg")
 done
 if [ ${#need[@]} -gt 0 ]; then
@@ -20,9 +25,14 @@ if [ ! -x .venv/bin/python ]; then
   echo "== creating .venv"
   "$PY" -m venv .venv
 fi
+echo "== SUNDIALS from Debian's source package at -O2 (built once into the cache)"
+sundials=(-Ccmake.define.VIBRODRILL_SUNDIALS=auto)
+if bash scripts/build_sundials.sh >/dev/null; then
+  sundials=(-Ccmake.define.VIBRODRILL_SUNDIALS=debian-source)  # built: its absence later is an error
+fi
 .venv/bin/python -m pip install -q --upgrade pip
 echo "== building and installing vibrodrill into .venv"
-.venv/bin/python -m pip install -q ".[test]"
+.venv/bin/python -m pip install -q "${sundials[@]}" ".[test]"
 .venv/bin/python -m ruff --version
 .venv/bin/python -c "import mypy.stubtest, myst_parser, numpydoc, sphinx; print('sphinx', sphinx.__version__)"
-.venv/bin/python -c "import vibrodrill; print('vibrodrill', vibrodrill.__version__, 'ready')"
+.venv/bin/python -c "import vibrodrill; print('vibrodrill', vibrodrill.__version__, 'ready, SUNDIALS:', vibrodrill._core.SUNDIALS_BUILD)"

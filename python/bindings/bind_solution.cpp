@@ -180,6 +180,9 @@ void bind_solution(py::module_& m) {
   m.attr("STEP_FLOOR") = kStepFloor;
   m.attr("MAX_SAMPLES") = kMaxSamples;
   m.attr("CANCEL_POLL_SECONDS") = kCancelPollSeconds;
+  m.attr("SUNDIALS_BUILD") = sundials_build();
+  m.def("sundials_library", &sundials_library,
+        "The file this process loaded SUNDIALS' ARKODE library from, or '' when the loader cannot say.");
 
   m.def("simulate", &simulate_binding, py::arg("params"), py::arg("options"), py::arg("t_end"), py::arg("y0"),
         py::arg("t_eval"), py::arg("cancel") = py::none(),

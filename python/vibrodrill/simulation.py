@@ -167,7 +167,9 @@ class Result:
         State at ``t_end``.
     settings : dict
         Every approximation of the run: method, rtol, atol, max_step, max_steps (the budget used),
-        detect_grazing, ...; ``t_end`` where the run ended, ``t_requested``, and ``stopped``: None, or why an
+        detect_grazing, ...; ``sundials_build``, the SUNDIALS the core links ("debian-source <version> -O2",
+        Debian's source package built by ``scripts/build_sundials.sh``, or "system <version>"); ``t_end`` where
+        the run ended, ``t_requested``, and ``stopped``: None, or why an
         early stop ended it (the ``result`` of ``Interrupted``, ``SolverError``, ``ZenoError``, ``BudgetError``).
     params : Params
         The parameters used.
@@ -480,6 +482,7 @@ def _wrap(sol: Any, p: Params, method: str, friction: str = "switched", event_lo
         "fixed_step": o.fixed_step if o.fixed_step > 0 else None,
         # event states from a real step of the method (explicit pairs; CVODE keeps its own interpolant)
         "reintegrate_events": bool(o.reintegrate_events and method in ("dopri5", "verner", "fehlberg8")),
+        "sundials_build": _core.SUNDIALS_BUILD,  # "debian-source <version> -O2" or "system <version>"
         "t_end": sol.t_end,  # where the run ended: t_requested, or where an early stop settled last
         "t_requested": sol.t_requested,
         "stopped": None,

@@ -37,4 +37,13 @@ double sample_bytes(double n, const Options& options);
 /// "t_end = 1e+15"); `how` says how they follow from it (for a default grid), or is empty.
 void check_sample_count(double n, const Options& options, const std::string& argument, const std::string& how);
 
+/// Which SUNDIALS this process runs: the first line of the stamp scripts/build_sundials.sh installs beside the
+/// loaded library ("debian-source <version> -O2", Debian's source package as Debian meant it), else
+/// "system <version>" (the installed library; Debian's is compiled at -O0).
+std::string sundials_build();
+
+/// The file this process loaded SUNDIALS' ARKODE library from (the dynamic loader's answer), or "" when SUNDIALS
+/// is linked statically or the loader cannot say: what a test compares with sundials_build().
+std::string sundials_library();
+
 }  // namespace vibrodrill

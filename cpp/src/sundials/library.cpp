@@ -1,9 +1,16 @@
 #include "sundials/library.hpp"
 
+#include <fstream>
+#include <string>
+
+#include <arkode/arkode_erkstep.h>
+#include <dlfcn.h>
+#include <sundials/sundials_config.h>
 #include <sunlinsol/sunlinsol_dense.h>
 #include <sunmatrix/sunmatrix_dense.h>
 
 #include "vibrodrill/errors.hpp"
+#include "vibrodrill/integrator.hpp"
 
 #if VIBRODRILL_FAST_KERNELS
 #include "sundials/fast_kernels.hpp"
@@ -57,3 +64,27 @@ LinearSolverPtr Library::dense_solver(N_Vector y, SUNMatrix A) const {
 }
 
 }  // namespace vibrodrill::detail
+
+namespace vibrodrill {
+
+std::string sundials_library() {
+  Dl_info info{};
+  // ERKStepCreate lives in libsundials_arkode: the loader says which file it mapped it from.
+  if (dladdr(reinterpret_cast<void*>(&ERKStepCreate), &info) == 0 || info.dli_fname == nullptr) return "";
+  return info.dli_fname;
+}
+
+std::string sundials_build() {
+  // scripts/build_sundials.sh installs a stamp beside lib/: its first line names the build. What was loaded
+  // decides, not what was linked: LD_LIBRARY_PATH, for one, puts the system's library under the same binary.
+  const std::string lib = sundials_library();
+  const auto slash = lib.rfind('/');
+  if (slash != std::string::npos) {
+    std::ifstream stamp(lib.substr(0, slash) + "/../vibrodrill-build.txt");
+    std::string first;
+    if (stamp && std::getline(stamp, first) && !first.empty()) return first;
+  }
+  return std::string("system ") + SUNDIALS_VERSION;
+}
+
+}  // namespace vibrodrill
