@@ -51,19 +51,6 @@ void paper_run(benchmark::State& state, bool impact, Method method, double rtol,
 }
 
 void BM_PaperImpact_Bdf(benchmark::State& s) { paper_run(s, true, Method::Bdf, 1e-8, false); }
-// The same runs on SUNDIALS' own kernels (Debian's -O0 build) instead of the ones compiled here: identical
-// results, so the ratio is the saving of Options::optimised_kernels.
-Options library_kernels(Method m) {
-  Options o;
-  o.method = m, o.rtol = 1e-8, o.atol = 1e-10, o.optimised_kernels = false;
-  return o;
-}
-void BM_PaperNoImpact_Bdf_LibraryKernels(benchmark::State& s) {
-  paper_run_with(s, false, library_kernels(Method::Bdf), false);
-}
-void BM_PaperNoImpact_Dopri5_LibraryKernels(benchmark::State& s) {
-  paper_run_with(s, false, library_kernels(Method::DormandPrince), false);
-}
 // "No more model than the scene needs": the no-impact scene run with impact on but a gap of 10 m that the striker
 // never reaches, i.e. with the contact guards and their companions evaluated for nothing. Against
 // BM_PaperNoImpact_* (impact off, no contact guards) this is their cost.
@@ -173,8 +160,6 @@ BENCHMARK(BM_PaperNoImpact_Bdf_Sampled1ms)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_PaperImpact_Dopri5_Sampled1ms)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_PaperNoImpact_Dopri5_Sampled1ms)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_PaperImpact_Bdf_NoGrazingGuards)->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_PaperNoImpact_Bdf_LibraryKernels)->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_PaperNoImpact_Dopri5_LibraryKernels)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_PaperNoImpact_Bdf_UnreachableGapGuards)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_PaperNoImpact_Dopri5_UnreachableGapGuards)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Rhs);

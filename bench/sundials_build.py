@@ -1,4 +1,4 @@
-"""Debian's -O0 SUNDIALS against its source package built at -O2, with and without the project's kernels (not a test).
+"""Debian's -O0 SUNDIALS against its source package built at -O2, side by side on one binary (not a test).
 
 Run as ``.venv/bin/python bench/sundials_build.py [--rounds 5]`` with an extension built against the Debian-source
 build (``scripts/build_sundials.sh``; ``settings["sundials_build"]`` says ``debian-source ...``). The same binary
@@ -9,8 +9,8 @@ that the load of the shared machine falls on both alike; a child times every cas
 (final state, event times, counters) in every configuration; the script stops if not.
 
 The cases: 60 s of the paper's case from rest, with and without impact, rtol 1e-8, atol 1e-10, events only,
-for each method, with the project's recompiled vector, matrix and dense-LU kernels (``Options.optimised_kernels``,
-core only) on and off.
+for each method. (docs/performance.md, section 13, has the table, and the one measured at 8498b83 with the
+project's recompiled kernels on and off, since removed.)
 """
 
 from __future__ import annotations
@@ -47,21 +47,18 @@ def child(repeats: int) -> None:
     for scene, impact in SCENES.items():
         p = vd.Params(impact=impact)
         for method in METHODS:
-            for kernels in (True, False):
-                o = vd.SolverOptions(method=method, rtol=RTOL, atol=ATOL).to_core()
-                o.optimised_kernels = kernels
-                best = float("inf")
-                for _ in range(repeats):
-                    t0 = time.process_time()
-                    sol = _core.simulate(p.to_core(), o, T_END, [0.0] * 4, np.empty(0))
-                    best = min(best, time.process_time() - t0)
-                h = hashlib.sha256(np.asarray(sol.y_end).tobytes() + np.asarray(sol.event_t).tobytes())
-                stats = dict(sol.stats)
-                h.update(json.dumps({k: v for k, v in stats.items() if not k.startswith("time_")}).encode())
-                results[f"{method}/{scene}/{'kernels' if kernels else 'library'}"] = {
-                    "seconds": best, "digest": h.hexdigest(), "steps": stats["steps"],
-                    "rhs": stats["rhs_evals"], "roots": stats["root_evals"],
-                    "error_test_failures": stats["error_test_failures"]}
+            o = vd.SolverOptions(method=method, rtol=RTOL, atol=ATOL).to_core()
+            best = float("inf")
+            for _ in range(repeats):
+                t0 = time.process_time()
+                sol = _core.simulate(p.to_core(), o, T_END, [0.0] * 4, np.empty(0))
+                best = min(best, time.process_time() - t0)
+            h = hashlib.sha256(np.asarray(sol.y_end).tobytes() + np.asarray(sol.event_t).tobytes())
+            stats = dict(sol.stats)
+            h.update(json.dumps({k: v for k, v in stats.items() if not k.startswith("time_")}).encode())
+            results[f"{method}/{scene}"] = {
+                "seconds": best, "digest": h.hexdigest(), "steps": stats["steps"], "rhs": stats["rhs_evals"],
+                "roots": stats["root_evals"], "error_test_failures": stats["error_test_failures"]}
     print(json.dumps({"build": _core.SUNDIALS_BUILD, "results": results}))
 
 
@@ -97,20 +94,15 @@ def main() -> None:
                     sys.exit(f"{case}: the {lib} run differs from the first one: not bitwise equal")
     print(f"{a.rounds} rounds, best of {a.repeats}; median [ms]; SUNDIALS: {_core.SUNDIALS_BUILD} against "
           f"system (Debian's -O0); every configuration bitwise the same run")
-    print("| method | scene | steps | rhs | roots | err. fails | O0 + kernels | O0 library | O2 + kernels | "
-          "O2 library | O0+k / O2+k | O2 lib / O2+k | O0+k / O2 lib |")
-    print("|---|---|---|---|---|---|---|---|---|---|---|---|---|")
+    print("| method | scene | steps | rhs | roots | err. fails | -O0 [ms] | -O2 [ms] | -O0 / -O2 |")
+    print("|---|---|---|---|---|---|---|---|---|")
     for method in METHODS:
         for scene in SCENES:
             key = f"{method}/{scene}"
-            m = {(lib, k): statistics.median(times[lib][f"{key}/{k}"]) * 1e3
-                 for lib in ("O0", "O2") for k in ("kernels", "library")}
-            s = first[f"{key}/kernels"]
+            o0, o2 = (statistics.median(times[lib][key]) * 1e3 for lib in ("O0", "O2"))
+            s = first[key]
             print(f"| {method} | {scene} | {s['steps']} | {s['rhs']} | {s['roots']} | {s['error_test_failures']} | "
-                  f"{m['O0', 'kernels']:.1f} | {m['O0', 'library']:.1f} | {m['O2', 'kernels']:.1f} | "
-                  f"{m['O2', 'library']:.1f} | {m['O0', 'kernels'] / m['O2', 'kernels']:.2f} | "
-                  f"{m['O2', 'library'] / m['O2', 'kernels']:.2f} | {m['O0', 'kernels'] / m['O2', 'library']:.2f} |")
-
+                  f"{o0:.1f} | {o2:.1f} | {o0 / o2:.2f} |")
 
 if __name__ == "__main__":
     main()

@@ -182,7 +182,6 @@ class Options(metaclass=_pybind11_type):
     event_location: EventLocation
     fixed_step: float
     reintegrate_events: bool
-    optimised_kernels: bool
     own_dense_output: bool
     def __init__(self) -> None: ...
     @staticmethod

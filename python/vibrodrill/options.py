@@ -49,9 +49,8 @@ STEP_FLOOR: int = _core.STEP_FLOOR
 MAX_SAMPLES: int = _core.MAX_SAMPLES
 #: The core's field table of ``Options`` (name, kind, unit, doc, range).
 FIELDS: dict[str, _core.Field] = _fields.table(_core.Options)
-#: Core fields that stay at the core's defaults: the Zeno guard and the kernel and dense-output switches of the
-#: benchmarks.
-CORE_ONLY: tuple[str, ...] = ("zeno_events", "zeno_dt", "optimised_kernels", "own_dense_output")
+#: Core fields that stay at the core's defaults: the Zeno guard and the dense-output switch of the benchmarks.
+CORE_ONLY: tuple[str, ...] = ("zeno_events", "zeno_dt", "own_dense_output")
 _CORE_VALUES: dict[str, Mapping[str, Any]] = {
     "method": METHODS, "friction": FRICTIONS, "event_location": EVENT_LOCATIONS
 }

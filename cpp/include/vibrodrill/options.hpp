@@ -76,7 +76,6 @@ struct Options {
   EventLocation event_location = EventLocation::Roots;
   double fixed_step = 0.0;
   bool reintegrate_events = true;
-  bool optimised_kernels = true;
   bool own_dense_output = true;
   /// Throws std::invalid_argument naming the field, its value and the valid range (including combinations).
   void validate() const;
@@ -151,9 +150,6 @@ struct FieldTable<Options> {
             "explicit pairs: take the state at a located event from a real step of the method from the step's "
             "start (and refine the event time on such steps), not from the dense output; false only to measure "
             "the difference"),
-      field("optimised_kernels", &Options::optimised_kernels, "",
-            "run SUNDIALS' vector, dense-matrix and dense-LU kernels as compiled here (bitwise the same results; "
-            "Debian builds the library at -O0); false only to measure the difference"),
       field("own_dense_output", &Options::own_dense_output, "",
             "evaluate the samples of each step from its dense-output data here instead of one library call "
             "per sample (bitwise the same samples); false only to measure the difference"));

@@ -189,8 +189,7 @@ Run::Run(const Params& p, const Options& o, double t_end, const State& y0, const
       rec_(ctx_, t_end, t_eval),
       settled_(static_cast<std::size_t>(ctx_.num_states)),
       cancel_(cancel),
-      next_poll_(std::chrono::steady_clock::now()),
-      lib_(o.optimised_kernels) {
+      next_poll_(std::chrono::steady_clock::now()) {
   const int n = ctx_.num_states;
   y_ = lib_.vector(n), work_ = lib_.vector(n), atol_ = lib_.vector(n), start_ = lib_.vector(n);
   set_initial_state(y0);

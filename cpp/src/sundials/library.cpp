@@ -12,10 +12,6 @@
 #include "vibrodrill/errors.hpp"
 #include "vibrodrill/integrator.hpp"
 
-#if VIBRODRILL_FAST_KERNELS
-#include "sundials/fast_kernels.hpp"
-#endif
-
 namespace vibrodrill::detail {
 namespace {
 
@@ -25,18 +21,9 @@ Ptr made(Ptr object, const char* what, const char* call) {
   return object;
 }
 
-#if VIBRODRILL_FAST_KERNELS
-void install_fast_kernels(N_Vector v) { use_fast_vector_ops(v); }
-void install_fast_kernels(SUNMatrix A) { use_fast_matrix_ops(A); }
-void install_fast_kernels(SUNLinearSolver S) { use_fast_dense_solver(S); }
-#else
-template <class Object>
-void install_fast_kernels(Object) {}  // not built: the library's own kernels
-#endif
-
 }  // namespace
 
-Library::Library(bool fast_kernels) : fast_(VIBRODRILL_FAST_KERNELS && fast_kernels) {
+Library::Library() {
   SUNContext ctx = nullptr;
   if (SUNContext_Create(nullptr, &ctx) != 0)
     throw SolverError("SUNContext_Create failed", 0, "", "SUNContext_Create", "");
@@ -44,23 +31,17 @@ Library::Library(bool fast_kernels) : fast_(VIBRODRILL_FAST_KERNELS && fast_kern
 }
 
 VectorPtr Library::vector(sunindextype n) const {
-  VectorPtr v = made(VectorPtr(N_VNew_Serial(n, ctx_.get())), "N_VNew_Serial failed", "N_VNew_Serial");
-  if (fast_) install_fast_kernels(v.get());
-  return v;
+  return made(VectorPtr(N_VNew_Serial(n, ctx_.get())), "N_VNew_Serial failed", "N_VNew_Serial");
 }
 
 MatrixPtr Library::dense_matrix(sunindextype n) const {
-  MatrixPtr A = made(MatrixPtr(SUNDenseMatrix(n, n, ctx_.get())), "dense matrix or solver creation failed",
-                     "SUNDenseMatrix");
-  if (fast_) install_fast_kernels(A.get());
-  return A;
+  return made(MatrixPtr(SUNDenseMatrix(n, n, ctx_.get())), "dense matrix or solver creation failed",
+              "SUNDenseMatrix");
 }
 
 LinearSolverPtr Library::dense_solver(N_Vector y, SUNMatrix A) const {
-  LinearSolverPtr S = made(LinearSolverPtr(SUNLinSol_Dense(y, A, ctx_.get())),
-                           "dense matrix or solver creation failed", "SUNLinSol_Dense");
-  if (fast_) install_fast_kernels(S.get());
-  return S;
+  return made(LinearSolverPtr(SUNLinSol_Dense(y, A, ctx_.get())), "dense matrix or solver creation failed",
+              "SUNLinSol_Dense");
 }
 
 }  // namespace vibrodrill::detail
