@@ -13,8 +13,8 @@ from pathlib import Path
 import numpy as np
 
 import vibrodrill as vd
-from vibrodrill.limit_cycle import continue_orbit
 from vibrodrill.plotting import plot_branch, save_figure
+from vibrodrill.studies.orbits import continue_orbit
 
 
 def main() -> None:

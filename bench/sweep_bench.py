@@ -34,7 +34,7 @@ import numpy as np
 
 import vibrodrill as vd
 from vibrodrill.analysis import REGIMES
-from vibrodrill.sweeps import DIRECTIONS_DIFFER, SweepResult, sweep
+from vibrodrill.studies.sweep import DIRECTIONS_DIFFER, SweepResult, sweep
 
 
 def _same(a: SweepResult, b: SweepResult) -> bool:

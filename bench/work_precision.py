@@ -46,7 +46,7 @@ from reference import cvode_model, hybrid_model, scipy_model
 
 import vibrodrill as vd
 from vibrodrill.analysis import upward_crossings
-from vibrodrill.simulation import STICK
+from vibrodrill.core.simulation import STICK
 
 T_END = 10.0  # [s], every scene but impact_1s
 DT_SAMPLE = 1e-4

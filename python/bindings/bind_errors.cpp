@@ -1,5 +1,5 @@
 // Typed C++ stops become Python exceptions carrying t, mode (and call, flag for SolverError) and `solution`, the
-// partial Solution up to the last settled time (vibrodrill.simulation turns it into `result`).
+// partial Solution up to the last settled time (vibrodrill.core.simulation turns it into `result`).
 #include <Python.h>
 
 #include "binders.hpp"

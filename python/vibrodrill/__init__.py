@@ -6,9 +6,10 @@ a lever, coupled through a second spring and a dashpot, hits the bit through a o
 contact with a gap. A C++ hybrid integrator on SUNDIALS (CVODE and ARKODE) does the numerics; this package sets
 parameters, runs, analyses and plots.
 
-The top level holds the entry points, the parameter and result types and the errors; the helpers behind them
-stay in their modules (``vibrodrill.analysis.signal``, ``vibrodrill.simulation``, ``vibrodrill.limit_cycle``, ...),
-and the figures in ``vibrodrill.plotting`` (loaded on first use, with matplotlib).
+The top level holds the entry points, the parameter and result types and the errors. The package has one layer
+per folder, and each imports only from those below it: ``cli`` -> ``paper`` -> ``plotting`` -> ``studies`` ->
+``analysis`` -> ``core`` -> ``_support`` -> ``_core`` (the extension). The figures in ``vibrodrill.plotting`` load
+on first use, with matplotlib.
 
 >>> import vibrodrill as vd
 >>> r = vd.simulate(vd.Params(), t_end=5.0)
@@ -22,16 +23,16 @@ from typing import TYPE_CHECKING, Any
 from ._core import BudgetError, IntegrationError, Interrupted, SolverError, ZenoError
 from ._version import __version__
 from .analysis import Impacts, NaturalFrequencies, Summary, impacts, natural_frequencies, summarize
-from .attractors import Attractor, Basins, basins
-from .design_atlas import Atlas, atlas
-from .design_search import Design, design
-from .limit_cycle import BifurcationPoint, Branch, PeriodicOrbit, continue_orbit, find_periodic_orbit
-from .lyapunov import LyapunovSpectrum, lyapunov_exponents
-from .options import SolverOptions
-from .params import Params
-from .regime_boundaries import BoundaryCurve, boundaries, continue_boundary
-from .simulation import Events, Result, simulate
-from .sweeps import SweepResult, sweep
+from .core.options import SolverOptions
+from .core.params import Params
+from .core.simulation import Events, Result, simulate
+from .studies.atlas import Atlas, atlas
+from .studies.basins import Attractor, Basins, basins
+from .studies.boundaries import BoundaryCurve, boundaries, continue_boundary
+from .studies.design import Design, design
+from .studies.lyapunov import LyapunovSpectrum, lyapunov_exponents
+from .studies.orbits import BifurcationPoint, Branch, PeriodicOrbit, continue_orbit, find_periodic_orbit
+from .studies.sweep import SweepResult, sweep
 
 if TYPE_CHECKING:
     from . import plotting

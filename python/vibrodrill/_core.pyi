@@ -24,7 +24,7 @@ STEP_FLOOR: int
 MAX_SAMPLES: int
 CANCEL_POLL_SECONDS: float
 
-# The early stops: the core sets t, mode (call, flag) and `solution`, the partial Solution; vibrodrill.simulation
+# The early stops: the core sets t, mode (call, flag) and `solution`, the partial Solution; vibrodrill.core.simulation
 # replaces `solution` by `result`, the Result up to the last settled time (None when the run never started).
 class IntegrationError(RuntimeError):
     t: float

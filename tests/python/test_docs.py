@@ -1,4 +1,5 @@
-"""The reliability page (docs/reliability.rst) names the tests behind each promise: every name must exist."""
+"""The reliability page (docs/reliability.rst) names the tests behind each promise, by their path under tests/python:
+every name must exist."""
 
 import re
 from pathlib import Path
@@ -11,7 +12,7 @@ def test_every_test_the_reliability_page_names_exists():
     named: list[tuple[str, str]] = []
     current = None
     # "test_x.py::test_a", then "::test_b" continuations refer to the last file named
-    for m in re.finditer(r"``(?:(test_\w+\.py))?(?:::(test_\w+))?``", text):
+    for m in re.finditer(r"``(?:((?:\w+/)?test_\w+\.py))?(?:::(test_\w+))?``", text):
         file, func = m.group(1), m.group(2)
         if file:
             current = file

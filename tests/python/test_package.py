@@ -14,12 +14,12 @@ import numpy as np
 import pytest
 
 import vibrodrill as vd
-from vibrodrill._optional import optional_import
-from vibrodrill._parallel import Progress, parallel_map
+from vibrodrill._support.optional import optional_import
+from vibrodrill._support.parallel import Progress, parallel_map
 from vibrodrill.analysis import classify
 from vibrodrill.cli import build_parser, main
 from vibrodrill.cli._assign import parse_assignments
-from vibrodrill.sweeps import sweep
+from vibrodrill.studies.sweep import sweep
 
 KICK = [0.0, -0.06, 0.0, 0.0]
 
@@ -53,8 +53,8 @@ def test_all_holds_entry_points_types_and_errors_only():
 
 
 def test_no_module_is_shadowed_by_a_function_of_its_name():
-    for module in ("sweeps", "design_search", "analysis", "plotting", "paper", "cli", "limit_cycle", "design_atlas",
-                   "attractors", "regime_boundaries"):
+    for module in ("studies.sweep", "studies.design", "analysis", "plotting", "paper", "cli", "studies.orbits",
+                   "studies.atlas", "studies.basins", "studies.boundaries", "studies.lyapunov", "core.simulation"):
         assert isinstance(importlib.import_module(f"vibrodrill.{module}"), types.ModuleType)
     assert callable(vd.sweep) and callable(vd.design) and callable(vd.atlas) and callable(vd.basins)
 
@@ -204,8 +204,8 @@ def _door_cases() -> list[tuple[str, object, str]]:
     """(function, a call with a wrong type in one argument, the argument's name)."""
     from vibrodrill import plotting
     from vibrodrill.analysis import contact_impulses
-    from vibrodrill.limit_cycle import finite_difference_jacobian, poincare_map
     from vibrodrill.paper import reproduce
+    from vibrodrill.studies.orbits import finite_difference_jacobian, poincare_map
 
     z = [0.0, -0.4, 0.3]
     return [

@@ -5,8 +5,8 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 from .. import _core
-from .._fields import require
-from ..params import Params
+from .._support.checks import require
+from ..core.params import Params
 
 
 @dataclass(frozen=True)

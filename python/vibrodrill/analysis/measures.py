@@ -9,10 +9,10 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .._fields import finite_real, positive_real, reject, require, to_real
-from .._frozen import ReadOnlyArrays
-from ..lyapunov import largest_over
-from ..simulation import STICK, Result
+from .._support.checks import finite_real, positive_real, reject, require, to_real
+from .._support.frozen import ReadOnlyArrays
+from ..core.simulation import STICK, Result
+from .lyapunov import largest_over
 from .signal import detect_period, fft_frequency, local_maxima, settling_index, upward_crossings
 
 #: Regime labels, in the order of the regime-map legend (``"failed"``: the run raised).

@@ -18,8 +18,8 @@ import warnings
 from collections.abc import Iterator, Sequence
 from typing import Any, NoReturn, TextIO
 
-from .. import __version__
 from .._core import IntegrationError
+from .._version import __version__
 from . import atlas, continue_, paper, regime_map, run, sweep
 from ._common import EXIT_FAILURE, EXIT_INTERRUPTED, EXIT_USAGE, say
 

@@ -1,5 +1,5 @@
 """``NAME=VALUE`` parsing for the commands' ``--set`` option, strict by the kind of each field of the core's table
-(``vibrodrill.params.FIELDS``): a new parameter joins without an edit here."""
+(``vibrodrill.core.params.FIELDS``): a new parameter joins without an edit here."""
 
 from __future__ import annotations
 
@@ -7,7 +7,7 @@ import math
 from collections.abc import Sequence
 from typing import Any
 
-from ..params import FIELDS, Params
+from ..core.params import FIELDS, Params
 
 #: The spellings of a flag (case-insensitive); anything else is refused, so ``impact=ture`` is an error, not False.
 TRUE_WORDS: tuple[str, ...] = ("true", "yes", "on", "1")

@@ -17,8 +17,8 @@ from typing import Any
 
 import numpy as np
 
-from ..params import AXES, DEFAULT_HOLD, HOLDS
-from ..sweeps import DIRECTIONS_DIFFER, SweepResult
+from ..core.params import AXES, DEFAULT_HOLD, HOLDS
+from ..studies.sweep import DIRECTIONS_DIFFER, SweepResult
 
 #: Exit statuses: success, a run that failed (a solver error, a budget), a user error (bad input, an output path
 #: that cannot be written), Ctrl-C (128 + SIGINT, what a shell reports for a process killed by it).

@@ -9,7 +9,7 @@ import time
 import warnings
 from typing import Any
 
-from ..design_atlas import DEFAULT_AXES, atlas
+from ..studies.atlas import DEFAULT_AXES, atlas
 from ._assign import base_params
 from ._common import (
     EXIT_INTERRUPTED,

@@ -9,8 +9,8 @@ from typing import Any
 
 import numpy as np
 
-from ..limit_cycle import continue_orbit
-from ..sweeps import sweep
+from ..studies.orbits import continue_orbit
+from ..studies.sweep import sweep
 from ._assign import base_params
 from ._common import (
     EXIT_INTERRUPTED,

@@ -7,7 +7,7 @@ from typing import Any
 
 import numpy as np
 
-from ..sweeps import sweep
+from ..studies.sweep import sweep
 from ._assign import base_params
 from ._common import (
     add_run_options,

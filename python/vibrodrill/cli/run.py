@@ -12,13 +12,13 @@ from dataclasses import asdict
 from pathlib import Path
 from typing import Any
 
-from .. import __version__
 from .._core import IntegrationError
-from .._json import write_json
+from .._support.jsonio import write_json
+from .._version import __version__
 from ..analysis import natural_frequencies, summarize
-from ..options import METHODS
-from ..params import Params
-from ..simulation import Result, simulate
+from ..core.options import METHODS
+from ..core.params import Params
+from ..core.simulation import Result, simulate
 from ._assign import base_params
 from ._common import EXIT_FAILURE, EXIT_INTERRUPTED, EXIT_OK, finite_number, output_dir, say
 

@@ -7,7 +7,7 @@ from typing import Any
 
 import numpy as np
 
-from ..sweeps import DIRECTIONS, SECTIONS, sweep
+from ..studies.sweep import DIRECTIONS, SECTIONS, sweep
 from ._assign import base_params
 from ._common import (
     add_axis_range,

@@ -14,9 +14,9 @@ from typing import Any
 
 import numpy as np
 
-from .._fields import require
-from .._parallel import Progress, ProgressArg, parallel_map
-from ..params import Params
+from .._support.checks import require
+from .._support.parallel import Progress, ProgressArg, parallel_map
+from ..core.params import Params
 from . import figures
 from .report import calibrate, claims, markdown
 from .scenes import PAPER, Config, Scene, beta_scene_name, map_scene_name, run_scene, scene_specs

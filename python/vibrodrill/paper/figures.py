@@ -10,8 +10,8 @@ import numpy as np
 
 from ..analysis.measures import Summary
 from ..analysis.signal import fft_frequency
+from ..core.simulation import Result
 from ..plotting import pyplot, regime_map, save_figure
-from ..simulation import Result
 from .scenes import PAPER, PAPER_BANDS, Config, Scene
 
 

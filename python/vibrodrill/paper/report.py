@@ -12,7 +12,7 @@ import numpy as np
 
 from ..analysis.linear import natural_frequencies
 from ..analysis.measures import Summary, impacts
-from ..params import Params
+from ..core.params import Params
 from .scenes import PAPER, Config, Scene, beta_scene_name
 
 # One row of the report: claim, the paper's value, ours, verdict, reason / evidence (a plain comment: autodoc

@@ -13,9 +13,10 @@ from typing import Any
 import numpy as np
 
 from .._core import IntegrationError
+from ..analysis.grid import PAPER_BETA_STABLE, PAPER_RATIO_RULE
 from ..analysis.measures import Summary, failed_summary, summarize
-from ..params import Hold, Params
-from ..simulation import Result, simulate
+from ..core.params import Hold, Params
+from ..core.simulation import Result, simulate
 
 #: Numbers the paper reports (section 4 and the conclusions).
 PAPER: dict[str, Any] = {
@@ -25,8 +26,8 @@ PAPER: dict[str, Any] = {
     "f_no_impact": 29.29,
     "f_impact": 27.45,
     "striker_swing": 4.0,
-    "ratio_rule": (0.75, 0.8),
-    "beta_stable": (0.25, 0.5),
+    "ratio_rule": PAPER_RATIO_RULE,
+    "beta_stable": PAPER_BETA_STABLE,
 }
 #: The paper's design rules as ranges of the regime map's axes (section 3.2.4 and the conclusions).
 PAPER_BANDS: dict[str, tuple[float, float]] = {

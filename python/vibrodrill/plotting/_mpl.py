@@ -6,7 +6,7 @@ import contextlib
 from pathlib import Path
 from typing import Any
 
-from .._optional import optional_import
+from .._support.optional import optional_import
 
 
 def pyplot() -> Any:

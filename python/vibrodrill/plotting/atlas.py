@@ -7,8 +7,9 @@ from typing import Any
 
 import numpy as np
 
-from .._fields import require
-from ..design_atlas import Atlas, cell_edges
+from .._support.checks import require
+from ..analysis.grid import cell_edges
+from ..studies.atlas import Atlas
 from ._mpl import pyplot
 from .maps import regime_map
 from .sweep import AXIS_LABELS

@@ -6,9 +6,9 @@ from typing import Any
 
 import numpy as np
 
-from .._fields import require
-from ..attractors import NO_LABEL, Basins
-from ..design_atlas import cell_edges
+from .._support.checks import require
+from ..analysis.grid import cell_edges
+from ..studies.basins import NO_LABEL, Basins
 from ._mpl import pyplot
 from .maps import REGIME_COLORS
 

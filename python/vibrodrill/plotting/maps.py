@@ -7,9 +7,10 @@ from typing import Any
 
 import numpy as np
 
-from .._fields import require
+from .._support.checks import require
+from ..analysis.grid import cell_edges
 from ..analysis.measures import REGIMES
-from ..sweeps import SweepResult
+from ..studies.sweep import SweepResult
 from ._mpl import pyplot
 from .sweep import AXIS_LABELS
 
@@ -25,15 +26,6 @@ REGIME_COLORS: dict[str, str] = {
     "irregular": "#fd8d3c",
     "failed": "#bdbdbd",
 }
-
-
-def _edges(values: np.ndarray) -> np.ndarray:
-    """Cell edges half-way between sorted distinct values (one cell per value)."""
-    if values.size == 1:
-        h = 0.5 * abs(values[0]) if values[0] != 0 else 0.5
-        return np.array([values[0] - h, values[0] + h])
-    mid = 0.5 * (values[1:] + values[:-1])
-    return np.concatenate(([2 * values[0] - mid[0]], mid, [2 * values[-1] - mid[-1]]))
 
 
 def _band(ax: Any, axis: str, lo: float, hi: float) -> None:
@@ -115,8 +107,8 @@ def regime_map(
     cmap = ListedColormap([REGIME_COLORS[c] for c in REGIMES]).with_extremes(bad="white")  # white: no point
     norm = BoundaryNorm(np.arange(len(REGIMES) + 1) - 0.5, len(REGIMES))
     ax.pcolormesh(
-        _edges(ux),
-        _edges(uy),
+        cell_edges(ux),
+        cell_edges(uy),
         np.ma.masked_invalid(code),
         cmap=cmap,
         norm=norm,

@@ -7,8 +7,8 @@ from typing import Any
 
 import numpy as np
 
-from .._fields import require
-from ..simulation import STICK, Result
+from .._support.checks import require
+from ..core.simulation import STICK, Result
 from ._mpl import pyplot, save_figure
 
 

@@ -6,9 +6,9 @@ from typing import Any
 
 import numpy as np
 
-from .._fields import require
-from ..limit_cycle import Branch
-from ..sweeps import DIRECTIONS_DIFFER, DOWN_SUFFIX, SECTION_AT_SLIP, SECTIONS, SweepResult
+from .._support.checks import require
+from ..studies.orbits import Branch
+from ..studies.sweep import DIRECTIONS_DIFFER, DOWN_SUFFIX, SECTION_AT_SLIP, SECTIONS, SweepResult
 from ._mpl import pyplot
 
 #: Axis label and display scale of every sweepable parameter (value shown = scale * SI value).

@@ -1,0 +1,224 @@
+"""The core's field tables on the Python side: strict conversion of arguments into the core's types.
+
+Each C++ struct of scalars lists its fields once (``cpp/include/vibrodrill/fields.hpp``); ``_core.Params.fields()``
+and ``_core.Options.fields()`` return that table (name, kind, unit, doc, range) and the C++ ``validate()`` holds
+every rule and every message. This module only converts, strictly, so that nothing is silently reinterpreted on
+the way: a real is an int, a float or a numpy real (not a bool, not a str), a count is integral, a flag is a bool
+or a numpy bool, a choice is one of the Python names of the core's enumerators. Anything else is a
+``ValueError`` of the one form ``name = value is out of range: <range>``.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+import sys
+from collections.abc import Mapping
+from typing import TYPE_CHECKING, Any, TypeVar
+
+import numpy as np
+
+from .. import _core
+
+if TYPE_CHECKING:
+    from _typeshed import DataclassInstance
+
+E = TypeVar("E")
+T = TypeVar("T")
+
+#: The largest count the core's ``long`` holds (LP64).
+_COUNT_MAX = 2**63 - 1
+
+
+def value_text(value: Any) -> str:
+    """``repr(value)``, bounded: an int too large for a double reads as ``1.000e+400`` (Python refuses to print
+    ints of more than 4300 digits, and a message should not be a page of them)."""
+    if isinstance(value, int) and not isinstance(value, bool) and value.bit_length() > 1023:
+        exponent = int(math.log10(abs(value)))
+        mantissa = abs(value) // 10 ** (exponent - 3)
+        return f"{'-' if value < 0 else ''}{mantissa // 1000}.{mantissa % 1000:03d}e+{exponent}"
+    text = repr(value)
+    return text if len(text) <= 200 else text[:120] + f"... ({len(text)} characters)"
+
+
+def reject(name: str, value: Any, range_text: str) -> ValueError:
+    """The one form of every message: ``name = value is out of range: <range>``."""
+    return ValueError(f"{name} = {value_text(value)} is out of range: {range_text}")
+
+
+def require(name: str, value: Any, cls: type[T], what: str | None = None) -> T:
+    """``value`` if it is a ``cls``; else the one ``TypeError`` of the package, naming the argument, the value, its
+    type and the type it must be (``what``, by default ``vibrodrill.X`` for a type the top level exports).
+
+    Without it a ``None`` or a ``dict`` handed to ``summarize`` fails deep inside with an ``AttributeError``.
+    """
+    if not isinstance(value, cls):
+        raise TypeError(f"{name} = {value_text(value)} has type {type(value).__name__}: must be "
+                        f"{what or 'a ' + _public_name(cls)}")
+    return value
+
+
+def _public_name(cls: type) -> str:
+    """``vibrodrill.Result`` for a type the top level exports, else its full name (``...paper.scenes.Config``)."""
+    top = sys.modules.get("vibrodrill")
+    if top is not None and getattr(top, cls.__name__, None) is cls:
+        return f"vibrodrill.{cls.__name__}"
+    return f"{cls.__module__}.{cls.__qualname__}"
+
+
+def to_real(name: str, value: Any, range_text: str = "must be finite") -> float:
+    """``value`` as a float: an int, a float or a numpy real; a bool or a str is refused, and an int too large
+    for a double is out of ``range_text`` (the field's range)."""
+    if isinstance(value, (bool, np.bool_)) or not isinstance(value, (int, float, np.integer, np.floating)):
+        raise reject(name, value, "must be a real number")
+    try:
+        return float(value)
+    except OverflowError:
+        raise reject(name, value, f"{range_text} (it overflows a double)") from None
+
+
+def to_count(name: str, value: Any) -> int:
+    """``value`` as an int: an integer (int, numpy integer, or a float with an integral value)."""
+    if isinstance(value, (bool, np.bool_)) or not isinstance(value, (int, float, np.integer, np.floating)):
+        raise reject(name, value, "must be an integer")
+    if isinstance(value, (float, np.floating)) and not (math.isfinite(value) and float(value).is_integer()):
+        raise reject(name, value, "must be an integer")
+    n = int(value)
+    if not -_COUNT_MAX - 1 <= n <= _COUNT_MAX:
+        raise reject(name, value, "must be an integer that fits the core's 64-bit count")
+    return n
+
+
+def to_reals(name: str, value: Any, range_text: str) -> np.ndarray:
+    """``value`` as a one-dimensional float64 array, strictly: a sequence or an array of ints, floats or numpy
+    reals. A string, bools, complex numbers, a masked array, a nested or ragged sequence or any other number of
+    dimensions is out of ``range_text``; the values themselves (finite, ordered, ...) are the core's to check."""
+    if isinstance(value, (str, bytes)):
+        raise reject(name, value, range_text)
+    if isinstance(value, np.ma.MaskedArray):  # np.asarray drops the mask: the masked entries would be used
+        raise reject(name, value, f"{range_text}, not a masked array (fill it or drop the masked entries first)")
+    try:
+        a = np.asarray(value)
+    except (ValueError, TypeError):  # a ragged sequence: numpy's own message names nothing
+        raise reject(name, value, range_text) from None
+    if a.ndim != 1 or not (a.dtype.kind in "iuf" or (a.size == 0 and a.dtype.kind in "iufO")):
+        raise reject(name, value, range_text)
+    return np.ascontiguousarray(a, dtype=np.float64)
+
+
+def to_flag(name: str, value: Any) -> bool:
+    """``value`` as a bool: a bool or a numpy bool (not 0 or 1)."""
+    if not isinstance(value, (bool, np.bool_)):
+        raise reject(name, value, "must be True or False")
+    return bool(value)
+
+
+def to_choice(name: str, value: Any, names: Mapping[str, Any]) -> str:
+    """``value`` checked to be one of ``names`` (the Python names of a core enumeration)."""
+    if not isinstance(value, str) or value not in names:
+        raise reject(name, value, f"must be one of {sorted(names)}")
+    return value
+
+
+def table(core_type: Any) -> dict[str, _core.Field]:
+    """The field table of a core struct (``_core.Params``, ``_core.Options``, ...), by name, in order."""
+    return {f.name: f for f in core_type.fields()}
+
+
+def convert(field: _core.Field, value: Any, names: Mapping[str, Any] | None = None) -> Any:
+    """A Python value converted strictly into the kind of a core field.
+
+    ``None`` is kept for a field whose 0 means "not set" (``field.zero_means``: an unbounded or an adaptive step, a
+    budget scaled with the run);
+    a value given to such a field is checked against its range by the core here, since in the struct a 0 would
+    read as "not set". Every other range is left to the core's ``validate()``.
+    """
+    if value is None and field.zero_means is not None:
+        return None
+    if field.kind == "real":
+        x = to_real(field.name, value, field.range)
+        if field.zero_means is not None:
+            field.check(x)
+        return x
+    if field.kind == "count":
+        n = to_count(field.name, value)
+        if field.zero_means is not None:
+            field.check(n)
+        return n
+    if field.kind == "flag":
+        return to_flag(field.name, value)
+    if names is None:
+        raise TypeError(f"field {field.name!r} is a choice: convert() needs its names")
+    return to_choice(field.name, value, names)
+
+
+def convert_fields(
+    obj: DataclassInstance, fields: Mapping[str, _core.Field], names: Mapping[str, Mapping[str, Any]]
+) -> None:
+    """Convert each field of a frozen dataclass in place, strictly, following the core's table."""
+    for f in dataclasses.fields(obj):
+        value = convert(fields[f.name], getattr(obj, f.name), names.get(f.name))
+        object.__setattr__(obj, f.name, value)
+
+
+def fill(
+    core: E, obj: DataclassInstance, fields: Mapping[str, _core.Field], values: Mapping[str, Mapping[str, Any]]
+) -> E:
+    """Set the core struct's fields from a converted dataclass: a choice through ``values``, ``None`` as 0."""
+    for f in dataclasses.fields(obj):
+        value = getattr(obj, f.name)
+        if value is None:  # what the core reads as "not set" (fields[f.name].zero_means)
+            value = 0 if fields[f.name].kind == "count" else 0.0
+        elif fields[f.name].kind == "choice":
+            value = values[f.name][value]
+        setattr(core, f.name, value)
+    return core
+
+
+# ---------------------------------------------------------------------------------------------------------------
+# Values only the Python layer takes (a sweep's grid values, a count of grid points, a Newton tolerance): the core
+# never sees them, so their ranges are checked here, in the one message form.
+
+
+def finite_real(name: str, value: Any) -> float:
+    """``value`` as a finite float (strictly converted: a bool, a str or a complex is refused)."""
+    x = to_real(name, value)
+    if not math.isfinite(x):
+        raise ValueError(f"{name} = {value!r} is out of range: must be finite")
+    return x
+
+
+def positive_real(name: str, value: Any) -> float:
+    """``value`` as a finite float > 0."""
+    x = finite_real(name, value)
+    if not x > 0:
+        raise ValueError(f"{name} = {value!r} is out of range: must be finite and > 0")
+    return x
+
+
+def count_at_least(name: str, value: Any, minimum: int) -> int:
+    """``value`` as an int >= ``minimum`` (an int, a numpy integer or an integral float; 2.7 is refused)."""
+    n = to_count(name, value)
+    if n < minimum:
+        raise ValueError(f"{name} = {value!r} is out of range: must be an integer >= {minimum}")
+    return n
+
+
+def finite_reals(name: str, values: Any) -> list[float]:
+    """A one-dimensional sequence of finite reals as floats, each converted strictly (``name[i]`` in messages).
+
+    ``np.asarray(values, dtype=float)`` would take ``"1.5"`` and ``True`` as numbers and flatten a nested list.
+    """
+    if isinstance(values, (str, bytes)) or not hasattr(values, "__len__") or getattr(values, "ndim", 1) != 1:
+        raise ValueError(f"{name} = {values!r} is out of range: must be a 1-D sequence of numbers")
+    return [finite_real(f"{name}[{i}]", v) for i, v in enumerate(values)]
+
+
+def check_range(label: str, rng: Any) -> tuple[float, float]:
+    """A ``(low, high)`` pair of finite reals with ``low < high`` (``label``, e.g. ``axes['beta']``, names it)."""
+    if isinstance(rng, (str, bytes)) or np.ndim(rng) != 1 or len(rng) != 2:
+        raise ValueError(f"{label} = {rng!r} is out of range: must be a pair (low, high)")
+    lo, hi = finite_real(f"{label}[0]", rng[0]), finite_real(f"{label}[1]", rng[1])
+    if not hi > lo:
+        raise ValueError(f"{label} = {rng!r} is out of range: must have low < high")
+    return lo, hi

@@ -1,0 +1,316 @@
+"""Solver options as one frozen object, from the keyword arguments of ``simulate`` to the core's ``Options``."""
+
+from __future__ import annotations
+
+import dataclasses
+import functools
+import math
+from collections.abc import Mapping
+from dataclasses import dataclass
+from typing import Any, Literal
+
+import numpy as np
+
+from .. import _core
+from .._support import checks as _fields
+from .params import Params
+
+MethodName = Literal["bdf", "adams", "dopri5", "verner", "fehlberg8", "auto"]
+FrictionName = Literal["switched", "regularised", "sign"]
+EventLocationName = Literal["roots", "step_end"]
+
+#: The Python names of the core's enumerators. ``"auto"`` is not one: ``SolverOptions.resolve`` turns it into one.
+METHODS: dict[str, _core.Method] = {
+    "bdf": _core.Method.Bdf,
+    "adams": _core.Method.Adams,
+    "dopri5": _core.Method.DormandPrince,
+    "verner": _core.Method.Verner,
+    "fehlberg8": _core.Method.Fehlberg,
+}
+FRICTIONS: dict[str, _core.Friction] = {
+    "switched": _core.Friction.Switched,
+    "regularised": _core.Friction.Regularised,
+    "sign": _core.Friction.Sign,
+}
+EVENT_LOCATIONS: dict[str, _core.EventLocation] = {
+    "roots": _core.EventLocation.Roots,
+    "step_end": _core.EventLocation.StepEnd,
+}
+#: What replaces the exact switching of eq 3 in each friction formulation (recorded in ``Result.settings``).
+SMOOTHING: dict[str, str | None] = {
+    "switched": None,
+    "regularised": "tanh(x'/epsilon)",
+    "sign": "sign(x'), sign(0) = 0; contact of eq 6 evaluated pointwise",
+}
+
+#: The default step budget per simulated second and its floor (``max_steps=None``), and the default bound on the
+#: samples of one run (``max_samples``): the core's constants.
+STEPS_PER_SECOND: int = _core.STEPS_PER_SECOND
+STEP_FLOOR: int = _core.STEP_FLOOR
+MAX_SAMPLES: int = _core.MAX_SAMPLES
+#: The core's field table of ``Options`` (name, kind, unit, doc, range).
+FIELDS: dict[str, _core.Field] = _fields.table(_core.Options)
+#: Core fields that stay at the core's defaults: the Zeno guard and the kernel and dense-output switches of the
+#: benchmarks.
+CORE_ONLY: tuple[str, ...] = ("zeno_events", "zeno_dt", "optimised_kernels", "own_dense_output")
+_CORE_VALUES: dict[str, Mapping[str, Any]] = {
+    "method": METHODS, "friction": FRICTIONS, "event_location": EVENT_LOCATIONS
+}
+_NAMES: dict[str, Mapping[str, Any]] = {**_CORE_VALUES, "method": {**METHODS, "auto": None}}
+_CORE = _core.Options()  # the core's defaults, which SolverOptions takes rather than restating
+
+#: Below this regularisation width [m/s], BDF needs rtol <= ``BDF_NARROW_RTOL`` (docs/performance.md, section 6:
+#: at epsilon = 1e-7 and rtol 1e-8 its answer is wrong by 1.6e-2 against 4e-7 at rtol 1e-10); a warning says so.
+BDF_NARROW_EPSILON = 1e-6
+BDF_NARROW_RTOL = 1e-10
+#: Dormand-Prince 5(4)'s stability limit on the negative real axis: an explicit step h is stable for an
+#: eigenvalue lambda when ``abs(h lambda) <= 3.3`` or so.
+DOPRI5_STABILITY_LIMIT = 3.3
+#: ``method="auto"`` calls a scene stiff, and picks BDF, when the step its tolerance implies is more than this many
+#: times Dormand-Prince's stability step. Measured (tests/python/core/test_hardening.py, the extreme grid): an explicit
+#: pair held below its accurate step by a factor r costs about r times its own accurate steps (c2 = 1e6 N s/m:
+#: r = 5.5, 5.3x BDF's work; v_cr = 0.1 m/s: r = 5.1, 1.3x), while BDF on a scene whose stiffness it only visits
+#: (regularised friction at epsilon = 1e-4 m/s, r = 20) costs at most 1.4x Dormand-Prince's work.
+AUTO_STIFFNESS = 3.0
+#: The step the tolerance implies, TOLERANCE_STEP rtol^(1/5) / omega: measured on the paper's scenes,
+#: Dormand-Prince steps 2.1-2.3 rtol^(1/5) / omega at rtol 1e-12 to 1e-8 (omega the bit's frequency).
+TOLERANCE_STEP = 2.0
+#: On a non-stiff scene ``method="auto"`` takes Verner 6(5) below this rtol and Dormand-Prince 5(4) at and above it
+#: (docs/performance.md, "Crossovers"): measured side by side on the paper's stick-slip cycle and the first impact
+#: second, with event states re-integrated, Verner at the same rtol is as accurate as Dormand-Prince (final state,
+#: event times, sampled frequency) and at least 20 % cheaper on both scenes from rtol 1e-9 down (22-58 % in two runs
+#: of the study), while at 1e-8 and looser the difference is within the timing noise on one of them.
+#: Fehlberg 7(8) is the cheapest to a given final-state error below 1e-6 but at the same rtol is less accurate than
+#: Dormand-Prince without impact, and its samples (degree-5 dense output over its long steps) are worse at every
+#: tolerance: it is never picked, only pinned.
+HIGH_ORDER_RTOL = 1e-8
+#: Eigenvalues with a damping ratio ``-Re(lambda) / abs(lambda)`` up to this one (and growing ones) oscillate:
+#: motion the solution follows, unless it dies out faster than the slowest of them turns a radian. The rest are
+#: transients that an implicit method steps over and an explicit one must stay stable on.
+RESOLVED_DAMPING = 0.5
+
+
+def _free_mode_jacobians(params: Params, friction: str, epsilon: float | None) -> list[tuple[str, Any]]:
+    """The Jacobians of the free (no contact) modes at the states where their rates are largest: sliding with
+    the drive (u = v) and just off rest (u -> 0+, where eq 1's slope and tanh's are steepest), and the stick."""
+    core, eps = params.to_core(), 0.0 if epsilon is None else epsilon
+    law = FRICTIONS[friction]
+    v = params.v
+    states = [("slide at u = v", [0.0, 0.0, 0.0, 0.0], 1), ("slide from rest", [0.0, 0.0, -v * (1 - 1e-9), 0.0], 1)]
+    if friction == "switched":
+        states.append(("stick", [0.0, 0.0, -v, 0.0], 0))
+    else:
+        states.append(("creep at u = 0", [0.0, 0.0, -v, 0.0], 1))
+    return [(name, _core.jacobian(core, y, bit, False, law, eps)) for name, y, bit in states]
+
+
+def choose_method(params: Params, friction: str = "switched", epsilon: float | None = None,
+                  rtol: float = _CORE.rtol) -> tuple[str, str]:
+    """The method ``method="auto"`` picks for a scene, and why (the reason carries the numbers).
+
+    Stiffness is decided from the eigenvalues of the free modes' Jacobians (the core's analytic ones): their
+    spectral radius ``rho`` sets Dormand-Prince's stability step ``3.3 / rho`` (``DOPRI5_STABILITY_LIMIT``); the
+    fastest motion the solution must follow, ``omega``, sets the step the tolerance implies,
+    ``TOLERANCE_STEP rtol^(1/5) / omega`` (a fifth-order pair). The motion followed: the eigenvalues that oscillate
+    (damping ratio at most ``RESOLVED_DAMPING``, or growing) and live at least about a radian of the slowest of
+    them (a striker ringing at 1e5 rad/s that its dashpot stills in 0.1 ms is a transient, not motion to follow).
+    When the stability step is more than ``AUTO_STIFFNESS`` times shorter the scene is stiff and BDF steps over
+    what the explicit pair must creep through. Otherwise the explicit pair that is cheapest at this ``rtol`` on the
+    paper's scenes (docs/performance.md, "Crossovers"): Dormand-Prince at ``rtol >= HIGH_ORDER_RTOL`` (1e-8, the
+    default), Verner 6(5) below it. The contact modes are left out on purpose: a
+    blow of eq 6 lasts about as long as the contact's own slowest time constant (an overdamped contact lets go
+    within a few of its fast ones), so its eigenvalues never make an explicit pair take more steps than the blow
+    needs anyway (measured: k0 from 1e3 to 1e12 N/m with c0 up to 1000x critical, Dormand-Prince stays at 0.6x
+    BDF's steps).
+
+    Raises
+    ------
+    TypeError
+        When ``params`` is not a ``vibrodrill.Params``.
+    """
+    _fields.require("params", params, Params)
+    rho, stiffest = 0.0, ""
+    spectra = []
+    for name, jac in _free_mode_jacobians(params, friction, epsilon):
+        lam = np.linalg.eigvals(np.asarray(jac, dtype=float).reshape(4, 4))
+        lam = lam[np.abs(lam) > 0]  # the held bit's zero rates
+        if lam.size and np.abs(lam).max() > rho:
+            rho, stiffest = float(np.abs(lam).max()), name
+        spectra.append(lam)
+    lam = np.concatenate(spectra)
+    mag = np.abs(lam)
+    oscillating = -lam.real <= RESOLVED_DAMPING * mag  # lightly damped, or growing
+    slowest = float(mag[oscillating].min()) if oscillating.any() else float(mag.min()) if mag.size else 1.0
+    followed = oscillating & (-lam.real <= slowest)
+    omega = float(mag[followed].max()) if followed.any() else slowest
+    h_tol = TOLERANCE_STEP * rtol ** 0.2 / omega
+    h_stab = DOPRI5_STABILITY_LIMIT / rho if rho > 0 else math.inf
+    stiffness = h_tol / h_stab
+    smoothing = f", regularised friction with epsilon = {epsilon:g} m/s" if friction == "regularised" else ""
+    numbers = (f"Dormand-Prince's stability step {DOPRI5_STABILITY_LIMIT:g}/rho = {h_stab:.3g} s (spectral radius rho "
+               f"= {rho:.3g} 1/s, {stiffest}{smoothing}) against the step {TOLERANCE_STEP:g} rtol^(1/5)/omega = "
+               f"{h_tol:.3g} s that rtol = {rtol:g} implies for the motion at omega = {omega:.3g} rad/s: stiffness "
+               f"{stiffness:.3g}")
+    if stiffness > AUTO_STIFFNESS:
+        return "bdf", f"stiff scene: {numbers} > {AUTO_STIFFNESS:g}"
+    if rtol < HIGH_ORDER_RTOL:
+        return "verner", (f"non-stiff scene, the explicit Verner 6(5) pair (the cheapest below rtol "
+                          f"{HIGH_ORDER_RTOL:g}, rtol = {rtol:g}): {numbers} <= {AUTO_STIFFNESS:g}")
+    return "dopri5", (f"non-stiff scene, the explicit Dormand-Prince pair (the cheapest at rtol >= "
+                      f"{HIGH_ORDER_RTOL:g}, rtol = {rtol:g}): {numbers} <= {AUTO_STIFFNESS:g}")
+
+
+@dataclass(frozen=True)
+class SolverOptions:
+    """How one run is integrated: method, tolerances, budgets and the formulation of eqs 3 and 6.
+
+    Built from ``simulate``'s keyword arguments (``simulate(p, method="bdf", rtol=1e-10)``) or given whole
+    (``simulate(p, options=SolverOptions(...))``). Values are converted strictly into the core's types when the
+    object is made; the rules between them (and every range) are the core's, checked by :meth:`to_core`.
+
+    Parameters
+    ----------
+    method : {"auto", "bdf", "adams", "dopri5", "verner", "fehlberg8"}
+        ``"bdf"``, ``"adams"``: CVODE's linear multistep families (BDF with Newton and the analytic Jacobian,
+        Adams-Moulton with fixed-point iteration). ``"dopri5"``: ARKODE's explicit Dormand-Prince 5(4)
+        (Simulink's ode45, which the paper used); ``"verner"``: ARKODE's explicit Verner 6(5) pair;
+        ``"fehlberg8"``: ARKODE's explicit Fehlberg 7(8) pair (13 stages, order 8: tight tolerances). All locate
+        events by root finding on their dense output; the explicit pairs then take the state at the event from a
+        real step of the method (``reintegrate_events``). ``"auto"`` (the default): the cheapest for the scene
+        (:func:`choose_method`: BDF where the eigenvalues of the scene make it stiff at this ``rtol``, else
+        Dormand-Prince at ``rtol >= 1e-8`` and Verner below; Dormand-Prince whenever ``fixed_step`` is given or the
+        friction is ``"sign"``), resolved by
+        :meth:`resolve`. Pass a method by
+        name to pin it (``"bdf"`` was the default before 0.2; pin it for results comparable with earlier runs).
+    rtol, atol : float
+        Relative tolerance, in [1e-15, 1e-3] (below 1e-15 is below double precision; above 1e-3 the error control
+        no longer holds the answer: at 1e-2 the state was wrong by 87 % after 2 s), and absolute tolerance in state
+        units [m, m/s], in [1e-30, 1e-3] (1e-3 m is the motion's own scale).
+    max_step : float, optional
+        Largest internal step [s] (> 0); ``None``: unbounded.
+    max_steps : int, optional
+        Budget of internal steps over the whole run (>= 1); exceeding it raises ``BudgetError``. ``None`` (the
+        default): scaled with the run, ``STEPS_PER_SECOND`` (100 000) per simulated second of ``t_end``, at least
+        ``STEP_FLOOR`` (1 000 000); the budget used is recorded in ``settings["max_steps"]``.
+    max_events : int
+        Budget of discrete events over the whole run (>= 1); exceeding it raises ``BudgetError``.
+    max_samples : int
+        Largest number of samples a run may record (``t_eval``, or the default grid), default ``MAX_SAMPLES``
+        (2**25, about 2.5 GB of result arrays); more raise ``ValueError`` with the count and the memory they would
+        take, before anything is allocated.
+    detect_grazing : bool
+        Also track each guard's extremum so that a crossing that starts and ends inside one step (a grazing
+        contact, a very short stick) is found. On by default; off only to measure its cost.
+    energy : bool
+        Integrate the energy accounting (drive work and dissipations) alongside the state.
+    variational : bool
+        Integrate the variational equations with the saltation matrix at every event: ``events.phi`` and
+        ``phi_end`` then hold the hybrid flow's state-transition matrix from ``t = 0`` (switched friction,
+        located events only).
+    lyapunov_interval : float, optional
+        Model time [s] (> 0) between re-orthonormalisations of the state-transition matrix (Benettin's QR
+        method), which then holds an orthonormal frame rather than Phi; the running Lyapunov exponents are
+        recorded at each (``Result.lyapunov_times``, ``Result.lyapunov_trace``). Needs ``variational=True``.
+        ``None`` (the default): off. :func:`vibrodrill.lyapunov_exponents` sets both.
+    friction : {"switched", "regularised", "sign"}
+        ``"switched"`` (default): exact stick / forward / backward slip modes of eq 3, switched at located
+        events. ``"regularised"``: ``sgn(x')`` replaced by ``tanh(x'/epsilon)`` in one smooth field, no bit
+        modes (the bit creeps at ``|x'| ~ epsilon`` instead of sticking); contact stays event-driven.
+        ``"sign"``: plain ``sgn(x')`` with ``sgn(0) = 0`` and the contact of eq 6 evaluated pointwise, no modes
+        and no event location; needs ``fixed_step`` and an explicit method.
+    epsilon : float, optional
+        Regularisation width [m/s] (> 0), required with ``friction="regularised"`` and only there.
+    event_location : {"roots", "step_end"}
+        ``"roots"`` (default): crossings located by root finding. ``"step_end"``: the paper's Simulink-style
+        test (section 4.1), the guards' signs checked only at step ends (event times err by up to one step).
+    fixed_step : float, optional
+        A fixed step [s] (> 0) for ``"dopri5"``, ``"verner"`` or ``"fehlberg8"`` (no error control); ``None``:
+        adaptive.
+    reintegrate_events : bool
+        Explicit pairs only: the state at a located event from a real step of the method from the step's start,
+        with the event time refined on such steps (on by default: the pairs then keep their order through events,
+        docs/performance.md); ``False`` restarts from ARKODE's dense output at the root, only to measure the
+        difference. CVODE's methods keep their own interpolant either way.
+    """
+
+    method: MethodName = "auto"
+    rtol: float = _CORE.rtol
+    atol: float = _CORE.atol
+    max_step: float | None = None
+    max_steps: int | None = None
+    max_events: int = _CORE.max_events
+    max_samples: int = _CORE.max_samples
+    detect_grazing: bool = _CORE.detect_grazing
+    energy: bool = _CORE.energy
+    variational: bool = _CORE.variational
+    lyapunov_interval: float | None = None
+    friction: FrictionName = "switched"
+    epsilon: float | None = None
+    event_location: EventLocationName = "roots"
+    fixed_step: float | None = None
+    reintegrate_events: bool = _CORE.reintegrate_events
+
+    def __post_init__(self) -> None:
+        _fields.convert_fields(self, FIELDS, _NAMES)
+
+    def replace(self, **changes: Any) -> SolverOptions:
+        """A copy with some fields changed; an unknown name is a ``TypeError`` that lists the valid ones."""
+        unknown = sorted(set(changes) - set(NAMES))
+        if unknown:
+            raise TypeError(f"unknown solver option {unknown[0]!r}: the options are {list(NAMES)}")
+        if all(type(v) in _PLAIN for v in changes.values()):
+            # keyed on each value's type and repr, so that True and 1, or 0.0 and -0.0, are different changes
+            return _replaced(self, tuple((k, type(v), repr(v), v) for k, v in changes.items()))
+        return dataclasses.replace(self, **changes)
+
+    def resolve(self, params: Params) -> tuple[SolverOptions, str | None]:
+        """These options with a concrete method for the scene, and why it was picked (``None`` if it was given).
+
+        ``"auto"`` becomes Dormand-Prince for a fixed step or sign friction (which need an explicit pair), else
+        what :func:`choose_method` picks for ``params``.
+        """
+        _fields.require("params", params, Params)
+        if self.method != "auto":
+            return self, None
+        return _resolve_auto(self, params)
+
+    def to_core(self) -> _core.Options:
+        """The C++ options, validated by the core (``ValueError`` naming the option, its value and its range)."""
+        if self.method == "auto":
+            raise ValueError(f"method = 'auto' is out of range: to_core needs one of {sorted(METHODS)}; "
+                             "resolve(params) picks one for a scene")
+        o = _fields.fill(_core.Options(), self, FIELDS, _CORE_VALUES)
+        o.validate()
+        return o
+
+
+#: The value types a cached ``SolverOptions.replace`` takes (anything else, a numpy scalar, is converted anew).
+_PLAIN = (bool, int, float, str, type(None))
+
+
+@functools.lru_cache(maxsize=1024)
+def _replaced(options: SolverOptions, changes: tuple[tuple[str, type, str, Any], ...]) -> SolverOptions:
+    """``dataclasses.replace`` for ``SolverOptions.replace``, cached: the strict conversion of all sixteen fields
+    costs about as much as the core's set-up of a short run, and the Poincare map, continuation and sweeps ask for
+    the same few changes at every call. A ``ValueError`` is not cached."""
+    return dataclasses.replace(options, **{k: v for k, _, _, v in changes})
+
+
+@functools.lru_cache(maxsize=1024)
+def _resolve_auto(options: SolverOptions, params: Params) -> tuple[SolverOptions, str]:
+    """``SolverOptions.resolve`` for ``method="auto"``: a pure function of two frozen, validated values, cached
+    because the eigenvalues of :func:`choose_method` cost several times the core's own set-up, and a Poincare
+    map, a continuation or a warm sweep asks again for the same scene thousands of times. A ``ValueError`` is
+    not cached (it is raised again on every call)."""
+    options.replace(method="dopri5").to_core()  # the core's checks first: the choice reads rtol and epsilon
+    if options.friction == "sign":
+        method, reason = "dopri5", "plain sign friction needs an explicit fixed-step method"
+    elif options.fixed_step is not None:
+        method, reason = "dopri5", "a fixed step needs an explicit method"
+    else:
+        method, reason = choose_method(params, options.friction, options.epsilon, options.rtol)
+    return options.replace(method=method), reason
+
+
+#: The option names, in order (``simulate``'s keyword shortcuts).
+NAMES: tuple[str, ...] = tuple(f.name for f in dataclasses.fields(SolverOptions))

@@ -1,0 +1,310 @@
+"""Two-parameter continuation of the regime boundaries (vd.continue_boundary, vd.boundaries)."""
+
+import dataclasses
+
+import numpy as np
+import pytest
+
+import vibrodrill as vd
+from vibrodrill.analysis.grid import polyline_distance
+from vibrodrill.studies.boundaries import check_sides
+from vibrodrill.studies.orbits import continue_orbit
+
+STICK_CYCLE = vd.Params(gap=0.02, v_cr=3.0).with_ratios(beta=0.6, frequency_ratio=0.75)
+PLANE = ("beta", "frequency_ratio")
+
+
+@pytest.fixture(scope="module")
+def pd_start():
+    b = continue_orbit(STICK_CYCLE, "gap", [0.0225, 0.0245], method="arclength")
+    (pd,) = [pt for pt in b.points if pt.kind == "period_doubling"]
+    return pd
+
+
+@pytest.fixture(scope="module")
+def pd_curve(pd_start):
+    return vd.continue_boundary(pd_start, axes=PLANE, box={"beta": (0.5, 0.7), "frequency_ratio": (0.65, 0.85)},
+                                max_points=15)
+
+
+def test_period_doubling_curve_keeps_a_multiplier_at_minus_one(pd_curve, pd_start):
+    # Invariant: along the curve every point is a period-1 orbit (|P(z) - z| < 1e-9) with a multiplier at -1, and
+    # the curve runs through its start, in both directions from it.
+    c = pd_curve
+    assert c.kind == "period_doubling" and c.axes == PLANE and c.points.shape[1] == 2 and len(c.points) >= 5
+    assert c.checks.max_residual < 1e-9 and c.checks.confirmed == 1.0
+    assert np.all(np.min(np.abs(c.multipliers + 1), axis=1) < 1e-6)
+    start = np.array([pd_start.orbit.params.beta, pd_start.orbit.params.frequency_ratio])
+    assert np.min(np.linalg.norm(c.points - start, axis=1)) < 1e-9
+    inner = np.nonzero(np.all(np.isclose(c.points, start, atol=1e-9), axis=1))[0]
+    assert 0 < inner[0] < len(c.points) - 1
+    assert c.points.flags.writeable is False
+
+
+def test_boundaries_of_a_small_box_find_the_period_doubling_curve(pd_curve):
+    # Cross-check: vd.boundaries seeds from its own one-parameter runs across the box and finds the curve that
+    # continue_boundary followed from the gap run's located point: the same curve from a different seed.
+    base = STICK_CYCLE.replace(gap=pd_curve.start.orbit.params.gap)
+    box = {"beta": (0.55, 0.65), "frequency_ratio": (0.72, 0.78)}
+    curves = vd.boundaries(base, box, seeds=3, max_points=10, progress=False)
+    pds = [c for c in curves if c.kind == "period_doubling"]
+    assert pds
+    lo, hi = np.array(list(box.values())).T
+    for c in curves:
+        assert np.all((c.points >= lo) & (c.points <= hi))
+    # the two seeds agree: every point of the box's curve lies on the other one (within 1e-4 of the box's size)
+    ref = (pd_curve.points - lo) / (hi - lo)
+    for c in pds:
+        for x in (c.points - lo) / (hi - lo):
+            assert polyline_distance(ref, x) < 1e-4
+
+
+def test_either_side_of_the_period_doubling_curve_simulation_shows_period_one_and_period_two(pd_curve):
+    # The curve's claim, checked by simulation at three points along it: a small step off the curve along its
+    # normal, the period-1 orbit is stable on one side (a kicked run returns to it) and unstable on the other,
+    # where the run leaves it for a motion that repeats every second impact (period 2).
+    c = check_sides(pd_curve, 3)
+    assert len(c.checks.sides) == 3 and c.checks.sides_agree == 1.0
+    for side in c.checks.sides:
+        assert side.stable[0] != side.stable[1]
+        stable, unstable = (0, 1) if side.stable[0] else (1, 0)
+        assert side.departure[stable] < 1 and side.departure[unstable] > 10
+        assert side.alternation < 0.1
+        assert side.max_multiplier[stable] < 1 < side.max_multiplier[unstable]
+
+
+SLIP_CYCLE = vd.Params(gap=0.01, c0=60000.0)
+NS_BOX = {"beta": (0.3, 0.5), "frequency_ratio": (0.65, 0.85)}
+
+
+@pytest.fixture(scope="module")
+def ns_base_and_start():
+    # the slip cycle loses stability through a complex pair when its contact damping falls to c0 = 22.5 kN s/m
+    b = continue_orbit(SLIP_CYCLE, "c0", [60000.0, 20000.0], method="arclength")
+    (ns,) = [pt for pt in b.points if pt.kind == "neimark_sacker"]
+    return ns.orbit.params, ns
+
+
+@pytest.fixture(scope="module")
+def ns_curve(ns_base_and_start):
+    return vd.continue_boundary(ns_base_and_start[1], axes=PLANE, box=NS_BOX, max_points=12)
+
+
+def test_neimark_sacker_curve_keeps_a_complex_pair_on_the_unit_circle(ns_curve):
+    # Invariant: at every point a complex pair of multipliers has modulus 1 (to 1e-6), and the orbit is periodic.
+    c = ns_curve
+    assert c.kind == "neimark_sacker" and len(c.points) >= 10
+    assert c.checks.max_residual < 1e-9 and c.checks.confirmed == 1.0
+    for m in c.multipliers:
+        pair = m[m.imag > 1e-9]
+        assert pair.size == 1 and abs(abs(pair[0]) - 1) < 1e-6
+
+
+def test_either_side_of_the_neimark_sacker_curve_simulation_returns_or_leaves(ns_curve):
+    c = check_sides(ns_curve, 2)
+    assert len(c.checks.sides) == 2 and c.checks.sides_agree == 1.0
+    for side in c.checks.sides:
+        stable, unstable = (0, 1) if side.stable[0] else (1, 0)
+        assert side.departure[stable] < 1 and side.departure[unstable] > 10
+
+
+def test_neimark_sacker_curve_from_a_second_seed_agrees(ns_curve, ns_base_and_start):
+    # Cross-check: the curve followed from a point located on a frequency-ratio run at beta = 0.35 (a different
+    # seed, away from the first start at beta = 0.4) lies on the first curve.
+    base, _ = ns_base_and_start
+    b = continue_orbit(base.with_ratios(beta=0.35), "frequency_ratio", [0.68, 0.76], method="arclength")
+    (ns,) = [pt for pt in b.points if pt.kind == "neimark_sacker"]
+    assert abs(ns.orbit.params.beta - 0.35) < 1e-12
+    other = vd.continue_boundary(ns, axes=PLANE, box=NS_BOX, max_points=12)
+    lo, hi = np.array(list(NS_BOX.values())).T
+    ref = (ns_curve.points - lo) / (hi - lo)
+    overlap = [x for x in (other.points - lo) / (hi - lo) if ref[:, 0].min() <= x[0] <= ref[:, 0].max()]
+    assert len(overlap) >= 3
+    for x in overlap:
+        assert polyline_distance(ref, x) < 1e-3
+
+
+def test_bad_arguments(pd_start):
+    with pytest.raises(ValueError, match="kind = 'cusp' is out of range"):
+        vd.continue_boundary(pd_start, "cusp", axes=PLANE)
+    with pytest.raises(ValueError, match="axes"):
+        vd.continue_boundary(pd_start, axes=("beta", "beta"))
+    with pytest.raises(ValueError, match="box"):
+        vd.continue_boundary(pd_start, axes=PLANE, box={"beta": (0.7, 0.5), "frequency_ratio": (0.6, 0.9)})
+    with pytest.raises(ValueError, match="axes"):
+        vd.boundaries(STICK_CYCLE, {"beta": (0.5, 0.7)})
+    with pytest.raises(ValueError, match="seeds = 1 is out of range"):
+        vd.boundaries(STICK_CYCLE, {"beta": (0.5, 0.7), "frequency_ratio": (0.6, 0.9)}, seeds=1)
+
+
+def test_impact_grazing_curve_bounds_the_impacting_orbit():
+    # The slip cycle's blow weakens as the dashpot c2 grows, until the impact velocity falls to zero (the
+    # impacting orbit ends at a grazing of the impact, where arclength stops). Followed in (beta, frequency_ratio)
+    # the grazing curve keeps the impact velocity at IMPACT_GRAZING_VELOCITY exactly (its row is exact), and a
+    # small step off it the impacting orbit strikes on one side and is gone (or strikes slower) on the other.
+    from vibrodrill.studies.orbits import IMPACT_GRAZING_VELOCITY
+
+    b = continue_orbit(SLIP_CYCLE, "c2", [250.0, 750.0], method="arclength")
+    assert b.stopped.startswith("step below min_step (the impact velocity falls to zero")
+    (g,) = [pt for pt in b.points if pt.kind == "grazing" and pt.margin == "impact"]
+    assert 250 < g.value < b.values.max() and abs(g.orbit.z[2] - IMPACT_GRAZING_VELOCITY) < 1e-9
+    c = vd.continue_boundary(g, axes=PLANE, box=NS_BOX, max_points=12)
+    assert c.kind == "grazing" and c.margin == "impact" and len(c.points) >= 10
+    np.testing.assert_allclose(c.z[:, 2], IMPACT_GRAZING_VELOCITY, atol=1e-9)
+    assert c.checks.max_residual < 1e-9
+    c = check_sides(c, 2)
+    assert len(c.checks.sides) == 2 and c.checks.sides_agree == 1.0
+
+
+def test_fold_curve_and_either_side_of_it_the_pair_of_orbits_exists_on_one_side_only():
+    # The slip cycle's fold in mu (test_arclength), followed in (beta, frequency_ratio): a multiplier stays at +1
+    # along it, and a small step off it the stable/unstable pair it joins is found by shooting on one side only
+    # (on the other, shooting fails or lands three times farther away, and a simulation drifts farther).
+    b = continue_orbit(SLIP_CYCLE, "mu", [0.72, 0.8], method="arclength", max_step=0.3)
+    (fold,) = [pt for pt in b.points if pt.kind == "fold"]
+    c = vd.continue_boundary(fold, axes=PLANE, box=NS_BOX, max_points=10)
+    assert c.kind == "fold" and len(c.points) >= 10 and c.checks.confirmed == 1.0
+    assert np.all(np.min(np.abs(c.multipliers - 1), axis=1) < 1e-6)
+    c = check_sides(c, 2)
+    assert len(c.checks.sides) == 2 and c.checks.sides_agree == 1.0
+
+
+def test_ctrl_c_while_following_the_curves_returns_those_finished(monkeypatch, pd_curve):
+    # A Ctrl-C in the curves stage keeps the curves finished: the first start's curve is kept, the interrupt
+    # on the next start ends the work with a warning that says where.
+    import sys
+
+    rb = sys.modules["vibrodrill.studies.boundaries"]
+    calls = []
+
+    def first_then_interrupt(start, *args, **kwargs):
+        calls.append(1)
+        if len(calls) == 2:
+            raise KeyboardInterrupt  # Ctrl-C while the second curve is followed
+        return dataclasses.replace(pd_curve, points=pd_curve.points[:1] + 5.0)  # far from every other start
+
+    monkeypatch.setattr(rb, "continue_boundary", first_then_interrupt)
+    base = STICK_CYCLE.replace(gap=pd_curve.start.orbit.params.gap)
+    box = {"beta": (0.55, 0.65), "frequency_ratio": (0.72, 0.78)}
+    with pytest.warns(RuntimeWarning, match="boundaries interrupted during the curves: returning the 1 curves"):
+        curves = vd.boundaries(base, box, seeds=3, max_points=10, progress=False, verify=0)
+    assert len(curves) == 1 and len(calls) == 2
+
+
+def test_stick_grazing_curve_of_the_paper_drill_and_a_stick_on_one_side_only():
+    # The paper's drill at beta = 0.4 stops slipping throughout where its lowest slip velocity reaches zero
+    # (test_arclength). Followed in (beta, frequency_ratio), that margin stays zero along the curve, and one period
+    # simulated from the curve's orbit a small step off it sticks on one side and not on the other.
+    p = vd.Params().with_axes({"beta": 0.4, "frequency_ratio": 0.75})  # the period-0.213-s orbit (test_arclength)
+    b = continue_orbit(p, "frequency_ratio", [0.75, 0.6], method="arclength")
+    end = b.points[-1]
+    assert end.margin == "stick"
+    c = vd.continue_boundary(end, axes=PLANE, max_points=3)
+    assert c.kind == "grazing" and c.margin == "stick" and len(c.points) >= 3
+    assert np.all(np.abs(c.test) < 1e-9) and c.checks.max_residual < 1e-9
+    c = check_sides(c, 1)
+    (side,) = c.checks.sides
+    assert side.agrees and [("stick" in e) for e in side.events].count(True) == 1
+
+
+def _ctrl_c_in_follow(monkeypatch, after):
+    """Ctrl-C (``_thread.interrupt_main``, the SIGINT path) at the ``after``-th corrector evaluation of
+    continue_boundary's directions; returns the list of the directions followed."""
+    import _thread
+    import sys
+
+    rb = sys.modules["vibrodrill.studies.boundaries"]
+    real_follow, followed, n = rb.follow, [], [0]
+
+    def follow(fn, *args, **kwargs):
+        followed.append(1)
+
+        def fn_with_ctrl_c(u):
+            n[0] += 1
+            if n[0] == after:
+                _thread.interrupt_main()
+            return fn(u)
+        return real_follow(fn_with_ctrl_c, *args, **kwargs)
+
+    monkeypatch.setattr(rb, "follow", follow)
+    return followed
+
+
+def test_ctrl_c_during_continue_boundary_returns_the_points_followed(monkeypatch, pd_start):
+    # A Ctrl-C in the first direction ends the curve there: the backward direction is not followed, the points
+    # found are kept (each still on the period-doubling curve) and both ends say "interrupted".
+    followed = _ctrl_c_in_follow(monkeypatch, 10)
+    with pytest.warns(RuntimeWarning, match=r"boundary continuation interrupted: \d+ points done"):
+        c = vd.continue_boundary(pd_start, axes=PLANE, max_points=50)
+    assert followed == [1] and c.checks.stopped == ("interrupted", "interrupted")
+    assert len(c.points) >= 2 and c.checks.max_residual < 1e-9
+    assert np.all(np.min(np.abs(c.multipliers + 1), axis=1) < 1e-6)
+    start = np.array([pd_start.orbit.params.beta, pd_start.orbit.params.frequency_ratio])
+    np.testing.assert_allclose(c.points[0], start, atol=1e-9)  # the curve starts at its start: one direction
+
+
+def test_ctrl_c_during_a_curve_stops_boundaries_at_that_curve(monkeypatch, pd_curve):
+    # A real Ctrl-C inside a curve's continuation ends the curves stage: no later seed starts a curve, and
+    # boundaries returns the curves finished and the part followed of the one cut short, with the warning the
+    # atlas reads.
+    import sys
+
+    rb = sys.modules["vibrodrill.studies.boundaries"]
+    _ctrl_c_in_follow(monkeypatch, 30)
+    real, stops = rb.continue_boundary, []
+
+    def continue_boundary(*args, **kwargs):
+        c = real(*args, **kwargs)
+        stops.append(c.checks.stopped)
+        return c
+
+    monkeypatch.setattr(rb, "continue_boundary", continue_boundary)
+    base = STICK_CYCLE.replace(gap=pd_curve.start.orbit.params.gap)
+    box = {"beta": (0.55, 0.65), "frequency_ratio": (0.72, 0.78)}
+    with pytest.warns(RuntimeWarning, match=r"boundaries interrupted during the curves: returning the \d+ curves "
+                                            r"finished [(]the last one cut short"):
+        curves = vd.boundaries(base, box, seeds=3, max_points=10, progress=False, verify=0)
+    assert "interrupted" in stops[-1] and not any("interrupted" in st for st in stops[:-1])
+    assert curves and sum("interrupted" in c.checks.stopped for c in curves) == 1
+
+
+def test_ctrl_c_during_the_one_parameter_runs_stops_boundaries_there(monkeypatch, pd_curve):
+    # With one worker the seeding lines run in the calling thread, where a Ctrl-C lands inside an arclength run
+    # (which keeps its branch); that still ends boundaries in the lines stage: no curve is started after it.
+    import _thread
+    import sys
+
+    lc, rb = sys.modules["vibrodrill.studies.orbits"], sys.modules["vibrodrill.studies.boundaries"]
+    real_follow, n, starts = lc.follow, [0], []
+
+    def follow(fn, *args, **kwargs):
+        def fn_with_ctrl_c(u):
+            n[0] += 1
+            if n[0] == 5:
+                _thread.interrupt_main()
+            return fn(u)
+        return real_follow(fn_with_ctrl_c, *args, **kwargs)
+
+    monkeypatch.setattr(lc, "follow", follow)
+    monkeypatch.setattr(rb, "continue_boundary", lambda *a, **k: starts.append(1))
+    base = STICK_CYCLE.replace(gap=pd_curve.start.orbit.params.gap)
+    box = {"beta": (0.55, 0.65), "frequency_ratio": (0.72, 0.78)}
+    with pytest.warns(RuntimeWarning, match="boundaries interrupted during the one-parameter runs"):
+        curves = vd.boundaries(base, box, seeds=3, max_points=10, progress=False, verify=0, workers=1)
+    assert curves == () and starts == []
+
+
+@pytest.mark.parametrize("box, message", [
+    ({"beta": (0.5, 0.6, 0.7), "frequency_ratio": (0.6, 0.9)}, r"box\['beta'\] = \(0.5, 0.6, 0.7\) is out of range"),
+    ({"beta": 0.5, "frequency_ratio": (0.6, 0.9)}, r"box\['beta'\] = 0.5 is out of range: must be a pair"),
+    ({"beta": ("a", 0.7), "frequency_ratio": (0.6, 0.9)}, r"box\['beta'\]\[0\] = 'a' is out of range"),
+    ({"beta": (True, 0.7), "frequency_ratio": (0.6, 0.9)}, r"box\['beta'\]\[0\] = True is out of range"),
+    ({"beta": (0.7, 0.5), "frequency_ratio": (0.6, 0.9)}, r"box\['beta'\] = \(0.7, 0.5\) is out of .* low < high"),
+])
+def test_a_bad_box_or_axes_range_names_the_argument_its_value_and_the_valid_range(pd_start, box, message):
+    # Behaviour: the one strict range check (_fields.check_range) for continue_boundary's box and for the axes of
+    # vd.boundaries, each error naming the argument it came from.
+    with pytest.raises(ValueError, match=message):
+        vd.continue_boundary(pd_start, axes=PLANE, box=box)
+    with pytest.raises(ValueError, match=message.replace("box", "axes", 1)):
+        vd.boundaries(STICK_CYCLE, box)
