@@ -14,7 +14,7 @@ from ._mpl import pyplot
 from .maps import regime_map
 from .sweep import AXIS_LABELS
 
-#: Line style of each kind of boundary curve (``vibrodrill.boundaries``).
+#: Line style of each kind of boundary curve (:func:`vibrodrill.boundaries`).
 CURVE_STYLES: dict[str, dict[str, Any]] = {
     "fold": {"color": "tab:red", "ls": "-", "label": "fold (+1)"},
     "period_doubling": {"color": "tab:purple", "ls": "--", "label": "period doubling (-1)"},

@@ -64,7 +64,7 @@ class Atlas(ReadOnlyArrays):
     lyapunov : ndarray of float, shape (n_x, n_y), or None
         The largest Lyapunov exponent of each cell [1/s] (NaN where it failed); None when not computed.
     curves : tuple of BoundaryCurve
-        The computed boundary curves in the plane (``vibrodrill.boundaries``); empty when not computed.
+        The computed boundary curves in the plane (:func:`vibrodrill.boundaries`); empty when not computed.
     box : dict of str to (float, float)
         The paper's claimed box on the plane's axes (``PAPER_BOX``), or the one given.
     numbers : dict of str to float

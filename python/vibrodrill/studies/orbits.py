@@ -598,7 +598,7 @@ class MapEvaluation:
 
 class OrbitFamily:
     """The map ``P(z; q)`` over parameter axes ``q``, in the scaled unknowns ``u = (z / Z_SCALE, q / q_scale)``
-    of the pseudo-arclength continuations (one parameter here, two in :mod:`vibrodrill.boundaries`)."""
+    of the pseudo-arclength continuations (one parameter here, two in :mod:`vibrodrill.studies.boundaries`)."""
 
     def __init__(self, params: Params, axes: Sequence[str], q0: Sequence[float], hold: str, n_impacts: int,
                  rtol: float = 1e-11, atol: float = 1e-13) -> None:
