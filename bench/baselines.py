@@ -1,4 +1,4 @@
-"""vibrodrill against the Python baselines, side by side (issue 11, item 5; not a test).
+"""vibrodrill against the Python baselines, side by side (a benchmark, not a test).
 
 Run as ``.venv/bin/python bench/baselines.py --out bench/results`` (about a minute); it prints the table and
 writes ``baselines.csv`` and ``baselines.md`` to ``--out``.

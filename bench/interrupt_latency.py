@@ -1,4 +1,4 @@
-"""Benchmark (not a test): how fast a running solve honours Ctrl-C and ``cancel`` (issue 10, item 1).
+"""Benchmark (not a test): how fast a running solve honours Ctrl-C and ``cancel``.
 
 Run as ``.venv/bin/python bench/interrupt_latency.py``. Measures, each several times, the wall time from the
 signal (or the ``cancel.set()``) to the moment the caller has the ``Interrupted`` exception in hand:

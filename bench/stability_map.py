@@ -1,4 +1,4 @@
-"""Failure modes of the methods and formulations (issue 4, item 4).
+"""Failure modes of the methods and formulations.
 
 Run as ``.venv/bin/python bench/stability_map.py --out bench/results``. Writes ``stability_map.json`` and
 ``stability_map.md`` (tables) and ``stability_k0.png``:

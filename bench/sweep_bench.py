@@ -6,7 +6,7 @@
    machine, which drifts over minutes, falls on both alike.
 2. A 400-point bifurcation over the mass ratio beta = m2/m1 at the paper's frequency ratio 0.75, with all
    cores, drawn to ``OUT/bifurcation_beta.png``.
-3. Warm start against cold (issue 11, item 4): the 1000-point grid beta [0.3, 0.6] x gap [10, 40] mm, 60-s
+3. Warm start against cold: the 1000-point grid beta [0.3, 0.6] x gap [10, 40] mm, 60-s
    runs, 2 threads, swept cold and with ``warm_start=True`` (lines along gap), side by side: wall times, the
    speed-up, and the share of points whose regime agrees, with every disagreement listed by its pair of
    regimes. With ``--both`` also the warm sweep in both directions and the points where the walks differ,

@@ -1,4 +1,4 @@
-"""Work-precision study of the hybrid integrator (issue 4, "Speed against accuracy").
+"""Work-precision study of the hybrid integrator: speed against accuracy.
 
 Run as ``.venv/bin/python bench/work_precision.py --out bench/results`` (``--quick`` for a smoke run).
 

@@ -4,7 +4,7 @@ The same event-driven model as ``scipy_model.py`` (eqs. (1)-(6); the bit modes, 
 resets of ``hybrid_model.py``, shared with it), with each smooth piece integrated by SUNDIALS CVODE through
 pycvodes: Adams-Moulton with fixed-point iteration (the scenes are not stiff), a Python right-hand side and
 Python guard functions handed to CVODE's root finding, and a fresh CVODE run from every event (what
-``integrate_adaptive(..., return_on_root=True)`` does). Benchmarks only (issue 11): it measures how far the
+``integrate_adaptive(..., return_on_root=True)`` does). Benchmarks only: it measures how far the
 compiled core is ahead of the fastest thing a Python user could otherwise use.
 
 pycvodes builds against the installed SUNDIALS (Debian's 6.4 here) without LAPACK or KLU:

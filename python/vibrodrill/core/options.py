@@ -181,7 +181,7 @@ class SolverOptions:
         Dormand-Prince at ``rtol >= 1e-8`` and Verner below; Dormand-Prince whenever ``fixed_step`` is given or the
         friction is ``"sign"``), resolved by
         :meth:`resolve`. Pass a method by
-        name to pin it (``"bdf"`` was the default before 0.2; pin it for results comparable with earlier runs).
+        name to pin it (results then do not move when the crossovers of ``auto`` are re-measured).
     rtol, atol : float
         Relative tolerance, in [1e-15, 1e-3] (below 1e-15 is below double precision; above 1e-3 the error control
         no longer holds the answer: at 1e-2 the state was wrong by 87 % after 2 s), and absolute tolerance in state

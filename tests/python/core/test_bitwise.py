@@ -1,12 +1,12 @@
-"""Bitwise regression: each method and formulation on the paper case gives the very same numbers as 0.2.0.
+"""Bitwise regression: each method and formulation on the paper case gives the very same numbers, bit for bit.
 
-The coherence rework (issue 9) must change no behaviour. These hashes were recorded from the 0.2.0 build before
-the rework started (SHA-256 over the raw bytes of the sample times, states, event times, kinds and states and
-the final state); any change to the arithmetic of the core, however small, changes them. A deliberate change of
-numerics must update them in the same commit and say why.
+The hashes are SHA-256 over the raw bytes of the sample times, states, event times, kinds and states and the final
+state; any change to the arithmetic of the core, however small, changes them, so a refactoring that must change
+no behaviour is checked by them. A deliberate change of numerics updates them in the same commit and says why.
 
-The explicit pairs' hashes (auto = dopri5, dopri5_variational, verner) changed once since, with the event states
-taken from a real step of the method (``reintegrate_events``, issue 11): with it off they are 0.2.0's bit for bit.
+The explicit pairs (auto = dopri5, dopri5_variational, verner) take their event states from a real step of the
+method (``reintegrate_events``); with it off they give the interpolated event states of CVODE-style root finding,
+whose hashes are kept too.
 """
 
 import hashlib

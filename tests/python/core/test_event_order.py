@@ -1,4 +1,4 @@
-"""The explicit pairs keep their order through events (issue 11): event states from a real step of the method, the
+"""The explicit pairs keep their order through events: event states from a real step of the method, the
 event sequence kept over the whole tolerance ladder, and ``method="auto"`` choosing the pair by tolerance.
 
 The two predictable scenes of the work-precision study (docs/performance.md, section 2): the stick-slip cycle

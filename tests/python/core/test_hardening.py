@@ -50,7 +50,7 @@ def _send_sigint_after(delay: float, sent: list[float]) -> threading.Thread:
 
 @pytest.mark.parametrize("method", ["dopri5", "bdf"])
 def test_sigint_stops_a_running_simulate_early_with_its_result(sigint_raises, method):
-    # Regression: Ctrl-C used to be ignored for the whole run (46 s of a t_end = 1e5 run) and the result lost.
+    # Regression: Ctrl-C must not be ignored for the whole run (46 s of a t_end = 1e5 run), nor the result lost.
     sent: list[float] = []
     fallback = threading.Event()  # ends the run after 10 s should the signal be ignored: a failure, not a hang
     threading.Timer(10.0, fallback.set).start()

@@ -1,4 +1,4 @@
-"""The methods and formulations of vd.simulate against closed-form problems (issue 4, speed against accuracy)."""
+"""The methods and formulations of vd.simulate against closed-form problems (speed against accuracy)."""
 
 import math
 import warnings

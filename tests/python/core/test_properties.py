@@ -1,8 +1,8 @@
 """Generated tests: valid runs keep the model's invariants, and bad input is refused by the argument's name.
 
 The generators live in strategies.py and are built from the core's field tables, so a new parameter or option
-joins these tests by itself. A test marked ``xfail(strict=True)`` fails on this tree today (issue 10 and the
-adversary's report); it turns into a failure the moment its fix lands, and then the mark is removed.
+joins these tests by itself. A test marked ``xfail(strict=True)`` fails on this tree today (a known fault
+awaiting its fix); it turns into a failure the moment its fix lands, and then the mark is removed.
 """
 
 from __future__ import annotations

@@ -136,7 +136,7 @@ def test_bad_axes_give_a_value_error_naming_them(axes, resolution, named):
 @pytest.mark.parametrize("options", [{"nope": 1}, {"axes": {"beta": (0.1, 0.2)}}, {"base": None}])
 def test_unknown_boundary_options_are_refused_before_the_sweep(options, monkeypatch):
     # Behaviour: a boundary option boundaries() does not take (or one the atlas sets itself) is a ValueError
-    # naming it before any cell runs (it used to be a TypeError after the whole sweep, its work lost).
+    # naming it before any cell runs, so no work is lost.
     import vibrodrill.studies.atlas as da
 
     def no_sweep(*args, **kwargs):

@@ -247,8 +247,8 @@ def test_sweep_reads_the_paper_impact_scene_as_chaotic_and_the_orbit_as_periodic
 
 def test_phi_end_is_the_orthonormal_frame_at_t_end():
     """Invariant: with lyapunov_interval the last QR step is taken at t_end, so phi_end is orthonormal there
-    (Q^T Q = I), whatever the interval; it used to be the matrix grown since the step before (|Q^T Q - I| = 205
-    with an interval of 0.3 s over 1 s)."""
+    (Q^T Q = I), whatever the interval, not the matrix grown since the step before (|Q^T Q - I| = 205 with an
+    interval of 0.3 s over 1 s)."""
     for interval in (0.3, 0.05):
         r = vd.simulate(vd.Params(), t_end=1.0, t_eval=[], variational=True, lyapunov_interval=interval)
         q = r.phi_end

@@ -107,7 +107,7 @@ def test_progress_bar_on_stderr_does_not_change_results(capsys):
 
 
 def test_bad_axis_value_is_refused_before_any_run():
-    # FINDINGS N10: an out-of-range axis value used to become a "failed point"; it is refused up front, as a NaN is.
+    # An out-of-range axis value is refused up front, as a NaN is, not turned into a "failed point".
     ran = []
     with pytest.raises(ValueError, match=r"grid\['m1'\]\[1\] = -1.0 is out of range: m1 = -1"):
         sweep(vd.Params(), grid={"m1": [250.0, -1.0, 300.0]}, t_end=2.0, y0=KICK, progress=False,

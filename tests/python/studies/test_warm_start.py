@@ -1,4 +1,4 @@
-"""Warm-started sweeps (issue 11, item 4): each line of the grid's last axis walked in order, every point after the
+"""Warm-started sweeps: each line of the grid's last axis walked in order, every point after the
 first starting from its neighbour's final state over a shorter settling run; up, down or both walks."""
 
 from __future__ import annotations
