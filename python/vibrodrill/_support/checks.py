@@ -222,3 +222,22 @@ def check_range(label: str, rng: Any) -> tuple[float, float]:
     if not hi > lo:
         raise ValueError(f"{label} = {rng!r} is out of range: must have low < high")
     return lo, hi
+
+
+STATE_TEXT = "must be 4 real numbers (x1, x2, x1', x2'), shape (4,)"
+
+
+def to_state(name: str, value: Any, finite: bool = False) -> np.ndarray:
+    """A state ``y = (x1, x2, x1', x2')`` [m, m, m/s, m/s] as a float64 array of shape exactly (4,) (a (4, 1)
+    array is refused, not flattened). With ``finite`` each value must be a finite real too, and a message names
+    the entry at fault (``y0[2]``): for a state that many runs start from, checked once rather than failing in
+    every run; a single run leaves that check to the core."""
+    if finite:
+        values = finite_reals(name, value)
+        if len(values) != 4:
+            raise reject(name, value, STATE_TEXT.replace("real", "finite"))
+        return np.array(values, dtype=np.float64)
+    y = to_reals(name, value, STATE_TEXT)
+    if y.shape != (4,):
+        raise reject(name, value, STATE_TEXT)
+    return y

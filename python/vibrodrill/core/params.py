@@ -38,6 +38,13 @@ AXES: tuple[str, ...] = _FLOAT_FIELDS + DERIVED_AXES
 _CONFLICTS = {"beta": "m2", "frequency_ratio": "k2"}
 
 
+def check_hold(hold: Any) -> Hold:
+    """``hold`` if it is one of ``HOLDS`` (what a change of ``beta`` alone keeps); else a ValueError naming it."""
+    if not isinstance(hold, str) or hold not in HOLDS:
+        raise ValueError(f"hold = {hold!r} is out of range: must be one of {list(HOLDS)}")
+    return hold  # type: ignore[return-value]
+
+
 def check_axis_names(names: tuple[str, ...] | list[str], arg: str) -> None:
     """Refuse unknown axis names and the conflicting pairs ``beta``/``m2``, ``frequency_ratio``/``k2``."""
     for name in names:
@@ -152,8 +159,7 @@ class Params:
             ``DEFAULT_HOLD``) keeps the spring, so ``omega2`` changes with ``m2``; ``"frequency_ratio"`` keeps
             ``omega2 / omega1`` by scaling ``k2`` with ``m2``. Ignored when ``frequency_ratio`` is given.
         """
-        if hold not in HOLDS:
-            raise ValueError(f"hold = {hold!r} is out of range: must be one of {list(HOLDS)}")
+        check_hold(hold)
         p = self
         if beta is not None:
             if frequency_ratio is None and hold == "frequency_ratio":

@@ -381,12 +381,7 @@ def _core_options(o: SolverOptions) -> _core.Options:
 def _state(y0: Sequence[float] | np.ndarray | None) -> np.ndarray:
     """``y0`` as the core's 4-state, exactly shape (4,) (a (4, 1) array is refused, not flattened); its values
     are the core's to check."""
-    if y0 is None:
-        return np.zeros(4)
-    y = _fields.to_reals("y0", y0, "must be 4 real numbers (x1, x2, x1', x2'), shape (4,)")
-    if y.shape != (4,):
-        raise _fields.reject("y0", y0, "must be 4 real numbers (x1, x2, x1', x2'), shape (4,)")
-    return y
+    return np.zeros(4) if y0 is None else _fields.to_state("y0", y0)
 
 
 def _sample_times(t_eval: Sequence[float] | np.ndarray | None, t_end: float, o: _core.Options) -> np.ndarray:

@@ -27,7 +27,7 @@ from typing import Any
 
 import numpy as np
 
-from .._support.checks import check_range, finite_real, finite_reals, positive_real, require
+from .._support.checks import check_range, positive_real, require, to_state
 from .._support.frozen import ReadOnlyArrays
 from .._support.parallel import ProgressArg, check_workers, parallel_map
 from ..core.params import Params
@@ -40,6 +40,7 @@ from .sweep import (
     POINT_FAILURES,
     PointTask,
     check_solver,
+    check_tail,
     error_text,
     reduce_point,
     section_period,
@@ -251,9 +252,7 @@ class Basins(ReadOnlyArrays):
     def identify(self, y0: Sequence[float] | np.ndarray) -> int:
         """Simulate from ``y0`` as every cell was and return the label of the attractor reached (``NO_LABEL`` if it
         is none of ``attractors``): a check of a cell, or the basin of any other initial state."""
-        y = finite_reals("y0", y0)
-        if len(y) != 4:
-            raise ValueError(f"y0 = {y0!r} is out of range: must be 4 finite numbers (x1, x2, x1', x2')")
+        y = [float(v) for v in to_state("y0", y0, finite=True)]
         s = self.settings
         o = _evaluate_cell(_CellTask(0, self.params, tuple(y), s["t_end"], s["t_settle"], s["sample_interval"],
                                      tuple(sorted(s["solver"].items())), s["lyapunov"]))
@@ -354,18 +353,11 @@ def basins(
     ranges = check_state_axes(axes)
     names: tuple[str, str] = tuple(ranges)  # type: ignore[assignment]
     n0, n1 = check_resolution(resolution)
-    t_end_f = positive_real("t_end", t_end)
-    t_settle_f = 0.5 * t_end_f if t_settle is None else finite_real("t_settle", t_settle)
-    dt = positive_real("sample_interval", sample_interval)
-    if not (0.0 <= t_settle_f <= t_end_f - 2 * dt):
-        raise ValueError(f"t_settle = {t_settle!r} is out of range: must lie in [0, t_end - 2 sample_interval = "
-                         f"{t_end_f - 2 * dt:g}] s (a tail of at least 3 samples)")
+    t_end_f, t_settle_f, dt = check_tail(t_end, t_settle, sample_interval)
     rtol = positive_real("match_rtol", match_rtol)
     if not isinstance(lyapunov, bool):
         raise ValueError(f"lyapunov = {lyapunov!r} is out of range: must be True or False")
-    base_y = np.zeros(4) if y0 is None else np.array(finite_reals("y0", y0), dtype=float)
-    if base_y.shape != (4,):
-        raise ValueError(f"y0 = {y0!r} is out of range: must be 4 finite numbers (x1, x2, x1', x2')")
+    base_y = np.zeros(4) if y0 is None else to_state("y0", y0, finite=True)
     solver_d, _ = check_solver(solver, p)
     solver_items = tuple(sorted(solver_d.items()))
     check_workers(executor, workers)

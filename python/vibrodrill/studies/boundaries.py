@@ -38,7 +38,7 @@ from .._support.checks import check_range, count_at_least, require
 from .._support.frozen import ReadOnlyArrays
 from .._support.parallel import Progress, ProgressArg, parallel_map
 from ..analysis.grid import polyline_distance
-from ..core.params import DEFAULT_HOLD, HOLDS, Hold, Params, check_axis_names
+from ..core.params import DEFAULT_HOLD, Hold, Params, check_axis_names, check_hold
 from ..core.simulation import simulate
 from .orbits import (
     IMPACT_GRAZING_VELOCITY,
@@ -461,8 +461,7 @@ def boundaries(
     if len(names) != 2:
         raise ValueError(f"axes = {dict(axes)!r} is out of range: must give (lo, hi) for exactly two axes")
     check_axis_names(names, "boundaries")
-    if hold not in HOLDS:
-        raise ValueError(f"hold = {hold!r} is out of range: must be one of {list(HOLDS)}")
+    check_hold(hold)
     span = check_axis_box("axes", names, axes)
     assert span is not None
     seeds = count_at_least("seeds", seeds, 2)

@@ -25,7 +25,7 @@ from .._support.checks import count_at_least, finite_reals, positive_real, requi
 from .._support.frozen import ReadOnlyArrays
 from .._support.parallel import Progress, ProgressArg
 from ..core.options import SolverOptions
-from ..core.params import DEFAULT_HOLD, HOLDS, Hold, Params, check_axis_names
+from ..core.params import DEFAULT_HOLD, Hold, Params, check_axis_names, check_hold
 from ..core.simulation import Result, simulate
 
 SECTION_AXES = (0, 2, 3)  # x1, x1', x2' (x2 = gap on the section)
@@ -376,8 +376,7 @@ def continue_orbit(
     """
     require("params", params, Params)
     check_axis_names((axis,), "continuation")
-    if hold not in HOLDS:
-        raise ValueError(f"hold = {hold!r} is out of range: must be one of {list(HOLDS)}")
+    check_hold(hold)
     vals = np.array(finite_reals("values", values), dtype=float)
     if vals.size < 1:
         raise ValueError(f"values = {values!r} is out of range: must be a non-empty 1-D sequence")

@@ -35,14 +35,14 @@ import numpy as np
 
 from .. import _core
 from .._core import IntegrationError
-from .._support.checks import count_at_least, finite_real, finite_reals, require
+from .._support.checks import count_at_least, finite_real, require, to_state
 from .._support.frozen import ReadOnlyArrays
 from .._support.optional import optional_import
 from .._support.parallel import Progress, ProgressArg, check_workers, parallel_map
 from ..analysis.measures import REGIMES, classify, impacts, summarize
 from ..analysis.signal import detect_period, values_at_upward_crossings
 from ..core.options import SolverOptions
-from ..core.params import AXES, DEFAULT_HOLD, HOLDS, Hold, Params, check_axis_names
+from ..core.params import AXES, DEFAULT_HOLD, Hold, Params, check_axis_names, check_hold
 from ..core.simulation import Result, simulate
 from .lyapunov import LYAPUNOV_INTERVAL
 
@@ -491,7 +491,9 @@ def _explicit_points(points: Sequence[Mapping[str, Any]]) -> tuple[tuple[str, ..
     return names, out
 
 
-def _check_times(t_end: float, t_settle: float | None, sample_interval: float) -> tuple[float, float, float]:
+def check_tail(t_end: float, t_settle: float | None, sample_interval: float) -> tuple[float, float, float]:
+    """``(t_end, t_settle, sample_interval)`` checked [s]: ``t_settle`` (default ``t_end / 2``) in ``[0, t_end)``
+    with a tail ``[t_settle, t_end]`` of at least 3 samples; the one rule of a run read over its tail."""
     t_end_f = finite_real("t_end", t_end)
     if t_end_f <= 0:
         raise ValueError(f"t_end = {t_end!r} is out of range: must be finite and > 0")
@@ -510,13 +512,7 @@ def _check_times(t_end: float, t_settle: float | None, sample_interval: float) -
 
 
 def _check_y0(y0: Sequence[float] | np.ndarray | None) -> tuple[float, ...] | None:
-    # Checked up front so that a bad y0 raises once instead of failing every point.
-    if y0 is None:
-        return None
-    values = finite_reals("y0", y0)
-    if len(values) != 4:
-        raise ValueError(f"y0 = {y0!r} is out of range: must be 4 finite numbers (x1, x2, x1', x2')")
-    return tuple(values)
+    return None if y0 is None else tuple(float(v) for v in to_state("y0", y0, finite=True))
 
 
 def check_solver(solver: Mapping[str, Any] | None, base: Params) -> tuple[dict[str, Any], _core.Options]:
@@ -885,9 +881,8 @@ def sweep(
     else:
         assert points is not None
         axes, values = _explicit_points(points)
-    if hold not in HOLDS:
-        raise ValueError(f"hold = {hold!r} is out of range: must be one of {list(HOLDS)}")
-    t_end_f, t_settle_f, dt = _check_times(t_end, t_settle, sample_interval)
+    check_hold(hold)
+    t_end_f, t_settle_f, dt = check_tail(t_end, t_settle, sample_interval)
     n_section = count_at_least("n_section", n_section, 0)
     y0_t = _check_y0(y0)
     solver_d, options = check_solver(solver, base)
