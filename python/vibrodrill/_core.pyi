@@ -25,7 +25,7 @@ MAX_SAMPLES: int
 CANCEL_POLL_SECONDS: float
 SUNDIALS_BUILD: str
 
-# The early stops: the core sets t, mode (call, flag) and `solution`, the partial Solution; vibrodrill.simulation
+# The early stops: the core sets t, mode (call, flag) and `solution`, the partial Solution; vibrodrill.core.simulation
 # replaces `solution` by `result`, the Result up to the last settled time (None when the run never started).
 class IntegrationError(RuntimeError):
     t: float
