@@ -5,6 +5,7 @@
 
 #include <arkode/arkode_erkstep.h>
 #include <dlfcn.h>
+#include <nvector/nvector_serial.h>
 #include <sundials/sundials_config.h>
 #include <sunlinsol/sunlinsol_dense.h>
 #include <sunmatrix/sunmatrix_dense.h>
@@ -31,7 +32,14 @@ Library::Library() {
 }
 
 VectorPtr Library::vector(sunindextype n) const {
-  return made(VectorPtr(N_VNew_Serial(n, ctx_.get())), "N_VNew_Serial failed", "N_VNew_Serial");
+  VectorPtr v = made(VectorPtr(N_VNew_Serial(n, ctx_.get())), "N_VNew_Serial failed", "N_VNew_Serial");
+  // The fused operations (N_VLinearCombination for the stage sums, N_VScaleAddMulti, ...) in one pass over the
+  // vector instead of the generic fallback's chain of N_VLinearSum calls: the same operations in the same order,
+  // so bitwise the same results (the 28 hashes of tests/python/core/test_bitwise.py), and 1.01-1.07x faster
+  // runs (docs/performance.md, section 13). The integrators' clones inherit the setting.
+  if (N_VEnableFusedOps_Serial(v.get(), SUNTRUE) != 0)
+    throw SolverError("N_VEnableFusedOps_Serial failed", 0, "", "N_VEnableFusedOps_Serial", "");
+  return v;
 }
 
 MatrixPtr Library::dense_matrix(sunindextype n) const {
