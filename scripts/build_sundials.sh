@@ -54,7 +54,8 @@ cmake_args=(
 )
 # The key: the version, the flags and the options (the install prefix is added by CMake below, not keyed).
 key=$(printf '%s\n' "$version" "${cmake_args[@]}" | sha256sum | cut -c1-12)
-cache=${VIBRODRILL_CACHE:-${XDG_CACHE_HOME:-$HOME/.cache}/vibrodrill}
+home=${HOME:-$(getent passwd "$(id -u)" | cut -d: -f6)}  # CI may run without HOME
+cache=${VIBRODRILL_CACHE:-${XDG_CACHE_HOME:-$home/.cache}/vibrodrill}
 prefix="$cache/sundials-$version-$key"
 if [ "${1:-}" = "--prefix" ]; then
   echo "$prefix"
