@@ -96,6 +96,9 @@ apt_opts=(-o "Dir::Etc::SourceList=$work/src.list" -o "Dir::Etc::SourceParts=$wo
           -o "Dir::State::Lists=$work/lists" -o "Dir::Cache=$work/cache" -qq)
 echo "build_sundials: fetching Debian's source of sundials $version from $mirror $suite" >&2
 apt-get "${apt_opts[@]}" update >"$work/apt.log" 2>&1 || fail "apt-get update of the source list failed: $(tail -1 "$work/apt.log")"
+# apt-get update exits 0 when an index could not be fetched, with a warning: the index itself is the test.
+compgen -G "$work/lists/*_source_Sources*" >/dev/null ||
+  fail "no source index from $mirror (no network?): $(grep -m1 -E '^(W|E):' "$work/apt.log" || true)"
 (cd "$work/src" && apt-get "${apt_opts[@]}" source --download-only "sundials=$version" >>"$work/apt.log" 2>&1) ||
   fail "apt-get source sundials=$version failed: $(tail -1 "$work/apt.log")"
 # apt checked the files against the signed index; dpkg-source applies Debian's patches (debian/patches/series).
