@@ -52,8 +52,8 @@ if(NOT VIBRODRILL_SUNDIALS STREQUAL "system")
 endif()
 if(_sundials_opt)
   set(SUNDIALS_DIR "${_sundials_opt}/lib/cmake/sundials" CACHE PATH "SUNDIALS' CMake package folder" FORCE)
-elseif(SUNDIALS_DIR MATCHES "/sundials-[^/]*/lib/cmake/sundials$" AND EXISTS "${SUNDIALS_DIR}/../../../vibrodrill-build.txt")
-  unset(SUNDIALS_DIR CACHE)  # a cached build chosen by an earlier configure: search again
+elseif(SUNDIALS_DIR MATCHES "/vibrodrill/sundials-[^/]*/lib/cmake/sundials$")
+  unset(SUNDIALS_DIR CACHE)  # the cached build an earlier configure chose: search the system's now
 endif()
 find_package(SUNDIALS 6.4 REQUIRED COMPONENTS cvode arkode nvecserial sunmatrixdense sunlinsoldense)
 if(_sundials_opt)
