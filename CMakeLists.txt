@@ -62,9 +62,11 @@ if(_sundials_opt)
   message(STATUS "SUNDIALS: ${_sundials_stamp}; from ${_sundials_opt}")
   # The installed extension must load this build, not the system's library of the same soname.
   set(CMAKE_INSTALL_RPATH "${_sundials_opt}/lib")
-else()
+elseif(VIBRODRILL_SUNDIALS STREQUAL "auto")
   message(STATUS "SUNDIALS: the system's ${SUNDIALS_VERSION} (${SUNDIALS_DIR}); Debian's is compiled at -O0: "
                  "bash scripts/build_sundials.sh builds it as Debian meant (-O2), and a new configure uses it")
+else()
+  message(STATUS "SUNDIALS: ${SUNDIALS_VERSION} from ${SUNDIALS_DIR} (VIBRODRILL_SUNDIALS=system)")
 endif()
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 
