@@ -1,6 +1,10 @@
 """The one way work fans out: a map over threads or any ``concurrent.futures.Executor`` (a process pool, dask's
 ``Client.get_executor()``), results stored by index, progress through tqdm, and Ctrl-C keeping what finished and
-stopping, through a ``threading.Event``, the tasks still running in this process.
+stopping the tasks still running in this process.
+
+Stopping reaches through nesting: every task of a map runs under the map's :class:`CancelToken`, held in a context
+variable of the thread that runs it; ``simulate`` polls the token of the map it runs in (:func:`watched`), and a
+map started inside a task makes its token a child of that one. Setting any level's token stops every run below it.
 
 The solver releases the GIL, so threads run solves in parallel; results do not depend on the executor or the
 number of workers because each task is a pure function of its item and lands at the item's index.
@@ -8,13 +12,16 @@ number of workers because each task is a pure function of its item and lands at 
 
 from __future__ import annotations
 
+import functools
 import os
 import threading
+import warnings
 from collections.abc import Callable, Sequence
 from concurrent.futures import FIRST_COMPLETED, Executor, Future, ThreadPoolExecutor, wait
+from contextvars import ContextVar
 from dataclasses import dataclass
 from types import TracebackType
-from typing import Any, Generic, TextIO, TypeVar, Union
+from typing import Any, Generic, Protocol, TextIO, TypeVar, Union
 
 from ._fields import count_at_least
 
@@ -32,8 +39,8 @@ _BAR_FORMAT = (
 
 #: How often the map wakes up to redraw the bar while it waits for workers [s].
 _POLL = 0.25
-#: After Ctrl-C, how long the map waits for the running tasks to stop once ``cancel`` is set [s]: a task that
-#: watches the event stops within milliseconds; one that does not is left to finish in the background.
+#: After an interrupt, how long the map waits for its running tasks to stop once its token is set [s]: a run
+#: polls the token about every 10 ms; a task that ignores it is left to finish in the background.
 CANCEL_GRACE = 1.0
 
 
@@ -130,6 +137,71 @@ def check_workers(executor: Executor | None, workers: int | None) -> int:
     return count_at_least("workers", workers, 1)
 
 
+class PartialInterrupt(KeyboardInterrupt):
+    """The ``KeyboardInterrupt`` of an entry point whose answer needs every part of its work (a design search, the
+    paper's report): it re-raises the interrupt instead of returning, carrying in ``partial`` what was computed."""
+
+    def __init__(self, message: str, partial: Any) -> None:
+        super().__init__(message)
+        self.partial = partial
+
+
+class Cancel(Protocol):
+    """What ``simulate(cancel=...)`` polls: anything with ``is_set()``, such as a ``threading.Event``."""
+
+    def is_set(self) -> bool: ...
+
+
+class CancelToken:
+    """A fan-out's cancellation: set by the fan-out when it is interrupted, and set too whenever one of its
+    ``parents`` is (the token of the fan-out it runs inside, a caller's ``cancel``), so that a stop asked at any
+    level reaches every run below it."""
+
+    def __init__(self, *parents: Cancel | None) -> None:
+        self._event = threading.Event()
+        self._parents = tuple(p for p in parents if p is not None)
+
+    def set(self) -> None:
+        """Ask every run under this token to stop."""
+        self._event.set()
+
+    def is_set(self) -> bool:
+        """This token or one of its parents was set."""
+        return self._event.is_set() or any(p.is_set() for p in self._parents)
+
+
+#: The token of the fan-out whose task the current thread runs (None outside every fan-out): what
+#: ``simulate`` polls besides its own ``cancel``, so a run nested at any depth stops when any level is stopped.
+_ACTIVE: ContextVar[CancelToken | None] = ContextVar("vibrodrill_cancel", default=None)
+
+
+def active_cancel() -> CancelToken | None:
+    """The token of the fan-out the calling thread works for, or None."""
+    return _ACTIVE.get()
+
+
+def watched(cancel: Cancel | None) -> Cancel | None:
+    """What a run polls: ``cancel`` and the token of the fan-out it runs in (either one set stops it)."""
+    active = _ACTIVE.get()
+    if active is None or cancel is active:
+        return cancel
+    return active if cancel is None else CancelToken(cancel, active)
+
+
+def _in_scope(token: CancelToken, fn: Callable[[T], R], item: T) -> R:
+    """``fn(item)`` with ``token`` active in this thread (a worker thread starts with an empty context)."""
+    reset = _ACTIVE.set(token)
+    try:
+        return fn(item)
+    finally:
+        _ACTIVE.reset(reset)
+
+
+def in_process(executor: Executor | None) -> bool:
+    """Tasks run in this process's threads (the default pool, a ``ThreadPoolExecutor``), where a token reaches."""
+    return executor is None or isinstance(executor, ThreadPoolExecutor)
+
+
 @dataclass(frozen=True)
 class Mapped(Generic[R]):
     """What :func:`parallel_map` returns.
@@ -139,7 +211,7 @@ class Mapped(Generic[R]):
     results : list
         One entry per item, in item order; ``None`` where the map was interrupted before the item finished.
     interrupted : bool
-        A ``KeyboardInterrupt`` (Ctrl-C) stopped the map.
+        A ``KeyboardInterrupt`` (Ctrl-C), or the token of an enclosing fan-out, stopped the map.
     executor : str
         ``"serial"`` (the calling thread), or the executor's class name.
     workers : int or None
@@ -185,9 +257,8 @@ def parallel_map(
     failed : callable, optional
         ``failed(result)`` is true for a result to count as failed on the bar.
     cancel : threading.Event, optional
-        Set when the map is interrupted, so that running tasks that watch it (``fn`` bound to the same event, as
-        a sweep binds it to each point's ``simulate(cancel=...)``) stop at once; the map then waits up to
-        ``CANCEL_GRACE`` seconds for them.
+        A further stop request the map obeys, as it obeys the token of an enclosing fan-out; the map sets it too
+        when it is interrupted (for a caller that also hands it to its runs).
 
     Returns
     -------
@@ -195,67 +266,115 @@ def parallel_map(
 
     Notes
     -----
-    A ``KeyboardInterrupt`` (Ctrl-C, or raised by ``fn``) is not re-raised: pending tasks are cancelled, the
-    results finished so far are kept, and ``Mapped.interrupted`` is True. Tasks already running are told to stop
-    through ``cancel``; a task that does not watch it (or runs in another process, which an event cannot reach)
-    finishes in the background and its result is dropped. Any other exception from a task cancels the pending
-    ones, sets ``cancel`` too, and propagates.
+    Each task in this process (the calling thread, the map's own pool, a ``ThreadPoolExecutor``) runs under the
+    map's :class:`CancelToken`, which every ``simulate`` inside it polls (:func:`watched`), at any depth of
+    nesting: a map inside a task gets a token under this one. A ``KeyboardInterrupt`` (Ctrl-C, or raised by a
+    task: an interrupted run), or the token of an enclosing fan-out or ``cancel`` being set, stops the map: it
+    sets its token, cancels the pending tasks, waits up to ``CANCEL_GRACE`` seconds for the running ones (runs
+    stop within about 10 ms of the token), keeps what finished, joins its own pool, and returns with
+    ``Mapped.interrupted`` True (the interrupt is not re-raised). A task that ignores the token (a user callable
+    that does not return, or a task in another process, which no token reaches) is left to finish in the
+    background and its result is dropped; a ``RuntimeWarning`` then says how many, since interpreter exit waits
+    for the map's threads. Any other exception from a task stops the map the same way and propagates.
     """
     n_workers = check_workers(executor, workers)
-    n = len(items)
-    results: list[R | None] = [None] * n
-    own_bar = not isinstance(progress, Progress)
-    bar = Progress(n, progress, desc, unit) if not isinstance(progress, Progress) else progress
-
-    def store(i: int, r: R) -> None:
-        results[i] = r
-        bar.step(failed=bool(failed is not None and failed(r)))
-
+    bar = progress if isinstance(progress, Progress) else Progress(len(items), progress, desc, unit)
     own_pool: ThreadPoolExecutor | None = None
-    if executor is None and n_workers > 1 and n > 1:
-        own_pool = ThreadPoolExecutor(max_workers=min(n_workers, n), thread_name_prefix="vibrodrill")
+    if executor is None and n_workers > 1 and len(items) > 1:
+        own_pool = ThreadPoolExecutor(max_workers=min(n_workers, len(items)), thread_name_prefix="vibrodrill")
     pool: Executor | None = executor if executor is not None else own_pool
+    run = _Map(fn, items, bar, failed, CancelToken(cancel, _ACTIVE.get()), cancel)
     interrupted = False
-    clean_exit = False
     try:
         if pool is None:
-            for i, item in enumerate(items):
-                store(i, fn(item))
+            run.serially()
         else:
-            pending: dict[Future[R], int] = {}
-            try:
-                for i, item in enumerate(items):
-                    pending[pool.submit(fn, item)] = i
-                while pending:
-                    finished, _ = wait(pending, timeout=_POLL, return_when=FIRST_COMPLETED)
-                    for f in finished:
-                        store(pending.pop(f), f.result())
-                    bar.update(bar.done, bar.failed)  # redraws the rate and the time left
-            except BaseException:
-                if cancel is not None:
-                    cancel.set()
-                for f in pending:
-                    f.cancel()
-                if cancel is not None:  # the running tasks stop within milliseconds: let them say so
-                    wait([f for f in pending if not f.done()], timeout=CANCEL_GRACE)
-                for f, i in pending.items():  # keep what finished meanwhile, without waiting for the rest
-                    if f.done() and not f.cancelled() and f.exception() is None:
-                        store(i, f.result())
-                raise
-        clean_exit = True
+            run.fan_out(pool)
     except KeyboardInterrupt:
-        if cancel is not None:
-            cancel.set()
         interrupted = True
-        clean_exit = True
     finally:
-        if own_pool is not None:
-            own_pool.shutdown(wait=clean_exit and not interrupted, cancel_futures=True)
-        if own_bar:
+        run.release(own_pool)
+        if not isinstance(progress, Progress):
             bar.close()
     return Mapped(
-        results=results,
+        results=run.results,
         interrupted=interrupted,
         executor="serial" if pool is None else type(pool).__name__,
-        workers=None if executor is not None else (1 if pool is None else min(n_workers, n)),
+        workers=None if executor is not None else (1 if pool is None else min(n_workers, len(items))),
     )
+
+
+class _Map(Generic[T, R]):
+    """The steps of one :func:`parallel_map`: run the tasks (serially or fanned out), stop them, release the pool."""
+
+    def __init__(self, fn: Callable[[T], R], items: Sequence[T], bar: Progress, failed: Callable[[R], bool] | None,
+                 token: CancelToken, cancel: threading.Event | None) -> None:
+        self.fn, self.items, self.bar, self.failed, self.token, self.cancel = fn, items, bar, failed, token, cancel
+        self.results: list[R | None] = [None] * len(items)
+        self.running = 0  # tasks still running after the stop
+
+    def store(self, i: int, r: R) -> None:
+        self.results[i] = r
+        self.bar.step(failed=bool(self.failed is not None and self.failed(r)))
+
+    def serially(self) -> None:
+        """Every task in the calling thread, under the token; a ``KeyboardInterrupt`` once it is set."""
+        reset = _ACTIVE.set(self.token)
+        try:
+            for i, item in enumerate(self.items):
+                if self.token.is_set():
+                    raise KeyboardInterrupt  # an enclosing fan-out (or the caller's cancel) asked to stop
+                self.store(i, self.fn(item))
+        except BaseException:
+            self.set()
+            raise
+        finally:
+            _ACTIVE.reset(reset)
+
+    def set(self) -> None:
+        """Stop every run under the map: its token, and the caller's ``cancel``."""
+        self.token.set()
+        if self.cancel is not None:
+            self.cancel.set()
+
+    def fan_out(self, pool: Executor) -> None:
+        """Submit every task to ``pool`` and store each result as it lands; on an interrupt (or the token set
+        from above) or a task's exception, :meth:`stop` the rest and re-raise."""
+        task = functools.partial(_in_scope, self.token, self.fn) if in_process(pool) else self.fn
+        pending: dict[Future[R], int] = {}
+        try:
+            for i, item in enumerate(self.items):
+                pending[pool.submit(task, item)] = i
+            while pending:
+                finished, _ = wait(pending, timeout=_POLL, return_when=FIRST_COMPLETED)
+                for f in finished:
+                    self.store(pending.pop(f), f.result())
+                if self.token.is_set():
+                    raise KeyboardInterrupt  # an enclosing fan-out (or the caller's cancel) asked to stop
+                self.bar.update(self.bar.done, self.bar.failed)  # redraws the rate and the time left
+        except BaseException:
+            self.stop(pending)
+            raise
+
+    def stop(self, pending: dict[Future[R], int]) -> None:
+        """Set the token, cancel the tasks not started, wait up to ``CANCEL_GRACE`` for the running ones (their
+        runs poll the token) and keep those that finished meanwhile."""
+        self.set()
+        for f in pending:
+            f.cancel()
+        wait([f for f in pending if not f.done()], timeout=CANCEL_GRACE)
+        for f, i in pending.items():
+            if f.done() and not f.cancelled() and f.exception() is None:
+                self.store(i, f.result())
+        self.running = sum(1 for f in pending if not f.done())
+
+    def release(self, own_pool: ThreadPoolExecutor | None) -> None:
+        """Shut the map's own pool down: joined when no task is left running (nothing outlives the call), else
+        left to finish, with a warning (interpreter exit waits for those threads)."""
+        if own_pool is None:
+            return
+        if self.running:
+            warnings.warn(f"{self.running} tasks did not stop within {CANCEL_GRACE:g} s of the interrupt: they "
+                          "finish in the background (their results are dropped; interpreter exit waits for them)",
+                          RuntimeWarning, stacklevel=4)
+        own_pool.shutdown(wait=not self.running, cancel_futures=True)

@@ -16,7 +16,7 @@ from typing import Any
 import numpy as np
 
 from ._fields import count_at_least, finite_reals, require
-from ._parallel import ProgressArg
+from ._parallel import PartialInterrupt, ProgressArg
 from .limit_cycle import PeriodicOrbit, find_periodic_orbit
 from .params import DEFAULT_HOLD, Hold, Params
 from .sweeps import SweepResult, sweep
@@ -105,7 +105,8 @@ def design(
         Bad bounds, counts or objective, or no feasible point in the coarse grid.
     KeyboardInterrupt
         Ctrl-C during one of the sweeps: the search needs every round, so it stops rather than refine a grid
-        whose points were not all run.
+        whose points were not all run. The exception's ``partial`` holds the rounds run (a list of
+        ``SweepResult``, the last one interrupted).
     """
     require("base", base, Params)
     if not isinstance(bounds, Mapping) or not bounds:
@@ -131,9 +132,10 @@ def design(
     for _ in range(refine + 1):
         grid = {ax: np.linspace(lo[ax], hi[ax], n) for ax in bounds}
         res = sweep(base, grid=grid, t_end=t_end, progress=progress, hold=hold, **sweep_kwargs)
-        if res.interrupted:
-            raise KeyboardInterrupt  # the sweep kept what finished; a search over part of a grid would mislead
         rounds.append(res)
+        if res.interrupted:  # a search over part of a grid would mislead: stop, with the rounds run
+            raise PartialInterrupt(f"design interrupted in round {len(rounds)} of {refine + 1}: the rounds run are "
+                                   "in .partial (the last one partial)", rounds)
         ok = res.ok & (res.column("regime") == "periodic_vibro_impact")
         vals = np.asarray(f(res.table), dtype=float)
         ok &= np.isfinite(vals)

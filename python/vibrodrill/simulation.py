@@ -8,13 +8,14 @@ import math
 import warnings
 from collections.abc import Sequence
 from dataclasses import dataclass, field
-from typing import TYPE_CHECKING, Any, Protocol, TypedDict
+from typing import TYPE_CHECKING, Any, TypedDict
 
 import numpy as np
 
 from . import _core, _fields
 from ._core import BudgetError, IntegrationError, Interrupted, SolverError, ZenoError
 from ._frozen import freeze
+from ._parallel import Cancel, watched
 from .options import (
     AUTO_STIFFNESS,
     BDF_NARROW_EPSILON,
@@ -239,12 +240,6 @@ def _reduce(obj: Any) -> tuple[Any, ...]:
                              for f in dataclasses.fields(obj)))
 
 
-class Cancel(Protocol):
-    """What ``simulate(cancel=...)`` polls: anything with ``is_set()``, such as a ``threading.Event``."""
-
-    def is_set(self) -> bool: ...
-
-
 class SolverShortcuts(TypedDict, total=False):
     """The keyword shortcuts of :func:`simulate`: the fields of :class:`SolverOptions`, for type checkers.
 
@@ -312,7 +307,9 @@ def simulate(
     cancel : object with ``is_set()``, optional
         Polled about every 10 ms of wall time (a ``threading.Event``): once it is set the run stops with
         ``Interrupted``. This is how a worker thread's run is cancelled, since Python runs signal handlers only
-        in the main thread; a run in the main thread also honours Ctrl-C (SIGINT) within about 10 ms.
+        in the main thread; a run in the main thread also honours Ctrl-C (SIGINT) within about 10 ms. A run in a
+        task of a package fan-out (a sweep's point, a boundary search's orbit, at any depth of nesting) also
+        polls that fan-out's token (``_parallel.watched``), so stopping the fan-out stops it.
     **shortcuts
         Any field of :class:`SolverOptions` by name (``method="bdf"``, ``rtol=1e-10``, ``energy=True``,
         ``friction="regularised"``, ``epsilon=1e-4``...), applied over ``options``. With ``method="auto"`` the
@@ -363,7 +360,7 @@ def simulate(
     times = _sample_times(t_eval, t_end_f, core_options)
     wrap = _Wrapper(p, opts.method, opts.friction, opts.event_location, choice)
     try:
-        sol = _core.simulate(p._core_view(), core_options, t_end_f, _state(y0), times, cancel)
+        sol = _core.simulate(p._core_view(), core_options, t_end_f, _state(y0), times, watched(cancel))
     except (IntegrationError, Interrupted) as e:
         wrap.attach(e)
         raise

@@ -15,7 +15,7 @@ from typing import Any
 import numpy as np
 
 from .._fields import require
-from .._parallel import Progress, ProgressArg, parallel_map
+from .._parallel import PartialInterrupt, Progress, ProgressArg, parallel_map
 from ..params import Params
 from . import figures
 from .report import calibrate, claims, markdown
@@ -47,6 +47,11 @@ def reproduce(out: str | Path, progress: ProgressArg = True, quick: bool = False
     dict
         ``{"figures": [paths], "report": path, "rows": [...], "scenes": {name: Summary},
         "calibrated": {"v_cr": ..., "gap": ...}}``.
+
+    Raises
+    ------
+    KeyboardInterrupt
+        Ctrl-C during the runs (the report needs every one): its ``partial`` holds the scenes run, by name.
     """
     cfg = require("config", config, Config) if config is not None else (Config.quick() if quick else Config())
     out = Path(out)
@@ -55,9 +60,10 @@ def reproduce(out: str | Path, progress: ProgressArg = True, quick: bool = False
     specs = scene_specs(cfg, base)
     mapped = parallel_map(partial(run_scene, config=cfg), specs, progress=progress, desc="paper runs", unit="runs",
                           failed=lambda s: bool(s.failure))
-    if mapped.interrupted:
-        raise KeyboardInterrupt  # the report needs every run
     scenes: dict[str, Scene] = {spec.name: s for spec, s in zip(specs, mapped.results) if s is not None}
+    if mapped.interrupted:  # the report needs every run
+        raise PartialInterrupt(f"reproduction interrupted: {len(scenes)} of {len(specs)} runs done, in .partial "
+                               "(scene name -> Scene)", scenes)
 
     written: list[Path] = []
     with Progress(len(_AFTER_RUNS), progress, desc="paper figures", unit="steps") as bar:
