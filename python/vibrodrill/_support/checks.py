@@ -241,3 +241,31 @@ def to_state(name: str, value: Any, finite: bool = False) -> np.ndarray:
     if y.shape != (4,):
         raise reject(name, value, STATE_TEXT)
     return y
+
+
+#: The most units of work (grid points, cells, seeds, continuation points) one call takes, and the most memory
+#: [bytes] its bookkeeping may be estimated to hold: above either, the call is refused before anything is
+#: allocated. A million units is days of runs on one machine; 2**31 bytes is the core's sample cap's order.
+MAX_WORK_UNITS = 2**20
+MAX_WORK_BYTES = 2**31
+
+
+def memory_text(n_bytes: float) -> str:
+    """``"2.15 GB"``, ``"512 bytes"``: a memory size for a message (decimal units, as the core writes them)."""
+    for unit in ("bytes", "kB", "MB", "GB", "TB", "PB"):
+        if n_bytes < 1000.0 or unit == "PB":
+            return f"{n_bytes:.3g} {unit}"
+        n_bytes /= 1000.0
+    raise AssertionError("unreachable")
+
+
+def check_work(name: str, shown: str, units: int, bytes_each: float, unit: str) -> int:
+    """``units`` (the count of ``unit`` an argument asks for) if it is within ``MAX_WORK_UNITS`` and its estimated
+    bookkeeping (``bytes_each`` per unit) within ``MAX_WORK_BYTES``; else a ``ValueError`` naming the argument
+    (``name = shown``), the count and the memory. Call it before the work's lists are made."""
+    memory = float(units) * bytes_each
+    if units > MAX_WORK_UNITS or memory > MAX_WORK_BYTES:
+        raise ValueError(f"{name} = {shown} is out of range: it asks for {units} {unit}, about "
+                         f"{memory_text(memory)} of bookkeeping before the first run; the bound is "
+                         f"{MAX_WORK_UNITS} {unit} and {memory_text(MAX_WORK_BYTES)}")
+    return units

@@ -61,6 +61,14 @@ def _tqdm_bar(total: int, desc: str, unit: str, stream: TextIO | None) -> Any:
                leave=True, dynamic_ncols=False)
 
 
+def check_progress(progress: Any) -> ProgressArg:
+    """``progress`` if it is ``True``, ``False`` or a callable ``f(done, total)``: checked before any work, also by
+    the entry points that draw their bar only after a first solve."""
+    if not (isinstance(progress, bool) or callable(progress)):
+        raise ValueError(f"progress = {progress!r} is out of range: must be True, False or callable(done, total)")
+    return progress
+
+
 class Progress:
     """Progress of ``total`` tasks: a tqdm bar (on stderr unless ``stream`` is given), a callable, or nothing.
 
@@ -80,8 +88,7 @@ class Progress:
 
     def __init__(self, total: int, progress: ProgressArg = True, desc: str = "", unit: str = "tasks",
                  stream: TextIO | None = None) -> None:
-        if not (isinstance(progress, bool) or callable(progress)):
-            raise ValueError(f"progress = {progress!r} is out of range: must be True, False or callable(done, total)")
+        check_progress(progress)
         self.total = total
         self.done = 0
         self.failed = 0

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import dataclasses
+import itertools
 import math
 from collections.abc import Mapping
 from dataclasses import dataclass
@@ -224,3 +225,18 @@ class Params:
         """The C++ parameter struct (names match one to one)."""
         return _fields.fill(_core.Params(), self, FIELDS, _CHOICES)
 
+
+
+def check_box(base: Params, label: str, box: Mapping[str, tuple[float, float]], hold: Hold = DEFAULT_HOLD) -> None:
+    """Refuse a box of axes (``{axis: (lo, hi)}``, ranges already checked) where the parameters leave their
+    ranges: :meth:`Params.with_axes` at each of its corners, the message naming the box (``label``), the corner
+    and the parameter's own message. The corners stand for the whole box: every field's range is an interval and
+    every axis moves the fields it sets monotonically (``m2 = beta m1``, ``k2 = (ratio omega1)^2 m2``)."""
+    for corner in itertools.product(*box.values()):
+        values = dict(zip(box, corner))
+        try:
+            base.with_axes(values, hold)
+        except ValueError as e:
+            where = ", ".join(f"{k} = {v!r}" for k, v in values.items())
+            shown = {k: tuple(v) for k, v in box.items()}
+            raise ValueError(f"{label} = {shown!r} is out of range: at its corner {where}: {e}") from None

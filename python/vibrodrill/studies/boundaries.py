@@ -34,13 +34,14 @@ from typing import Any
 import numpy as np
 
 from .._core import IntegrationError
-from .._support.checks import check_range, count_at_least, require
+from .._support.checks import check_range, check_work, count_at_least, require
 from .._support.frozen import ReadOnlyArrays
-from .._support.parallel import Progress, ProgressArg, parallel_map
+from .._support.parallel import Progress, ProgressArg, check_progress, parallel_map
 from ..analysis.grid import polyline_distance
-from ..core.params import DEFAULT_HOLD, Hold, Params, check_axis_names, check_hold
+from ..core.params import DEFAULT_HOLD, Hold, Params, check_axis_names, check_box, check_hold
 from ..core.simulation import simulate
 from .orbits import (
+    BRANCH_POINT_BYTES,
     IMPACT_GRAZING_VELOCITY,
     SECTION_AXES,
     Z_SCALE,
@@ -295,86 +296,119 @@ def continue_boundary(
     ValueError
         For a bad argument, or when the start cannot be put on the extended system.
     """
+    kind, axes_t, bounds, steps = _check_boundary(start, kind, axes, box, step, min_step, max_step, max_points,
+                                                  progress)
+    system = _ExtendedSystem(start, kind, axes_t, bounds)
+    u0, A0, info0 = system.start_point()
+    t0 = tangent(A0, np.eye(5)[3])
+    with Progress(2 * steps.max_points, progress, desc=f"{kind} curve", unit="points") as bar:
+        _, fwd_info, fwd_stop, _, _ = follow(system.fn, u0, A0, info0, t0, steps, system.inside, 1.0, bar, _MAX_ITER)
+        if fwd_stop == "interrupted":  # Ctrl-C: the backward half is not followed
+            bwd_info, bwd_stop = [info0], "interrupted"
+        else:
+            _, bwd_info, bwd_stop, _, _ = follow(system.fn, u0, A0, info0, -t0, steps, system.inside, 1.0, bar,
+                                                 _MAX_ITER)
+    # follow keeps no point past the box; the start itself, put on the curve, can lie outside it too
+    infos = [info for info in bwd_info[:0:-1] + fwd_info if system.in_box(info[0])]
+    stops = (bwd_stop, fwd_stop)
+    if "interrupted" in stops:
+        warnings.warn(f"boundary continuation interrupted: {len(infos)} points done", RuntimeWarning, stacklevel=2)
+    return _curve(kind, axes_t, infos, start.orbit.events, start, start.orbit.n_impacts, stops)
+
+
+def _check_boundary(start: Any, kind: Any, axes: Any, box: Any, step: Any, min_step: Any, max_step: Any,
+                    max_points: Any, progress: Any) -> tuple[str, tuple[str, str], np.ndarray | None, Steps]:
+    """Every argument of :func:`continue_boundary`, checked before its first map: the box also against the
+    parameters' ranges. Returns the kind, the axes, the box's rows and the step control."""
     start = require("start", start, BifurcationPoint)
     kind = start.kind if kind is None else kind
     if kind not in KINDS:
         raise ValueError(f"kind = {kind!r} is out of range: must be one of {list(KINDS)}")
+    _test_function(kind, start.margin, start.orbit.n_impacts)  # a grazing start without a margin is refused
     axes_t = tuple(axes)
     if len(axes_t) != 2 or axes_t[0] == axes_t[1]:
         raise ValueError(f"axes = {axes!r} is out of range: must be two different axis names")
     check_axis_names(axes_t, "boundary")
     bounds = check_axis_box("box", axes_t, box)
+    if bounds is not None:
+        check_box(start.orbit.params, "box", {a: (float(lo), float(hi)) for a, (lo, hi) in zip(axes_t, bounds)},
+                  start.hold)
+    check_progress(progress)
     # the corrector converges linearly here (see _MAX_ITER), so a step of up to 8 iterations still counts as easy
     steps = dataclasses.replace(Steps.checked(step, min_step, max_step, max_points), easy=_EASY)
-    orbit = start.orbit
-    n = orbit.n_impacts
-    q0 = [float(getattr(orbit.params, a)) for a in axes_t]
-    fam = OrbitFamily(orbit.params, axes_t, q0, start.hold, n)
-    fam.central = True  # near the impact's grazing the forward differences' error slows the corrector 3x
-    g = _test_function(kind, start.margin, n)
-    impact = kind == "grazing" and start.margin == "impact"
+    return kind, axes_t, bounds, steps
 
-    def fn(u: np.ndarray) -> tuple[np.ndarray, np.ndarray, float, tuple[MapEvaluation, float]]:
-        e = fam.evaluate(u)
-        ge = float(g(e))
+
+class _ExtendedSystem:
+    """The boundary's extended system ``[P(z; q) - z; g(z; q)] = 0`` in the scaled unknowns ``(z, q1, q2)``: its
+    residual and Jacobian (:meth:`fn`), the curve's conditions (:meth:`inside`) and its start."""
+
+    def __init__(self, start: BifurcationPoint, kind: str, axes: tuple[str, str], bounds: np.ndarray | None) -> None:
+        orbit = start.orbit
+        self.start, self.kind, self.bounds = start, kind, bounds
+        self.q0 = [float(getattr(orbit.params, a)) for a in axes]
+        self.fam = OrbitFamily(orbit.params, axes, self.q0, start.hold, orbit.n_impacts)
+        self.fam.central = True  # near the impact's grazing the forward differences' error slows the corrector 3x
+        self.g = _test_function(kind, start.margin, orbit.n_impacts)
+        self.impact = kind == "grazing" and start.margin == "impact"
+        # on a grazing curve the events its margin measures come and go at zero depth: the rest must stay
+        self.ignored = {"stick": {"stick", "slip"}, "contact": {"contact_on", "contact_off"}}.get(
+            start.margin if kind == "grazing" else "", set())
+        self.sequence = self._sequence(orbit.events)
+
+    def _sequence(self, kinds: tuple[str, ...]) -> tuple[str, ...]:
+        return tuple(k for k in kinds if k not in self.ignored)
+
+    def fn(self, u: np.ndarray) -> tuple[np.ndarray, np.ndarray, float, tuple[MapEvaluation, float]]:
+        """Residual, Jacobian (the test function's row by one-sided differences), convergence measure, and
+        what a point keeps."""
+        e = self.fam.evaluate(u)
+        ge = float(self.g(e))
         row = np.zeros(5)
-        if impact:
+        if self.impact:
             row[2] = Z_SCALE[2]  # g = x2' - const: its row is exact, no differences
-        for j in range(0 if impact else 5):
+        for j in range(0 if self.impact else 5):
             # one-sided, on the side with the same switching sequence: at a grazing the margin has a kink
             for h in (_G_STEP, -_G_STEP):
                 uj = u.copy()
                 uj[j] += h
-                ej = fam.evaluate(uj, dq=False)
+                ej = self.fam.evaluate(uj, dq=False)
                 if ej.kinds == e.kinds:
                     break
-            row[j] = (float(g(ej)) - ge) / h
-        A = np.vstack([fam.scaled_jacobian(e), row])
+            row[j] = (float(self.g(ej)) - ge) / h
+        A = np.vstack([self.fam.scaled_jacobian(e), row])
         R = np.concatenate([e.residual / Z_SCALE, [ge]])
         err = max(float(np.max(np.abs(e.residual))) / _F_TOL, abs(ge) / _G_TOL)
         return R, A, err, (e, ge)
 
-    def inside(u: np.ndarray, info: tuple[MapEvaluation, float]) -> str:
+    def inside(self, u: np.ndarray, info: tuple[MapEvaluation, float]) -> str:
+        """Why the curve stops at this point ("" to go on): it left the box, its switching sequence changed, or
+        a Neimark-Sacker zero is no longer a complex pair. Such a point is not kept (:func:`follow`)."""
         e = info[0]
-        if bounds is not None and not np.all((bounds[:, 0] <= e.q) & (e.q <= bounds[:, 1])):
+        if not self.in_box(e):
             return "left the box"
-        if _sequence(e.kinds) != sequence:
+        if self._sequence(e.kinds) != self.sequence:
             return "switching sequence changed"
-        if kind == "neimark_sacker" and not classify_bifurcation(np.linalg.eigvals(e.jacobian), kind, 1e-2):
+        if self.kind == "neimark_sacker" and not classify_bifurcation(np.linalg.eigvals(e.jacobian), self.kind,
+                                                                      1e-2):
             return "not a complex pair"
         return ""
 
-    # on a grazing curve the events its margin measures come and go at zero depth: the rest must stay
-    ignored = {"stick": {"stick", "slip"}, "contact": {"contact_on", "contact_off"}}.get(
-        start.margin if kind == "grazing" else "", set())
+    def in_box(self, e: MapEvaluation) -> bool:
+        b = self.bounds
+        return b is None or bool(np.all((b[:, 0] <= e.q) & (e.q <= b[:, 1])))
 
-    def _sequence(kinds: tuple[str, ...]) -> tuple[str, ...]:
-        return tuple(k for k in kinds if k not in ignored)
-
-    sequence = _sequence(orbit.events)
-    u0 = fam.pack(orbit.z, q0)
-    fix_q2 = np.zeros(5)
-    fix_q2[4] = 1.0
-    try:
-        u0, A0, info0, _ = correct(fn, u0, fix_q2, 1.0, _MAX_ITER)
-    except NoConvergence as exc:
-        raise ValueError(f"start = {kind} at {start.axis} = {start.value:g} is out of range: the extended system "
-                         f"did not converge there ({exc})") from None
-    t0 = tangent(A0, np.eye(5)[3])
-    with Progress(2 * steps.max_points, progress, desc=f"{kind} curve", unit="points") as bar:
-        _, fwd_info, fwd_stop, _ = follow(fn, u0, A0, info0, t0, steps, inside, 1.0, bar, _MAX_ITER)
-        if fwd_stop == "interrupted":  # Ctrl-C: the backward half is not followed
-            bwd_info, bwd_stop = [info0], "interrupted"
-        else:
-            _, bwd_info, bwd_stop, _ = follow(fn, u0, A0, info0, -t0, steps, inside, 1.0, bar, _MAX_ITER)
-    infos = bwd_info[:0:-1] + fwd_info
-    stops = (bwd_stop, fwd_stop)
-    keep = [i for i, (e, _) in enumerate(infos)
-            if bounds is None or np.all((bounds[:, 0] <= e.q) & (e.q <= bounds[:, 1]))]
-    infos = [infos[i] for i in keep]
-    if "interrupted" in stops:
-        warnings.warn(f"boundary continuation interrupted: {len(infos)} points done", RuntimeWarning, stacklevel=2)
-    return _curve(kind, axes_t, infos, orbit.events, start, n, stops)
+    def start_point(self) -> tuple[np.ndarray, np.ndarray, tuple[MapEvaluation, float]]:
+        """The start put on the extended system (the second axis held): ``(u0, A0, info0)``."""
+        fix_q2 = np.zeros(5)
+        fix_q2[4] = 1.0
+        try:
+            u0, A0, info0, _ = correct(self.fn, self.fam.pack(self.start.orbit.z, self.q0), fix_q2, 1.0, _MAX_ITER)
+        except NoConvergence as exc:
+            s = self.start
+            raise ValueError(f"start = {self.kind} at {s.axis} = {s.value:g} is out of range: the extended system "
+                             f"did not converge there ({exc})") from None
+        return u0, A0, info0
 
 
 def _curve(kind: str, axes: tuple[str, str], infos: list[tuple[MapEvaluation, float]], events: tuple[str, ...],
@@ -456,68 +490,143 @@ def boundaries(
     of the one it cut short, ``"interrupted"`` in its ``checks.stopped``) are returned and a ``RuntimeWarning``
     says in which stage it stopped.
     """
-    base = require("base", base, Params)
-    names = tuple(axes)
-    if len(names) != 2:
-        raise ValueError(f"axes = {dict(axes)!r} is out of range: must give (lo, hi) for exactly two axes")
-    check_axis_names(names, "boundaries")
-    check_hold(hold)
-    span = check_axis_box("axes", names, axes)
-    assert span is not None
-    seeds = count_at_least("seeds", seeds, 2)
-    n_impacts = count_at_least("n_impacts", n_impacts, 1)
-    max_points = count_at_least("max_points", max_points, 2)
-    verify = count_at_least("verify", verify, 0)
-    if workers is not None:
-        workers = count_at_least("workers", workers, 1)
-    ticks = [np.linspace(span[k, 0], span[k, 1], seeds) for k in range(2)]
-    grid = [(i, j, float(a), float(b)) for i, a in enumerate(ticks[0]) for j, b in enumerate(ticks[1])]
+    search = check_search(base, axes, seeds, n_impacts, hold, max_points, verify, workers, progress)
     curves: list[BoundaryCurve] = []
-    shot = parallel_map(functools.partial(_seed, base, names, hold, n_impacts), grid, workers=workers,
-                        progress=progress, desc="boundaries: seeds", unit="orbits", failed=lambda o: o is None)
-    if shot.interrupted:
+    orbits = parallel_map(search.seed, search.nodes(), workers=search.workers, progress=search.progress,
+                          desc="boundaries: seeds", unit="orbits", failed=lambda o: o is None)
+    if orbits.interrupted:
         return _interrupted(curves, "seeding")
-    found = {(i, j): o for (i, j, _, _), o in zip(grid, shot.results) if o is not None}
-    lines = [(k, [found[key] for key in sorted(found) if key[1 - k] == fixed])
-             for k in range(2) for fixed in range(seeds)]
-    lines = [line for line in lines if line[1]]
-    ran = parallel_map(functools.partial(_line, names, span, hold, n_impacts, _LINE_POINTS * max_points), lines,
-                       workers=workers, progress=progress, desc="boundaries: lines", unit="lines")
+    ran = parallel_map(search.line, search.lines(orbits.results), workers=search.workers, progress=search.progress,
+                       desc="boundaries: lines", unit="lines")
     if ran.interrupted:
         return _interrupted(curves, "the one-parameter runs")
     points = [pt for found_on_line in ran.results if found_on_line for pt in found_on_line]
-    try:
-        with Progress(len(points), progress, desc="boundaries: curves", unit="seeds") as bar:
-            for pt in sorted(points, key=lambda p: KINDS.index(p.kind)):
-                at = np.array([float(getattr(pt.orbit.params, a)) for a in names])
-                near = [(i, _distance(c, at, span)) for i, c in enumerate(curves)
-                        if c.kind == pt.kind and c.margin == pt.margin]
-                near = [(i, d) for i, d in near if d < _SAME_CURVE]
-                if near:
-                    i, d = min(near, key=lambda id_: id_[1])
-                    ch = curves[i].checks
-                    dist = d if math.isnan(ch.seed_distance) else max(ch.seed_distance, d)
-                    curves[i] = _with_checks(curves[i], dataclasses.replace(ch, seeds=ch.seeds + 1,
-                                                                            seed_distance=dist))
-                elif pt.kind != "grazing" or pt.margin:
-                    with contextlib.suppress(ValueError):  # a start the extended system cannot hold: no curve
-                        with warnings.catch_warnings():  # the interrupt is reported once, for the whole stage
-                            warnings.filterwarnings("ignore", "boundary continuation interrupted", RuntimeWarning)
-                            c = continue_boundary(pt, axes=names, box=axes, max_points=max_points)
-                        if len(c.points):
-                            curves.append(c)
-                        if "interrupted" in c.checks.stopped:
-                            return _interrupted(curves, "the curves")
-                bar.step()
-    except KeyboardInterrupt:
+    if _follow_curves(search, points, curves):
         return _interrupted(curves, "the curves")
-    if verify:
-        checked = parallel_map(functools.partial(check_sides, samples=verify), curves, workers=workers,
-                               progress=progress, desc="boundaries: side checks", unit="curves")
+    if search.verify:
+        checked = parallel_map(functools.partial(check_sides, samples=search.verify), curves,
+                               workers=search.workers, progress=search.progress, desc="boundaries: side checks",
+                               unit="curves")
         curves = [c if r is None else r for c, r in zip(curves, checked.results)]
         if checked.interrupted:
             return _interrupted(curves, "the side checks")
     return tuple(sorted(curves, key=lambda c: KINDS.index(c.kind)))
+
+
+#: Estimated bookkeeping of one seed of :func:`boundaries` [bytes] (``_support.checks.check_work``): its orbit
+#: (a ``PeriodicOrbit`` with its ``Params``) and its share of the located points.
+_SEED_BYTES = 4000
+
+
+@dataclass(frozen=True, eq=False)
+class Search:
+    """The checked arguments of :func:`boundaries` (:func:`check_search`), and its seeding steps."""
+
+    base: Params
+    names: tuple[str, str]
+    span: np.ndarray  # (lo, hi) of each axis, one row per axis
+    seeds: int
+    n_impacts: int
+    hold: Hold
+    max_points: int
+    verify: int
+    workers: int | None
+    progress: ProgressArg
+
+    @property
+    def box(self) -> dict[str, tuple[float, float]]:
+        return {a: (float(lo), float(hi)) for a, (lo, hi) in zip(self.names, self.span)}
+
+    def nodes(self) -> list[tuple[int, int, float, float]]:
+        """The seeding grid: ``(i, j, value of the first axis, value of the second)``."""
+        ticks = [np.linspace(self.span[k, 0], self.span[k, 1], self.seeds) for k in range(2)]
+        return [(i, j, float(a), float(b)) for i, a in enumerate(ticks[0]) for j, b in enumerate(ticks[1])]
+
+    def seed(self, node: tuple[int, int, float, float]) -> PeriodicOrbit | None:
+        return _seed(self.base, self.names, self.hold, self.n_impacts, node)
+
+    def lines(self, orbits: Sequence[PeriodicOrbit | None]) -> list[tuple[int, list[PeriodicOrbit]]]:
+        """The grid lines along each axis, each with the orbits shot on it (lines with none are left out)."""
+        found = {(i, j): o for (i, j, _, _), o in zip(self.nodes(), orbits) if o is not None}
+        lines = [(k, [found[key] for key in sorted(found) if key[1 - k] == fixed])
+                 for k in range(2) for fixed in range(self.seeds)]
+        return [line for line in lines if line[1]]
+
+    def line(self, line: tuple[int, list[PeriodicOrbit]]) -> list[BifurcationPoint]:
+        return _line(self.names, self.span, self.hold, self.n_impacts, _LINE_POINTS * self.max_points, line)
+
+
+def check_search(base: Any, axes: Any, seeds: Any = 6, n_impacts: Any = 1, hold: Any = DEFAULT_HOLD,
+                 max_points: Any = 100, verify: Any = 3, workers: Any = None, progress: Any = True) -> Search:
+    """Every argument of :func:`boundaries` checked, before any of its work (the atlas checks its
+    ``boundary_options`` here before its map): the box also against the parameters' ranges, and the seeding
+    grid's size against ``_support.checks.MAX_WORK_UNITS``.
+
+    Raises
+    ------
+    TypeError
+        For ``base`` not a ``Params``.
+    ValueError
+        For a bad argument: the message names it, its value and the valid range.
+    """
+    base = require("base", base, Params)
+    names = tuple(axes) if isinstance(axes, Mapping) else ()
+    if len(names) != 2:
+        raise ValueError(f"axes = {axes!r} is out of range: must give (lo, hi) for exactly two axes")
+    check_axis_names(names, "boundaries")
+    hold = check_hold(hold)
+    span = check_axis_box("axes", names, axes)
+    assert span is not None
+    check_box(base, "axes", {a: (float(lo), float(hi)) for a, (lo, hi) in zip(names, span)}, hold)
+    seeds = count_at_least("seeds", seeds, 2)
+    check_work("seeds", repr(seeds), seeds * seeds, _SEED_BYTES, "seeding orbits")
+    max_points = count_at_least("max_points", max_points, 2)
+    check_work("max_points", repr(max_points), _LINE_POINTS * max_points, BRANCH_POINT_BYTES,
+               "points of each seeding run")
+    check_progress(progress)
+    return Search(base, names, span, seeds, count_at_least("n_impacts", n_impacts, 1), hold,
+                  max_points, count_at_least("verify", verify, 0),
+                  None if workers is None else count_at_least("workers", workers, 1), progress)
+
+
+def _follow_curves(search: Search, points: list[BifurcationPoint], curves: list[BoundaryCurve]) -> bool:
+    """Start a curve from each located point not on a curve of its kind already (else count it as a further
+    seed of that curve), appending to ``curves``; True when a Ctrl-C stopped the stage."""
+    try:
+        with Progress(len(points), search.progress, desc="boundaries: curves", unit="seeds") as bar:
+            for pt in sorted(points, key=lambda p: KINDS.index(p.kind)):
+                if _count_as_seed(search, pt, curves):
+                    pass
+                elif pt.kind != "grazing" or pt.margin:
+                    with contextlib.suppress(ValueError):  # a start the extended system cannot hold: no curve
+                        with warnings.catch_warnings():  # the interrupt is reported once, for the whole stage
+                            warnings.filterwarnings("ignore", "boundary continuation interrupted", RuntimeWarning)
+                            c = continue_boundary(pt, axes=search.names, box=search.box,
+                                                  max_points=search.max_points)
+                        if len(c.points):
+                            curves.append(c)
+                        if "interrupted" in c.checks.stopped:
+                            return True
+                bar.step()
+    except KeyboardInterrupt:
+        return True
+    return False
+
+
+def _count_as_seed(search: Search, pt: BifurcationPoint, curves: list[BoundaryCurve]) -> bool:
+    """Whether ``pt`` lies on a curve of its kind and margin already (within ``_SAME_CURVE``): then that curve
+    counts it as one more seed (``checks.seeds``, ``checks.seed_distance``)."""
+    at = np.array([float(getattr(pt.orbit.params, a)) for a in search.names])
+    near = [(i, _distance(c, at, search.span)) for i, c in enumerate(curves)
+            if c.kind == pt.kind and c.margin == pt.margin]
+    near = [(i, d) for i, d in near if d < _SAME_CURVE]
+    if not near:
+        return False
+    i, d = min(near, key=lambda id_: id_[1])
+    ch = curves[i].checks
+    dist = d if math.isnan(ch.seed_distance) else max(ch.seed_distance, d)
+    curves[i] = _with_checks(curves[i], dataclasses.replace(ch, seeds=ch.seeds + 1, seed_distance=dist))
+    return True
 
 
 #: The one-parameter runs that seed the curves may take this many times a curve's ``max_points``: near the

@@ -21,7 +21,7 @@ import numpy as np
 
 from .. import _core
 from .._core import IntegrationError
-from .._support.checks import count_at_least, finite_reals, positive_real, require
+from .._support.checks import check_work, count_at_least, finite_reals, positive_real, require
 from .._support.frozen import ReadOnlyArrays
 from .._support.parallel import Progress, ProgressArg
 from ..core.options import SolverOptions
@@ -646,6 +646,11 @@ class OrbitFamily:
         return np.hstack([jz, jq])
 
 
+#: Estimated bookkeeping of one point of a continuation [bytes] (``_support.checks.check_work``): the map's
+#: evaluation there (state, residual, Jacobians, ``Params``) and the orbit made from it.
+BRANCH_POINT_BYTES = 4000
+
+
 @dataclass(frozen=True)
 class Steps:
     """Step-size control of a pseudo-arclength continuation, in the scaled unknowns (see ``Z_SCALE``) [-]."""
@@ -667,6 +672,7 @@ class Steps:
         if not s.minimum <= s.initial <= s.maximum:
             raise ValueError(f"step = {s.initial} is out of range: must be within [min_step, max_step] = "
                              f"[{s.minimum}, {s.maximum}]")
+        check_work("max_points", repr(s.max_points), s.max_points, BRANCH_POINT_BYTES, "branch points")
         return s
 
 
@@ -719,19 +725,23 @@ def tangent(A: np.ndarray, previous: np.ndarray) -> np.ndarray:
 
 def follow(fn: Any, u0: np.ndarray, A0: np.ndarray, info0: Any, direction: np.ndarray, steps: Steps,
            inside: Any, tol: float, bar: Progress | None = None,
-           max_iter: int = 8) -> tuple[list[np.ndarray], list[Any], str, list[int]]:
+           max_iter: int = 8) -> tuple[list[np.ndarray], list[Any], str, list[int], tuple[np.ndarray, Any] | None]:
     """Pseudo-arclength continuation of ``R(u) = 0`` from a solution ``u0``: tangent predictor, bordered Newton
     corrector, the step halved on a failed correction (or a jump: a corrector that moved more than the step, or
     a tangent that turned by more than ~37 degrees) and grown by 1.5 after an easy one.
 
-    Returns the points, what ``fn`` kept at each, why it stopped (the reason ``inside(u, info)`` gave for
-    the last point, which is kept (``inside`` returns "" to go on); ``"max_points"``; ``"step below
-    min_step"``; ``"interrupted"``) and the corrector's iterations at each point (0 at ``u0``).
+    Returns the points, what ``fn`` kept at each, why it stopped (the reason ``inside(u, info)`` gave; ``inside``
+    returns "" to go on; ``"max_points"``; ``"step below min_step"``; ``"interrupted"``), the corrector's
+    iterations at each point (0 at ``u0``), and the point ``inside`` refused as ``(u, info)`` (else None). That
+    point is not among the points: a continuation keeps only points inside its range, box and conditions (the
+    one rule of ``continue_orbit(method="arclength")`` and ``continue_boundary``); a caller may still locate a
+    change between the last point and it.
     """
     us, infos, iterations = [np.asarray(u0, float)], [info0], [0]
     t = tangent(A0, direction)
     ds = steps.initial
     stopped = "max_points"
+    beyond: tuple[np.ndarray, Any] | None = None
     try:
         while len(us) < steps.max_points:
             u = us[-1]
@@ -746,21 +756,21 @@ def follow(fn: Any, u0: np.ndarray, A0: np.ndarray, info0: Any, direction: np.nd
                     stopped = "step below min_step"
                     break
                 continue
+            reason = inside(un, info)
+            if reason:
+                stopped, beyond = reason, (un, info)
+                break
             us.append(un)
             infos.append(info)
             iterations.append(it)
             t = tn
             if bar is not None:
                 bar.step()
-            reason = inside(un, info)
-            if reason:
-                stopped = reason
-                break
             if it <= steps.easy:
                 ds = min(1.5 * ds, steps.maximum)
     except KeyboardInterrupt:
         stopped = "interrupted"
-    return us, infos, stopped, iterations
+    return us, infos, stopped, iterations, beyond
 
 
 def _grazing_margin_of(before: dict[str, int], after: dict[str, int]) -> str:
@@ -931,7 +941,7 @@ def _arclength_branch(params: Params, axis: str, vals: np.ndarray, z0: np.ndarra
     direction[3] = 1.0 if stop >= start else -1.0
     with Progress(steps.max_points, progress, desc="arclength", unit="orbits") as bar:
         bar.step()
-        us, infos, stopped, iters = follow(fn, u0, A0, e0, direction, steps, inside, tol, bar)
+        us, infos, stopped, iters, beyond = follow(fn, u0, A0, e0, direction, steps, inside, tol, bar)
     iters[0] = first.iterations
     orbits: list[PeriodicOrbit | None] = [e.orbit(n_impacts, it) for e, it in zip(infos, iters)]
     values = np.array([e.q[0] for e in infos])
@@ -941,7 +951,10 @@ def _arclength_branch(params: Params, axis: str, vals: np.ndarray, z0: np.ndarra
     # keeps the branch and the points located so far
     if stopped != "interrupted":
         try:
-            _locate_points(fn, us, infos, n_impacts, axis, hold, tol, points)
+            # a change between the last point and the one past the range is located too, and kept if inside it
+            ends = ([beyond[0]], [beyond[1]]) if beyond is not None else ([], [])
+            _locate_points(fn, us + ends[0], infos + ends[1], n_impacts, axis, hold, tol, points)
+            points[:] = [pt for pt in points if lo <= pt.value <= hi]
             if stopped == "step below min_step" and infos[-1].z[2] < IMPACT_GRAZING_VELOCITY:
                 stopped += " (the impact velocity falls to zero: a grazing of the impact)"
             elif stopped == "step below min_step" and len(us) >= 2:

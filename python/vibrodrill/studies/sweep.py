@@ -35,7 +35,7 @@ import numpy as np
 
 from .. import _core
 from .._core import IntegrationError
-from .._support.checks import count_at_least, finite_real, require, to_state
+from .._support.checks import check_work, count_at_least, finite_real, require, to_state
 from .._support.frozen import ReadOnlyArrays
 from .._support.optional import optional_import
 from .._support.parallel import Progress, ProgressArg, check_workers, parallel_map
@@ -100,6 +100,10 @@ SETTLE_WINDOW = 16
 #: Default short tail of a warm point, as a fraction of the cold tail ``t_end - t_settle``.
 DEFAULT_WARM_TAIL_FRACTION = 1 / 6
 
+#: Estimated bookkeeping of one sweep point [bytes] (``_support.checks.check_work``): measured 660 bytes for its
+#: axis values, ``Params`` and task before the runs; its outcome's columns and two sections of 100 values add
+#: about 3 kB.
+POINT_BYTES = 4000
 _SOLVER_KEYS = ("method", "rtol", "atol", "max_step", "max_steps", "max_events", "detect_grazing")
 _RESERVED = set(AXES) | set(METRICS) | {SECTION_AT_SLIP, "regime", "ok", "error", DIRECTIONS_DIFFER}
 POINT_FAILURES = (ValueError, ArithmeticError, IntegrationError)
@@ -458,11 +462,16 @@ def _grid_points(grid: Mapping[str, Any]) -> tuple[tuple[str, ...], list[dict[st
         raise ValueError(f"grid = {grid!r} is out of range: must be a non-empty dict axis name -> values")
     names = tuple(grid)
     check_axis_names(names, "grid")
-    columns: list[list[float]] = []
     for name in names:
         raw = grid[name]
         if isinstance(raw, (str, bytes)) or np.ndim(raw) != 1:
             raise ValueError(f"grid[{name!r}] = {raw!r} is out of range: must be a 1-D sequence of numbers")
+    lengths = [len(grid[name]) for name in names]
+    check_work("grid", "{" + ", ".join(f"{k!r}: <{m} values>" for k, m in zip(names, lengths)) + "}",
+               math.prod(lengths), POINT_BYTES, "points")
+    columns: list[list[float]] = []
+    for name in names:
+        raw = grid[name]
         values = [finite_real(f"grid[{name!r}][{i}]", v) for i, v in enumerate(raw)]
         if not values:
             raise ValueError(f"grid[{name!r}] = {raw!r} is out of range: must hold at least one value")
@@ -474,6 +483,7 @@ def _grid_points(grid: Mapping[str, Any]) -> tuple[tuple[str, ...], list[dict[st
 def _explicit_points(points: Sequence[Mapping[str, Any]]) -> tuple[tuple[str, ...], list[dict[str, float]]]:
     if isinstance(points, (str, bytes, Mapping)) or not isinstance(points, Sequence) or len(points) == 0:
         raise ValueError(f"points = {points!r} is out of range: must be a non-empty list of dicts")
+    check_work("points", f"<{len(points)} points>", len(points), POINT_BYTES, "points")
     first = points[0]
     if not isinstance(first, Mapping) or not first:
         raise ValueError(

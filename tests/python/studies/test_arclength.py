@@ -48,12 +48,13 @@ def test_arclength_locates_the_period_doubling_that_natural_continuation_bracket
 
 def test_arclength_branch_is_on_the_orbits_and_its_arclength_grows(pd_branch):
     # Invariant: every point is a fixed point of the Poincare map at its own parameter, and the arclength
-    # increases strictly along the branch; the branch ends at the first point past the range.
+    # increases strictly along the branch; it ends where the next step left the range, that point dropped (the
+    # one rule of arclength and boundary continuation: only points inside the range or box are kept).
     b = pd_branch
     assert all(o is not None and o.residual < 1e-9 for o in b.orbits)
     assert all(o.params.gap == pytest.approx(v, rel=1e-12) for v, o in zip(b.values, b.orbits))
     assert np.all(np.diff(b.arclength) > 0) and b.arclength[0] == 0
-    assert b.values[-1] > 0.0245 and np.all(b.values[:-1] <= 0.0245)
+    assert b.stopped == "left the range" and np.all((b.values >= 0.0225) & (b.values <= 0.0245))
     assert b.values.flags.writeable is False and b.arclength.flags.writeable is False
 
 
@@ -91,7 +92,8 @@ def test_arclength_passes_the_fold_where_natural_continuation_jumps_off():
     (fold,) = [pt for pt in b.points if pt.kind == "fold"]
     assert fold.value == pytest.approx(0.7496, abs=1e-4) and b.values.max() < fold.value + 1e-6
     assert np.min(np.abs(fold.orbit.multipliers - 1)) < 1e-6
-    assert b.stopped == "left the range" and b.values[-1] < 0.72  # back below the start, on the other branch
+    assert b.stopped == "left the range" and b.values.min() >= 0.72  # the point back below the start is dropped
+    assert b.values[-1] < fold.value - 1e-3 and not b.orbits[-1].stable  # turned back, on the other branch
     turn = int(np.argmax(b.values))
     assert all(o.stable for o in b.orbits[:turn - 1]) and not any(o.stable for o in b.orbits[turn + 2:])
     # the two branches are different orbits at the same mu: the one returned to is not the one started from
@@ -112,7 +114,8 @@ def test_continue_cli_with_arclength_prints_the_fold_and_writes_the_branch(tmp_p
     assert png.read_bytes()[:4] == b"\x89PNG"
     rows = csv.read_text().splitlines()[1:]
     mus = [float(r.split(",")[0]) for r in rows]
-    assert max(mus) == pytest.approx(0.7496, abs=1e-4) and mus[-1] < 0.72  # out to the fold and back
+    assert max(mus) == pytest.approx(0.7496, abs=1e-4) and min(mus) >= 0.72  # out to the fold and back
+    assert mus[-1] < max(mus) - 1e-3  # turned back at the fold
 
 
 def test_a_branch_that_stops_at_the_onset_of_sticking_says_so():
@@ -220,4 +223,4 @@ def test_second_ctrl_c_while_locating_keeps_the_branch(monkeypatch):
     with pytest.warns(RuntimeWarning, match=r"continuation interrupted: \d+ points done"):
         b = continue_orbit(STICK_CYCLE, "gap", [0.0225, 0.0245], method="arclength")
     assert b.interrupted and b.stopped == "interrupted"
-    assert b.values[-1] > 0.0245 and all(o is not None and o.residual < 1e-9 for o in b.orbits)
+    assert b.values[-1] > 0.024 and all(o is not None and o.residual < 1e-9 for o in b.orbits)

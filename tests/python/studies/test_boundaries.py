@@ -52,11 +52,15 @@ def test_boundaries_of_a_small_box_find_the_period_doubling_curve(pd_curve):
     lo, hi = np.array(list(box.values())).T
     for c in curves:
         assert np.all((c.points >= lo) & (c.points <= hi))
-    # the two seeds agree: every point of the box's curve lies on the other one (within 1e-4 of the box's size)
+    # the two seeds agree: every point of the box's curve lies on the other one, within the other's polyline
+    # error (its points are on the curve to 1e-9; between them the chord departs from the arc by the sagitta,
+    # a quarter of a middle point's distance from its neighbours' chord), in the box scaled to the unit square
     ref = (pd_curve.points - lo) / (hi - lo)
+    sagitta = max(polyline_distance(ref[[i - 1, i + 1]], ref[i]) for i in range(1, len(ref) - 1)) / 4
+    assert sagitta < 1e-3
     for c in pds:
         for x in (c.points - lo) / (hi - lo):
-            assert polyline_distance(ref, x) < 1e-4
+            assert polyline_distance(ref, x) < 2 * sagitta + 1e-6
 
 
 def test_either_side_of_the_period_doubling_curve_simulation_shows_period_one_and_period_two(pd_curve):
