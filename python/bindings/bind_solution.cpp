@@ -185,6 +185,8 @@ void bind_solution(py::module_& m) {
         py::arg("t_eval"), py::arg("cancel") = py::none(),
         "Integrate the hybrid system; the GIL is released while integrating, taken back briefly to honour "
         "signals (main thread) and cancel.is_set().");
+  m.def("check_run", &check_run, py::arg("params"), py::arg("options"), py::arg("t_end"), py::arg("y0"),
+        "Every check simulate makes before it integrates (ValueError as simulate raises it), without integrating.");
   m.def("sample_bytes", &sample_bytes, py::arg("n"), py::arg("options"),
         "The memory n samples take in a Solution with these options [bytes].");
   m.def("check_sample_count", &check_sample_count, py::arg("n"), py::arg("options"), py::arg("argument"),

@@ -27,6 +27,11 @@ inline constexpr double kCancelPollSeconds = 0.01;
 Solution simulate(const Params& params, const Options& options, double t_end, const State& y0,
                   const std::vector<double>& t_eval, const CancelHook& cancel = {});
 
+/// Every check simulate makes before it integrates, without integrating: Params::validate, Options::validate and
+/// those that need t_end and y0 (no samples). Lets a caller check a later run (a Lyapunov run after its transient)
+/// before an earlier one. Throws std::invalid_argument as simulate does.
+void check_run(const Params& params, const Options& options, double t_end, const State& y0);
+
 /// The memory n samples take in a Solution with these options [bytes]: every per-sample array (t, y, x_abs,
 /// friction, contact_force, bit_mode, contact, and the energy columns with Options::energy) and the sample time
 /// handed in.

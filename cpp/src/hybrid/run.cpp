@@ -450,6 +450,12 @@ void Run::reinit(double t) {
 
 }  // namespace
 
+void check_run(const Params& params, const Options& options, double t_end, const State& y0) {
+  params.validate();
+  options.validate();
+  check_inputs(params, options, t_end, y0, {});
+}
+
 Solution simulate(const Params& params, const Options& options, double t_end, const State& y0,
                   const std::vector<double>& t_eval, const CancelHook& cancel) {
   params.validate();

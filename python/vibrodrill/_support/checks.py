@@ -263,9 +263,24 @@ def check_work(name: str, shown: str, units: int, bytes_each: float, unit: str) 
     """``units`` (the count of ``unit`` an argument asks for) if it is within ``MAX_WORK_UNITS`` and its estimated
     bookkeeping (``bytes_each`` per unit) within ``MAX_WORK_BYTES``; else a ``ValueError`` naming the argument
     (``name = shown``), the count and the memory. Call it before the work's lists are made."""
-    memory = float(units) * bytes_each
+    memory = float(units) * bytes_each if units < 2**1000 else math.inf
     if units > MAX_WORK_UNITS or memory > MAX_WORK_BYTES:
         raise ValueError(f"{name} = {shown} is out of range: it asks for {units} {unit}, about "
                          f"{memory_text(memory)} of bookkeeping before the first run; the bound is "
                          f"{MAX_WORK_UNITS} {unit} and {memory_text(MAX_WORK_BYTES)}")
     return units
+
+
+def renamed(e: ValueError, names: Mapping[str, tuple[str, str]]) -> ValueError:
+    """A message about a value the caller did not pass under that name (``name = value is out of range: ...``, from
+    a run or a stage the entry point derives) naming what the caller wrote instead, with the role it was checked
+    in: ``names`` maps the message's name to ``(the caller's name, the role)`` (``lyapunov_exponents``: the
+    transient run's ``t_end`` is the caller's ``t_transient``; the atlas: a boundary option's ``seeds`` is its
+    ``boundary_options['seeds']``). Any other message is returned unchanged."""
+    text = str(e)
+    for core_name, (name, role) in names.items():
+        if text.startswith(core_name + " = "):
+            head, sep, rest = text[len(core_name):].partition(" is out of range: ")
+            if sep:
+                return ValueError(f"{name}{head} is out of range (as {role}): {rest}")
+    return e

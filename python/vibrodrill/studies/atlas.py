@@ -27,7 +27,7 @@ from typing import Any
 
 import numpy as np
 
-from .._support.checks import check_range, count_at_least, require
+from .._support.checks import check_range, check_work, count_at_least, renamed, require
 from .._support.frozen import ReadOnlyArrays
 from .._support.jsonio import json_float, jsonable, write_json
 from .._support.parallel import ProgressArg
@@ -36,7 +36,7 @@ from ..core.params import Params, check_axis_names
 from . import boundaries as regime_boundaries
 from .boundaries import BoundaryCurve
 from .boundaries import boundaries as boundary_curves
-from .sweep import SweepResult, sweep
+from .sweep import POINT_BYTES, SweepResult, sweep
 
 #: The regime of stable periodic vibro-impact operation: the bit sticks or slows, the striker hits it once per
 #: cycle and the motion repeats (the paper's "stable vibro-impact process", section 4.2.3).
@@ -166,14 +166,16 @@ def check_plane_axes(axes: Any) -> dict[str, tuple[float, float]]:
 
 
 def check_resolution(resolution: Any) -> tuple[int, int]:
-    """Values per axis of a two-axis grid: one int for both, or a pair (each >= 2)."""
+    """Values per axis of a two-axis grid: one int for both, or a pair (each >= 2), of at most
+    ``_support.checks.MAX_WORK_UNITS`` cells in all."""
     if isinstance(resolution, (tuple, list)):
         if len(resolution) != 2:
             raise ValueError(f"resolution = {resolution!r} is out of range: must be an int or a pair of ints")
         nx, ny = (count_at_least(f"resolution[{k}]", r, 2) for k, r in enumerate(resolution))
-        return int(nx), int(ny)
-    n = count_at_least("resolution", resolution, 2)
-    return int(n), int(n)
+    else:
+        nx = ny = count_at_least("resolution", resolution, 2)
+    check_work("resolution", repr(resolution), nx * ny, POINT_BYTES, "cells")
+    return int(nx), int(ny)
 
 
 def check_plane_box(box: Any, names: tuple[str, str]) -> dict[str, tuple[float, float]]:
@@ -225,7 +227,8 @@ def atlas(
         fold, period doubling, Neimark-Sacker, grazing; each checked by simulation there). Default True; it costs
         about as much as the map (a minute for the committed atlases).
     boundary_options : dict, optional
-        Passed on to :func:`vibrodrill.boundaries` (``seeds``, ``max_points``, ...; checked there).
+        Passed on to :func:`vibrodrill.boundaries` (``seeds``, ``max_points``, ...), and checked by it
+        (``studies.boundaries.check_search``) before the map runs; refused with ``boundaries=False``.
     box : dict of str to (float, float), optional
         The box to measure (default ``PAPER_BOX`` on the axes it names).
     solver : dict, optional
@@ -244,7 +247,9 @@ def atlas(
         For ``base`` not a ``Params``.
     ValueError
         For a bad argument: the message names it, its value and the valid range (an unknown axis name, a range
-        with ``low >= high``, a resolution below 2, a value that puts a cell's parameters out of range).
+        with ``low >= high``, a resolution below 2 or of more cells than ``_support.checks.MAX_WORK_UNITS``, a
+        value that puts a cell's parameters out of range, a bad boundary option). Every argument, the boundary
+        options included, is checked before the first run.
 
     Notes
     -----
@@ -278,6 +283,14 @@ def atlas(
     for key in boundary_options or {}:
         if key not in tunable:
             raise ValueError(f"boundary_options[{key!r}] is out of range: must be one of {tunable}")
+    if boundary_options and not boundaries:  # an option for a stage that does not run is refused, not ignored
+        raise ValueError(f"boundary_options = {dict(boundary_options)!r} is out of range: only with boundaries=True")
+    if boundaries:  # the boundaries' own checks (values, the box against the parameters' ranges), before the map
+        options = dict(boundary_options or {})
+        try:
+            regime_boundaries.check_search(base_p, ranges, **options, workers=workers, progress=progress)
+        except ValueError as e:
+            raise renamed(e, {k: (f"boundary_options[{k!r}]", f"the boundaries' {k}") for k in options}) from None
     with_lyapunov = lyapunov
     with_boundaries = boundaries
     x = np.linspace(*ranges[names[0]], nx)

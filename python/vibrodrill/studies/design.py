@@ -15,11 +15,11 @@ from typing import Any
 
 import numpy as np
 
-from .._support.checks import count_at_least, finite_reals, require
+from .._support.checks import check_work, count_at_least, finite_reals, require
 from .._support.parallel import PartialInterrupt, ProgressArg
 from ..core.params import DEFAULT_HOLD, Hold, Params
 from .orbits import PeriodicOrbit, find_periodic_orbit
-from .sweep import SweepResult, sweep
+from .sweep import POINT_BYTES, SweepResult, sweep
 
 
 def impact_power(table: Mapping[str, np.ndarray]) -> np.ndarray:
@@ -119,6 +119,7 @@ def design(
             raise ValueError(f"bounds[{ax!r}] = {lh!r} is out of range: must be (low, high) with low < high")
         lo[ax], hi[ax] = pair
     n = count_at_least("n", n, 2)
+    check_work("n", repr(n), n ** len(lo), POINT_BYTES, f"points in each grid of {len(lo)} axes")
     refine = count_at_least("refine", refine, 0)
     f = OBJECTIVES.get(objective) if isinstance(objective, str) else objective
     if f is None or not callable(f):

@@ -20,8 +20,9 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
+from .. import _core
 from .._core import IntegrationError, Interrupted
-from .._support.checks import finite_real, positive_real, reject, require
+from .._support.checks import finite_real, positive_real, reject, renamed, require
 from .._support.frozen import ReadOnlyArrays
 from ..analysis.lyapunov import largest_over
 from ..core.options import SolverOptions
@@ -94,17 +95,17 @@ class LyapunovSpectrum(ReadOnlyArrays):
         return largest_over(self.times, self.trace, self.t_from, origin=self.t_from)[1]
 
 
-def _renamed(e: ValueError, names: dict[str, tuple[str, str]]) -> ValueError:
-    """The core's message about one of the runs this module derives (``name = value is out of range: ...``) naming
-    the argument the caller passed instead of the run's own (``t_transient`` for the transient run's ``t_end``,
-    ``interval`` for ``lyapunov_interval``), with what the core checked it as; any other message unchanged."""
-    text = str(e)
-    for core_name, (name, role) in names.items():
-        if text.startswith(core_name + " = "):
-            head, sep, rest = text[len(core_name):].partition(" is out of range: ")
-            if sep:
-                return ValueError(f"{name}{head} is out of range (as {role}): {rest}")
-    return e
+def _lyapunov_run_error(e: ValueError, given: SolverOptions) -> ValueError:
+    """The core's refusal of the Lyapunov run, naming what the caller wrote: the variational run this module adds
+    needs switched friction and located events; its ``t_end`` and ``lyapunov_interval`` are the caller's
+    ``t_end - t_transient`` and ``interval``."""
+    if str(e).startswith("variational = "):  # the variational run this function adds, not the caller's option
+        return ValueError(
+            f"friction = {given.friction!r}, event_location = {given.event_location!r} is out of range: "
+            "lyapunov_exponents needs friction='switched' and event_location='roots' (the exponents come from "
+            "the variational equations with the saltation matrix at every located switch)")
+    return renamed(e, {"t_end": ("t_end - t_transient", "the Lyapunov run's t_end"),
+                       "lyapunov_interval": ("interval", "the Lyapunov run's lyapunov_interval")})
 
 
 def _spectrum(r: Result, p: Params, t_from: float, interval: float) -> LyapunovSpectrum:
@@ -191,6 +192,11 @@ def lyapunov_exponents(
         if name in shortcuts:
             raise TypeError(f"lyapunov_exponents() sets {name} itself: pass interval, not {name}")
     given = (SolverOptions() if options is None else require("options", options, SolverOptions)).replace(**shortcuts)
+    lyapunov_run = given.replace(variational=True, lyapunov_interval=interval_f)
+    try:  # the Lyapunov run's checks, before the transient run (which would otherwise run first, for nothing)
+        _core.check_run(p._core_view(), lyapunov_run.resolve(p)[0].to_core(), t_end_f - t_from, [0.0] * 4)
+    except ValueError as e:
+        raise _lyapunov_run_error(e, given) from None
     y = y0
     if t_from > 0.0:
         try:
@@ -199,19 +205,12 @@ def lyapunov_exponents(
             e.spectrum = None  # type: ignore[union-attr]
             raise
         except ValueError as e:
-            raise _renamed(e, {"t_end": ("t_transient", "the transient run's t_end; 0 skips that run")}) from None
+            raise renamed(e, {"t_end": ("t_transient", "the transient run's t_end; 0 skips that run")}) from None
         y = warm.y_end
     try:
-        r = simulate(p, t_end=t_end_f - t_from, y0=y, t_eval=[], cancel=cancel,
-                     options=given.replace(variational=True, lyapunov_interval=interval_f))
+        r = simulate(p, t_end=t_end_f - t_from, y0=y, t_eval=[], cancel=cancel, options=lyapunov_run)
     except ValueError as e:
-        if str(e).startswith("variational = "):  # the variational run this function adds, not the caller's option
-            raise ValueError(
-                f"friction = {given.friction!r}, event_location = {given.event_location!r} is out of range: "
-                "lyapunov_exponents needs friction='switched' and event_location='roots' (the exponents come from "
-                "the variational equations with the saltation matrix at every located switch)") from None
-        raise _renamed(e, {"t_end": ("t_end - t_transient", "the Lyapunov run's t_end"),
-                           "lyapunov_interval": ("interval", "the Lyapunov run's lyapunov_interval")}) from None
+        raise _lyapunov_run_error(e, given) from None
     except (IntegrationError, Interrupted) as e:
         partial = getattr(e, "result", None)
         e.spectrum = None if partial is None else _spectrum(partial, p, t_from, interval_f)  # type: ignore[union-attr]

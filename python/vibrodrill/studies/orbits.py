@@ -23,9 +23,9 @@ from .. import _core
 from .._core import IntegrationError
 from .._support.checks import check_work, count_at_least, finite_reals, positive_real, require
 from .._support.frozen import ReadOnlyArrays
-from .._support.parallel import Progress, ProgressArg
+from .._support.parallel import Progress, ProgressArg, check_progress
 from ..core.options import SolverOptions
-from ..core.params import DEFAULT_HOLD, Hold, Params, check_axis_names, check_hold
+from ..core.params import DEFAULT_HOLD, Hold, Params, check_axis_names, check_box, check_hold
 from ..core.simulation import Result, simulate
 
 SECTION_AXES = (0, 2, 3)  # x1, x1', x2' (x2 = gap on the section)
@@ -383,6 +383,9 @@ def continue_orbit(
     n_impacts = count_at_least("n_impacts", n_impacts, 1)
     z = None if z0 is None else _section_point("z0", z0)
     _check_shooting_options(shooting)
+    # every value is a valid scene (else each bad one would only read as a failed shooting), checked at the ends
+    check_box(params, "values", {axis: (float(vals.min()), float(vals.max()))}, hold)
+    check_progress(progress)
     if method not in ("natural", "arclength"):
         raise ValueError(f"method = {method!r} is out of range: must be 'natural' or 'arclength'")
     if method == "arclength":
