@@ -273,7 +273,9 @@ def continue_boundary(
     axes : pair of str
         The plane (any two of ``Params.AXES``, set through :meth:`Params.with_axes` with ``start.hold``).
     box : dict, optional
-        ``{axis: (lo, hi)}`` for both axes: the curve stops where it leaves it (the point outside is dropped).
+        ``{axis: (lo, hi)}`` for both axes, within the parameters' ranges: the curve stops where it leaves it
+        (the point outside is dropped, as is the point where its switching sequence changes or, for a
+        Neimark-Sacker curve, the pair turns real).
     step, min_step, max_step : float
         Step control in the scaled unknowns (``z / Z_SCALE``, each axis in units of its value at ``start``).
     max_points : int

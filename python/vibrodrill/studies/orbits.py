@@ -327,7 +327,9 @@ def continue_orbit(
     0.1 m/s; ``p0 = values[0]``): from the orbit at ``values[0]`` a tangent predictor and a Newton corrector on
     the bordered system ``[P(z, p) - z; t . (u - u_pred)] = 0`` (``DP`` from the variational equations, ``dP/dp``
     by forward differences) follow the branch towards ``values[-1]``, through folds, until it leaves
-    ``[min(values), max(values)]``. Every sign change of a test function (:func:`bifurcation_tests`) between two
+    ``[min(values), max(values)]`` (the point outside is dropped, as :func:`vibrodrill.continue_boundary` drops
+    its point outside the box; a change between the last point and it is still located, and kept if inside the
+    range). Every sign change of a test function (:func:`bifurcation_tests`) between two
     points is located by regula falsi along the chord and kept in ``Branch.points`` if the multipliers there
     confirm it; every change of the event sequence is located by bisection (a ``"grazing"`` point, with which of
     :func:`grazing_margins` changes sign).
