@@ -182,11 +182,6 @@ class CancelToken:
 _ACTIVE: ContextVar[CancelToken | None] = ContextVar("vibrodrill_cancel", default=None)
 
 
-def active_cancel() -> CancelToken | None:
-    """The token of the fan-out the calling thread works for, or None."""
-    return _ACTIVE.get()
-
-
 def watched(cancel: Cancel | None) -> Cancel | None:
     """What a run polls: ``cancel`` and the token of the fan-out it runs in (either one set stops it)."""
     active = _ACTIVE.get()

@@ -117,6 +117,38 @@ def _check(out: dict[str, Any] | None, code: int, err: str) -> dict[str, Any]:
     return out
 
 
+def test_a_stop_of_the_outer_map_reaches_the_tasks_of_a_map_nested_in_its_task():
+    # The mechanism, in process and without a solver: task 1 of the outer map runs a map of its own, whose tasks
+    # wait for the token they run under (what simulate polls); task 0 raises the interrupt once they run. The
+    # outer map's stop must reach the inner tasks through the nesting, and both maps join their threads.
+    from vibrodrill._support.parallel import parallel_map, watched
+
+    running = threading.Event()
+
+    def inner_task(_: int) -> str:
+        token = watched(None)
+        assert token is not None
+        running.set()
+        for _ in range(6000):  # a hang guard: 60 s
+            if token.is_set():
+                return "stopped"
+            time.sleep(0.01)
+        return "never stopped"
+
+    def outer_task(i: int) -> Any:
+        if i == 0:
+            assert running.wait(60.0)
+            raise KeyboardInterrupt
+        return parallel_map(inner_task, [0, 1], workers=2, progress=False)
+
+    before = set(threading.enumerate())
+    outer = parallel_map(outer_task, [0, 1], workers=2, progress=False)
+    assert outer.interrupted and outer.results[0] is None
+    inner = outer.results[1]
+    assert inner is not None and inner.interrupted and inner.results == ["stopped", "stopped"]
+    assert set(threading.enumerate()) <= before
+
+
 @pytest.mark.parametrize("warm", [False, True])
 def test_a_sweep_interrupted_after_its_first_point_exits_with_the_points_done(warm):
     # Depth 1: the points (or warm lines) run in the sweep's two threads.
