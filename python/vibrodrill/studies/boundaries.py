@@ -494,24 +494,30 @@ def boundaries(
     """
     search = check_search(base, axes, seeds, n_impacts, hold, max_points, verify, workers, progress)
     curves: list[BoundaryCurve] = []
-    orbits = parallel_map(search.seed, search.nodes(), workers=search.workers, progress=search.progress,
-                          desc="boundaries: seeds", unit="orbits", failed=lambda o: o is None)
-    if orbits.interrupted:
-        return _interrupted(curves, "seeding")
-    ran = parallel_map(search.line, search.lines(orbits.results), workers=search.workers, progress=search.progress,
-                       desc="boundaries: lines", unit="lines")
-    if ran.interrupted:
-        return _interrupted(curves, "the one-parameter runs")
-    points = [pt for found_on_line in ran.results if found_on_line for pt in found_on_line]
-    if _follow_curves(search, points, curves):
-        return _interrupted(curves, "the curves")
-    if search.verify:
-        checked = parallel_map(functools.partial(check_sides, samples=search.verify), curves,
-                               workers=search.workers, progress=search.progress, desc="boundaries: side checks",
-                               unit="curves")
-        curves = [c if r is None else r for c, r in zip(curves, checked.results)]
-        if checked.interrupted:
-            return _interrupted(curves, "the side checks")
+    stage = "seeding"
+    try:  # a Ctrl-C between the stages, too, returns the curves finished
+        orbits = parallel_map(search.seed, search.nodes(), workers=search.workers, progress=search.progress,
+                              desc="boundaries: seeds", unit="orbits", failed=lambda o: o is None)
+        if orbits.interrupted:
+            return _interrupted(curves, stage)
+        stage = "the one-parameter runs"
+        ran = parallel_map(search.line, search.lines(orbits.results), workers=search.workers,
+                           progress=search.progress, desc="boundaries: lines", unit="lines")
+        if ran.interrupted:
+            return _interrupted(curves, stage)
+        stage = "the curves"
+        if _follow_curves(search, [pt for on_line in ran.results if on_line for pt in on_line], curves):
+            return _interrupted(curves, stage)
+        stage = "the side checks"
+        if search.verify:
+            checked = parallel_map(functools.partial(check_sides, samples=search.verify), curves,
+                                   workers=search.workers, progress=search.progress,
+                                   desc="boundaries: side checks", unit="curves")
+            curves[:] = [c if r is None else r for c, r in zip(curves, checked.results)]
+            if checked.interrupted:
+                return _interrupted(curves, stage)
+    except KeyboardInterrupt:
+        return _interrupted(curves, stage)
     return tuple(sorted(curves, key=lambda c: KINDS.index(c.kind)))
 
 
