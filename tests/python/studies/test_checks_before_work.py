@@ -36,7 +36,7 @@ CASES: list[tuple[str, Callable[[BifurcationPoint], Any], str]] = [
         STICK, PLANE_BOX, 2, boundaries=False, boundary_options={"seeds": 3}),
      r"boundary_options = \{'seeds': 3\} is out of range: only with boundaries=True"),
     ("atlas box the boundaries cannot use", lambda s: vd.atlas(STICK, {"gap": (-0.01, 0.03), "beta": (0.5, 0.7)}, 2),
-     r"gap"),
+     r"axes = .* is out of range: at its corner gap = -0.01"),
     ("atlas work size", lambda s: vd.atlas(STICK, PLANE_BOX, (10**4, 10**4)),
      r"resolution = \(10000, 10000\) is out of range: it asks for 100000000 cells, about 400 GB"),
     ("boundaries box against the parameters' ranges", lambda s: vd.boundaries(
