@@ -40,10 +40,9 @@ LinearAnalysis linear_analysis(const Params& p) {
   a.omega2 = std::sqrt(p.k2 / p.m2);
   a.ratio = a.omega2 / a.omega1;
   a.omega_bit_partial = std::sqrt((p.k1 + p.k2) / p.m1);
-  Eigen::Matrix2d M, K, C0, C;
+  Eigen::Matrix2d M, K, C;
   M << p.m1, 0, 0, p.m2;
   K << p.k1 + p.k2, -p.k2, -p.k2, p.k2;
-  C0.setZero();
   // Undamped: generalized symmetric problem K phi = w^2 M phi.
   Eigen::GeneralizedSelfAdjointEigenSolver<Eigen::Matrix2d> ges(K, M);
   a.undamped = {std::sqrt(ges.eigenvalues()[1]), std::sqrt(ges.eigenvalues()[0])};

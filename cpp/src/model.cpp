@@ -8,12 +8,8 @@
 namespace vibrodrill {
 
 const char* bit_mode_name(BitMode m) {
-  switch (m) {
-    case BitMode::Stick: return "stick";
-    case BitMode::SlipForward: return "slip_forward";
-    case BitMode::SlipBackward: return "slip_backward";
-  }
-  return "unknown";
+  const char* name = enum_label(m);
+  return name ? name : "unknown";
 }
 
 std::string mode_name(const Mode& m) {

@@ -3,14 +3,8 @@
 namespace vibrodrill {
 
 const char* event_kind_name(EventKind k) {
-  switch (k) {
-    case EventKind::Stick: return "stick";
-    case EventKind::Slip: return "slip";
-    case EventKind::Reversal: return "reversal";
-    case EventKind::ContactOn: return "contact_on";
-    case EventKind::ContactOff: return "contact_off";
-  }
-  return "unknown";
+  const char* name = enum_label(k);
+  return name ? name : "unknown";
 }
 
 }  // namespace vibrodrill

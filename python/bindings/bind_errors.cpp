@@ -19,10 +19,13 @@ PyObject* budget_error_type = nullptr;
 PyObject* interrupted_type = nullptr;
 
 PyObject* type_of(const RunStopped& e) {
-  if (dynamic_cast<const Interrupted*>(&e)) return interrupted_type;
-  if (dynamic_cast<const SolverError*>(&e)) return solver_error_type;
-  if (dynamic_cast<const ZenoError*>(&e)) return zeno_error_type;
-  if (dynamic_cast<const BudgetError*>(&e)) return budget_error_type;
+  switch (e.reason()) {
+    case StopReason::Interrupted: return interrupted_type;
+    case StopReason::SolverFailure: return solver_error_type;
+    case StopReason::Zeno: return zeno_error_type;
+    case StopReason::Budget: return budget_error_type;
+    case StopReason::ReachedEnd: break;  // not a stop: never thrown
+  }
   return integration_error_type;
 }
 

@@ -8,6 +8,7 @@
 #include <optional>
 
 #include "binders.hpp"
+#include "fields_binder.hpp"
 #include "vibrodrill/integrator.hpp"
 
 namespace py = pybind11;
@@ -98,29 +99,6 @@ py::object simulate_binding(const Params& p, const Options& o, double t_end, con
   return py::cast(std::move(*s));
 }
 
-py::dict stats_dict(const Stats& s) {
-  py::dict d;
-  d["steps"] = s.steps;
-  d["rhs_evals"] = s.rhs_evals;
-  d["jac_evals"] = s.jac_evals;
-  d["root_evals"] = s.root_evals;
-  d["nonlinear_iterations"] = s.nonlinear_iterations;
-  d["nonlinear_convergence_failures"] = s.nonlinear_convergence_failures;
-  d["error_test_failures"] = s.error_test_failures;
-  d["linear_setups"] = s.linear_setups;
-  d["reinits"] = s.reinits;
-  d["events"] = s.events;
-  d["recovered_events"] = s.recovered_events;
-  d["extremum_roots"] = s.extremum_roots;
-  d["root_restarts"] = s.root_restarts;
-  d["grazing_saltations"] = s.grazing_saltations;
-  d["time_stick"] = s.time_stick;
-  d["time_slip_forward"] = s.time_slip_forward;
-  d["time_slip_backward"] = s.time_slip_backward;
-  d["time_touching"] = s.time_touching;
-  return d;
-}
-
 // A read-only attribute that views one of the Solution's vectors as a numpy array (rows x cols, or 1-D).
 template <class Get>
 void def_view(py::class_<Solution>& cls, const char* name, Get get, std::size_t cols, const char* doc) {
@@ -131,6 +109,8 @@ void def_view(py::class_<Solution>& cls, const char* name, Get get, std::size_t 
 }  // namespace
 
 void bind_solution(py::module_& m) {
+  py::class_<Stats> stats(m, "Stats", "A run's counters; Solution.stats gives them as a dict of these fields.");
+  def_fields<Stats, false>(stats);
   py::class_<Solution> cls(m, "Solution", "One run: samples, event log, counters and the settings used.");
   def_view(cls, "t", [](Solution& s) -> auto& { return s.t; }, 1, "sample times [s]");
   def_view(cls, "y", [](Solution& s) -> auto& { return s.y; }, 4, "(n, 4) states x1, x2 [m], x1', x2' [m/s]");
@@ -158,14 +138,22 @@ void bind_solution(py::module_& m) {
            "times of the QR steps [s] (Options.lyapunov_interval)");
   def_view(cls, "lyapunov_trace", [](Solution& s) -> auto& { return s.lyapunov_trace; }, 4,
            "(n, 4) running Lyapunov exponents at lyapunov_times [1/s], in Q's column order (Options.lyapunov_interval)");
-  cls.def_property_readonly("stats", [](const Solution& s) { return stats_dict(s.stats); },
-                            "counters accumulated over all (re)initialisations, and the time per mode [s]")
+  cls.def_property_readonly("stats", [](const Solution& s) { return fields_dict(s.stats); },
+                            "counters accumulated over all (re)initialisations, and the time per mode [s] (the "
+                            "rows of Stats.fields())")
       .def_readonly("y_end", &Solution::y_end, "state at t_end")
       .def_property_readonly("bit_mode_end", [](const Solution& s) { return static_cast<int>(s.mode_end.bit); })
       .def_property_readonly("contact_end", [](const Solution& s) { return static_cast<int>(s.mode_end.contact); })
       .def_readonly("t_end", &Solution::t_end, "where the run ended [s]: t_requested, or where an early stop settled")
       .def_readonly("t_requested", &Solution::t_requested, "the end time asked for [s]")
       .def_readonly("complete", &Solution::complete, "whether the run reached t_requested")
+      .def_property_readonly(
+          "stop_reason", [](const Solution& s) { return enum_name(s.stop_reason); },
+          "why the run ended: 'reached_t_end', or the early stop (one of STOP_REASONS)")
+      .def_readonly("reintegrate_events", &Solution::reintegrate_events,
+                    "whether event states were taken from real steps of the method (explicit pairs only)")
+      .def_readonly("detect_grazing", &Solution::detect_grazing,
+                    "whether each guard's extremum was tracked (located guards only)")
       .def_readonly("energy_end", &Solution::energy_end, "energy columns at t_end [J]")
       .def_readonly("phi_end", &Solution::phi_end, "state-transition matrix from 0 to t_end, row-major")
       .def_readonly("params", &Solution::params, "the parameters used")
@@ -174,8 +162,9 @@ void bind_solution(py::module_& m) {
   py::tuple energy_columns(kEnergyColumns);
   for (int i = 0; i < kEnergyColumns; ++i) energy_columns[static_cast<std::size_t>(i)] = kEnergyColumnNames[i];
   m.attr("ENERGY_COLUMNS") = energy_columns;
-  m.attr("EVENT_KINDS") = py::make_tuple("stick", "slip", "reversal", "contact_on", "contact_off");
-  m.attr("BIT_MODES") = py::make_tuple("stick", "slip_forward", "slip_backward");
+  m.attr("EVENT_KINDS") = enum_names<EventKind>();
+  m.attr("BIT_MODES") = enum_names<BitMode>();
+  m.attr("STOP_REASONS") = enum_names<StopReason>();
   m.attr("STEPS_PER_SECOND") = kStepsPerSecond;
   m.attr("STEP_FLOOR") = kStepFloor;
   m.attr("MAX_SAMPLES") = kMaxSamples;

@@ -20,6 +20,24 @@ void bind_enum(pybind11::module_& m, const char* doc) {
   for (const auto& v : EnumTable<E>::values) e.value(v.name, v.value);
 }
 
+/// The names of EnumTable<E> as a tuple that a value indexes: the tuples of the result codes (EVENT_KINDS...).
+template <class E>
+pybind11::tuple enum_names() {
+  static_assert(enum_is_dense<E>(), "the values of the enumeration must run 0, 1, ... to index its names");
+  const auto& values = EnumTable<E>::values;
+  pybind11::tuple names(values.size());
+  for (std::size_t i = 0; i < values.size(); ++i) names[i] = values[i].name;
+  return names;
+}
+
+/// The fields of FieldTable<S> of one value as a dict, in the table's order (a result's counters).
+template <class S>
+pybind11::dict fields_dict(const S& s) {
+  pybind11::dict d;
+  for_each_field<S>([&](const auto& row) { d[row.info.name] = s.*(row.member); });
+  return d;
+}
+
 /// Each field of FieldTable<S> as an attribute with its docstring (writable for the input structs, read-only
 /// for results), and the table itself as the static method fields().
 template <class S, bool Writable, class Class>

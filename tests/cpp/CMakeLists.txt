@@ -2,7 +2,8 @@ find_package(GTest CONFIG REQUIRED)
 include(GoogleTest)
 
 add_executable(vibrodrill_tests test_model.cpp test_integrator.cpp test_analysis.cpp test_methods.cpp
-  test_order.cpp test_lyapunov.cpp test_event_reintegration.cpp test_samples.cpp test_adversarial.cpp)
+  test_order.cpp test_lyapunov.cpp test_event_reintegration.cpp test_samples.cpp test_adversarial.cpp
+  test_tables.cpp)
 target_include_directories(vibrodrill_tests PRIVATE ${PROJECT_SOURCE_DIR}/tests ${PROJECT_SOURCE_DIR}/cpp/src)
 target_link_libraries(vibrodrill_tests PRIVATE vibrodrill_core GTest::gtest_main)
 if(TARGET vibrodrill_fast_kernels)  # the kernels against the library's own, where they are built

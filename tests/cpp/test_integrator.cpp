@@ -306,7 +306,7 @@ TEST(Integrator, BadArgumentsThrowInvalidArgument) {
 
 // Fact: a damped contact lets go at zero force while still pressed in, delta = (V / wd) e^{-a tau} sin(wd tau) > 0
 // (the Kelvin-Voigt reference), and the contact-spring energy k0 delta^2 / 2 stored then is the contact release:
-// booked, the balance closes to 1e-9 of the blow's energy; left out, it was the whole residual.
+// booked, the balance closes to 1e-9 of the blow's energy; left out, the residual would be the whole release.
 TEST(Integrator, ContactReleaseIsTheSpringEnergyLeftAtTheRelease) {
   for (double c0 : {1e2, 1e4}) {
     const auto f = ref::free_flight(c0);
@@ -321,7 +321,7 @@ TEST(Integrator, ContactReleaseIsTheSpringEnergyLeftAtTheRelease) {
     EXPECT_NEAR(e[kContactRelease], release, 1e-6 * release) << "c0 = " << c0;
     EXPECT_LT(std::fabs(e[kResidual]), 1e-9 * kinetic) << "c0 = " << c0;
     if (c0 >= 1e4) {
-      EXPECT_GT(release, 1e3 * std::fabs(e[kResidual]));  // what the old account lost
+      EXPECT_GT(release, 1e3 * std::fabs(e[kResidual]));  // what an account without the release would miss
     }
   }
 }
@@ -462,7 +462,8 @@ bool free_means_outside(const Solution& s, double gap, double tol) {
 }  // namespace
 
 // Fact: a launch on the gap with x2' = 0 that the forces push inward (x2'' > 0) touches from t = 0; both contact
-// guards start at zero there and the library drops them, and it used to pass 3 cm into the bit untouched.
+// guards start at zero there and the library drops them, so a run that missed the touch would pass 3 cm into the bit
+// untouched.
 TEST(Integrator, ALaunchOnTheGapPulledInwardTouchesAtOnce) {
   const Params p = on_the_gap_pulled_in();
   const State y0{0.0, 0.0, 0.5, 0.0};
@@ -481,8 +482,8 @@ TEST(Integrator, ALaunchOnTheGapPulledInwardTouchesAtOnce) {
 }
 
 // Fact: a launch 1e-300 m below the gap moving in reaches it at t ~ 1e-299 s, inside the root finder's tolerance of
-// t = 0 (where the root was dropped and contact came 4.6 ms late): it touches from t = 0. Far below the gap, or
-// moving out, it is free.
+// t = 0, where the library drops the root (left to it, contact would come 4.6 ms late): it touches from t = 0. Far
+// below the gap, or moving out, it is free.
 TEST(Integrator, ALaunchAHairBelowTheGapTouchesAtOnce) {
   Params p = on_the_gap_pulled_in();
   p.c0 = 0.1;

@@ -74,7 +74,10 @@ struct Field {
   T S::*member;
 };
 
-/// The names of an enumeration, specialised beside each enum: `name` and `values` (an array of Enumerator).
+/// The names of an enumeration, specialised beside each enum: `name` and `values` (an array of Enumerator). An
+/// option's enumerators are named as Python's enum members (Method.Bdf); a result's codes (EventKind, BitMode,
+/// StopReason) as the result names them ("slip_forward"), and their values run 0, 1, ... in order
+/// (enum_is_dense), so that a code indexes the tuple of names the bindings export.
 template <class E>
 struct EnumTable;
 
@@ -139,7 +142,24 @@ std::vector<FieldInfo> field_infos() {
   return out;
 }
 
-/// "Bdf (0), Adams (1), DormandPrince (2) or Verner (3)".
+/// Whether EnumTable<E> lists the values 0, 1, ..., n - 1 in order: then a value indexes the table's names.
+template <class E>
+constexpr bool enum_is_dense() {
+  const auto& values = EnumTable<E>::values;
+  for (std::size_t i = 0; i < values.size(); ++i)
+    if (static_cast<std::size_t>(values[i].value) != i) return false;
+  return true;
+}
+
+/// The enumerator's name in EnumTable<E>, or nullptr when e is none of its values (a value cast from an int).
+template <class E>
+constexpr const char* enum_label(E e) {
+  for (const auto& v : EnumTable<E>::values)
+    if (v.value == e) return v.name;
+  return nullptr;
+}
+
+/// "Bdf (0), Adams (1), DormandPrince (2), Verner (3) or Fehlberg (4)".
 template <class E>
 std::string enum_choices() {
   std::string out;
@@ -154,9 +174,8 @@ std::string enum_choices() {
 /// The enumerator's name, or its number when it has none (a value cast from an int).
 template <class E>
 std::string enum_name(E e) {
-  for (const auto& v : EnumTable<E>::values)
-    if (v.value == e) return v.name;
-  return std::to_string(static_cast<int>(e));
+  const char* label = enum_label(e);
+  return label ? std::string(label) : std::to_string(static_cast<int>(e));
 }
 
 /// Checks every field of s against its table row: ranges of reals and counts, known enumerators.
@@ -166,8 +185,7 @@ void check_fields(const S& s) {
     using T = std::decay_t<decltype(s.*(row.member))>;
     const T& value = s.*(row.member);
     if constexpr (std::is_enum_v<T>) {
-      for (const auto& v : EnumTable<T>::values)
-        if (v.value == value) return;
+      if (enum_label(value)) return;
       reject(row.info.name, enum_name(value), "must be " + enum_choices<T>());
     } else if constexpr (std::is_same_v<T, double> || std::is_same_v<T, long>) {
       row.info.check_stored(static_cast<double>(value));

@@ -1,6 +1,6 @@
 #pragma once
-/// The hybrid integrator: a SUNDIALS stepper (CVODE BDF or Adams, ARKODE ERKStep Dormand-Prince or Verner) with
-/// root finding, a reset map and a ReInit at every switch.
+/// The hybrid integrator: a SUNDIALS stepper (CVODE BDF or Adams, ARKODE ERKStep Dormand-Prince, Verner or
+/// Fehlberg) with root finding, a reset map and a ReInit at every switch.
 #include <functional>
 #include <string>
 #include <vector>

@@ -15,12 +15,24 @@
 #include <cstdint>
 #include <string>
 
+#include "vibrodrill/fields.hpp"
 #include "vibrodrill/params.hpp"
 
 namespace vibrodrill {
 
 /// Dry-friction state of the bit.
 enum class BitMode : std::int8_t { Stick = 0, SlipForward = 1, SlipBackward = 2 };
+
+/// The bit modes as results name them (Solution::bit_mode codes; Python's BIT_MODES, STICK, SLIP_FORWARD...).
+template <>
+struct EnumTable<BitMode> {
+  static constexpr const char* name = "BitMode";
+  static constexpr std::array<Enumerator<BitMode>, 3> values{{{BitMode::Stick, "stick"},
+                                                              {BitMode::SlipForward, "slip_forward"},
+                                                              {BitMode::SlipBackward, "slip_backward"}}};
+};
+static_assert(enum_is_dense<BitMode>(), "a bit mode's code indexes BIT_MODES");
+
 /// Striker-bit contact state (eq 6).
 enum class ContactMode : std::int8_t { Free = 0, Touching = 1 };
 
@@ -32,7 +44,7 @@ struct Mode {
   bool operator!=(const Mode& o) const { return !(*this == o); }
 };
 
-/// "stick", "slip_forward", "slip_backward".
+/// "stick", "slip_forward", "slip_backward" (EnumTable<BitMode>), or "unknown".
 const char* bit_mode_name(BitMode m);
 /// "stick/free", "slip_forward/touching", ...
 std::string mode_name(const Mode& m);

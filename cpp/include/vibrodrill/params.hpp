@@ -4,7 +4,7 @@
 #include <tuple>
 
 #include "vibrodrill/fields.hpp"
-#include "vibrodrill/options.hpp"  // the solver options used to live here; code that includes params.hpp gets them
+#include "vibrodrill/options.hpp"  // a scene and its solver options go together: params.hpp gives both
 
 namespace vibrodrill {
 

@@ -161,8 +161,8 @@ class Run {
   void reinit(double t);
   void settle();
   void poll_cancel();
-  Solution partial();
-  Solution finish(const double* y, const Mode& m, double t, bool complete);
+  Solution partial(StopReason reason);
+  Solution finish(const double* y, const Mode& m, double t, StopReason reason);
 
   detail::CallbackContext ctx_;
   double t_end_;
@@ -243,7 +243,7 @@ Solution Run::run() {
   } catch (RunStopped& e) {
     e.set_time_if_not_finite(t_);
     try {
-      e.set_partial(std::make_shared<Solution>(partial()));
+      e.set_partial(std::make_shared<Solution>(partial(e.reason())));
     } catch (...) {  // no memory for it: the stop itself is what must reach the caller
     }
     throw;
@@ -279,13 +279,16 @@ Solution Run::integrate() {
   }
   sample_until(t_end_, true);
   stepper_->add_counters(rec_.stats());
-  return finish(state(), ctx_.mode, t_end_, true);
+  return finish(state(), ctx_.mode, t_end_, StopReason::ReachedEnd);
 }
 
-// The recorder's Solution, with the Lyapunov trace when one is kept.
-Solution Run::finish(const double* y, const Mode& m, double t, bool complete) {
-  Solution s = rec_.finish(y, m, t, complete);
+// The recorder's Solution, with the Lyapunov trace when one is kept and the decisions the run took.
+Solution Run::finish(const double* y, const Mode& m, double t, StopReason reason) {
+  Solution s = rec_.finish(y, m, t, reason == StopReason::ReachedEnd);
   if (lyapunov_) lyapunov_->finish(t, s);
+  s.stop_reason = reason;
+  s.reintegrate_events = reintegrates();
+  s.detect_grazing = ctx_.has_companions();
   return s;
 }
 
@@ -311,9 +314,9 @@ void Run::poll_cancel() {
 }
 
 // The run up to t_, the last settled time: the samples and events so far, the counters, the state there.
-Solution Run::partial() {
+Solution Run::partial(StopReason reason) {
   if (stepper_) stepper_->add_counters(rec_.stats());
-  return finish(settled_.data(), settled_mode_, t_, false);
+  return finish(settled_.data(), settled_mode_, t_, reason);
 }
 
 // The guards that fired in the step just taken, and where: the library's roots (with the extremum recovery), or

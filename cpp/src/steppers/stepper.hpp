@@ -190,11 +190,11 @@ class Stepper {
   const char* close_roots_call_ = "";
 };
 
-/// The stepper of Options::method: CVODE BDF or Adams, or ARKODE ERKStep Dormand-Prince or Verner.
+/// The stepper of Options::method: CVODE BDF or Adams, or ARKODE ERKStep Dormand-Prince, Verner or Fehlberg.
 std::unique_ptr<Stepper> make_stepper(const StepperConfig& c);
 /// CVODE BDF (Newton, dense analytic Jacobian) or Adams (fixed point).
 std::unique_ptr<Stepper> make_cvode_stepper(const StepperConfig& c);
-/// ARKODE ERKStep with Dormand-Prince 5(4) or Verner 6(5), adaptive or with Options::fixed_step.
+/// ARKODE ERKStep with Dormand-Prince 5(4), Verner 6(5) or Fehlberg 7(8), adaptive or with Options::fixed_step.
 std::unique_ptr<Stepper> make_erk_stepper(const StepperConfig& c);
 
 /// The dense output of the last step, evaluated into a work vector the run owns.

@@ -71,10 +71,11 @@ __all__ = [
     "simulate",
 ]
 
-#: Bit mode codes used in ``Result.mode`` and ``Events.mode``.
-STICK, SLIP_FORWARD, SLIP_BACKWARD = 0, 1, 2
+#: The names of the core's codes, indexed by code (its EnumTables of BitMode and EventKind).
 BIT_MODES: tuple[str, ...] = tuple(_core.BIT_MODES)
 EVENT_KINDS: tuple[str, ...] = tuple(_core.EVENT_KINDS)
+#: Bit mode codes used in ``Result.mode`` and ``Events.mode``.
+STICK, SLIP_FORWARD, SLIP_BACKWARD = (BIT_MODES.index(name) for name in ("stick", "slip_forward", "slip_backward"))
 ENERGY_COLUMNS: tuple[str, ...] = tuple(_core.ENERGY_COLUMNS)
 
 #: Default sampling interval when ``t_eval`` is None [s].
@@ -168,8 +169,10 @@ class Result:
         State at ``t_end``.
     settings : dict
         Every approximation of the run: method, rtol, atol, max_step, max_steps (the budget used),
-        detect_grazing, ...; ``t_end`` where the run ended, ``t_requested``, and ``stopped``: None, or why an
-        early stop ended it (the ``result`` of ``Interrupted``, ``SolverError``, ``ZenoError``, ``BudgetError``).
+        detect_grazing and reintegrate_events (as the core decided them), ...; ``t_end`` where the run ended,
+        ``t_requested``, ``stop_reason`` (``"reached_t_end"``, or the early stop's ``"interrupted"``,
+        ``"budget"``, ``"zeno"``, ``"solver_failure"``), and ``stopped``: None, or why an early stop ended it
+        (the ``result`` of ``Interrupted``, ``SolverError``, ``ZenoError``, ``BudgetError``).
     params : Params
         The parameters used.
     phi_end : ndarray, shape (4, 4), or None
@@ -466,9 +469,7 @@ def _wrap(sol: Any, p: Params, method: str, friction: str = "switched", event_lo
         "max_steps": o.max_steps,  # the budget the run used (scaled with t_end unless given)
         "max_events": o.max_events,
         "max_samples": o.max_samples,
-        # the extremum companions exist only where guards exist and roots are located
-        "detect_grazing": bool(o.detect_grazing and event_location == "roots"
-                               and (friction == "switched" or (friction == "regularised" and p.impact))),
+        "detect_grazing": sol.detect_grazing,  # the core's decision: located guards only
         "energy": o.energy,
         "variational": o.variational,
         "lyapunov_interval": o.lyapunov_interval if o.lyapunov_interval > 0 else None,
@@ -479,10 +480,10 @@ def _wrap(sol: Any, p: Params, method: str, friction: str = "switched", event_lo
         "epsilon": o.epsilon if friction == "regularised" else None,
         "event_location": event_location if friction != "sign" else None,
         "fixed_step": o.fixed_step if o.fixed_step > 0 else None,
-        # event states from a real step of the method (explicit pairs; CVODE keeps its own interpolant)
-        "reintegrate_events": bool(o.reintegrate_events and method in ("dopri5", "verner", "fehlberg8")),
+        "reintegrate_events": sol.reintegrate_events,  # the core's decision: explicit pairs only
         "t_end": sol.t_end,  # where the run ended: t_requested, or where an early stop settled last
         "t_requested": sol.t_requested,
+        "stop_reason": sol.stop_reason,
         "stopped": None,
     }
     energy = energy_end = None

@@ -19,6 +19,7 @@ from vibrodrill.core.options import (
     SolverOptions,
 )
 from vibrodrill.core.params import ADDED_FRICTION
+from vibrodrill.core import simulation
 from vibrodrill.core.simulation import SolverShortcuts
 
 STUB = Path(_core.__file__).resolve().parent / "_core.pyi"
@@ -205,3 +206,41 @@ def test_old_imports_from_simulate_still_work():
 
 def test_one_version_read_by_the_metadata_and_by_cmake():
     assert _version.__version__ == importlib.metadata.version("vibrodrill") == _core.__version__
+
+
+# A 1-DOF block on falling friction (striker decoupled): a stick-slip cycle, so every bit mode occurs.
+STICK_SLIP = vd.Params(m1=1.0, k1=100.0, k2=1e-9, m2=1.0, c2=0.0, mu=0.5, v=0.2, v_cr=0.5, impact=False)
+
+
+def test_result_codes_are_the_core_enum_tables_and_mean_what_they_name():
+    # Fact: the names of the event kinds, bit modes and stop reasons are the core's EnumTables (a code indexes
+    # its name), unchanged; the run agrees with them: after a stick the bit is stuck and after a slip it slides,
+    # the samples in STICK hold the bit still and those in SLIP_FORWARD / SLIP_BACKWARD move it that way.
+    assert simulation.EVENT_KINDS == _core.EVENT_KINDS == ("stick", "slip", "reversal", "contact_on", "contact_off")
+    assert simulation.BIT_MODES == _core.BIT_MODES == ("stick", "slip_forward", "slip_backward")
+    assert _core.STOP_REASONS == ("reached_t_end", "interrupted", "budget", "zeno", "solver_failure")
+    codes = (simulation.STICK, simulation.SLIP_FORWARD, simulation.SLIP_BACKWARD)
+    assert [simulation.BIT_MODES[c] for c in codes] == ["stick", "slip_forward", "slip_backward"]
+    assert codes == (0, 1, 2)
+    r = vd.simulate(STICK_SLIP, t_end=5.0, t_eval=np.arange(5001) * 1e-3)
+    ev = r.events
+    assert set(ev.kind) == {"stick", "slip"}
+    assert np.all(ev.mode[ev.kind == "stick"] == simulation.STICK)
+    assert np.all(ev.mode[ev.kind == "slip"] != simulation.STICK) and np.any(ev.kind == "slip")
+    u = r.bit_velocity
+    assert np.all(u[r.mode == simulation.STICK] == 0.0) and np.any(r.mode == simulation.STICK)
+    assert np.all(u[r.mode == simulation.SLIP_FORWARD] >= -1e-9) and np.any(u[r.mode == simulation.SLIP_FORWARD] > 0)
+    assert np.all(u[r.mode == simulation.SLIP_BACKWARD] <= 1e-9)
+
+
+def test_counters_are_the_core_stats_table_in_order():
+    # Fact: Solution.stats is the core's FieldTable<Stats>, row by row and in order: counts are ints, times are
+    # floats in seconds that add up to the run over the bit modes; the stub lists the same names.
+    r = vd.simulate(STICK_SLIP, t_end=5.0, t_eval=[])
+    rows = _core.Stats.fields()
+    assert list(r.stats) == _names(_core.Stats) == _stub_members("Stats")
+    for f in rows:
+        assert f.kind in ("count", "real") and (f.unit == "s") == (f.kind == "real"), f.name
+        assert isinstance(r.stats[f.name], int if f.kind == "count" else float), f.name
+    in_modes = sum(r.stats[f"time_{m}"] for m in simulation.BIT_MODES)
+    assert in_modes == pytest.approx(5.0, abs=1e-12) and r.stats["events"] == len(r.events)

@@ -1,5 +1,7 @@
 """simulate(): the result's invariants, sampling, the event log, energy, and typed errors."""
 
+import threading
+
 import numpy as np
 import pytest
 
@@ -203,3 +205,44 @@ def test_tangent_stops_found_by_a_sweep_do_not_loop_at_constant_time(m2, gap):
     assert r.settings["method"] == "dopri5" and r.stats["steps"] < 100_000
     rb = vd.simulate(p, t_end=60.0, t_eval=t_eval, method="bdf")
     assert vd.summarize(r).frequency == pytest.approx(vd.summarize(rb).frequency, rel=1e-3)
+
+
+@pytest.mark.parametrize("method", ["bdf", "adams", "dopri5", "verner", "fehlberg8"])
+def test_settings_carry_the_event_reintegration_the_core_decided(method):
+    # Fact: only the explicit pairs re-step to their events (CVODE's BDF and Adams keep their own interpolant, of
+    # the method's order), and only when reintegrate_events asks; settings read the core's decision.
+    for asked in (True, False):
+        r = vd.simulate(vd.Params(), t_end=0.05, t_eval=[], method=method, reintegrate_events=asked)
+        assert r.settings["reintegrate_events"] is (asked and method in ("dopri5", "verner", "fehlberg8"))
+        assert r._core_solution.reintegrate_events is r.settings["reintegrate_events"]
+
+
+@pytest.mark.parametrize("params, kwargs, tracked", [
+    (vd.Params(), {}, True),
+    (vd.Params(), dict(detect_grazing=False), False),
+    (vd.Params(), dict(event_location="step_end", method="dopri5"), False),  # no root search: nothing to track
+    (vd.Params(), dict(friction="regularised", epsilon=1e-3), True),  # the contact guards remain
+    (vd.Params(impact=False), dict(friction="regularised", epsilon=1e-3), False),  # no guard at all
+    (vd.Params(), dict(friction="sign", method="dopri5", fixed_step=1e-4), False),
+])
+def test_settings_carry_the_grazing_detection_the_core_decided(params, kwargs, tracked):
+    # Fact: the extremum companions exist only where guards are located by the root search.
+    r = vd.simulate(params, t_end=0.05, t_eval=[], **kwargs)
+    assert r.settings["detect_grazing"] is tracked
+
+
+def test_settings_name_why_the_run_ended():
+    # Fact: a finished run reached t_end; each early stop's result names the stop that ended it.
+    assert vd.simulate(vd.Params(), t_end=0.05, t_eval=[]).settings["stop_reason"] == "reached_t_end"
+    cancelled = threading.Event()
+    cancelled.set()
+    with pytest.raises(vd.Interrupted) as stop:
+        vd.simulate(vd.Params(), t_end=10.0, t_eval=[], cancel=cancelled)
+    assert stop.value.result.settings["stop_reason"] == "interrupted"
+    with pytest.raises(vd.BudgetError) as budget:
+        vd.simulate(vd.Params(), t_end=10.0, t_eval=[], max_steps=50)
+    assert budget.value.result.settings["stop_reason"] == "budget"
+    with pytest.raises(vd.SolverError) as failure:
+        vd.simulate(vd.Params(), t_end=1.0, y0=[1e306, 0.0, 0.0, 0.0], method="dopri5")
+    assert failure.value.result.settings["stop_reason"] == "solver_failure"
+    assert failure.value.result.settings["stopped"].startswith("SolverError: ")
