@@ -11,6 +11,7 @@ import pytest
 
 import vibrodrill as vd
 from vibrodrill import _core, _version
+from vibrodrill.core import simulation
 from vibrodrill.core.options import (
     CORE_ONLY,
     EVENT_LOCATIONS,
@@ -19,7 +20,6 @@ from vibrodrill.core.options import (
     SolverOptions,
 )
 from vibrodrill.core.params import ADDED_FRICTION
-from vibrodrill.core import simulation
 from vibrodrill.core.simulation import SolverShortcuts
 
 STUB = Path(_core.__file__).resolve().parent / "_core.pyi"
