@@ -4,7 +4,7 @@
 #include <tuple>
 
 #include "vibrodrill/fields.hpp"
-#include "vibrodrill/options.hpp"  // a scene and its solver options go together: params.hpp gives both
+#include "vibrodrill/options.hpp"  // a scene and its solver options travel together
 
 namespace vibrodrill {
 
