@@ -26,7 +26,7 @@ from .._support.frozen import ReadOnlyArrays
 from .._support.parallel import Progress, ProgressArg
 from ..core.options import SolverOptions
 from ..core.params import DEFAULT_HOLD, Hold, Params, check_axis_names, check_hold
-from ..core.simulation import Result, simulate
+from ..core.simulation import SLIP_FORWARD, Result, simulate
 
 SECTION_AXES = (0, 2, 3)  # x1, x1', x2' (x2 = gap on the section)
 
@@ -510,7 +510,7 @@ def grazing_margins(orbit: PeriodicOrbit, samples: int = 4000) -> dict[str, floa
     if t_stick > 0:
         stick = -p.v * t_stick / orbit.period
     else:
-        slip = (r.mode == 1)
+        slip = r.mode == SLIP_FORWARD
         stick = _extremum(r.bit_velocity, slip, -1)
         stick = float(np.min(r.bit_velocity[slip])) if not math.isfinite(stick) and slip.any() else stick
     return {"impact": float(orbit.z[2] - IMPACT_GRAZING_VELOCITY), "contact": float(contact),

@@ -222,6 +222,9 @@ def test_result_codes_are_the_core_enum_tables_and_mean_what_they_name():
     codes = (simulation.STICK, simulation.SLIP_FORWARD, simulation.SLIP_BACKWARD)
     assert [simulation.BIT_MODES[c] for c in codes] == ["stick", "slip_forward", "slip_backward"]
     assert codes == (0, 1, 2)
+    for bad in (-1, len(simulation.BIT_MODES)):  # the vector field takes exactly the table's codes
+        with pytest.raises(ValueError, match=rf"bit_mode = {bad} is out of range: must be 0, 1 or 2$"):
+            _core.vector_field(_core.Params(), [0.0] * 4, bad, False)
     r = vd.simulate(STICK_SLIP, t_end=5.0, t_eval=np.arange(5001) * 1e-3)
     ev = r.events
     assert set(ev.kind) == {"stick", "slip"}
