@@ -89,38 +89,121 @@ HIGH_ORDER_RTOL = 1e-8
 RESOLVED_DAMPING = 0.5
 
 
-def _free_mode_jacobians(params: Params, friction: str, epsilon: float | None) -> list[tuple[str, Any]]:
-    """The Jacobians of the free (no contact) modes at the states where their rates are largest: sliding with
-    the drive (u = v) and just off rest (u -> 0+, where eq 1's slope and tanh's are steepest), and the stick."""
+#: The bit's states at which each mode's Jacobian is taken: where its rates are largest, sliding with the drive
+#: (u = v) and just off rest (u -> 0+, where eq 1's slope and tanh's are steepest), and the stick (switched
+#: friction) or the creep at u = 0 (the smooth formulations). Each is (name, x1' [m/s] as a multiple of -v, bit mode).
+_BIT_STATES = (("slide at u = v", 0.0, 1), ("slide from rest", 1.0 - 1e-9, 1))
+
+
+def _bit_states(params: Params, friction: str) -> list[tuple[str, float, int]]:
+    """The bit's (name, x1' [m/s], bit mode) at which the modes' Jacobians are taken (``_BIT_STATES``)."""
+    v = params.v
+    states = [(name, -v * share, bit) for name, share, bit in _BIT_STATES]
+    states.append(("stick", -v, 0) if friction == "switched" else ("creep at u = 0", -v, 1))
+    return states
+
+
+def blow_speed(params: Params, y0: np.ndarray | None = None) -> float:
+    """The striker speed [m/s] of the blow the stiffness test puts the touching modes through: the drive speed
+    ``v`` (the bit swings by about ``v`` between stick and sliding with the drive, and the striker follows it), or
+    faster when the launch holds more energy: ``sqrt(2 E0 / m2)``, with ``E0`` the launch's kinetic, spring and
+    contact-spring energy in the drive frame (eq 6's ``k0 (x2 - gap)^2 / 2`` for a launch inside the contact),
+    what that energy would give the striker as its speed, rounded up to a power of two (launches of about the same
+    energy share one choice, and ``SolverOptions.resolve``'s cache)."""
+    v = params.v
+    if y0 is None:
+        return v
+    x1, x2, u1, u2 = (float(c) for c in y0)
+    pen = x2 - params.gap if params.impact else 0.0
+    e0 = 0.5 * (params.m1 * u1 * u1 + params.m2 * u2 * u2 + params.k1 * x1 * x1 + params.k2 * (x1 - x2) ** 2
+                + (params.k0 * pen * pen if pen > 0.0 else 0.0))
+    w = math.sqrt(2.0 * e0 / params.m2)
+    return 2.0 ** math.ceil(math.log2(w)) if w > v else v
+
+
+def _mode_jacobians(params: Params, friction: str, epsilon: float | None,
+                    w: float) -> list[tuple[str, bool, Any]]:
+    """The Jacobians of every mode the scene can enter, as (name, touching, J): the free modes at the bit's states
+    of ``_bit_states``, and with impact the touching modes at the same bit states, at the two extremes of a blow
+    at the striker speed ``w`` [m/s] (``blow_speed``): its first touch (``x2 = gap``, ``x2' = w``: eq 6's force
+    ``c0 w``) and its deepest point (``x2' = 0`` at the penetration ``w sqrt(m2 / k0)`` of an undamped contact:
+    the force ``w sqrt(k0 m2)``). In the normal-force reading of eq 4 that force multiplies the friction's slope
+    in the bit's row, which is how a contact makes a scene stiff that is not stiff in free flight."""
     core, eps = params.to_core(), 0.0 if epsilon is None else epsilon
     law = FRICTIONS[friction]
-    v = params.v
-    states = [("slide at u = v", [0.0, 0.0, 0.0, 0.0], 1), ("slide from rest", [0.0, 0.0, -v * (1 - 1e-9), 0.0], 1)]
-    if friction == "switched":
-        states.append(("stick", [0.0, 0.0, -v, 0.0], 0))
-    else:
-        states.append(("creep at u = 0", [0.0, 0.0, -v, 0.0], 1))
-    return [(name, _core.jacobian(core, y, bit, False, law, eps)) for name, y, bit in states]
+    contacts = [("", 0.0, 0.0, False)]
+    if params.impact and params.k0 > 0.0:
+        deepest = params.gap + w * math.sqrt(params.m2 / params.k0)
+        contacts += [(f", touching at the first touch of a blow at {w:.3g} m/s", params.gap, w, True),
+                     (f", touching at the deepest point of a blow at {w:.3g} m/s", deepest, 0.0, True)]
+    return [(bit_name + contact_name, touching, _core.jacobian(core, [0.0, x2, u1, u2], bit, touching, law, eps))
+            for bit_name, u1, bit in _bit_states(params, friction) for contact_name, x2, u2, touching in contacts]
+
+
+def _blow_rate(params: Params) -> float:
+    """The fastest rate of the contact itself [1/s], ``|lambda|`` of the striker on the springs ``k2 + k0`` and
+    the dashpots ``c2 + c0``: a blow lasts about as long as its slowest oscillation (an underdamped contact,
+    ``pi / omega``) or a few of its fast time constants (an overdamped one lets go that soon), so an explicit pair
+    needs steps of about ``1 / rate`` through a blow anyway."""
+    p = params
+    block = np.array([[0.0, 1.0], [-(p.k0 + p.k2) / p.m2, -(p.c0 + p.c2) / p.m2]])
+    return float(np.abs(np.linalg.eigvals(block)).max())
+
+
+def _stiffness_numbers(spectra: list[tuple[str, np.ndarray]], rtol: float,
+                       omega_floor: float = 0.0) -> tuple[float, str, float, float]:
+    """(stiffness, stiffest state, rho, omega) of a group of modes' spectra: the spectral radius ``rho`` over the
+    group against the fastest followed motion ``omega`` (at least ``omega_floor``), see ``choose_method``."""
+    rho, stiffest = 0.0, ""
+    for name, lam in spectra:
+        if lam.size and np.abs(lam).max() > rho:
+            rho, stiffest = float(np.abs(lam).max()), name
+    lam = np.concatenate([s for _, s in spectra])
+    mag = np.abs(lam)
+    oscillating = -lam.real <= RESOLVED_DAMPING * mag  # lightly damped, or growing
+    slowest = float(mag[oscillating].min()) if oscillating.any() else float(mag.min()) if mag.size else 1.0
+    followed = oscillating & (-lam.real <= slowest)
+    omega = max(float(mag[followed].max()) if followed.any() else slowest, omega_floor)
+    h_tol = TOLERANCE_STEP * rtol ** 0.2 / omega
+    h_stab = DOPRI5_STABILITY_LIMIT / rho if rho > 0 else math.inf
+    return h_tol / h_stab, stiffest, rho, omega
 
 
 def choose_method(params: Params, friction: str = "switched", epsilon: float | None = None,
-                  rtol: float = _CORE.rtol) -> tuple[str, str]:
+                  rtol: float = _CORE.rtol, y0: np.ndarray | None = None) -> tuple[str, str]:
     """The method ``method="auto"`` picks for a scene, and why (the reason carries the numbers).
 
-    Stiffness is decided from the eigenvalues of the free modes' Jacobians (the core's analytic ones): their
-    spectral radius ``rho`` sets Dormand-Prince's stability step ``3.3 / rho`` (``DOPRI5_STABILITY_LIMIT``); the
-    fastest motion the solution must follow, ``omega``, sets the step the tolerance implies,
-    ``TOLERANCE_STEP rtol^(1/5) / omega`` (a fifth-order pair). The motion followed: the eigenvalues that oscillate
-    (damping ratio at most ``RESOLVED_DAMPING``, or growing) and live at least about a radian of the slowest of
-    them (a striker ringing at 1e5 rad/s that its dashpot stills in 0.1 ms is a transient, not motion to follow).
-    When the stability step is more than ``AUTO_STIFFNESS`` times shorter the scene is stiff and BDF steps over
-    what the explicit pair must creep through. Otherwise the explicit pair that is cheapest at this ``rtol`` on the
+    Stiffness is decided from the eigenvalues of the Jacobians (the core's analytic ones) of every mode the scene
+    can enter, the touching modes included (``_mode_jacobians``): their spectral radius ``rho`` sets
+    Dormand-Prince's stability step ``3.3 / rho`` (``DOPRI5_STABILITY_LIMIT``); the fastest motion the solution
+    must follow, ``omega``, sets the step the tolerance implies, ``TOLERANCE_STEP rtol^(1/5) / omega`` (a
+    fifth-order pair). The motion followed: the eigenvalues that oscillate (damping ratio at most
+    ``RESOLVED_DAMPING``, or growing) and live at least about a radian of the slowest of them (a striker ringing at
+    1e5 rad/s that its dashpot stills in 0.1 ms is a transient, not motion to follow). The free and the touching
+    modes are weighed apart, each against its own motion: in contact that includes the blow itself, which lasts
+    about as long as the contact's own fastest rate (``_blow_rate``), so the contact spring and dashpot alone never
+    make a scene stiff (measured: k0 from 1e3 to 1e12 N/m with c0 up to 1000x critical, Dormand-Prince stays at
+    0.6x BDF's steps); the friction they load does, in the normal-force reading, where a blow's force multiplies
+    the slope of eq 1 (a 5-kg bit on the rising branch at 20 m/s hit with 1e8 N: rates of 1e9 1/s, which every
+    explicit pair fails on, at x1'' = inf). The blow is one at ``blow_speed(params, y0)``. When the stability
+    step is more than ``AUTO_STIFFNESS`` times shorter in either group the scene is stiff and BDF steps over what
+    the explicit pair must creep through. Otherwise the explicit pair that is cheapest at this ``rtol`` on the
     paper's scenes (docs/performance.md, "Crossovers"): Dormand-Prince at ``rtol >= HIGH_ORDER_RTOL`` (1e-8, the
-    default), Verner 6(5) below it. The contact modes are left out on purpose: a
-    blow of eq 6 lasts about as long as the contact's own slowest time constant (an overdamped contact lets go
-    within a few of its fast ones), so its eigenvalues never make an explicit pair take more steps than the blow
-    needs anyway (measured: k0 from 1e3 to 1e12 N/m with c0 up to 1000x critical, Dormand-Prince stays at 0.6x
-    BDF's steps).
+    default), Verner 6(5) below it.
+
+    Parameters
+    ----------
+    params : Params
+        The scene.
+    friction : {"switched", "regularised", "sign"}
+        Its formulation of eq 3.
+    epsilon : float, optional
+        The regularisation width [m/s] of ``friction="regularised"``.
+    rtol : float
+        The relative tolerance.
+    y0 : ndarray, shape (4,), optional
+        The launch ``(x1, x2, x1', x2')`` [m, m, m/s, m/s]: a launch holding more energy than a striker at the
+        drive speed can throw harder blows (``blow_speed``); default the drive speed.
 
     Raises
     ------
@@ -128,23 +211,23 @@ def choose_method(params: Params, friction: str = "switched", epsilon: float | N
         When ``params`` is not a ``vibrodrill.Params``.
     """
     _fields.require("params", params, Params)
-    rho, stiffest = 0.0, ""
-    spectra = []
-    for name, jac in _free_mode_jacobians(params, friction, epsilon):
+    return _choose(params, friction, epsilon, rtol, blow_speed(params, y0))
+
+
+def _choose(params: Params, friction: str, epsilon: float | None, rtol: float, w: float) -> tuple[str, str]:
+    """``choose_method`` for a blow at the striker speed ``w`` [m/s]."""
+    free: list[tuple[str, np.ndarray]] = []
+    touching: list[tuple[str, np.ndarray]] = []
+    for name, touches, jac in _mode_jacobians(params, friction, epsilon, w):
         lam = np.linalg.eigvals(np.asarray(jac, dtype=float).reshape(4, 4))
-        lam = lam[np.abs(lam) > 0]  # the held bit's zero rates
-        if lam.size and np.abs(lam).max() > rho:
-            rho, stiffest = float(np.abs(lam).max()), name
-        spectra.append(lam)
-    lam = np.concatenate(spectra)
-    mag = np.abs(lam)
-    oscillating = -lam.real <= RESOLVED_DAMPING * mag  # lightly damped, or growing
-    slowest = float(mag[oscillating].min()) if oscillating.any() else float(mag.min()) if mag.size else 1.0
-    followed = oscillating & (-lam.real <= slowest)
-    omega = float(mag[followed].max()) if followed.any() else slowest
+        (touching if touches else free).append((name, lam[np.abs(lam) > 0]))  # less the held bit's zero rates
+    stiffness, stiffest, rho, omega = _stiffness_numbers(free, rtol)
+    if touching:
+        group = _stiffness_numbers(touching, rtol, omega_floor=max(omega, _blow_rate(params)))
+        if group[0] > stiffness * (1.0 + 1e-9):  # ties keep the free numbers (the paper's scenes)
+            stiffness, stiffest, rho, omega = group
     h_tol = TOLERANCE_STEP * rtol ** 0.2 / omega
     h_stab = DOPRI5_STABILITY_LIMIT / rho if rho > 0 else math.inf
-    stiffness = h_tol / h_stab
     smoothing = f", regularised friction with epsilon = {epsilon:g} m/s" if friction == "regularised" else ""
     numbers = (f"Dormand-Prince's stability step {DOPRI5_STABILITY_LIMIT:g}/rho = {h_stab:.3g} s (spectral radius rho "
                f"= {rho:.3g} 1/s, {stiffest}{smoothing}) against the step {TOLERANCE_STEP:g} rtol^(1/5)/omega = "
@@ -262,16 +345,17 @@ class SolverOptions:
             return _replaced(self, tuple((k, type(v), repr(v), v) for k, v in changes.items()))
         return dataclasses.replace(self, **changes)
 
-    def resolve(self, params: Params) -> tuple[SolverOptions, str | None]:
+    def resolve(self, params: Params, y0: np.ndarray | None = None) -> tuple[SolverOptions, str | None]:
         """These options with a concrete method for the scene, and why it was picked (``None`` if it was given).
 
         ``"auto"`` becomes Dormand-Prince for a fixed step or sign friction (which need an explicit pair), else
-        what :func:`choose_method` picks for ``params``.
+        what :func:`choose_method` picks for ``params`` launched from ``y0`` (a converted 4-state; default the
+        paper's launch).
         """
         _fields.require("params", params, Params)
         if self.method != "auto":
             return self, None
-        return _resolve_auto(self, params)
+        return _resolve_auto(self, params, blow_speed(params, y0))
 
     def to_core(self) -> _core.Options:
         """The C++ options, validated by the core (``ValueError`` naming the option, its value and its range)."""
@@ -296,18 +380,19 @@ def _replaced(options: SolverOptions, changes: tuple[tuple[str, type, str, Any],
 
 
 @functools.lru_cache(maxsize=1024)
-def _resolve_auto(options: SolverOptions, params: Params) -> tuple[SolverOptions, str]:
+def _resolve_auto(options: SolverOptions, params: Params, w: float) -> tuple[SolverOptions, str]:
     """``SolverOptions.resolve`` for ``method="auto"``: a pure function of two frozen, validated values, cached
     because the eigenvalues of :func:`choose_method` cost several times the core's own set-up, and a Poincare
-    map, a continuation or a warm sweep asks again for the same scene thousands of times. A ``ValueError`` is
-    not cached (it is raised again on every call)."""
+    map, a continuation or a warm sweep asks again for the same scene thousands of times (the launch enters only
+    through ``blow_speed``, one value for every launch at most as energetic as a striker at the drive speed). A
+    ``ValueError`` is not cached (it is raised again on every call)."""
     options.replace(method="dopri5").to_core()  # the core's checks first: the choice reads rtol and epsilon
     if options.friction == "sign":
         method, reason = "dopri5", "plain sign friction needs an explicit fixed-step method"
     elif options.fixed_step is not None:
         method, reason = "dopri5", "a fixed step needs an explicit method"
     else:
-        method, reason = choose_method(params, options.friction, options.epsilon, options.rtol)
+        method, reason = _choose(params, options.friction, options.epsilon, options.rtol, w)
     return options.replace(method=method), reason
 
 

@@ -344,6 +344,26 @@ def simulate(
         When BDF (chosen or picked by ``"auto"``) runs regularised friction with ``epsilon < 1e-6`` m/s at
         ``rtol > 1e-10``: measured wrong there (docs/performance.md, section 6).
     """
+    p, given = _checked_call(params, options, cancel, shortcuts)
+    y = _state(y0)
+    opts, choice = given.resolve(p, y)
+    _warn_if_bdf_is_measured_wrong(opts)
+    core_options = _core_options(opts)
+    t_end_f = _fields.to_real("t_end", t_end, "must be finite and > 0")  # its range is the core's
+    times = _sample_times(t_eval, t_end_f, core_options)
+    wrap = _Wrapper(p, opts.method, opts.friction, opts.event_location, choice)
+    try:
+        sol = _core.simulate(p._core_view(), core_options, t_end_f, y, times, cancel)
+    except (IntegrationError, Interrupted) as e:
+        wrap.attach(e)
+        raise
+    return wrap(sol)
+
+
+def _checked_call(params: Params | None, options: SolverOptions | None, cancel: Cancel | None,
+                  shortcuts: dict[str, Any]) -> tuple[Params, SolverOptions]:
+    """``simulate``'s scene and options, their types checked (``TypeError`` naming the argument), the keyword
+    shortcuts applied over ``options``."""
     p = Params() if params is None else params
     _fields.require("params", p, Params)
     if options is not None:
@@ -356,18 +376,7 @@ def simulate(
         raise TypeError(f"simulate() got an unexpected keyword argument {unknown[0]!r}: the solver options are "
                         f"{list(NAMES)}")
     given = options if options is not None else _DEFAULT_OPTIONS
-    opts, choice = (given.replace(**shortcuts) if shortcuts else given).resolve(p)
-    _warn_if_bdf_is_measured_wrong(opts)
-    core_options = _core_options(opts)
-    t_end_f = _fields.to_real("t_end", t_end, "must be finite and > 0")  # its range is the core's
-    times = _sample_times(t_eval, t_end_f, core_options)
-    wrap = _Wrapper(p, opts.method, opts.friction, opts.event_location, choice)
-    try:
-        sol = _core.simulate(p._core_view(), core_options, t_end_f, _state(y0), times, cancel)
-    except (IntegrationError, Interrupted) as e:
-        wrap.attach(e)
-        raise
-    return wrap(sol)
+    return p, (given.replace(**shortcuts) if shortcuts else given)
 
 
 @functools.lru_cache(maxsize=256)

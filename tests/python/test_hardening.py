@@ -18,7 +18,7 @@ import pytest
 
 import vibrodrill as vd
 from vibrodrill import _core
-from vibrodrill.options import MAX_SAMPLES, STEP_FLOOR, STEPS_PER_SECOND, SolverOptions, choose_method
+from vibrodrill.options import MAX_SAMPLES, STEP_FLOOR, STEPS_PER_SECOND, SolverOptions, blow_speed, choose_method
 from vibrodrill.simulation import DEFAULT_SAMPLE_INTERVAL, ENERGY_COLUMNS
 
 #: The launched striker of the C++ reference problems: it reaches the gap in the first cycle, so a short run
@@ -351,6 +351,44 @@ def test_auto_finishes_whenever_bdf_or_dopri5_does_at_no_more_than_3x_the_better
         return
     assert auto is not None, f"{name}: auto ({picked}) did not finish"
     assert auto <= 3 * min(finished), (name, picked, auto, bdf, dopri5)
+
+
+#: Scenes whose stiffest mode is a contact: a 5-kg bit on eq 1's rising branch (v_cr = 0.065 m/s, driven at 5-60
+#: m/s) launched 10 mm inside a contact of 4.7e9-4.7e11 N/m, so each blow's force multiplies the friction's slope
+#: (the normal-force reading of eq 4) to rates of 1e9 1/s and more. In free flight none of them is stiff.
+CONTACT_STIFF_BASE = vd.Params(m1=5.0, m2=0.7, k1=150.0, k2=1.5e7, c2=0.1, v=20.0, mu=1e-3, g=40.0, v_cr=0.065,
+                               gap=1.6e-3, k0=4.7e10, c0=0.007)
+CONTACT_STIFF_LAUNCH = [0.043, 0.012, -0.8, 2.05]
+CONTACT_STIFF = [
+    *[(f"k0={k0:g},mu={mu:g}", CONTACT_STIFF_BASE.replace(k0=k0, mu=mu)) for k0 in (4.7e9, 4.7e10, 4.7e11)
+      for mu in (3e-4, 3e-3)],
+    *[(f"v={v:g}", CONTACT_STIFF_BASE.replace(v=v)) for v in (5.0, 20.0, 60.0)],
+    ("k2=1.5e5", CONTACT_STIFF_BASE.replace(k2=1.5e5)),
+]
+
+
+@pytest.mark.parametrize("name, p", CONTACT_STIFF, ids=[c[0] for c in CONTACT_STIFF])
+def test_auto_finishes_where_a_contact_is_the_stiffest_mode(name, p):
+    """Invariant: auto finishes whenever a method does, also where only the touching modes are stiff (every explicit
+    pair stops there with x1'' = inf, BDF finishes); the reason names the touching mode."""
+    assert choose_method(p.replace(impact=False))[0] == "dopri5", name  # not stiff in free flight
+    kw = dict(t_end=0.6, y0=CONTACT_STIFF_LAUNCH, t_eval=[], max_steps=AUTO_BUDGET)
+    assert vd.simulate(p, method="bdf", **kw).settings["t_end"] == 0.6
+    r = vd.simulate(p, **kw)
+    assert r.settings["t_end"] == 0.6 and r.settings["method"] == "bdf", name
+    assert "touching at the deepest point of a blow" in r.settings["method_choice"], r.settings["method_choice"]
+
+
+def test_a_launch_deep_in_the_contact_sets_the_blow_of_the_stiffness_test():
+    """The blow speed of auto's stiffness test: the drive speed for a launch of no more energy, else the speed the
+    launch's energy (a contact spring compressed by 10 mm at 4.7e10 N/m: 2.5 MJ) would give the striker."""
+    p = CONTACT_STIFF_BASE
+    assert blow_speed(p) == blow_speed(p, np.zeros(4)) == p.v
+    e0 = 0.5 * (p.m1 * 0.8**2 + p.m2 * 2.05**2 + p.k1 * 0.043**2 + p.k2 * 0.031**2 + p.k0 * (0.012 - p.gap) ** 2)
+    w = blow_speed(p, np.array(CONTACT_STIFF_LAUNCH))
+    assert (2 * e0 / p.m2) ** 0.5 <= w < 2 * (2 * e0 / p.m2) ** 0.5  # rounded up to a power of two
+    assert choose_method(p.replace(v=5.0))[0] == "dopri5"  # a blow at 5 m/s does not make it stiff
+    assert choose_method(p.replace(v=5.0), y0=np.array(CONTACT_STIFF_LAUNCH))[0] == "bdf"
 
 
 def test_auto_records_its_numbers():
