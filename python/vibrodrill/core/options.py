@@ -119,7 +119,9 @@ def blow_speed(params: Params, y0: np.ndarray | None = None) -> float:
     e0 = 0.5 * (params.m1 * u1 * u1 + params.m2 * u2 * u2 + params.k1 * x1 * x1 + params.k2 * (x1 - x2) ** 2
                 + (params.k0 * pen * pen if pen > 0.0 else 0.0))
     w = math.sqrt(2.0 * e0 / params.m2)
-    return 2.0 ** math.ceil(math.log2(w)) if w > v else v
+    if not (v < w < 2.0**1000):  # a non-finite launch is the core's to refuse
+        return v
+    return 2.0 ** math.ceil(math.log2(w))
 
 
 def _mode_jacobians(params: Params, friction: str, epsilon: float | None,
