@@ -7,8 +7,13 @@
 
 namespace vibrodrill::detail {
 
-Lyapunov::Lyapunov(double interval, const Mode& initial)
-    : interval_(interval), next_(interval), last_bit_(initial.bit) {}
+Lyapunov::Lyapunov(double interval, const Mode& initial, double rtol, double atol)
+    : interval_(interval), min_scale_(smallest_scale(rtol, atol)), next_(interval), last_bit_(initial.bit) {}
+
+double Lyapunov::smallest_scale(double rtol, double atol) {
+  // rtol + atol / s <= kShrinkPrecisionLoss (rtol + atol): at most 1 (an atol above rtol keeps a frame of about 1).
+  return std::min(1.0, atol / (kShrinkPrecisionLoss * (rtol + atol) - rtol));
+}
 
 bool Lyapunov::update(double t, const Mode& m, double* phi) {
   // A run that starts in stick keeps x1' perturbations through it (J's x1' row is zero, Phi's stays as it was):
@@ -16,7 +21,8 @@ bool Lyapunov::update(double t, const Mode& m, double* phi) {
   if (m.bit == BitMode::Stick && last_bit_ != BitMode::Stick) collapsed_ = true;
   last_bit_ = m.bit;
   // The stretch test is a 4x4 QR (about 470 ns, a tenth of a variational step): every kStretchCheck-th point
-  // only, which a stretch of 1e8 cannot outrun by the 1e8 more that would lose the smaller exponents.
+  // only, which a stretch of 1e8 cannot outrun by the 1e8 more that would lose the smaller exponents; a shrink is
+  // caught within the same kStretchCheck points of passing smallest_scale.
   if (t < next_ && (++points_ % kStretchCheck != 0 || !too_stretched(phi))) return false;
   orthonormalise(t, phi);
   // The next due time from t, not from next_: a step longer than the interval does not queue QR steps.
@@ -33,7 +39,7 @@ bool Lyapunov::too_stretched(const double* phi) const {
   const int n = collapsed_ ? 3 : 4;
   double lo = std::numeric_limits<double>::infinity(), hi = 0.0;
   for (int i = 0; i < n; ++i) lo = std::min(lo, std::fabs(R(i, i))), hi = std::max(hi, std::fabs(R(i, i)));
-  return !(hi <= kMaxStretch && lo >= hi / kMaxStretch);
+  return !(hi <= kMaxStretch && lo >= hi / kMaxStretch && lo >= min_scale_);
 }
 
 void Lyapunov::orthonormalise(double t, double* phi) {

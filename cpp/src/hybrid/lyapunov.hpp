@@ -19,12 +19,14 @@ namespace vibrodrill::detail {
 /// triangular factorisation keeps independent of the fourth.
 class Lyapunov {
  public:
-  /// Re-orthonormalise every `interval` [s] of model time (> 0), starting from the mode at t = 0.
-  Lyapunov(double interval, const Mode& initial);
+  /// Re-orthonormalise every `interval` [s] of model time (> 0), starting from the mode at t = 0, with Phi
+  /// integrated at the tolerances rtol, atol (Options; they set the smallest scale the frame may shrink to).
+  Lyapunov(double interval, const Mode& initial, double rtol, double atol);
 
   /// After each settled point t, in mode m after any switch there, with the 4x4 row-major Phi at phi: note a
-  /// stick that began, and replace Phi by Q when an interval has passed, or sooner when Phi has stretched too far
-  /// (too_stretched, tested every kStretchCheck points). True when Phi changed (the integrator must restart there).
+  /// stick that began, and replace Phi by Q when an interval has passed, or sooner when Phi has stretched or shrunk
+  /// too far (too_stretched, tested every kStretchCheck points). True when Phi changed (the integrator must restart
+  /// there).
   bool update(double t, const Mode& m, double* phi);
 
   /// The largest stretch of Phi's frame between QR steps: a diagonal of its R beyond kMaxStretch, or two that far
@@ -34,8 +36,15 @@ class Lyapunov {
   static constexpr double kMaxStretch = 1e8;
   /// The stretch is tested at every kStretchCheck-th settled point.
   static constexpr long kStretchCheck = 8;
-  /// True when Phi (row-major 4x4) has stretched beyond kMaxStretch since the last QR step (the fourth direction
-  /// left out once it has collapsed).
+  /// How far the frame may shrink before the tolerances stop resolving it: Phi's entries of size s are integrated
+  /// to rtol s + atol, a relative precision rtol + atol / s, and the frame is kept where that stays within
+  /// kShrinkPrecisionLoss times the unit frame's rtol + atol. Below it a uniformly contracting frame (every
+  /// exponent negative, a stable equilibrium) is integrated to no accuracy: interval = 1e300 gave exponents 0.9
+  /// 1/s off those of the Jacobian's eigenvalues, and different ones at every atol.
+  static double smallest_scale(double rtol, double atol);
+  static constexpr double kShrinkPrecisionLoss = 10.0;
+  /// True when Phi (row-major 4x4) has stretched beyond kMaxStretch since the last QR step, or shrunk below
+  /// smallest_scale (the fourth direction left out once it has collapsed).
   bool too_stretched(const double* phi) const;
 
   /// One QR step at t: Phi (row-major 4x4) becomes Q (with R_ii > 0), log R_ii is accumulated, and the running
@@ -51,6 +60,7 @@ class Lyapunov {
 
  private:
   double interval_;
+  double min_scale_;  // smallest_scale(rtol, atol)
   double next_;
   BitMode last_bit_;
   bool collapsed_ = false;

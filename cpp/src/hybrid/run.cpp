@@ -195,7 +195,8 @@ Run::Run(const Params& p, const Options& o, double t_end, const State& y0, const
   y_ = lib_.vector(n), work_ = lib_.vector(n), atol_ = lib_.vector(n), start_ = lib_.vector(n);
   set_initial_state(y0);
   settle();
-  if (o.lyapunov_interval > 0.0) lyapunov_ = std::make_unique<detail::Lyapunov>(o.lyapunov_interval, ctx_.mode);
+  if (o.lyapunov_interval > 0.0)
+    lyapunov_ = std::make_unique<detail::Lyapunov>(o.lyapunov_interval, ctx_.mode, o.rtol, o.atol);
   mark_step_start(0.0);
   stepper_ = detail::make_stepper(stepper_config());
 }

@@ -262,3 +262,34 @@ def test_a_scene_without_located_switches_is_refused_in_the_callers_terms(kw):
     options and their valid values, not the variational run lyapunov_exponents adds itself."""
     with pytest.raises(ValueError, match="lyapunov_exponents needs friction='switched' and event_location='roots'"):
         vd.lyapunov_exponents(vd.Params(), 2.0, **kw)
+
+
+#: A stable steady sliding (v_cr = 1 m/s below the drive speed: no self-excitation, no impact), reached from the
+#: paper's launch: every exponent is negative, the frame shrinks uniformly between QR steps.
+SLIDING = vd.Params(impact=False, v_cr=1.0)
+
+
+@pytest.fixture(scope="module")
+def sliding_equilibrium():
+    y0 = vd.simulate(SLIDING, t_end=40.0, t_eval=[], rtol=1e-12).y_end
+    jac = np.asarray(_core.jacobian(SLIDING.to_core(), list(y0), 1, False, _core.Friction.Switched, 0.0))
+    return y0, jac.reshape(4, 4)
+
+
+@pytest.mark.parametrize("interval", [10.0, 20.0, 1e300])
+@pytest.mark.parametrize("atol", [1e-12, 1e-10, 1e-7])
+def test_a_contracting_frame_keeps_the_jacobians_exponents_at_any_interval_and_atol(sliding_equilibrium, interval,
+                                                                                    atol):
+    """Analytic fact: at a stable equilibrium the exponents are the real parts of the Jacobian's eigenvalues (here two
+    complex pairs, -1.44 and -2.26 1/s twice), and their sum is its trace (Liouville). Long intervals let the frame
+    shrink uniformly under atol, which gave -1.12, -1.24, -1.38, -1.47 at interval 20 and atol-dependent exponents at
+    1e300; the QR step also fires on shrinking, so every interval and atol gives the default interval's spectrum."""
+    y0, jac = sliding_equilibrium
+    real = np.sort(np.linalg.eigvals(jac).real)[::-1]
+    s = vd.lyapunov_exponents(SLIDING, 60.0, y0=y0, t_transient=0.0, interval=interval, atol=atol)
+    reference = vd.lyapunov_exponents(SLIDING, 60.0, y0=y0, t_transient=0.0, atol=1e-12)
+    np.testing.assert_allclose(s.exponents, reference.exponents, rtol=0, atol=1e-6)
+    assert s.exponents.sum() == pytest.approx(np.trace(jac), rel=1e-6)
+    # each complex pair shares its real part: the pair's mean converges like 1/T from the initial frame (5e-3 at T = 60 s)
+    np.testing.assert_allclose(s.exponents.reshape(2, 2).mean(axis=1), real.reshape(2, 2).mean(axis=1), atol=1e-2)
+    np.testing.assert_allclose(s.exponents, real, atol=0.05)
