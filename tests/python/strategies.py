@@ -298,6 +298,23 @@ FAMILIES: dict[str, tuple[str, ...]] = {
 }
 
 
+#: The families of bad values of the wrong type (the rest are of the right type, out of range): the one rule of
+#: ``vibrodrill._support.checks``, a value of the wrong type is a TypeError, of the right type out of range a
+#: ValueError. A float that is not finite is not an integer either, so for a count it is of the wrong type.
+TYPE_FAMILIES = ("wrong_type", "fraction", "not_a_bool")
+
+
+def expected_error(family: str, value: Any, kind: str = "real") -> type[Exception]:
+    """The error a bad ``value`` of ``family`` (for a field of ``kind``) must raise: ``TypeError`` for a value of
+    the wrong type (``TYPE_FAMILIES``; a name that is not a str; a non-finite float for a count), else
+    ``ValueError``."""
+    if family in TYPE_FAMILIES or (family == "unknown_name" and not isinstance(value, str)):
+        return TypeError
+    if family == "non_finite" and kind == "count":
+        return TypeError
+    return ValueError
+
+
 def _bad_values(field: _core.Field, family: str) -> st.SearchStrategy[Any]:
     if family == "below_bound":
         return _below_bound(field)

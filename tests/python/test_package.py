@@ -244,10 +244,11 @@ def test_the_type_error_names_the_public_type():
 # --------------------------------------------------------------------------------------- strict conversions
 
 
-@pytest.mark.parametrize("workers, message", [(2.5, "must be an integer"), (True, "must be an integer"),
-                                              ("2", "must be an integer"), (0, "must be an integer >= 1")])
-def test_workers_are_converted_strictly(workers, message):
-    with pytest.raises(ValueError, match=rf"^workers = {workers!r} is out of range: {message}"):
+@pytest.mark.parametrize("workers, error, message", [
+    (2.5, TypeError, "has type float: must be an integer"), (True, TypeError, "has type bool: must be an integer"),
+    ("2", TypeError, "has type str: must be an integer"), (0, ValueError, "is out of range: must be an integer >= 1")])
+def test_workers_are_converted_strictly(workers, error, message):
+    with pytest.raises(error, match=rf"^workers = {workers!r} {message}"):
         parallel_map(_square, [1, 2], workers=workers, progress=False)
 
 

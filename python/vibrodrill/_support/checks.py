@@ -4,8 +4,18 @@ Each C++ struct of scalars lists its fields once (``cpp/include/vibrodrill/field
 and ``_core.Options.fields()`` return that table (name, kind, unit, doc, range) and the C++ ``validate()`` holds
 every rule and every message. This module only converts, strictly, so that nothing is silently reinterpreted on
 the way: a real is an int, a float or a numpy real (not a bool, not a str), a count is integral, a flag is a bool
-or a numpy bool, a choice is one of the Python names of the core's enumerators. Anything else is a
-``ValueError`` of the one form ``name = value is out of range: <range>``.
+or a numpy bool, a choice is one of the Python names of the core's enumerators, an array is a sequence or array of
+reals. One rule for what is refused:
+
+- a value of the wrong type is an ``ArgumentTypeError`` (a ``TypeError``) of the one form
+  ``name = value has type T: must be <what>``: a str, ``None``, a complex, a bool (not a number) where a real is
+  expected, a float without an integral value where a count is, anything but a bool where a flag is, anything but
+  a str where a choice is; in an array, any element that is not a real (``y0 = [True, 0, 0, 0]`` names
+  ``y0[0]``), a masked array, a ragged nesting, a dict or a set;
+- a value of the right type out of its range is a ``ValueError`` of the one form
+  ``name = value is out of range: <range>``: a real too large for a double, a count too large for the core, a
+  choice's name it does not know, an array of reals of the wrong shape or length, and every range the core's
+  ``validate()`` checks.
 """
 
 from __future__ import annotations
@@ -42,8 +52,20 @@ def value_text(value: Any) -> str:
 
 
 def reject(name: str, value: Any, range_text: str) -> ValueError:
-    """The one form of every message: ``name = value is out of range: <range>``."""
+    """The one form of every range message: ``name = value is out of range: <range>``."""
     return ValueError(f"{name} = {value_text(value)} is out of range: {range_text}")
+
+
+class ArgumentTypeError(TypeError):
+    """A value of the wrong type for a named argument (``name = value has type T: must be <what>``): the user's
+    input at fault, which the CLI reports in one line like a ``ValueError``, unlike a ``TypeError`` of a bug."""
+
+
+def wrong_type(name: str, value: Any, what: str, type_text: str | None = None) -> ArgumentTypeError:
+    """The one form of every type message: ``name = value has type T: must be <what>`` (``T`` the value's type, or
+    ``type_text``: an array's ``ndarray of bool``)."""
+    return ArgumentTypeError(f"{name} = {value_text(value)} has type {type_text or type(value).__name__}: "
+                             f"must be {what}")
 
 
 def require(name: str, value: Any, cls: type[T], what: str | None = None) -> T:
@@ -53,8 +75,7 @@ def require(name: str, value: Any, cls: type[T], what: str | None = None) -> T:
     Without it a ``None`` or a ``dict`` handed to ``summarize`` fails deep inside with an ``AttributeError``.
     """
     if not isinstance(value, cls):
-        raise TypeError(f"{name} = {value_text(value)} has type {type(value).__name__}: must be "
-                        f"{what or 'a ' + _public_name(cls)}")
+        raise wrong_type(name, value, what or "a " + _public_name(cls))
     return value
 
 
@@ -66,11 +87,16 @@ def _public_name(cls: type) -> str:
     return f"{cls.__module__}.{cls.__qualname__}"
 
 
+def _is_real(value: Any) -> bool:
+    """An int, a float or a numpy real: not a bool (True is no number here), a str, a complex or None."""
+    return isinstance(value, (int, float, np.integer, np.floating)) and not isinstance(value, (bool, np.bool_))
+
+
 def to_real(name: str, value: Any, range_text: str = "must be finite") -> float:
-    """``value`` as a float: an int, a float or a numpy real; a bool or a str is refused, and an int too large
-    for a double is out of ``range_text`` (the field's range)."""
-    if isinstance(value, (bool, np.bool_)) or not isinstance(value, (int, float, np.integer, np.floating)):
-        raise reject(name, value, "must be a real number")
+    """``value`` as a float: an int, a float or a numpy real (else ``ArgumentTypeError``); an int too large for a
+    double is out of ``range_text`` (the field's range)."""
+    if not _is_real(value):
+        raise wrong_type(name, value, "a real number")
     try:
         return float(value)
     except OverflowError:
@@ -78,44 +104,76 @@ def to_real(name: str, value: Any, range_text: str = "must be finite") -> float:
 
 
 def to_count(name: str, value: Any) -> int:
-    """``value`` as an int: an integer (int, numpy integer, or a float with an integral value)."""
-    if isinstance(value, (bool, np.bool_)) or not isinstance(value, (int, float, np.integer, np.floating)):
-        raise reject(name, value, "must be an integer")
-    if isinstance(value, (float, np.floating)) and not (math.isfinite(value) and float(value).is_integer()):
-        raise reject(name, value, "must be an integer")
+    """``value`` as an int: an integer (int, numpy integer, or a float with an integral value; else
+    ``ArgumentTypeError``), out of range when the core's 64-bit count cannot hold it."""
+    if not _is_real(value) or (isinstance(value, (float, np.floating))
+                               and not (math.isfinite(value) and float(value).is_integer())):
+        raise wrong_type(name, value, "an integer")
     n = int(value)
     if not -_COUNT_MAX - 1 <= n <= _COUNT_MAX:
         raise reject(name, value, "must be an integer that fits the core's 64-bit count")
     return n
 
 
-def to_reals(name: str, value: Any, range_text: str) -> np.ndarray:
-    """``value`` as a one-dimensional float64 array, strictly: a sequence or an array of ints, floats or numpy
-    reals. A string, bools, complex numbers, a masked array, a nested or ragged sequence or any other number of
-    dimensions is out of ``range_text``; the values themselves (finite, ordered, ...) are the core's to check."""
-    if isinstance(value, (str, bytes)):
-        raise reject(name, value, range_text)
+def to_reals(name: str, value: Any, range_text: str, ndim: int = 1) -> np.ndarray:
+    """``value`` as an ``ndim``-dimensional float64 array, strictly: a sequence or an array of ints, floats or numpy
+    reals. A string, a masked array, a dict, a set, a ragged nesting, or an element that is not a real (a bool, a
+    complex, a str, None: ``name[i]`` names it) is an ``ArgumentTypeError`` naming what it must be
+    (``range_text``); reals in any other number of dimensions are out of ``range_text`` (a ``ValueError``). The
+    values themselves (finite, ordered, ...) and the length are the caller's or the core's to check."""
+    what = range_text.removeprefix("must be ")
+    if isinstance(value, (str, bytes, Mapping, set, frozenset)):
+        raise wrong_type(name, value, what)
     if isinstance(value, np.ma.MaskedArray):  # np.asarray drops the mask: the masked entries would be used
-        raise reject(name, value, f"{range_text}, not a masked array (fill it or drop the masked entries first)")
+        raise wrong_type(name, value, f"{what}, not a masked array (fill it or drop the masked entries first)")
     try:
         a = np.asarray(value)
     except (ValueError, TypeError):  # a ragged sequence: numpy's own message names nothing
-        raise reject(name, value, range_text) from None
-    if a.ndim != 1 or not (a.dtype.kind in "iuf" or (a.size == 0 and a.dtype.kind in "iufO")):
+        raise wrong_type(name, value, f"{what} (a ragged nesting is not one)") from None
+    if a.dtype.kind == "O" and a.size and _non_real(name, value) is None:  # reals numpy keeps as objects: 10**400
+        a = np.array([to_real(name + "".join(f"[{i}]" for i in index), a[index], "must be finite")
+                      for index in np.ndindex(a.shape)]).reshape(a.shape)
+    if not (a.dtype.kind in "iuf" or (a.size == 0 and a.dtype.kind in "iufO")):
+        raise _non_real(name, value) or wrong_type(name, value, what, f"ndarray of {a.dtype}")
+    if a.ndim != ndim:
         raise reject(name, value, range_text)
+    if not isinstance(value, np.ndarray) and a.size and not _all_floats(value):
+        error = _non_real(name, value)  # numpy reads True as 1 in a list of numbers
+        if error is not None:
+            raise error
     return np.ascontiguousarray(a, dtype=np.float64)
 
 
+def _all_floats(value: Any) -> bool:
+    """A flat list or tuple of Python floats: the common case, that needs no look at each element's type."""
+    return isinstance(value, (list, tuple)) and all(type(v) is float for v in value)
+
+
+def _non_real(name: str, value: Any) -> ArgumentTypeError | None:
+    """The type error naming the first element of a (nested) sequence that is not a real (``name[1] = 1j``), or
+    None when every element is one (or ``value`` is an array: its dtype says it all)."""
+    if isinstance(value, np.ndarray):
+        return None
+    items = np.asarray(value, dtype=object)
+    for index in np.ndindex(items.shape):
+        if not _is_real(items[index]):
+            return wrong_type(name + "".join(f"[{i}]" for i in index), items[index], "a real number")
+    return None
+
+
 def to_flag(name: str, value: Any) -> bool:
-    """``value`` as a bool: a bool or a numpy bool (not 0 or 1)."""
+    """``value`` as a bool: a bool or a numpy bool (not 0 or 1: else ``ArgumentTypeError``)."""
     if not isinstance(value, (bool, np.bool_)):
-        raise reject(name, value, "must be True or False")
+        raise wrong_type(name, value, "True or False")
     return bool(value)
 
 
 def to_choice(name: str, value: Any, names: Mapping[str, Any]) -> str:
-    """``value`` checked to be one of ``names`` (the Python names of a core enumeration)."""
-    if not isinstance(value, str) or value not in names:
+    """``value`` checked to be one of ``names`` (the Python names of a core enumeration): a str (else
+    ``ArgumentTypeError``) among them (else ``ValueError``)."""
+    if not isinstance(value, str):
+        raise wrong_type(name, value, f"one of {sorted(names)}")
+    if value not in names:
         raise reject(name, value, f"must be one of {sorted(names)}")
     return value
 
@@ -205,18 +263,23 @@ def count_at_least(name: str, value: Any, minimum: int) -> int:
 
 
 def finite_reals(name: str, values: Any) -> list[float]:
-    """A one-dimensional sequence of finite reals as floats, each converted strictly (``name[i]`` in messages).
+    """A one-dimensional sequence of finite reals as floats, converted strictly by ``to_reals`` (``name[i]`` in
+    messages).
 
     ``np.asarray(values, dtype=float)`` would take ``"1.5"`` and ``True`` as numbers and flatten a nested list.
     """
-    if isinstance(values, (str, bytes)) or not hasattr(values, "__len__") or getattr(values, "ndim", 1) != 1:
-        raise ValueError(f"{name} = {values!r} is out of range: must be a 1-D sequence of numbers")
-    return [finite_real(f"{name}[{i}]", v) for i, v in enumerate(values)]
+    a = to_reals(name, values, "must be a 1-D sequence of numbers")
+    bad = np.flatnonzero(~np.isfinite(a))
+    if bad.size:
+        raise reject(f"{name}[{bad[0]}]", a[bad[0]], "must be finite")
+    return a.tolist()
 
 
 def check_range(label: str, rng: Any) -> tuple[float, float]:
     """A ``(low, high)`` pair of finite reals with ``low < high`` (``label``, e.g. ``axes['beta']``, names it)."""
-    if isinstance(rng, (str, bytes)) or np.ndim(rng) != 1 or len(rng) != 2:
+    if isinstance(rng, (str, bytes, Mapping, set, frozenset)):
+        raise wrong_type(label, rng, "a pair (low, high)")
+    if np.ndim(rng) != 1 or len(rng) != 2:
         raise ValueError(f"{label} = {rng!r} is out of range: must be a pair (low, high)")
     lo, hi = finite_real(f"{label}[0]", rng[0]), finite_real(f"{label}[1]", rng[1])
     if not hi > lo:

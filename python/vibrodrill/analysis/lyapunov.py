@@ -50,7 +50,9 @@ def largest_over(times: np.ndarray, trace: np.ndarray, t_from: float, origin: fl
     ------
     ValueError
         For ``times`` not finite and strictly increasing, ``trace`` not of shape ``(times.size, 4)``, or a
-        ``t_from`` that is not a finite real (the message names it, its value and the valid range).
+        ``t_from`` that is not finite (the message names it, its value and the valid range).
+    TypeError
+        For an argument, or an element of one, that is not a real (a bool, a str, a complex, None).
     """
     times, trace, t_from = _checked_trace(times, trace, t_from)
     origin = finite_real("origin", origin)
@@ -78,12 +80,7 @@ def _checked_trace(times: Any, trace: Any, t_from: Any) -> tuple[np.ndarray, np.
     if not (np.all(np.isfinite(times_a)) and np.all(np.diff(times_a) > 0)):
         raise reject("times", times, times_text)
     trace_text = f"must be a real array of shape ({times_a.size}, 4): the running exponents at each of times [1/s]"
-    if isinstance(trace, (str, bytes, np.ma.MaskedArray)):
+    trace_a = to_reals("trace", trace, trace_text, ndim=2)
+    if trace_a.shape != (times_a.size, 4):
         raise reject("trace", trace, trace_text)
-    try:
-        trace_a = np.asarray(trace)
-    except (ValueError, TypeError):  # a ragged sequence
-        raise reject("trace", trace, trace_text) from None
-    if trace_a.shape != (times_a.size, 4) or trace_a.dtype.kind not in "iuf":
-        raise reject("trace", trace, trace_text)
-    return times_a, trace_a.astype(np.float64, copy=False), finite_real("t_from", t_from)
+    return times_a, trace_a, finite_real("t_from", t_from)

@@ -19,6 +19,7 @@ from collections.abc import Iterator, Sequence
 from typing import Any, NoReturn, TextIO
 
 from .._core import IntegrationError
+from .._support.checks import ArgumentTypeError
 from .._version import __version__
 from . import atlas, continue_, paper, regime_map, run, sweep
 from ._common import EXIT_FAILURE, EXIT_INTERRUPTED, EXIT_USAGE, say
@@ -78,7 +79,8 @@ def main(argv: Sequence[str] | None = None) -> int:
         except KeyboardInterrupt:
             say("interrupted")
             return EXIT_INTERRUPTED
-        except ValueError as e:  # bad input: the message names the argument, its value and the valid range
+        except (ValueError, ArgumentTypeError) as e:  # bad input: the message names the argument, its value and
+            # the valid range (or the type it must have)
             say(f"error: {e}")
             return EXIT_USAGE
         except IntegrationError as e:

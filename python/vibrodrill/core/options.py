@@ -116,7 +116,8 @@ def blow_speed(params: Params, y0: np.ndarray | None = None) -> float:
         return v
     x1, x2, u1, u2 = (float(c) for c in y0)
     pen = x2 - params.gap if params.impact else 0.0
-    e0 = 0.5 * (params.m1 * u1 * u1 + params.m2 * u2 * u2 + params.k1 * x1 * x1 + params.k2 * (x1 - x2) ** 2
+    d = x1 - x2  # products, not powers: a float power overflows with an OverflowError, a product to inf
+    e0 = 0.5 * (params.m1 * u1 * u1 + params.m2 * u2 * u2 + params.k1 * x1 * x1 + params.k2 * d * d
                 + (params.k0 * pen * pen if pen > 0.0 else 0.0))
     w = math.sqrt(2.0 * e0 / params.m2)
     if not (v < w < 2.0**1000):  # a non-finite launch is the core's to refuse

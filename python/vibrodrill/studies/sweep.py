@@ -35,7 +35,7 @@ import numpy as np
 
 from .. import _core
 from .._core import IntegrationError
-from .._support.checks import count_at_least, finite_real, finite_reals, require
+from .._support.checks import count_at_least, finite_real, finite_reals, require, to_flag
 from .._support.frozen import ReadOnlyArrays
 from .._support.optional import optional_import
 from .._support.parallel import Progress, ProgressArg, check_workers, parallel_map
@@ -461,9 +461,7 @@ def _grid_points(grid: Mapping[str, Any]) -> tuple[tuple[str, ...], list[dict[st
     columns: list[list[float]] = []
     for name in names:
         raw = grid[name]
-        if isinstance(raw, (str, bytes)) or np.ndim(raw) != 1:
-            raise ValueError(f"grid[{name!r}] = {raw!r} is out of range: must be a 1-D sequence of numbers")
-        values = [finite_real(f"grid[{name!r}][{i}]", v) for i, v in enumerate(raw)]
+        values = finite_reals(f"grid[{name!r}]", raw)
         if not values:
             raise ValueError(f"grid[{name!r}] = {raw!r} is out of range: must hold at least one value")
         columns.append(values)
@@ -899,8 +897,7 @@ def sweep(
         ("warm_start", warm_start), ("stop_when_periodic", stop_when_periodic),
         ("confirm_irregular", confirm_irregular), ("lyapunov", lyapunov),
     ):
-        if not isinstance(flag, bool):
-            raise ValueError(f"{name} = {flag!r} is out of range: must be True or False")
+        to_flag(name, flag)
     if direction not in DIRECTIONS:
         raise ValueError(f"direction = {direction!r} is out of range: must be one of {list(DIRECTIONS)}")
     if warm_start and grid_shape is None:

@@ -53,9 +53,9 @@ def test_fft_frequency_on_a_prime_length_uses_a_fast_length_and_stays_accurate()
 
 def test_summarize_and_impacts_convert_their_window_strictly():
     r = vd.simulate(vd.Params(gap=0.01), t_end=4.0, y0=[0.0, -0.06, 0.0, 0.0])
-    with pytest.raises(ValueError, match=r"t_from = '1.0' is out of range: must be a real number"):
+    with pytest.raises(TypeError, match=r"t_from = '1.0' has type str: must be a real number"):
         vd.summarize(r, t_from="1.0")
-    with pytest.raises(ValueError, match=r"t_from = '1.0' is out of range: must be a real number"):
+    with pytest.raises(TypeError, match=r"t_from = '1.0' has type str: must be a real number"):
         vd.impacts(r, t_from="1.0")
     with pytest.raises(ValueError, match=r"period = -1.0 is out of range"):
         vd.impacts(r, period=-1.0)

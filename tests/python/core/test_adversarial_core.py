@@ -78,23 +78,25 @@ def test_other_messages_of_the_derived_runs_are_unchanged():
         vd.lyapunov_exponents(ORBIT_PARAMS, 1.0, rtol=1.0)
 
 
-@pytest.mark.parametrize(("args", "name"), [
-    (([0.1, 0.2, 0.3], np.ones((3, 4)), "a"), "t_from"),
-    (([0.1, 0.2, 0.3], np.ones((3, 4)), float("nan")), "t_from"),
-    (([0.1, 0.2, 0.3], np.ones((3, 4)), True), "t_from"),
-    (([0.1, 0.2], np.ones((3, 4)), 0.0), "trace"),
-    (([0.1, 0.2, 0.3], [[1.0, 0.0, 0.0, 0.0]] * 2, 0.0), "trace"),
-    (([0.1, 0.2, 0.3], np.ones((3, 3)), 0.0), "trace"),
-    (([0.1, 0.2, 0.3], "abc", 0.0), "trace"),
-    (([0.1, 0.1, 0.3], np.ones((3, 4)), 0.0), "times"),
-    (([0.3, 0.2, 0.1], np.ones((3, 4)), 0.0), "times"),
-    (([0.1, float("inf"), 0.3], np.ones((3, 4)), 0.0), "times"),
-    ((np.ones((3, 1)), np.ones((3, 4)), 0.0), "times"),
+@pytest.mark.parametrize(("args", "name", "error"), [
+    (([0.1, 0.2, 0.3], np.ones((3, 4)), "a"), "t_from", TypeError),
+    (([0.1, 0.2, 0.3], np.ones((3, 4)), float("nan")), "t_from", ValueError),
+    (([0.1, 0.2, 0.3], np.ones((3, 4)), True), "t_from", TypeError),
+    (([0.1, 0.2], np.ones((3, 4)), 0.0), "trace", ValueError),
+    (([0.1, 0.2, 0.3], [[1.0, 0.0, 0.0, 0.0]] * 2, 0.0), "trace", ValueError),
+    (([0.1, 0.2, 0.3], np.ones((3, 3)), 0.0), "trace", ValueError),
+    (([0.1, 0.2, 0.3], "abc", 0.0), "trace", TypeError),
+    (([0.1, 0.1, 0.3], np.ones((3, 4)), 0.0), "times", ValueError),
+    (([0.3, 0.2, 0.1], np.ones((3, 4)), 0.0), "times", ValueError),
+    (([0.1, float("inf"), 0.3], np.ones((3, 4)), 0.0), "times", ValueError),
+    ((np.ones((3, 1)), np.ones((3, 4)), 0.0), "times", ValueError),
 ])
-def test_largest_over_refuses_malformed_traces_naming_the_argument(args, name):
-    """Behaviour (bad input is a ValueError naming the argument): a str t_from read as NaN, a trace of the wrong
-    length failed inside numpy's broadcasting and repeated times divided by zero (NaN with a RuntimeWarning)."""
-    with pytest.raises(ValueError, match=rf"(?s)^{name} = .* is out of range: must be"):
+def test_largest_over_refuses_malformed_traces_naming_the_argument(args, name, error):
+    """Behaviour (the one rule: a value of the wrong type is a TypeError, of the right type out of range a
+    ValueError, each naming the argument): a str t_from read as NaN, a trace of the wrong length failed inside
+    numpy's broadcasting and repeated times divided by zero (NaN with a RuntimeWarning)."""
+    form = "has type" if error is TypeError else "is out of range"
+    with pytest.raises(error, match=rf"(?s)^{name} = .* {form}.*: must be"):
         largest_over(*args)
 
 

@@ -44,7 +44,7 @@ def test_refused_values_are_refused_on_every_call() -> None:
     base = SolverOptions()
     assert base.replace(energy=True).energy is True
     for _ in range(2):
-        with pytest.raises(ValueError, match="energy = 1 is out of range"):
+        with pytest.raises(TypeError, match="energy = 1 has type int"):
             base.replace(energy=1)
     assert base.replace(max_events=5).max_events == 5
     assert base.replace(max_events=5.0).max_events == 5  # an integral float, converted as before

@@ -106,19 +106,23 @@ def test_solver_options_are_frozen_and_their_defaults_equal_the_cores():
 ], ids=["Params.m1", "SolverOptions.rtol", "simulate.t_end"])
 @pytest.mark.parametrize("value", [True, np.bool_(True), "1.0", None], ids=["bool", "numpy_bool", "str", "None"])
 def test_a_real_refuses_bools_strings_and_none(make, value):
-    with pytest.raises(ValueError, match=r"= .* is out of range: must be a real number$"):
+    """The one rule: a bool, a str or None where a real is expected is a TypeError naming the argument, the value,
+    its type and what it must be."""
+    with pytest.raises(TypeError, match=r"= .* has type \w+: must be a real number$"):
         make(value)
 
 
 @pytest.mark.parametrize("value", [2.7, True, "3", float("inf")])
 def test_a_count_refuses_fractions_bools_and_strings(value):
-    with pytest.raises(ValueError, match=r"^max_steps = .* is out of range: must be an integer$"):
+    """The one rule: a float without an integral value, a bool or a str where a count is expected is a TypeError."""
+    with pytest.raises(TypeError, match=r"^max_steps = .* has type \w+: must be an integer$"):
         SolverOptions(max_steps=value)
 
 
 @pytest.mark.parametrize("value", [1, 0, "yes", None])
 def test_a_flag_is_a_bool(value):
-    with pytest.raises(ValueError, match=r"^energy = .* is out of range: must be True or False$"):
+    """The one rule: anything but a bool where a flag is expected is a TypeError (1 is not True)."""
+    with pytest.raises(TypeError, match=r"^energy = .* has type \w+: must be True or False$"):
         SolverOptions(energy=value)
 
 

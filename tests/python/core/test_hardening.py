@@ -19,6 +19,7 @@ import pytest
 import vibrodrill as vd
 from vibrodrill import _core
 from vibrodrill._support import checks
+from vibrodrill.analysis.lyapunov import largest_over
 from vibrodrill.core import simulation
 from vibrodrill.core.options import (
     MAX_SAMPLES,
@@ -413,57 +414,102 @@ def test_auto_records_its_numbers():
 
 
 @pytest.mark.parametrize("kwargs, message", [
-    (dict(energy="False"), r"^energy = 'False' is out of range: must be True or False$"),
-    (dict(detect_grazing=1), r"^detect_grazing = 1 is out of range: must be True or False$"),
-    (dict(max_events=2.7), r"^max_events = 2.7 is out of range: must be an integer$"),
     (dict(max_steps=1e30), r"^max_steps = 1e\+30 is out of range: must be an integer that fits"),
-    (dict(max_samples=True), r"^max_samples = True is out of range: must be an integer$"),
     (dict(rtol=1.0), r"^rtol = 1.0 is out of range: must be <= 0.001 \(above it the error control"),
-    (dict(rtol=1j), r"^rtol = 1j is out of range: must be a real number$"),
     (dict(atol=5e-324), r"^atol = 5e-324 is out of range: must be >= 1e-30"),
     (dict(atol=1.0), r"^atol = 1.0 is out of range: must be <= 0.001"),
     (dict(max_step=5e-324), r"^max_step = 5e-324 is out of range: must be >= 1.4\d*e-14 s for t_end = 1.0 s"),
     (dict(method="dopri5", fixed_step=2.0), r"^fixed_step = 2.0 is out of range: must be <= t_end = 1.0 s"),
-    (dict(y0=[[1.0], 0, 0, 0]), r"^y0 = \[\[1.0\], 0, 0, 0\] is out of range: must be 4 real numbers"),
+    (dict(method="rk45"), r"^method = 'rk45' is out of range: must be one of \["),
     (dict(y0=np.zeros((4, 1))), r"(?s)^y0 = array\(.* is out of range: must be 4 real numbers .* shape \(4,\)$"),
     (dict(y0=[0.0] * 5), r"^y0 = \[0.0, 0.0, 0.0, 0.0, 0.0\] is out of range"),
-    (dict(y0="abcd"), r"^y0 = 'abcd' is out of range"),
     (dict(y0=[0.0, math.inf, 0.0, 0.0]), r"^y0\[1\] = inf is out of range: must be finite$"),
-    (dict(t_eval="abc"), r"^t_eval = 'abc' is out of range: must be a one-dimensional sequence of real"),
     (dict(t_eval=[[0.0, 0.5]]), r"^t_eval = \[\[0.0, 0.5\]\] is out of range: must be a one-dimensional"),
-    (dict(t_eval=[0.0, 1j]), r"^t_eval = .* is out of range: must be a one-dimensional sequence of real"),
     (dict(t_eval=[0.0, math.nan]), r"^t_eval\[1\] = nan is out of range: must be finite and strictly increasing"),
     (dict(t_end=1e-300), r"^t_end = 1e-300 is out of range: must be >= 1e-150 s"),
     (dict(t_end=5e-324), r"^t_end = 5e-324 is out of range: must be >= 1e-150 s"),
     (dict(t_end=10**400), r"^t_end = 1.000e\+400 is out of range: must be finite and > 0 \(it overflows"),
 ])
 def test_bad_input_is_a_value_error_naming_the_argument_its_value_and_the_range(kwargs, message):
+    """The one rule, its range half: a value of the right type out of its range is a ValueError naming the argument,
+    its value and the valid range."""
     args = dict(t_end=1.0, t_eval=[])
     args.update(kwargs)
     with pytest.raises(ValueError, match=message):
         vd.simulate(**args)
 
 
+@pytest.mark.parametrize("kwargs, message", [
+    (dict(rtol="1e-8"), r"^rtol = '1e-8' has type str: must be a real number$"),
+    (dict(rtol=1j), r"^rtol = 1j has type complex: must be a real number$"),
+    (dict(t_end=None), r"^t_end = None has type NoneType: must be a real number$"),
+    (dict(t_end=True), r"^t_end = True has type bool: must be a real number$"),
+    (dict(energy=1), r"^energy = 1 has type int: must be True or False$"),
+    (dict(energy="False"), r"^energy = 'False' has type str: must be True or False$"),
+    (dict(detect_grazing=1), r"^detect_grazing = 1 has type int: must be True or False$"),
+    (dict(max_steps=1.5), r"^max_steps = 1.5 has type float: must be an integer$"),
+    (dict(max_events=2.7), r"^max_events = 2.7 has type float: must be an integer$"),
+    (dict(max_samples=True), r"^max_samples = True has type bool: must be an integer$"),
+    (dict(method=1), r"^method = 1 has type int: must be one of \["),
+    (dict(y0=[True, 0, 0, 0]), r"^y0\[0\] = True has type bool: must be a real number$"),
+    (dict(y0=[0.0, 0.0, np.bool_(False), 0.0]), r"^y0\[2\] = (np.)?(F|f)alse_?\)? has type bool_?: must be a real"),
+    (dict(y0=[[1.0], 0, 0, 0]), r"^y0 = \[\[1.0\], 0, 0, 0\] has type list: must be 4 real numbers"),
+    (dict(y0="abcd"), r"^y0 = 'abcd' has type str: must be 4 real numbers"),
+    (dict(y0=[0.0, None, 0.0, 0.0]), r"^y0\[1\] = None has type NoneType: must be a real number$"),
+    (dict(t_eval=[0, True]), r"^t_eval\[1\] = True has type bool: must be a real number$"),
+    (dict(t_eval="abc"), r"^t_eval = 'abc' has type str: must be a one-dimensional sequence of real"),
+    (dict(t_eval=[0.0, 1j]), r"^t_eval\[1\] = 1j has type complex: must be a real number$"),
+    (dict(t_eval=np.array([False, True])), r"(?s)^t_eval = array\(.* has type ndarray of bool: must be a one-dim"),
+])
+def test_a_value_of_the_wrong_type_is_a_type_error_naming_the_argument_its_value_and_its_type(kwargs, message):
+    """The one rule, its type half: a str, None, a complex or a bool where a real is expected (a bool is not a
+    number, also inside a list: y0 = [True, 0, 0, 0] ran with x1 = 1 m), a fraction where a count is, anything but a
+    bool where a flag is, is a TypeError naming the argument (the element), its value, its type and what it must
+    be; the CLI reports it in one line like a ValueError (ArgumentTypeError)."""
+    args = dict(t_end=1.0, t_eval=[])
+    args.update(kwargs)
+    with pytest.raises(checks.ArgumentTypeError, match=message):
+        vd.simulate(**args)
+
+
+@pytest.mark.parametrize("call", [
+    lambda: vd.lyapunov_exponents(vd.Params(), 1.0, y0=[True, 0, 0, 0]),
+    lambda: vd.sweep(vd.Params(), grid={"m2": [100.0]}, t_end=1.0, y0=[True, 0, 0, 0]),
+    lambda: vd.sweep(vd.Params(), grid={"m2": [100.0, True]}, t_end=1.0),
+    lambda: largest_over(np.array([0.0, 1.0]), [[0.0] * 4, [0.0, 0.0, True, 0.0]], 0.0),
+    lambda: largest_over([0, True], np.zeros((2, 4)), 0.0),
+], ids=["lyapunov_exponents", "sweep_y0", "sweep_grid", "largest_over_trace", "largest_over_times"])
+def test_a_bool_in_a_list_of_numbers_is_refused_everywhere_through_the_one_conversion(call):
+    """The one rule in every entry point that takes a list of numbers: a bool among them is a TypeError naming
+    its index, before anything runs (lyapunov_exponents and largest_over took [True, 0, 0, 0] as [1, 0, 0, 0])."""
+    with pytest.raises(checks.ArgumentTypeError, match=r"\[\d\]\]? = True has type bool: must be a real number$"):
+        call()
+
+
 @pytest.mark.parametrize("name", ["y0", "t_eval"])
 def test_a_masked_array_is_refused_by_name_and_a_float_array_is_not_copied(name):
-    # np.asarray dropped the mask: y0 = masked_array([0, 1, 0, 0], mask=[0, 1, 0, 0]) ran with x2 = 1.0 (FINDINGS N13).
+    # np.asarray dropped the mask: y0 = masked_array([0, 1, 0, 0], mask=[0, 1, 0, 0]) ran with x2 = 1.0.
     masked = np.ma.masked_array([0.0, 1.0, 0.0, 0.0], mask=[0, 1, 0, 0])
-    with pytest.raises(ValueError, match=rf"(?s)^{name} = masked_array\(.* is out of range: .*not a masked array"):
+    with pytest.raises(TypeError, match=rf"(?s)^{name} = masked_array\(.* has type MaskedArray: .*not a masked array"):
         vd.simulate(t_end=1.0, **{name: masked})
     plain = np.linspace(0.0, 1.0, 11)
     assert checks.to_reals(name, plain, "") is plain  # the zero-copy path for a contiguous float64 array
 
 
-@pytest.mark.parametrize("value, message", [
-    (10**400, r"^m1 = 1.000e\+400 is out of range: must be finite and > 0 \(it overflows a double\)$"),
-    (-(10**5000), r"^m1 = -1.000e\+5000 is out of range"),
-    (1e400, r"^m1 = inf is out of range: must be finite and > 0$"),
-    (np.float64("nan"), r"^m1 = nan is out of range: must be finite and > 0$"),
-    ("250", r"^m1 = '250' is out of range: must be a real number$"),
-    (250 + 0j, r"^m1 = \(250\+0j\) is out of range: must be a real number$"),
-], ids=["10**400", "-10**5000", "1e400", "nan", "str", "complex"])
-def test_params_refuse_overflow_non_finite_and_non_real_values_naming_the_field(value, message):
-    with pytest.raises(ValueError, match=message):
+@pytest.mark.parametrize("value, error, message", [
+    (10**400, ValueError, r"^m1 = 1.000e\+400 is out of range: must be finite and > 0 \(it overflows a double\)$"),
+    (-(10**5000), ValueError, r"^m1 = -1.000e\+5000 is out of range"),
+    (1e400, ValueError, r"^m1 = inf is out of range: must be finite and > 0$"),
+    (np.float64("nan"), ValueError, r"^m1 = nan is out of range: must be finite and > 0$"),
+    ("250", TypeError, r"^m1 = '250' has type str: must be a real number$"),
+    (250 + 0j, TypeError, r"^m1 = \(250\+0j\) has type complex: must be a real number$"),
+    (None, TypeError, r"^m1 = None has type NoneType: must be a real number$"),
+    (True, TypeError, r"^m1 = True has type bool: must be a real number$"),
+], ids=["10**400", "-10**5000", "1e400", "nan", "str", "complex", "None", "bool"])
+def test_params_refuse_overflow_non_finite_and_non_real_values_naming_the_field(value, error, message):
+    """The one rule on a parameter: out of range (too large for a double, not finite) is a ValueError; not a real
+    number (a str, a complex, None, a bool) is a TypeError."""
+    with pytest.raises(error, match=message):
         vd.Params(m1=value)
 
 

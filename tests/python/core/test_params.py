@@ -52,9 +52,7 @@ def test_with_ratios_sets_m2_and_k2():
         ("c0", -0.1, ">= 0"),
         ("k0", 0.0, "> 0"),
         ("gap", -0.01, ">= 0"),
-        ("m1", "heavy", "real number"),
         ("added_friction", "sideways", "normal_force"),
-        ("impact", 1, "True or False"),
     ],
 )
 def test_bad_parameter_names_field_value_and_range(name, value, fragment):
@@ -64,13 +62,21 @@ def test_bad_parameter_names_field_value_and_range(name, value, fragment):
     assert name in msg and fragment in msg
 
 
+@pytest.mark.parametrize("name, value, what", [("m1", "heavy", "a real number"), ("impact", 1, "True or False"),
+                                               ("added_friction", 1, "one of ")])
+def test_a_parameter_of_the_wrong_type_is_a_type_error_naming_it(name, value, what):
+    """The one rule: a value of the wrong type is a TypeError naming the field, the value, its type and the type."""
+    with pytest.raises(TypeError, match=rf"^{name} = {value!r} has type {type(value).__name__}: must be {what}"):
+        vd.Params().replace(**{name: value})
+
+
 @pytest.mark.parametrize("kwargs, message", [
-    (dict(beta="0.3"), r"^beta = '0.3' is out of range: must be a real number$"),
-    (dict(beta=True), r"^beta = True is out of range: must be a real number$"),
+    (dict(beta="0.3"), r"^beta = '0.3' has type str: must be a real number$"),
+    (dict(beta=True), r"^beta = True has type bool: must be a real number$"),
     (dict(beta=math.nan), r"^beta = nan is out of range: must be finite and > 0$"),
     (dict(frequency_ratio=10**400), r"^frequency_ratio = 1.000e\+400 is out of range: must be finite and > 0 "),
 ])
 def test_with_ratios_converts_its_ratios_strictly(kwargs, message):
-    # Regression: a string beta reached math.isfinite and came out as a TypeError naming nothing.
-    with pytest.raises(ValueError, match=message):
+    # A string beta reached math.isfinite and came out as a TypeError naming nothing; now the one rule names it.
+    with pytest.raises((TypeError, ValueError), match=message):
         vd.Params().with_ratios(**kwargs)

@@ -26,6 +26,7 @@ from strategies import (
     SOLVER_FIELDS,
     Invalid,
     Scene,
+    expected_error,
     family_cases,
     invalid_span,
     invalid_t_eval,
@@ -278,7 +279,7 @@ def _cases(fields: dict, known: dict[tuple[str, str], str]) -> list[Any]:
 @given(data=st.data())
 def test_bad_parameters_are_refused_by_name(family: str, kind: str, data: st.DataObject):
     bad: Invalid = data.draw(invalid_values(PARAM_FIELDS, family, kind))
-    _refused(lambda: vd.Params(**{bad.name: bad.value}), bad.name)
+    _refused(lambda: vd.Params(**{bad.name: bad.value}), bad.name, expected_error(family, bad.value, kind))
 
 
 @pytest.mark.parametrize(("family", "kind"), _cases(SOLVER_FIELDS, {}))
@@ -286,8 +287,9 @@ def test_bad_parameters_are_refused_by_name(family: str, kind: str, data: st.Dat
 @given(data=st.data())
 def test_bad_solver_options_are_refused_by_name(family: str, kind: str, data: st.DataObject):
     bad: Invalid = data.draw(invalid_values(SOLVER_FIELDS, family, kind))
-    _refused(lambda: vd.simulate(t_end=0.01, t_eval=[], **{bad.name: bad.value}), bad.name)
-    _refused(lambda: vd.SolverOptions(**{"method": "bdf", bad.name: bad.value}).to_core(), bad.name)
+    error = expected_error(family, bad.value, kind)
+    _refused(lambda: vd.simulate(t_end=0.01, t_eval=[], **{bad.name: bad.value}), bad.name, error)
+    _refused(lambda: vd.SolverOptions(**{"method": "bdf", bad.name: bad.value}).to_core(), bad.name, error)
 
 
 @pytest.mark.parametrize("family", [
@@ -296,7 +298,7 @@ def test_bad_solver_options_are_refused_by_name(family: str, kind: str, data: st
 @given(data=st.data())
 def test_a_bad_span_is_refused_by_name(family: str, data: st.DataObject):
     t_end = data.draw(invalid_span(family))
-    _refused(lambda: vd.simulate(t_end=t_end, t_eval=[]), "t_end")
+    _refused(lambda: vd.simulate(t_end=t_end, t_eval=[]), "t_end", expected_error(family, t_end))
 
 
 @FEW_EXAMPLES
@@ -313,7 +315,7 @@ def test_a_span_too_long_to_sample_is_refused_by_name(t_end: float):
 @given(data=st.data())
 def test_a_bad_initial_state_is_refused_by_name(family: str, data: st.DataObject):
     y0 = data.draw(invalid_y0(family))
-    _refused(lambda: vd.simulate(t_end=0.01, t_eval=[], y0=y0), "y0")
+    _refused(lambda: vd.simulate(t_end=0.01, t_eval=[], y0=y0), "y0", expected_error(family, y0))
 
 
 @pytest.mark.parametrize("family", [
@@ -323,7 +325,7 @@ def test_a_bad_initial_state_is_refused_by_name(family: str, data: st.DataObject
 def test_bad_sample_times_are_refused_by_name(family: str, data: st.DataObject):
     t_end = data.draw(st.sampled_from([0.01, 0.5, 3.0]))
     t_eval = data.draw(invalid_t_eval(family, t_end))
-    _refused(lambda: vd.simulate(t_end=t_end, t_eval=t_eval), "t_eval")
+    _refused(lambda: vd.simulate(t_end=t_end, t_eval=t_eval), "t_eval", expected_error(family, t_eval))
 
 
 @INPUTS

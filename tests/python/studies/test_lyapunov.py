@@ -290,6 +290,8 @@ def test_a_contracting_frame_keeps_the_jacobians_exponents_at_any_interval_and_a
     reference = vd.lyapunov_exponents(SLIDING, 60.0, y0=y0, t_transient=0.0, atol=1e-12)
     np.testing.assert_allclose(s.exponents, reference.exponents, rtol=0, atol=1e-6)
     assert s.exponents.sum() == pytest.approx(np.trace(jac), rel=1e-6)
-    # each complex pair shares its real part: the pair's mean converges like 1/T from the initial frame (5e-3 at T = 60 s)
-    np.testing.assert_allclose(s.exponents.reshape(2, 2).mean(axis=1), real.reshape(2, 2).mean(axis=1), atol=1e-2)
+    # each complex pair shares its real part: the pair's mean converges like 1/T from the initial frame (5e-3 at
+    # T = 60 s)
+    pair_means = s.exponents.reshape(2, 2).mean(axis=1)
+    np.testing.assert_allclose(pair_means, real.reshape(2, 2).mean(axis=1), atol=1e-2)
     np.testing.assert_allclose(s.exponents, real, atol=0.05)
