@@ -23,7 +23,7 @@ from __future__ import annotations
 import dataclasses
 import math
 import sys
-from collections.abc import Mapping
+from collections.abc import Mapping, Sequence
 from typing import TYPE_CHECKING, Any, TypeVar
 
 import numpy as np
@@ -129,7 +129,7 @@ def to_reals(name: str, value: Any, range_text: str, ndim: int = 1) -> np.ndarra
     try:
         a = np.asarray(value)
     except (ValueError, TypeError):  # a ragged sequence: numpy's own message names nothing
-        raise wrong_type(name, value, f"{what} (a ragged nesting is not one)") from None
+        raise _non_real(name, value) or wrong_type(name, value, f"{what} (a ragged nesting is not one)") from None
     if a.dtype.kind == "O" and a.size and _non_real(name, value) is None:  # reals numpy keeps as objects: 10**400
         a = np.array([to_real(name + "".join(f"[{i}]" for i in index), a[index], "must be finite")
                       for index in np.ndindex(a.shape)]).reshape(a.shape)
@@ -154,7 +154,10 @@ def _non_real(name: str, value: Any) -> ArgumentTypeError | None:
     None when every element is one (or ``value`` is an array: its dtype says it all)."""
     if isinstance(value, np.ndarray):
         return None
-    items = np.asarray(value, dtype=object)
+    try:
+        items = np.asarray(value, dtype=object)
+    except (ValueError, TypeError):
+        return None
     for index in np.ndindex(items.shape):
         if not _is_real(items[index]):
             return wrong_type(name + "".join(f"[{i}]" for i in index), items[index], "a real number")
@@ -168,13 +171,14 @@ def to_flag(name: str, value: Any) -> bool:
     return bool(value)
 
 
-def to_choice(name: str, value: Any, names: Mapping[str, Any]) -> str:
-    """``value`` checked to be one of ``names`` (the Python names of a core enumeration): a str (else
-    ``ArgumentTypeError``) among them (else ``ValueError``)."""
+def to_choice(name: str, value: Any, names: Mapping[str, Any] | Sequence[str]) -> str:
+    """``value`` checked to be one of ``names`` (the Python names of a core enumeration, listed sorted; or a
+    sequence of names, listed in its order): a str (else ``ArgumentTypeError``) among them (else ``ValueError``)."""
+    listed = sorted(names) if isinstance(names, Mapping) else list(names)
     if not isinstance(value, str):
-        raise wrong_type(name, value, f"one of {sorted(names)}")
+        raise wrong_type(name, value, f"one of {listed}")
     if value not in names:
-        raise reject(name, value, f"must be one of {sorted(names)}")
+        raise reject(name, value, f"must be one of {listed}")
     return value
 
 
@@ -271,7 +275,7 @@ def finite_reals(name: str, values: Any) -> list[float]:
     a = to_reals(name, values, "must be a 1-D sequence of numbers")
     bad = np.flatnonzero(~np.isfinite(a))
     if bad.size:
-        raise reject(f"{name}[{bad[0]}]", a[bad[0]], "must be finite")
+        raise reject(f"{name}[{bad[0]}]", float(a[bad[0]]), "must be finite")
     return a.tolist()
 
 

@@ -152,8 +152,7 @@ class Params:
             ``DEFAULT_HOLD``) keeps the spring, so ``omega2`` changes with ``m2``; ``"frequency_ratio"`` keeps
             ``omega2 / omega1`` by scaling ``k2`` with ``m2``. Ignored when ``frequency_ratio`` is given.
         """
-        if hold not in HOLDS:
-            raise ValueError(f"hold = {hold!r} is out of range: must be one of {list(HOLDS)}")
+        _fields.to_choice("hold", hold, HOLDS)
         p = self
         if beta is not None:
             if frequency_ratio is None and hold == "frequency_ratio":

@@ -121,8 +121,7 @@ class Events:
 
     def of_kind(self, kind: str) -> np.ndarray:
         """Times [s] of the events of one kind."""
-        if kind not in EVENT_KINDS:
-            raise ValueError(f"kind = {kind!r} is out of range: must be one of {EVENT_KINDS}")
+        _fields.to_choice("kind", kind, EVENT_KINDS)
         return self.t[self.kind == kind]
 
 

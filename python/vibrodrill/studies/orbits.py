@@ -21,7 +21,7 @@ import numpy as np
 
 from .. import _core
 from .._core import IntegrationError
-from .._support.checks import count_at_least, finite_reals, positive_real, require
+from .._support.checks import count_at_least, finite_reals, positive_real, require, to_choice
 from .._support.frozen import ReadOnlyArrays
 from .._support.parallel import Progress, ProgressArg
 from ..core.options import SolverOptions
@@ -376,8 +376,7 @@ def continue_orbit(
     """
     require("params", params, Params)
     check_axis_names((axis,), "continuation")
-    if hold not in HOLDS:
-        raise ValueError(f"hold = {hold!r} is out of range: must be one of {list(HOLDS)}")
+    to_choice("hold", hold, HOLDS)
     vals = np.array(finite_reals("values", values), dtype=float)
     if vals.size < 1:
         raise ValueError(f"values = {values!r} is out of range: must be a non-empty 1-D sequence")

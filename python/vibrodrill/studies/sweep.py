@@ -35,7 +35,7 @@ import numpy as np
 
 from .. import _core
 from .._core import IntegrationError
-from .._support.checks import count_at_least, finite_real, finite_reals, require, to_flag
+from .._support.checks import count_at_least, finite_real, finite_reals, require, to_choice, to_flag
 from .._support.frozen import ReadOnlyArrays
 from .._support.optional import optional_import
 from .._support.parallel import Progress, ProgressArg, check_workers, parallel_map
@@ -169,14 +169,12 @@ class SweepResult(ReadOnlyArrays):
 
     def column(self, name: str) -> np.ndarray:
         """One column of the table (read-only array of length ``len(self)``)."""
-        if name not in self.table:
-            raise ValueError(f"name = {name!r} is out of range: must be one of {list(self.table)}")
+        to_choice("name", name, list(self.table))
         return self.table[name]
 
     def section(self, name: str) -> tuple[np.ndarray, ...]:
         """The per-point samples of one Poincare section (``"impact_velocity"`` or ``"stick_x1"``)."""
-        if name not in self.sections:
-            raise ValueError(f"section = {name!r} is out of range: must be one of {list(self.sections)}")
+        to_choice("section", name, list(self.sections))
         return self.sections[name]
 
     def as_grid(self, name: str) -> np.ndarray:
@@ -883,8 +881,7 @@ def sweep(
     else:
         assert points is not None
         axes, values = _explicit_points(points)
-    if hold not in HOLDS:
-        raise ValueError(f"hold = {hold!r} is out of range: must be one of {list(HOLDS)}")
+    to_choice("hold", hold, HOLDS)
     t_end_f, t_settle_f, dt = _check_times(t_end, t_settle, sample_interval)
     n_section = count_at_least("n_section", n_section, 0)
     y0_t = _check_y0(y0)
@@ -898,8 +895,7 @@ def sweep(
         ("confirm_irregular", confirm_irregular), ("lyapunov", lyapunov),
     ):
         to_flag(name, flag)
-    if direction not in DIRECTIONS:
-        raise ValueError(f"direction = {direction!r} is out of range: must be one of {list(DIRECTIONS)}")
+    to_choice("direction", direction, DIRECTIONS)
     if warm_start and grid_shape is None:
         raise ValueError("warm_start = True is out of range with points: it needs a grid (lines along its last axis)")
     if not warm_start and (t_warm is not None or warm_tail is not None or direction != "up"):

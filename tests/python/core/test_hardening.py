@@ -453,7 +453,7 @@ def test_bad_input_is_a_value_error_naming_the_argument_its_value_and_the_range(
     (dict(method=1), r"^method = 1 has type int: must be one of \["),
     (dict(y0=[True, 0, 0, 0]), r"^y0\[0\] = True has type bool: must be a real number$"),
     (dict(y0=[0.0, 0.0, np.bool_(False), 0.0]), r"^y0\[2\] = (np.)?(F|f)alse_?\)? has type bool_?: must be a real"),
-    (dict(y0=[[1.0], 0, 0, 0]), r"^y0 = \[\[1.0\], 0, 0, 0\] has type list: must be 4 real numbers"),
+    (dict(y0=[[1.0], 0, 0, 0]), r"^y0\[0\] = \[1.0\] has type list: must be a real number$"),
     (dict(y0="abcd"), r"^y0 = 'abcd' has type str: must be 4 real numbers"),
     (dict(y0=[0.0, None, 0.0, 0.0]), r"^y0\[1\] = None has type NoneType: must be a real number$"),
     (dict(t_eval=[0, True]), r"^t_eval\[1\] = True has type bool: must be a real number$"),

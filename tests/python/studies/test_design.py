@@ -37,17 +37,17 @@ def test_design_with_a_callable_objective_and_bad_input():
 
 
 @pytest.mark.parametrize("kwargs, message", [
-    (dict(n=2.7), r"n = 2.7 is out of range: must be an integer"),
+    (dict(n=2.7), r"n = 2.7 has type float: must be an integer"),
     (dict(n=1), r"n = 1 is out of range: must be an integer >= 2"),
-    (dict(refine=0.5), r"refine = 0.5 is out of range: must be an integer"),
-    (dict(bounds={"gap": ("0.01", "0.02")}), r"bounds\['gap'\]\[0\] = '0.01' is out of range"),
+    (dict(refine=0.5), r"refine = 0.5 has type float: must be an integer"),
+    (dict(bounds={"gap": ("0.01", "0.02")}), r"bounds\['gap'\]\[0\] = '0.01' has type str"),
     (dict(bounds={"gap": (0.01, 0.02, 0.03)}), r"bounds\['gap'\] = \(0.01, 0.02, 0.03\) is out of range"),
     (dict(bounds=[("gap", 0.01, 0.02)]), r"bounds = .* is out of range"),
     (dict(objective=3.0), r"objective = 3.0 is out of range"),
 ])
 def test_design_arguments_are_converted_strictly(kwargs, message):
     args = {"bounds": BOUNDS, "progress": False, **kwargs}
-    with pytest.raises(ValueError, match=message):
+    with pytest.raises(TypeError if " has type " in message else ValueError, match=message):
         design(BASE, **args)
 
 

@@ -122,24 +122,25 @@ def test_continue_cli_writes_table_and_figure(tmp_path):
 
 
 @pytest.mark.parametrize("call, message", [
-    (lambda: continue_orbit(SLIP_CYCLE, "gap", ["0.01", "0.02"]), r"values\[0\] = '0.01' is out of range"),
-    (lambda: continue_orbit(SLIP_CYCLE, "gap", [[0.01], [0.02]]), r"values\[0\] = \[0.01\] is out of range"),
+    (lambda: continue_orbit(SLIP_CYCLE, "gap", ["0.01", "0.02"]), r"values\[0\] = '0.01' has type str"),
+    (lambda: continue_orbit(SLIP_CYCLE, "gap", [[0.01], [0.02]]), r"values = \[\[0.01\], \[0.02\]\] is out of range"),
     (lambda: continue_orbit(SLIP_CYCLE, "gap", [0.01, np.nan]), r"values\[1\] = nan is out of range"),
-    (lambda: continue_orbit(SLIP_CYCLE, "gap", [0.01], n_impacts=1.5), r"n_impacts = 1.5 is out of range"),
+    (lambda: continue_orbit(SLIP_CYCLE, "gap", [0.01], n_impacts=1.5), r"n_impacts = 1.5 has type float"),
     (lambda: continue_orbit(SLIP_CYCLE, "gap", [0.01], hold="m2"), r"hold = 'm2' is out of range"),
     (lambda: continue_orbit(SLIP_CYCLE, "gap", [0.01], z0=[0.0, 0.1]), r"z0 = \[0.0, 0.1\] is out of range"),
     (lambda: find_periodic_orbit(SLIP_CYCLE, n_impacts=0), r"n_impacts = 0 is out of range: must be an integer >= 1"),
-    (lambda: find_periodic_orbit(SLIP_CYCLE, max_iter=2.5), r"max_iter = 2.5 is out of range"),
+    (lambda: find_periodic_orbit(SLIP_CYCLE, max_iter=2.5), r"max_iter = 2.5 has type float"),
     (lambda: find_periodic_orbit(SLIP_CYCLE, tol=-1.0), r"tol = -1.0 is out of range"),
-    (lambda: find_periodic_orbit(SLIP_CYCLE, z0=["0", 0.0, 1.0]), r"z0\[0\] = '0' is out of range"),
-    (lambda: poincare_map(SLIP_CYCLE, [0.0, 0.0, 1.0], n_impacts=True), r"n_impacts = True is out of range"),
+    (lambda: find_periodic_orbit(SLIP_CYCLE, z0=["0", 0.0, 1.0]), r"z0\[0\] = '0' has type str"),
+    (lambda: poincare_map(SLIP_CYCLE, [0.0, 0.0, 1.0], n_impacts=True), r"n_impacts = True has type bool"),
     # a bad shooting option raises once, instead of making every value of the branch fail quietly
-    (lambda: continue_orbit(SLIP_CYCLE, "gap", [0.01], tol="1e-9"), r"tol = '1e-9' is out of range"),
+    (lambda: continue_orbit(SLIP_CYCLE, "gap", [0.01], tol="1e-9"), r"tol = '1e-9' has type str"),
     (lambda: continue_orbit(SLIP_CYCLE, "gap", [0.01], max_iter=0), r"max_iter = 0 is out of range"),
     (lambda: continue_orbit(SLIP_CYCLE, "gap", [0.01], rtol=-1.0), r"rtol = -1.0 is out of range"),
 ])
 def test_shooting_and_continuation_arguments_are_converted_strictly(call, message):
-    with pytest.raises(ValueError, match=message):
+    """The one rule: of the right type out of range a ValueError, of the wrong type a TypeError, naming them."""
+    with pytest.raises(TypeError if " has type " in message else ValueError, match=message):
         call()
 
 

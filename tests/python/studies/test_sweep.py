@@ -279,7 +279,7 @@ def test_explicit_points_keep_their_order_and_have_no_grid_shape():
         (dict(grid={"impact": [1.0]}), "grid axis 'impact' is out of range"),
         (dict(grid={"m2": []}), r"grid\['m2'\] = \[\] is out of range: must hold at least one value"),
         (dict(grid={"m2": [1.0, float("nan")]}), r"grid\['m2'\]\[1\] = nan is out of range: must be finite"),
-        (dict(grid={"m2": ["a"]}), r"grid\['m2'\]\[0\] = 'a' is out of range: must be a real number"),
+        (dict(grid={"m2": ["a"]}), r"grid\['m2'\]\[0\] = 'a' has type str: must be a real number"),
         (dict(grid={"m2": [100.0], "beta": [0.4]}), "'beta' and 'm2' are out of range together"),
         (dict(grid={"m2": [100.0]}, t_end=0.0), "t_end = 0.0 is out of range: must be finite and > 0"),
         (
@@ -306,19 +306,20 @@ def test_explicit_points_keep_their_order_and_have_no_grid_shape():
             r"points\[1\] = .* must be a dict with exactly the keys",
         ),
         (dict(points=[]), r"points = \[\] is out of range"),
-        (dict(grid={"m2": [100.0]}, n_section=2.7), "n_section = 2.7 is out of range: must be an integer"),
-        (dict(grid={"m2": [100.0]}, workers=1.5), "workers = 1.5 is out of range: must be an integer"),
-        (dict(grid={"m2": [100.0]}, y0=[[0.0], 0.0, 0.0, 0.0]), r"y0\[0\] = \[0.0\] is out of range"),
-        (dict(grid={"m2": [100.0]}, y0=["0", 0.0, 0.0, 0.0]), r"y0\[0\] = '0' is out of range"),
+        (dict(grid={"m2": [100.0]}, n_section=2.7), "n_section = 2.7 has type float: must be an integer"),
+        (dict(grid={"m2": [100.0]}, workers=1.5), "workers = 1.5 has type float: must be an integer"),
+        (dict(grid={"m2": [100.0]}, y0=[[0.0], 0.0, 0.0, 0.0]), r"y0\[0\] = \[0.0\] has type list"),
+        (dict(grid={"m2": [100.0]}, y0=["0", 0.0, 0.0, 0.0]), r"y0\[0\] = '0' has type str"),
         (dict(grid={"m2": [100.0]}, y0=np.zeros((4, 1))), r"(?s)y0 = .* is out of range: must be a 1-D sequence"),
-        (dict(grid={"m2": [100.0]}, t_settle="0.5"), r"t_settle = '0.5' is out of range: must be a real"),
-        (dict(grid={"m2": [1 + 2j]}), r"grid\['m2'\]\[0\] = \(1\+2j\) is out of range: must be a real"),
+        (dict(grid={"m2": [100.0]}, t_settle="0.5"), r"t_settle = '0.5' has type str: must be a real"),
+        (dict(grid={"m2": [1 + 2j]}), r"grid\['m2'\]\[0\] = \(1\+2j\) has type complex: must be a real"),
         (dict(grid={"m2": [100.0]}, solver=[("rtol", 1e-6)]), r"solver = .* is out of range: must be a dict"),
     ],
 )
 def test_bad_arguments_raise_value_error_naming_them(kwargs, message):
+    """The one rule: of the right type out of range a ValueError, of the wrong type a TypeError, naming them."""
     kwargs.setdefault("t_end", 1.0)
-    with pytest.raises(ValueError, match=message):
+    with pytest.raises(TypeError if " has type " in message else ValueError, match=message):
         sweep(vd.Params(), progress=False, **kwargs)
 
 

@@ -145,10 +145,11 @@ def test_a_warm_result_pickles_with_read_only_arrays():
         (dict(grid={"beta": [0.3]}, warm_start=True, warm_tail=0.003), "warm_tail = 0.003 is out of range"),
         (dict(grid={"beta": [0.3]}, warm_start=True, warm_tail=6.0), r"at most a cold tail"),
         (dict(grid={"beta": [0.3]}, warm_tail=1.0), "out of range without warm_start"),
-        (dict(grid={"beta": [0.3]}, warm_start=1), "warm_start = 1 is out of range"),
-        (dict(grid={"beta": [0.3]}, warm_start=True, confirm_irregular=None), "confirm_irregular = None is out"),
+        (dict(grid={"beta": [0.3]}, warm_start=1), "warm_start = 1 has type int"),
+        (dict(grid={"beta": [0.3]}, warm_start=True, confirm_irregular=None), "confirm_irregular = None has type"),
     ],
 )
 def test_bad_warm_start_arguments_are_refused(kwargs, message):
-    with pytest.raises(ValueError, match=message):
+    """The one rule: of the right type out of range a ValueError, of the wrong type a TypeError, naming them."""
+    with pytest.raises(TypeError if " has type " in message else ValueError, match=message):
         sweep(vd.Params(), t_end=10.0, progress=False, **kwargs)
