@@ -14,6 +14,7 @@ mode sequence, never from a rounding residue of ``R_44``); the three others are 
 from __future__ import annotations
 
 import math
+import re
 from collections.abc import Sequence
 from dataclasses import dataclass
 from typing import TYPE_CHECKING, Any
@@ -94,17 +95,58 @@ class LyapunovSpectrum(ReadOnlyArrays):
         return largest_over(self.times, self.trace, self.t_from, origin=self.t_from)[1]
 
 
-def _renamed(e: ValueError, names: dict[str, tuple[str, str]]) -> ValueError:
-    """The core's message about one of the runs this module derives (``name = value is out of range: ...``) naming
-    the argument the caller passed instead of the run's own (``t_transient`` for the transient run's ``t_end``,
-    ``interval`` for ``lyapunov_interval``), with what the core checked it as; any other message unchanged."""
-    text = str(e)
-    for core_name, (name, role) in names.items():
-        if text.startswith(core_name + " = "):
-            head, sep, rest = text[len(core_name):].partition(" is out of range: ")
-            if sep:
-                return ValueError(f"{name}{head} is out of range (as {role}): {rest}")
-    return e
+@dataclass(frozen=True)
+class _Derived:
+    """One run ``lyapunov_exponents`` derives, and how its ``t_end`` reads in the caller's terms.
+
+    ``expression`` is that ``t_end`` written in the caller's arguments (``t_transient``, ``t_end - t_transient``,
+    ``t_end / 2`` where the caller left ``t_transient`` at its default); ``name`` and ``value`` are the argument a
+    message about it blames (``t_end`` itself when the run's ``t_end`` is its default half); ``role`` what the run
+    is."""
+
+    name: str
+    value: float
+    expression: str
+    role: str
+
+    def message(self, e: ValueError) -> ValueError:
+        """The core's message about this run (``name = value is out of range: ...``) in the caller's terms: its
+        ``t_end`` as ``expression`` and its ``lyapunov_interval`` as ``interval``, whichever argument it names."""
+        head, sep, rest = str(e).partition(" is out of range: ")
+        if not sep:
+            return e
+        rest = _T_END.sub(self._t_end, rest).replace("lyapunov_interval", "interval")
+        core_name, _, core_value = head.partition(" = ")
+        if core_name == "t_end":
+            if self.name == self.expression:
+                return ValueError(f"{self.name} = {core_value} is out of range (as {self.role}): {rest}")
+            return ValueError(f"{self.name} = {self.value!r} is out of range ({self.expression} = {core_value} s is "
+                              f"{self.role}): {rest}")
+        if core_name == "lyapunov_interval":
+            return ValueError(f"interval = {core_value} is out of range (as the Lyapunov run's lyapunov_interval): "
+                              f"{rest}")
+        return ValueError(f"{head} is out of range: {rest}")
+
+    def _t_end(self, match: re.Match[str]) -> str:
+        """The run's ``t_end`` in a message as ``expression``, in parentheses inside a formula (``(t_end -
+        t_transient) / interval``)."""
+        bare = match.group(1) is not None or " " not in self.expression
+        return self.expression + (match.group(1) or "") if bare else f"({self.expression})"
+
+
+#: A ``t_end`` of the core's messages, which names the derived run's own span (with its `` = `` when it gives it).
+_T_END = re.compile(r"\bt_end\b( = )?")
+
+
+def _derived_runs(t_end: float, t_transient: float | None, t_from: float) -> tuple[_Derived, _Derived]:
+    """The transient run (to ``t_from``) and the Lyapunov run (over ``t_end - t_from``) in the caller's terms."""
+    if t_transient is None:
+        note = ", with the default t_transient = t_end / 2"
+        return (_Derived("t_end", t_end, "t_end / 2", "the transient run's t_end" + note),
+                _Derived("t_end", t_end, "t_end / 2", "the Lyapunov run's t_end" + note))
+    window = "t_end" if t_from == 0.0 else "t_end - t_transient"
+    return (_Derived("t_transient", t_from, "t_transient", "the transient run's t_end; 0 skips that run"),
+            _Derived(window, t_end - t_from, window, "the Lyapunov run's t_end"))
 
 
 def _spectrum(r: Result, p: Params, t_from: float, interval: float) -> LyapunovSpectrum:
@@ -191,29 +233,42 @@ def lyapunov_exponents(
         if name in shortcuts:
             raise TypeError(f"lyapunov_exponents() sets {name} itself: pass interval, not {name}")
     given = (SolverOptions() if options is None else require("options", options, SolverOptions)).replace(**shortcuts)
-    y = y0
-    if t_from > 0.0:
-        try:
-            warm = simulate(p, t_end=t_from, y0=y0, t_eval=[], options=given, cancel=cancel)
-        except (IntegrationError, Interrupted) as e:
-            e.spectrum = None  # type: ignore[union-attr]
-            raise
-        except ValueError as e:
-            raise _renamed(e, {"t_end": ("t_transient", "the transient run's t_end; 0 skips that run")}) from None
-        y = warm.y_end
+    transient, window = _derived_runs(t_end_f, t_transient, t_from)
+    y = _after_transient(p, t_from, y0, given, cancel, transient)
+    return _measure(p, t_end_f - t_from, y, given, cancel, window, t_from, interval_f)
+
+
+def _after_transient(p: Params, t_from: float, y0: Sequence[float] | np.ndarray | None, given: SolverOptions,
+                     cancel: Cancel | None, run: _Derived) -> Sequence[float] | np.ndarray | None:
+    """The state at ``t_from`` from ``y0``: an events-only run through the transient (none for ``t_from = 0``);
+    an early stop carries no spectrum, a bad argument is named in the caller's terms."""
+    if t_from == 0.0:
+        return y0
     try:
-        r = simulate(p, t_end=t_end_f - t_from, y0=y, t_eval=[], cancel=cancel,
-                     options=given.replace(variational=True, lyapunov_interval=interval_f))
+        return simulate(p, t_end=t_from, y0=y0, t_eval=[], options=given, cancel=cancel).y_end
+    except (IntegrationError, Interrupted) as e:
+        e.spectrum = None  # type: ignore[union-attr]
+        raise
+    except ValueError as e:
+        raise run.message(e) from None
+
+
+def _measure(p: Params, span: float, y: Sequence[float] | np.ndarray | None, given: SolverOptions,
+             cancel: Cancel | None, run: _Derived, t_from: float, interval: float) -> LyapunovSpectrum:
+    """The Lyapunov run over ``span`` from ``y``: the variational equations with a QR step every ``interval``; an
+    early stop carries its partial spectrum, a bad argument is named in the caller's terms."""
+    try:
+        r = simulate(p, t_end=span, y0=y, t_eval=[], cancel=cancel,
+                     options=given.replace(variational=True, lyapunov_interval=interval))
     except ValueError as e:
         if str(e).startswith("variational = "):  # the variational run this function adds, not the caller's option
             raise ValueError(
                 f"friction = {given.friction!r}, event_location = {given.event_location!r} is out of range: "
                 "lyapunov_exponents needs friction='switched' and event_location='roots' (the exponents come from "
                 "the variational equations with the saltation matrix at every located switch)") from None
-        raise _renamed(e, {"t_end": ("t_end - t_transient", "the Lyapunov run's t_end"),
-                           "lyapunov_interval": ("interval", "the Lyapunov run's lyapunov_interval")}) from None
+        raise run.message(e) from None
     except (IntegrationError, Interrupted) as e:
         partial = getattr(e, "result", None)
-        e.spectrum = None if partial is None else _spectrum(partial, p, t_from, interval_f)  # type: ignore[union-attr]
+        e.spectrum = None if partial is None else _spectrum(partial, p, t_from, interval)  # type: ignore[union-attr]
         raise
-    return _spectrum(r, p, t_from, interval_f)
+    return _spectrum(r, p, t_from, interval)

@@ -72,6 +72,32 @@ def test_lyapunov_exponents_names_the_argument_the_caller_passed(kwargs, message
         vd.lyapunov_exponents(vd.Params(), t_end, **kwargs)
 
 
+DERIVED = [
+    dict(t_end=1e10),  # the default t_transient = 5e9 s is beyond the transient run's bound
+    dict(t_end=1e10, t_transient=1.0),
+    dict(t_end=3e9, t_transient=1e9),  # k0's bound over the transient's span
+    dict(t_end=1.0, interval=1e-12),
+    dict(t_end=2.0, t_transient=1.0, interval=1e-12),
+    dict(t_end=2.0, t_transient=1.0, max_step=5e-324),
+    dict(t_end=1e-140, t_transient=1e-200),
+]
+
+
+@pytest.mark.parametrize("kwargs", DERIVED, ids=[str(k) for k in DERIVED])
+def test_messages_about_the_derived_runs_name_only_what_the_caller_wrote(kwargs):
+    """Behaviour (messages name what the caller wrote): every message about the two runs lyapunov_exponents derives
+    blames an argument the caller passed (or t_end, whose half is the default transient), and writes the runs' spans
+    in the caller's arguments: lyapunov_exponents(Params(), 1e10) blamed "t_transient = 5e9", never passed."""
+    with pytest.raises(ValueError) as e:
+        vd.lyapunov_exponents(vd.Params(), **kwargs)
+    text = str(e.value)
+    assert text.split(" = ")[0] in {*kwargs, "t_end - t_transient", "k0"}, text
+    assert "lyapunov_interval =" not in text, text
+    assert "t_transient" in kwargs or not re.search(r"t_transient = \d", text), text  # no value never passed
+    for value in re.findall(r"\bt_end = ([^ ;:,)]+)", text):  # a bare t_end is the caller's own
+        assert float(value) == kwargs["t_end"], text
+
+
 def test_other_messages_of_the_derived_runs_are_unchanged():
     """Behaviour: only the derived names are renamed; a solver option's message reads as simulate's."""
     with pytest.raises(ValueError, match=r"^rtol = 1\.0 is out of range: must be <= 0\.001"):
