@@ -347,3 +347,25 @@ def test_sweep_on_ctrl_c_writes_the_finished_points_and_exits_130(tmp_path):
     rows = (tmp_path / "s.csv").read_text().splitlines()
     assert len(rows) == 41  # a header and every point, the unfinished ones marked
     assert any(",true," in row for row in rows[1:]) and any("interrupted" in row for row in rows[1:])
+
+
+def test_a_value_of_the_wrong_type_is_a_one_line_user_error_and_any_other_type_error_an_internal_one(
+        tmp_path, capsys, monkeypatch):
+    """The CLI's exit statuses under the one rule: an argument of the wrong type (ArgumentTypeError, the strict
+    conversion's TypeError) is a user error like a ValueError, one line and status 2; a TypeError of a bug is not."""
+    from vibrodrill._support import checks
+    from vibrodrill.cli import run as run_command
+
+    def wrong_type(*args, **kwargs):
+        raise checks.wrong_type("rtol", "1e-8", "a real number")
+
+    monkeypatch.setattr(run_command, "simulate", wrong_type)
+    assert main(["run", "--t-end", "1", "--no-plot", "--out", str(tmp_path)]) == 2
+    _one_line_error(capsys, "rtol = '1e-8' has type str: must be a real number")
+
+    def bug(*args, **kwargs):
+        raise TypeError("unsupported operand")
+
+    monkeypatch.setattr(run_command, "simulate", bug)
+    assert main(["run", "--t-end", "1", "--no-plot", "--out", str(tmp_path)]) == 1
+    assert "internal error" in _one_line_error(capsys, "unsupported operand")
