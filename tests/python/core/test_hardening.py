@@ -292,6 +292,30 @@ def test_the_energy_balance_closes_for_every_contact_law(c0, k0, reading):
     assert e["contact_release"] >= -1e-12 * e["drive_work"]  # releases above the gap give energy up
 
 
+#: The energy bound of docs/reliability.rst per method, at rtol 1e-10 and atol 1e-12 (the atol it needs: at the
+#: default 1e-10 BDF's residual on the literal reading with c0 = 100 N s/m is 1.1e-7). Measured worst over
+#: ENERGY_METHOD_GRID: BDF 9.1e-9, Adams 8.3e-10, Dormand-Prince 5.4e-11, Verner 5.1e-12, Fehlberg 3.1e-12.
+ENERGY_LAW_BOUND = {"bdf": 2e-8, "adams": 1e-8, "dopri5": 1e-8, "verner": 1e-8, "fehlberg8": 1e-8}
+ENERGY_METHOD_GRID = [(c0, k0, reading) for c0 in (0.0, 1e2, 1e4, 1e6) for k0 in (1e3, 9e6, 1e12)
+                      for reading in ("normal_force", "literal")]
+
+
+@pytest.mark.parametrize("method", sorted(ENERGY_LAW_BOUND))
+def test_the_energy_bound_holds_for_every_method_at_the_atol_it_states(method):
+    """Invariant (energy conservation, README decision 9): the residual stays below the stated fraction of the drive
+    work at rtol 1e-10 with atol 1e-12 for every contact law and method; at the default atol BDF does not meet it,
+    which is why the bound names its atol."""
+    for c0, k0, reading in ENERGY_METHOD_GRID:
+        p = LAUNCHED.replace(c0=c0, k0=k0, added_friction=reading)
+        e = vd.simulate(p, t_end=3.0, t_eval=[], method=method, rtol=1e-10, atol=1e-12, energy=True,
+                        **LAUNCH).energy_end
+        assert abs(e["residual"]) < ENERGY_LAW_BOUND[method] * e["drive_work"], (method, c0, k0, reading)
+    if method == "bdf":
+        p = LAUNCHED.replace(c0=100.0, k0=9e6, added_friction="literal")
+        e = vd.simulate(p, t_end=3.0, t_eval=[], method=method, rtol=1e-10, energy=True, **LAUNCH).energy_end
+        assert abs(e["residual"]) > 1e-8 * e["drive_work"]  # the default atol 1e-10 is not enough
+
+
 def test_the_released_energy_is_what_the_old_account_lost():
     p = LAUNCHED.replace(c0=1e4, k0=1e6)
     e = vd.simulate(p, t_end=3.0, t_eval=[], rtol=1e-10, atol=1e-12, energy=True, **LAUNCH).energy_end
