@@ -186,29 +186,31 @@ def solver_options(draw: st.DrawFn, **fixed: Any) -> vd.SolverOptions:
     return opts
 
 
-#: A launch of the striker closer to the gap than this [m] (on it included) is moved 1 um below it: a contact
-#: guard that starts at zero is dropped today, and the striker passes the gap untouched
-#: (test_properties.py: ``test_a_launch_a_hair_below_the_gap_touches_at_once``,
-#: ``test_a_launch_on_the_gap_pushed_inward_touches_at_once``).
+#: How close to the gap [m] a launch of the striker may be drawn ("at_gap"): on it, or within a nanometre below,
+#: moving in or out, where a contact guard starts at (or within rounding of) zero and the launch must start in the
+#: mode its guards' derivatives say (C++ ``Integrator.ALaunchOnTheGapPulledInwardTouchesAtOnce``,
+#: ``Integrator.ALaunchAHairBelowTheGapTouchesAtOnce``).
 GAP_HAIR = 1e-9
 
 
 @st.composite
 def launch_states(draw: st.DrawFn, p: vd.Params) -> list[float]:
     """Initial states ``(x1, x2, x1', x2')`` [m, m, m/s, m/s] like the paper's launches: the steady slide
-    (zeros), the bit at rest (``x1' = -v``: it starts in stick), the striker pulled back, or any small state with
-    the striker below the gap (``GAP_HAIR``)."""
-    kind = draw(st.sampled_from(("slide", "rest", "pulled", "any")))
+    (zeros), the bit at rest (``x1' = -v``: it starts in stick), the striker pulled back, any small state with
+    the striker below the gap, or the striker on the gap or within ``GAP_HAIR`` below it."""
+    kind = draw(st.sampled_from(("slide", "rest", "pulled", "any", "at_gap")))
     if kind == "slide":
         return [0.0, 0.0, 0.0, 0.0]
     if kind == "rest":
         return [0.0, 0.0, -p.v, 0.0]
     if kind == "pulled":
         return [0.0, -draw(st.floats(0.02, 0.08)), 0.0, 0.0]
-    x2 = draw(st.floats(-0.08, p.gap))
-    if x2 > p.gap - GAP_HAIR:
-        x2 = p.gap - 1e-6
     small = st.floats(-0.05, 0.05)
+    if kind == "at_gap":
+        below = draw(st.one_of(st.just(0.0), st.just(5e-324), st.floats(0.0, GAP_HAIR)))
+        x2 = p.gap - below
+    else:
+        x2 = draw(st.floats(-0.08, p.gap))
     return [draw(small), x2, draw(st.floats(-p.v - 0.5, 0.5)), draw(st.floats(-1.0, 1.0))]
 
 

@@ -46,10 +46,13 @@ from vibrodrill.core.simulation import ENERGY_COLUMNS, SLIP_BACKWARD, SLIP_FORWA
 # Valid runs
 
 def _runs_today(o: vd.SolverOptions) -> bool:
-    """False for the combinations that fail today, each pinned by its own xfail test below: Verner with the
-    variational equations (test_verner_with_the_variational_equations_finishes), and Verner with step-end event
-    location (FINDINGS N6: it fails its error test on a generated scene)."""
-    if o.event_location == "step_end" and o.method == "verner":
+    """False for the combinations that fail today: Verner with the variational equations
+    (test_verner_with_the_variational_equations_finishes), and the high-order pairs with step-end event location,
+    whose long steps notice each contact only deep inside it, so that late blows inject energy until the state
+    overflows (README, "Reproducing the paper": the artefact of the paper's per-step test; Verner fails its error
+    test on a generated scene, Fehlberg 7(8) reaches x1'' = inf at t = 1.15 s on a regularised scene with k0 = 1e7
+    N/m where Dormand-Prince and BDF finish)."""
+    if o.event_location == "step_end" and o.method in ("verner", "fehlberg8"):
         return False
     return not (o.method == "verner" and o.variational)
 
@@ -59,9 +62,8 @@ ANY_OPTIONS = solver_options().filter(_runs_today)
 #: starts and ends inside one step is missed by design (the option exists to measure its cost), and the
 #: thorough profile finds such misses (a forward-slip sample at u = -2e-3 m/s with Adams at rtol 1e-6).
 SWITCHED = solver_options(friction="switched", event_location="roots", detect_grazing=True).filter(_runs_today)
-#: The methods whose energy residual the energy property bounds. Verner is left out: SUNDIALS 6.4's ERKStep
-#: takes its Verner 6(5) pair for first-same-as-last, and it converges at order 3 (test_verner_converges_at_its_order).
-ENERGY_METHODS = ("auto", "bdf", "adams", "dopri5")
+#: The methods whose energy residual the energy property bounds: every one.
+ENERGY_METHODS = ("auto", "bdf", "adams", "dopri5", "verner", "fehlberg8")
 
 
 def _label_coverage(r: vd.Result) -> None:
@@ -134,13 +136,27 @@ def test_switched_runs_keep_modes_and_states_consistent(scene: Scene):
     assert modes == pytest.approx(scene.t_end, rel=1e-12)
 
 
-#: The honest bound on the energy residual: ``max |residual(t)| <= C rtol max(drive_work, stored)`` over the run,
-#: with ``atol = rtol / 100``, the constant ``C`` per method. Measured over about 13,000 generated runs of 1-4 s
-#: (c0 of 0 or 0.1 N s/m, switched and regularised friction, adaptive steps, rtol 1e-6, 1e-8 and 1e-10), the
-#: largest ``C`` seen: 38 (Dormand-Prince), 284 (Adams), 1,245 (BDF, at rtol 1e-10; BDF's constant grows as the
-#: tolerance tightens: medians 5, 40, 80 at rtol 1e-6, 1e-8, 1e-10). The bound leaves a factor 2.5 or more. Verner
-#: 6(5), which "auto" picks below rtol 1e-8: 13.6 over 600 runs of the thorough profile.
-ENERGY_BOUND = {"dopri5": 100.0, "adams": 1000.0, "bdf": 3000.0, "verner": 100.0}
+#: The honest bound on the energy residual: ``max |residual(t)| <= C rtol^p max(drive_work, stored)`` over the run,
+#: with ``atol = rtol / 100``, the constants ``(C, p)`` per method. Measured over about 13,000 generated runs of
+#: 1-4 s (c0 of 0 or 0.1 N s/m, switched and regularised friction, adaptive steps, rtol 1e-6, 1e-8 and 1e-10), the
+#: largest ``C`` seen with ``p = 1``: 38 (Dormand-Prince), 284 (Adams), 1,245 (BDF, at rtol 1e-10; BDF's constant
+#: grows as the tolerance tightens: medians 5, 40, 80 at rtol 1e-6, 1e-8, 1e-10). Verner 6(5), which "auto" picks
+#: below rtol 1e-8: 13.6 over 600 runs of the thorough profile, 2.8 over 600 others. Fehlberg 7(8) does not follow
+#: rtol: its error estimate, 41/840 h (k1 + k11 - k12 - k13), vanishes for a quadrature (y' = f(t)), so the
+#: energy columns (integrals of powers along the motion) are held only through the state, and its residual over
+#: 600 runs fell like rtol^(1/3): at most 0.07, 0.08, 0.10 rtol^(1/3) at rtol 1e-6, 1e-8, 1e-10 (worst on smooth
+#: regularised scenes without events, long steps). Each bound leaves a factor 2.5 or more.
+ENERGY_BOUND: dict[str, tuple[float, float]] = {
+    "dopri5": (100.0, 1.0), "adams": (1000.0, 1.0), "bdf": (3000.0, 1.0), "verner": (50.0, 1.0),
+    "fehlberg8": (0.3, 1.0 / 3.0),
+}
+
+
+def energy_bound(method: str, rtol: float) -> float:
+    """The bound on ``max |residual| / max(drive_work, stored)`` of a run of ``method`` at ``rtol``
+    (``ENERGY_BOUND``)."""
+    c, p = ENERGY_BOUND[method]
+    return c * rtol**p
 
 
 @RUNS
@@ -162,7 +178,7 @@ def test_the_energy_balance_closes_to_a_multiple_of_the_tolerance(scene: Scene, 
     # Against the drive work, or the energy stored at launch where that is larger: a launch with stretched
     # springs brings in energy the drive never did, and the integration error follows the energy in motion.
     scale = max(float(np.max(e["drive_work"])), float(np.max(e["stored"])))
-    bound = ENERGY_BOUND[r.settings["method"]] * rtol * scale
+    bound = energy_bound(r.settings["method"], rtol) * scale
     assert np.max(np.abs(e["residual"])) <= bound
     for loss in ("friction_dissipation", "damper_dissipation", "contact_dissipation"):
         assert e[loss][-1] >= -bound, loss  # dissipations are integrals of powers >= 0
@@ -247,7 +263,7 @@ def test_a_launch_a_hair_below_the_gap_touches_at_once():
                     atol=1e-10, energy=True)
     assert r.contact[1] or (r.events.kind[0] == "contact_on" and r.events.t[0] < 1e-9)
     assert r.energy is not None
-    assert np.max(np.abs(r.energy["residual"])) <= ENERGY_BOUND["dopri5"] * 1e-8 * np.max(r.energy["drive_work"])
+    assert np.max(np.abs(r.energy["residual"])) <= energy_bound("dopri5", 1e-8) * np.max(r.energy["drive_work"])
 
 
 def test_a_launch_on_the_gap_pushed_inward_touches_at_once():
