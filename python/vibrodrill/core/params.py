@@ -38,6 +38,12 @@ AXES: tuple[str, ...] = _FLOAT_FIELDS + DERIVED_AXES
 _CONFLICTS = {"beta": "m2", "frequency_ratio": "k2"}
 
 
+def check_hold(hold: Any) -> Hold:
+    """``hold`` if it is one of ``HOLDS`` (what a change of ``beta`` alone keeps); else a ValueError naming it (a
+    TypeError for a value that is not a str)."""
+    return _fields.to_choice("hold", hold, HOLDS)  # type: ignore[return-value]
+
+
 def check_axis_names(names: tuple[str, ...] | list[str], arg: str) -> None:
     """Refuse unknown axis names and the conflicting pairs ``beta``/``m2``, ``frequency_ratio``/``k2``."""
     for name in names:
@@ -152,7 +158,7 @@ class Params:
             ``DEFAULT_HOLD``) keeps the spring, so ``omega2`` changes with ``m2``; ``"frequency_ratio"`` keeps
             ``omega2 / omega1`` by scaling ``k2`` with ``m2``. Ignored when ``frequency_ratio`` is given.
         """
-        _fields.to_choice("hold", hold, HOLDS)
+        check_hold(hold)
         p = self
         if beta is not None:
             if frequency_ratio is None and hold == "frequency_ratio":
