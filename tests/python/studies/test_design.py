@@ -47,7 +47,7 @@ def test_design_with_a_callable_objective_and_bad_input():
 ])
 def test_design_arguments_are_converted_strictly(kwargs, message):
     args = {"bounds": BOUNDS, "progress": False, **kwargs}
-    with pytest.raises(TypeError if " has type " in message else ValueError, match=message):
+    with pytest.raises(TypeError if "has type" in message else ValueError, match=message):
         design(BASE, **args)
 
 

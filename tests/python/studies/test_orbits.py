@@ -140,7 +140,7 @@ def test_continue_cli_writes_table_and_figure(tmp_path):
 ])
 def test_shooting_and_continuation_arguments_are_converted_strictly(call, message):
     """The one rule: of the right type out of range a ValueError, of the wrong type a TypeError, naming them."""
-    with pytest.raises(TypeError if " has type " in message else ValueError, match=message):
+    with pytest.raises(TypeError if "has type" in message else ValueError, match=message):
         call()
 
 

@@ -319,7 +319,7 @@ def test_explicit_points_keep_their_order_and_have_no_grid_shape():
 def test_bad_arguments_raise_value_error_naming_them(kwargs, message):
     """The one rule: of the right type out of range a ValueError, of the wrong type a TypeError, naming them."""
     kwargs.setdefault("t_end", 1.0)
-    with pytest.raises(TypeError if " has type " in message else ValueError, match=message):
+    with pytest.raises(TypeError if "has type" in message else ValueError, match=message):
         sweep(vd.Params(), progress=False, **kwargs)
 
 

@@ -151,5 +151,5 @@ def test_a_warm_result_pickles_with_read_only_arrays():
 )
 def test_bad_warm_start_arguments_are_refused(kwargs, message):
     """The one rule: of the right type out of range a ValueError, of the wrong type a TypeError, naming them."""
-    with pytest.raises(TypeError if " has type " in message else ValueError, match=message):
+    with pytest.raises(TypeError if "has type" in message else ValueError, match=message):
         sweep(vd.Params(), t_end=10.0, progress=False, **kwargs)
