@@ -92,7 +92,7 @@ TEST(Adversarial, PartialSolutionReleasesTheUnusedSampleReservation) {
 TEST(Adversarial, LyapunovReorthonormalisesAStretchedFrameBeforeItsInterval) {
   Mode slip;
   slip.bit = BitMode::SlipForward;
-  detail::Lyapunov l(1e300, slip);
+  detail::Lyapunov l(1e300, slip, 1e-8, 1e-10);
   std::array<double, 16> phi{};
   for (int i = 0; i < 4; ++i) phi[static_cast<std::size_t>(5 * i)] = 1.0;
   // The stretch is tested every kStretchCheck points: true at the first tested point past the bound.
@@ -111,4 +111,32 @@ TEST(Adversarial, LyapunovReorthonormalisesAStretchedFrameBeforeItsInterval) {
   phi[15] = 1e-9;  // a contracting direction far below the others
   EXPECT_EQ(points_to_qr(20.0), detail::Lyapunov::kStretchCheck);
   EXPECT_DOUBLE_EQ(l.log_sums()[3], std::log(1e-9));
+}
+
+// Fact: a frame that shrinks uniformly (every exponent negative, a stable equilibrium) is re-orthonormalised once it
+// falls below the scale its tolerances resolve, rtol + atol / s within kShrinkPrecisionLoss of the unit frame's
+// rtol + atol, before its interval; the log sums carry the shrink exactly.
+TEST(Adversarial, LyapunovReorthonormalisesAShrinkingFrameBeforeItFallsUnderTheTolerances) {
+  const double rtol = 1e-8, atol = 1e-10;
+  const double s_min = detail::Lyapunov::smallest_scale(rtol, atol);
+  EXPECT_NEAR((rtol + atol / s_min) / (rtol + atol), detail::Lyapunov::kShrinkPrecisionLoss, 1e-12);
+  EXPECT_EQ(detail::Lyapunov::smallest_scale(1e-12, 1e-3), 1.0);  // an atol above rtol: the frame stays near 1
+  Mode slip;
+  slip.bit = BitMode::SlipForward;
+  detail::Lyapunov l(1e300, slip, rtol, atol);
+  std::array<double, 16> phi{};
+  const auto uniform = [&](double s) {
+    for (int i = 0; i < 4; ++i) phi[static_cast<std::size_t>(5 * i)] = s;
+  };
+  const auto points_to_qr = [&](double t0) {
+    for (long k = 1; k <= detail::Lyapunov::kStretchCheck; ++k)
+      if (l.update(t0 + static_cast<double>(k), slip, phi.data())) return k;
+    return 0L;
+  };
+  uniform(2.0 * s_min);  // shrunk, but resolved: no QR step
+  EXPECT_EQ(points_to_qr(0.0), 0L);
+  uniform(0.5 * s_min);  // below the scale: a QR step at the next tested point
+  EXPECT_EQ(points_to_qr(10.0), detail::Lyapunov::kStretchCheck);
+  for (int i = 0; i < 4; ++i) EXPECT_DOUBLE_EQ(l.log_sums()[static_cast<std::size_t>(i)], std::log(0.5 * s_min));
+  EXPECT_DOUBLE_EQ(phi[0], 1.0);
 }
