@@ -6,7 +6,7 @@ import dataclasses
 import functools
 import math
 import warnings
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
 from typing import TYPE_CHECKING, Any, Protocol, TypedDict
 
@@ -361,7 +361,7 @@ def simulate(
 
 
 def _checked_call(params: Params | None, options: SolverOptions | None, cancel: Cancel | None,
-                  shortcuts: dict[str, Any]) -> tuple[Params, SolverOptions]:
+                  shortcuts: Mapping[str, object]) -> tuple[Params, SolverOptions]:
     """``simulate``'s scene and options, their types checked (``TypeError`` naming the argument), the keyword
     shortcuts applied over ``options``."""
     p = Params() if params is None else params
