@@ -137,16 +137,21 @@ def to_reals(name: str, value: Any, range_text: str, ndim: int = 1) -> np.ndarra
         raise _non_real(name, value) or wrong_type(name, value, what, f"ndarray of {a.dtype}")
     if a.ndim != ndim:
         raise reject(name, value, range_text)
-    if not isinstance(value, np.ndarray) and a.size and not _all_floats(value):
-        error = _non_real(name, value)  # numpy reads True as 1 in a list of numbers
-        if error is not None:
-            raise error
+    if not isinstance(value, np.ndarray) and a.size and _holds_bools(value):
+        raise _non_real(name, value) or wrong_type(name, value, what)  # numpy reads True as 1 among numbers
     return np.ascontiguousarray(a, dtype=np.float64)
 
 
-def _all_floats(value: Any) -> bool:
-    """A flat list or tuple of Python floats: the common case, that needs no look at each element's type."""
-    return isinstance(value, (list, tuple)) and all(type(v) is float for v in value)
+_BOOLS = (bool, np.bool_)
+
+
+def _holds_bools(value: Any) -> bool:
+    """Whether a sequence numpy read as numbers holds a bool anywhere (``[True, 0, 0, 0]`` reads as ints)."""
+    items = value if isinstance(value, (list, tuple)) else np.asarray(value, dtype=object).ravel().tolist()
+    types = set(map(type, items))
+    if types & {list, tuple}:  # nested: look at every element
+        types = set(map(type, np.asarray(value, dtype=object).ravel().tolist()))
+    return bool(types & set(_BOOLS))
 
 
 def _non_real(name: str, value: Any) -> ArgumentTypeError | None:
