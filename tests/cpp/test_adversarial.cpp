@@ -120,7 +120,8 @@ TEST(Adversarial, LyapunovReorthonormalisesAShrinkingFrameBeforeItFallsUnderTheT
   const double rtol = 1e-8, atol = 1e-10;
   const double s_min = detail::Lyapunov::smallest_scale(rtol, atol);
   EXPECT_NEAR((rtol + atol / s_min) / (rtol + atol), detail::Lyapunov::kShrinkPrecisionLoss, 1e-12);
-  EXPECT_EQ(detail::Lyapunov::smallest_scale(1e-12, 1e-3), 1.0);  // an atol above rtol: the frame stays near 1
+  // an atol far above rtol: the frame shrinks by kShrinkPrecisionLoss at most
+  EXPECT_NEAR(detail::Lyapunov::smallest_scale(1e-12, 1e-3), 1.0 / detail::Lyapunov::kShrinkPrecisionLoss, 1e-9);
   Mode slip;
   slip.bit = BitMode::SlipForward;
   detail::Lyapunov l(1e300, slip, rtol, atol);

@@ -48,7 +48,7 @@ TEST(Lyapunov, QrStepRecoversTheTriangularFactor) {
   RowMatrix phi = Q0 * triangular(a);
   Mode slide;
   slide.bit = BitMode::SlipForward;
-  detail::Lyapunov lyap(0.5, slide);
+  detail::Lyapunov lyap(0.5, slide, 1e-8, 1e-10);
   EXPECT_FALSE(lyap.update(0.25, slide, phi.data()));  // not due before one interval
   ASSERT_TRUE(lyap.update(0.5, slide, phi.data()));
   EXPECT_LT((phi - Q0).cwiseAbs().maxCoeff(), 1e-13);
@@ -76,12 +76,12 @@ TEST(Lyapunov, SwitchIntoStickCollapsesTheFourthDirection) {
   stick.bit = BitMode::Stick;
   slide.bit = BitMode::SlipForward;
   RowMatrix phi = rotation();
-  detail::Lyapunov from_stick(1.0, stick);
+  detail::Lyapunov from_stick(1.0, stick, 1e-8, 1e-10);
   EXPECT_FALSE(from_stick.update(0.5, slide, phi.data()));
   EXPECT_TRUE(from_stick.update(1.0, slide, phi.data()));
   EXPECT_FALSE(from_stick.collapsed());
   EXPECT_TRUE(std::isfinite(from_stick.log_sums()[3]));
-  detail::Lyapunov lyap(1.0, slide);
+  detail::Lyapunov lyap(1.0, slide, 1e-8, 1e-10);
   phi = rotation();
   EXPECT_FALSE(lyap.update(0.2, stick, phi.data()));
   EXPECT_FALSE(lyap.update(0.4, slide, phi.data()));

@@ -11,8 +11,9 @@ Lyapunov::Lyapunov(double interval, const Mode& initial, double rtol, double ato
     : interval_(interval), min_scale_(smallest_scale(rtol, atol)), next_(interval), last_bit_(initial.bit) {}
 
 double Lyapunov::smallest_scale(double rtol, double atol) {
-  // rtol + atol / s <= kShrinkPrecisionLoss (rtol + atol): at most 1 (an atol above rtol keeps a frame of about 1).
-  return std::min(1.0, atol / (kShrinkPrecisionLoss * (rtol + atol) - rtol));
+  // rtol + atol / s <= kShrinkPrecisionLoss (rtol + atol): about atol / (9 rtol) where rtol dominates, and
+  // 1 / kShrinkPrecisionLoss where atol does (the frame then shrinks by that factor at most between QR steps).
+  return atol / (kShrinkPrecisionLoss * (rtol + atol) - rtol);
 }
 
 bool Lyapunov::update(double t, const Mode& m, double* phi) {

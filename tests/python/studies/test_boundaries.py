@@ -297,14 +297,15 @@ def test_ctrl_c_during_the_one_parameter_runs_stops_boundaries_there(monkeypatch
 @pytest.mark.parametrize("box, message", [
     ({"beta": (0.5, 0.6, 0.7), "frequency_ratio": (0.6, 0.9)}, r"box\['beta'\] = \(0.5, 0.6, 0.7\) is out of range"),
     ({"beta": 0.5, "frequency_ratio": (0.6, 0.9)}, r"box\['beta'\] = 0.5 is out of range: must be a pair"),
-    ({"beta": ("a", 0.7), "frequency_ratio": (0.6, 0.9)}, r"box\['beta'\]\[0\] = 'a' is out of range"),
-    ({"beta": (True, 0.7), "frequency_ratio": (0.6, 0.9)}, r"box\['beta'\]\[0\] = True is out of range"),
+    ({"beta": ("a", 0.7), "frequency_ratio": (0.6, 0.9)}, r"box\['beta'\]\[0\] = 'a' has type str"),
+    ({"beta": (True, 0.7), "frequency_ratio": (0.6, 0.9)}, r"box\['beta'\]\[0\] = True has type bool"),
     ({"beta": (0.7, 0.5), "frequency_ratio": (0.6, 0.9)}, r"box\['beta'\] = \(0.7, 0.5\) is out of .* low < high"),
 ])
 def test_a_bad_box_or_axes_range_names_the_argument_its_value_and_the_valid_range(pd_start, box, message):
     # Behaviour: the one strict range check (_fields.check_range) for continue_boundary's box and for the axes of
-    # vd.boundaries, each error naming the argument it came from.
-    with pytest.raises(ValueError, match=message):
+    # vd.boundaries, each error naming the argument it came from (the one rule: a TypeError for a wrong type).
+    error = TypeError if "has type" in message else ValueError
+    with pytest.raises(error, match=message):
         vd.continue_boundary(pd_start, axes=PLANE, box=box)
-    with pytest.raises(ValueError, match=message.replace("box", "axes", 1)):
+    with pytest.raises(error, match=message.replace("box", "axes", 1)):
         vd.boundaries(STICK_CYCLE, box)
