@@ -35,7 +35,16 @@ import numpy as np
 
 from .. import _core
 from .._core import IntegrationError
-from .._support.checks import count_at_least, finite_real, finite_reals, require, to_choice, to_flag, to_state
+from .._support.checks import (
+    count_at_least,
+    finite_real,
+    finite_reals,
+    require,
+    to_choice,
+    to_flag,
+    to_state,
+    wrong_type,
+)
 from .._support.frozen import ReadOnlyArrays
 from .._support.optional import optional_import
 from .._support.parallel import Progress, ProgressArg, check_workers, parallel_map
@@ -452,7 +461,9 @@ def reduce_point(task: PointTask, r: Result) -> PointOutcome:
 
 
 def _grid_points(grid: Mapping[str, Any]) -> tuple[tuple[str, ...], list[dict[str, float]], tuple[int, ...]]:
-    if not isinstance(grid, Mapping) or not grid:
+    if not isinstance(grid, Mapping):
+        raise wrong_type("grid", grid, "a non-empty dict axis name -> values")
+    if not grid:
         raise ValueError(f"grid = {grid!r} is out of range: must be a non-empty dict axis name -> values")
     names = tuple(grid)
     check_axis_names(names, "grid")
@@ -471,7 +482,9 @@ def _explicit_points(points: Sequence[Mapping[str, Any]]) -> tuple[tuple[str, ..
     if isinstance(points, (str, bytes, Mapping)) or not isinstance(points, Sequence) or len(points) == 0:
         raise ValueError(f"points = {points!r} is out of range: must be a non-empty list of dicts")
     first = points[0]
-    if not isinstance(first, Mapping) or not first:
+    if not isinstance(first, Mapping):
+        raise wrong_type("points[0]", first, "a non-empty dict axis name -> value")
+    if not first:
         raise ValueError(
             f"points[0] = {first!r} is out of range: must be a non-empty dict axis name -> value"
         )
@@ -479,7 +492,9 @@ def _explicit_points(points: Sequence[Mapping[str, Any]]) -> tuple[tuple[str, ..
     check_axis_names(names, "points")
     out: list[dict[str, float]] = []
     for i, pt in enumerate(points):
-        if not isinstance(pt, Mapping) or set(pt) != set(names):
+        if not isinstance(pt, Mapping):
+            raise wrong_type(f"points[{i}]", pt, f"a dict with exactly the keys {list(names)}")
+        if set(pt) != set(names):
             raise ValueError(
                 f"points[{i}] = {pt!r} is out of range: must be a dict with exactly the keys {list(names)}"
             )
@@ -516,7 +531,7 @@ def check_solver(solver: Mapping[str, Any] | None, base: Params) -> tuple[dict[s
     (a bad value raises ``ValueError`` naming it), and the core's options they make. ``"auto"`` is resolved per
     point by ``simulate``, so it is checked as the method it picks for the base parameters."""
     if solver is not None and not isinstance(solver, Mapping):
-        raise ValueError(f"solver = {solver!r} is out of range: must be a dict of solver options")
+        raise wrong_type("solver", solver, "a dict of solver options")
     solver_d = dict(solver or {})
     for key in solver_d:
         if key not in _SOLVER_KEYS:
@@ -539,9 +554,7 @@ def _check_samples(t_end: float, t_settle: float, dt: float, core_options: _core
 
 def _check_metrics(metrics: Mapping[str, MetricFn] | None) -> dict[str, MetricFn]:
     if metrics is not None and not isinstance(metrics, Mapping):
-        raise ValueError(
-            f"metrics = {metrics!r} is out of range: must be a dict name -> callable(Result) -> float"
-        )
+        raise wrong_type("metrics", metrics, "a dict name -> callable(Result) -> float")
     user = dict(metrics or {})
     for name, fn in user.items():
         if not isinstance(name, str) or not name or name in _RESERVED:

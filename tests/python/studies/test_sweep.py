@@ -306,6 +306,9 @@ def test_explicit_points_keep_their_order_and_have_no_grid_shape():
             r"points\[1\] = .* must be a dict with exactly the keys",
         ),
         (dict(points=[]), r"points = \[\] is out of range"),
+        (dict(grid=[("m2", [100.0])]), r"grid = .* has type list: must be a non-empty dict"),
+        (dict(points=[{"m2": 90.0}, 95.0]), r"points\[1\] = 95.0 has type float: must be a dict with exactly"),
+        (dict(grid={"m2": [100.0]}, metrics=[len]), r"metrics = .* has type list: must be a dict"),
         (dict(grid={"m2": [100.0]}, n_section=2.7), "n_section = 2.7 has type float: must be an integer"),
         (dict(grid={"m2": [100.0]}, workers=1.5), "workers = 1.5 has type float: must be an integer"),
         (dict(grid={"m2": [100.0]}, y0=[[0.0], 0.0, 0.0, 0.0]), r"y0\[0\] = \[0.0\] has type list"),
@@ -313,7 +316,7 @@ def test_explicit_points_keep_their_order_and_have_no_grid_shape():
         (dict(grid={"m2": [100.0]}, y0=np.zeros((4, 1))), r"(?s)y0 = .* is out of range: must be a 1-D sequence"),
         (dict(grid={"m2": [100.0]}, t_settle="0.5"), r"t_settle = '0.5' has type str: must be a real"),
         (dict(grid={"m2": [1 + 2j]}), r"grid\['m2'\]\[0\] = \(1\+2j\) has type complex: must be a real"),
-        (dict(grid={"m2": [100.0]}, solver=[("rtol", 1e-6)]), r"solver = .* is out of range: must be a dict"),
+        (dict(grid={"m2": [100.0]}, solver=[("rtol", 1e-6)]), r"solver = .* has type list: must be a dict"),
     ],
 )
 def test_bad_arguments_raise_value_error_naming_them(kwargs, message):
