@@ -15,11 +15,11 @@ from typing import Any
 
 import numpy as np
 
-from .._support.checks import count_at_least, finite_reals, require
-from .._support.parallel import ProgressArg
+from .._support.checks import check_work, count_at_least, finite_reals, require
+from .._support.parallel import PartialInterrupt, ProgressArg
 from ..core.params import DEFAULT_HOLD, Hold, Params
 from .orbits import PeriodicOrbit, find_periodic_orbit
-from .sweep import SweepResult, sweep
+from .sweep import POINT_BYTES, SweepResult, sweep
 
 
 def impact_power(table: Mapping[str, np.ndarray]) -> np.ndarray:
@@ -105,7 +105,8 @@ def design(
         Bad bounds, counts or objective, or no feasible point in the coarse grid.
     KeyboardInterrupt
         Ctrl-C during one of the sweeps: the search needs every round, so it stops rather than refine a grid
-        whose points were not all run.
+        whose points were not all run. The exception's ``partial`` holds the rounds run (a list of
+        ``SweepResult``, the last one interrupted).
     """
     require("base", base, Params)
     if not isinstance(bounds, Mapping) or not bounds:
@@ -118,6 +119,7 @@ def design(
             raise ValueError(f"bounds[{ax!r}] = {lh!r} is out of range: must be (low, high) with low < high")
         lo[ax], hi[ax] = pair
     n = count_at_least("n", n, 2)
+    check_work("n", repr(n), n ** len(lo), POINT_BYTES, f"points in each grid of {len(lo)} axes")
     refine = count_at_least("refine", refine, 0)
     f = OBJECTIVES.get(objective) if isinstance(objective, str) else objective
     if f is None or not callable(f):
@@ -131,9 +133,10 @@ def design(
     for _ in range(refine + 1):
         grid = {ax: np.linspace(lo[ax], hi[ax], n) for ax in bounds}
         res = sweep(base, grid=grid, t_end=t_end, progress=progress, hold=hold, **sweep_kwargs)
-        if res.interrupted:
-            raise KeyboardInterrupt  # the sweep kept what finished; a search over part of a grid would mislead
         rounds.append(res)
+        if res.interrupted:  # a search over part of a grid would mislead: stop, with the rounds run
+            raise PartialInterrupt(f"design interrupted in round {len(rounds)} of {refine + 1}: the rounds run are "
+                                   "in .partial (the last one partial)", rounds)
         ok = res.ok & (res.column("regime") == "periodic_vibro_impact")
         vals = np.asarray(f(res.table), dtype=float)
         ok &= np.isfinite(vals)

@@ -21,6 +21,7 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
+from .. import _core
 from .._core import IntegrationError, Interrupted
 from .._support.checks import finite_real, positive_real, reject, require
 from .._support.frozen import ReadOnlyArrays
@@ -149,6 +150,17 @@ def _derived_runs(t_end: float, t_transient: float | None, t_from: float) -> tup
             _Derived(window, t_end - t_from, window, "the Lyapunov run's t_end"))
 
 
+def _lyapunov_run_error(e: ValueError, given: SolverOptions, run: _Derived) -> ValueError:
+    """The core's refusal of the Lyapunov run, naming what the caller wrote: the variational run this module adds
+    needs switched friction and located events; any other message in the caller's terms (``run``)."""
+    if str(e).startswith("variational = "):  # the variational run this function adds, not the caller's option
+        return ValueError(
+            f"friction = {given.friction!r}, event_location = {given.event_location!r} is out of range: "
+            "lyapunov_exponents needs friction='switched' and event_location='roots' (the exponents come from "
+            "the variational equations with the saltation matrix at every located switch)")
+    return run.message(e)
+
+
 def _spectrum(r: Result, p: Params, t_from: float, interval: float) -> LyapunovSpectrum:
     """The spectrum a Lyapunov run (started at t_from) carries, complete or partial."""
     assert r.lyapunov_times is not None and r.lyapunov_trace is not None  # the run had lyapunov_interval
@@ -234,8 +246,13 @@ def lyapunov_exponents(
             raise TypeError(f"lyapunov_exponents() sets {name} itself: pass interval, not {name}")
     given = (SolverOptions() if options is None else require("options", options, SolverOptions)).replace(**shortcuts)
     transient, window = _derived_runs(t_end_f, t_transient, t_from)
+    lyapunov_run = given.replace(variational=True, lyapunov_interval=interval_f)
+    try:  # the Lyapunov run's checks, before the transient run (which would otherwise run first, for nothing)
+        _core.check_run(p._core_view(), lyapunov_run.resolve(p)[0].to_core(), t_end_f - t_from, [0.0] * 4)
+    except ValueError as e:
+        raise _lyapunov_run_error(e, given, window) from None
     y = _after_transient(p, t_from, y0, given, cancel, transient)
-    return _measure(p, t_end_f - t_from, y, given, cancel, window, t_from, interval_f)
+    return _measure(p, t_end_f - t_from, y, given, lyapunov_run, cancel, window, t_from, interval_f)
 
 
 def _after_transient(p: Params, t_from: float, y0: Sequence[float] | np.ndarray | None, given: SolverOptions,
@@ -254,19 +271,15 @@ def _after_transient(p: Params, t_from: float, y0: Sequence[float] | np.ndarray 
 
 
 def _measure(p: Params, span: float, y: Sequence[float] | np.ndarray | None, given: SolverOptions,
-             cancel: Cancel | None, run: _Derived, t_from: float, interval: float) -> LyapunovSpectrum:
-    """The Lyapunov run over ``span`` from ``y``: the variational equations with a QR step every ``interval``; an
-    early stop carries its partial spectrum, a bad argument is named in the caller's terms."""
+             lyapunov_run: SolverOptions, cancel: Cancel | None, run: _Derived, t_from: float,
+             interval: float) -> LyapunovSpectrum:
+    """The Lyapunov run over ``span`` from ``y`` with ``lyapunov_run`` (the variational equations with a QR step
+    every ``interval``); an early stop carries its partial spectrum, a bad argument is named in the caller's
+    terms."""
     try:
-        r = simulate(p, t_end=span, y0=y, t_eval=[], cancel=cancel,
-                     options=given.replace(variational=True, lyapunov_interval=interval))
+        r = simulate(p, t_end=span, y0=y, t_eval=[], cancel=cancel, options=lyapunov_run)
     except ValueError as e:
-        if str(e).startswith("variational = "):  # the variational run this function adds, not the caller's option
-            raise ValueError(
-                f"friction = {given.friction!r}, event_location = {given.event_location!r} is out of range: "
-                "lyapunov_exponents needs friction='switched' and event_location='roots' (the exponents come from "
-                "the variational equations with the saltation matrix at every located switch)") from None
-        raise run.message(e) from None
+        raise _lyapunov_run_error(e, given, run) from None
     except (IntegrationError, Interrupted) as e:
         partial = getattr(e, "result", None)
         e.spectrum = None if partial is None else _spectrum(partial, p, t_from, interval)  # type: ignore[union-attr]
