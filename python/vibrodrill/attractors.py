@@ -30,6 +30,7 @@ import numpy as np
 from ._fields import check_range, finite_real, finite_reals, positive_real, require
 from ._frozen import ReadOnlyArrays
 from ._parallel import ProgressArg, check_workers, parallel_map
+from .analysis.measures import section_period
 from .design_atlas import check_resolution
 from .limit_cycle import _first_touches
 from .params import Params
@@ -42,7 +43,6 @@ from .sweeps import (
     _error_text,
     _PointTask,
     _reduce,
-    _section_period,
     _simulate_point,
 )
 
@@ -135,7 +135,7 @@ def _joint_period(z: np.ndarray, p: Params) -> int:
     """The period (in returns) of the section points ``z`` (rows ``(x1, x1', x2')`` at successive first touches):
     the least common multiple of its columns' periods (0 when one does not repeat), since all three must repeat."""
     scales = (p.v / p.omega1, p.v, p.v)
-    periods = [_section_period(z[:, j], PERIOD_RTOL * s) for j, s in enumerate(scales)]
+    periods = [section_period(z[:, j], PERIOD_RTOL * s) for j, s in enumerate(scales)]
     return 0 if min(periods) == 0 else math.lcm(*periods)
 
 

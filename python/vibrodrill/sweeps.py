@@ -39,8 +39,15 @@ from ._fields import count_at_least, finite_real, finite_reals, require
 from ._frozen import ReadOnlyArrays
 from ._optional import optional_import
 from ._parallel import Progress, ProgressArg, check_workers, parallel_map
-from .analysis.measures import REGIMES, classify, impacts, summarize
-from .analysis.signal import detect_period, values_at_upward_crossings
+from .analysis.measures import (
+    PERIOD_MAX,
+    PERIOD_RTOL,
+    PERIOD_WINDOW,
+    REGIMES,
+    impacts,
+    summarize_with_sections,
+)
+from .analysis.signal import detect_period
 from .lyapunov import LYAPUNOV_INTERVAL
 from .options import SolverOptions
 from .params import AXES, DEFAULT_HOLD, HOLDS, Hold, Params, check_axis_names
@@ -68,15 +75,6 @@ FLOAT_METRICS: tuple[str, ...] = tuple(m for m in METRICS if m not in INT_METRIC
 SECTION_AT_SLIP = "section_at_slip"
 #: Poincare sections kept per point.
 SECTIONS: tuple[str, ...] = ("impact_velocity", "stick_x1")
-
-#: Longest Poincare period looked for [section samples].
-PERIOD_MAX = 8
-#: Periodicity is judged on the last this many section samples of the tail (a transient at the start of
-#: the tail does not count).
-PERIOD_WINDOW = 32
-#: Section samples count as repeating when they agree to this fraction of the scale ``v`` (velocities)
-#: or ``v / omega1`` (displacements).
-PERIOD_RTOL = 1e-4
 
 #: Default sample interval over the tail [s]: about 100 samples per stick-slip cycle of the paper's case.
 DEFAULT_SAMPLE_INTERVAL = 2e-3
@@ -389,42 +387,12 @@ def _evaluate_line(
     return tuple(out)
 
 
-def _section_period(values: np.ndarray, atol: float) -> int:
-    """The sweep's reading of a section's period: ``analysis.detect_period`` to ``atol`` over the last
-    ``PERIOD_WINDOW`` samples, up to ``PERIOD_MAX``, with at least ``max(2 q, 4)`` comparisons for period q."""
-    return detect_period(
-        values, rtol=0.0, atol=atol, max_period=PERIOD_MAX, min_repeats=2, window=PERIOD_WINDOW, min_comparisons=4
-    )
-
-
 def _reduce(task: _PointTask, r: Result) -> _PointOutcome:
-    p = task.params
-    t0 = task.t_settle
-    s = summarize(r, t_from=t0)
-    ev = r.events
-    tail = ev.t >= t0
-    imp = impacts(r, t_from=t0)
-    impact_velocity = imp.bit_velocity
+    """One point's run reduced to its metrics, its sections and its regime: ``summarize`` over the tail (the one
+    reading of the period and the regime), the blow energy and impulse, the user metrics."""
+    s, sec = summarize_with_sections(r, t_from=task.t_settle)
+    imp = impacts(r, t_from=task.t_settle)
     impulses = imp.impulse[np.isfinite(imp.t_off)]  # the contacts that ended before t_end
-    slip = tail & (ev.kind == "slip")
-    at_slip = bool(np.any(slip))
-    if at_slip:
-        stick_x1 = ev.state[slip, 0]
-    else:
-        w = r.t >= t0
-        stick_x1 = values_at_upward_crossings(r.t[w], r.x1[w], r.v1[w])
-    n_sec = task.n_section
-    impact_velocity = impact_velocity[impact_velocity.size - min(n_sec, impact_velocity.size) :]
-    stick_x1 = stick_x1[stick_x1.size - min(n_sec, stick_x1.size) :]
-
-    period_x1 = _section_period(stick_x1, PERIOD_RTOL * (p.v / p.omega1))
-    period_impact = _section_period(impact_velocity, PERIOD_RTOL * p.v) if impact_velocity.size else 1
-    period = 0 if (period_x1 == 0 or period_impact == 0) else max(period_x1, period_impact)
-    # Stick and impacts from the event log, so a stick shorter than a sample still counts.
-    has_stick = bool(np.any(tail & (ev.kind == "stick")))
-    regime = classify(has_stick, len(imp) > 0, period, s.striker_extra_oscillation, oscillating=s.cycles > 0,
-                      lyapunov=s.lyapunov, lyapunov_spread=s.lyapunov_spread)
-
     floats = {
         "frequency": s.frequency,
         "stick_fraction": s.stick_fraction,
@@ -438,13 +406,14 @@ def _reduce(task: _PointTask, r: Result) -> _PointOutcome:
     }
     for name, fn in task.metrics:
         floats[name] = float(fn(r))
+    n_sec = task.n_section
     return _PointOutcome(
         index=task.index,
         floats=floats,
-        ints={"cycles": int(s.cycles), "section_period": int(period_x1)},
-        at_slip=at_slip,
-        regime=regime,
-        sections={"impact_velocity": np.array(impact_velocity), "stick_x1": np.array(stick_x1)},
+        ints={"cycles": int(s.cycles), "section_period": int(sec.period_x1)},
+        at_slip=sec.at_slip,
+        regime=s.regime,
+        sections={name: np.array(getattr(sec, name)[max(getattr(sec, name).size - n_sec, 0) :]) for name in SECTIONS},
         error="",
     )
 

@@ -16,10 +16,11 @@ import pytest
 
 import vibrodrill as vd
 from vibrodrill._parallel import Progress
+from vibrodrill.analysis.measures import section_period
 from vibrodrill.cli import main as sweep_main
 from vibrodrill.cli.sweep import register
 from vibrodrill.plotting import plot_bifurcation, plot_regime_map
-from vibrodrill.sweeps import SweepResult, _section_period, point_params, sweep
+from vibrodrill.sweeps import SweepResult, point_params, sweep
 
 KICK = [0.0, -0.06, 0.0, 0.0]  # striker pulled back: oscillation and impacts within a second or two
 SMALL_GRID = {"m2": [90.0, 100.0, 120.0], "gap": [0.01, 0.025]}
@@ -377,11 +378,11 @@ def test_sections_keep_the_last_n_section_values_of_the_tail():
 
 def test_section_period_finds_period_q_and_refuses_irregular_sequences():
     rng = np.random.default_rng(1)
-    assert _section_period(np.full(20, 0.3), 1e-6) == 1
-    assert _section_period(np.tile([0.1, 0.5, 0.2], 8), 1e-6) == 3
-    assert _section_period(np.tile([0.1, 0.5, 0.2], 8) + 1e-3 * rng.standard_normal(24), 1e-6) == 0
-    assert _section_period(rng.standard_normal(50), 1e-3) == 0
-    assert _section_period(np.full(3, 0.3), 1e-6) == 0  # too short to tell
+    assert section_period(np.full(20, 0.3), 1e-6) == 1
+    assert section_period(np.tile([0.1, 0.5, 0.2], 8), 1e-6) == 3
+    assert section_period(np.tile([0.1, 0.5, 0.2], 8) + 1e-3 * rng.standard_normal(24), 1e-6) == 0
+    assert section_period(rng.standard_normal(50), 1e-3) == 0
+    assert section_period(np.full(3, 0.3), 1e-6) == 0  # too short to tell
 
 
 def test_table_accessors_and_to_pandas():

@@ -6,6 +6,7 @@ Post-processing of result arrays with numpy; no numerics that belong in the core
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import NamedTuple
 
 import numpy as np
 
@@ -13,7 +14,14 @@ from .._fields import finite_real, positive_real, reject, require, to_real
 from .._frozen import ReadOnlyArrays
 from ..lyapunov import largest_over
 from ..simulation import STICK, Result
-from .signal import detect_period, fft_frequency, local_maxima, settling_index, upward_crossings
+from .signal import (
+    detect_period,
+    fft_frequency,
+    local_maxima,
+    settling_index,
+    upward_crossings,
+    values_at_upward_crossings,
+)
 
 #: Regime labels, in the order of the regime-map legend (``"failed"``: the run raised).
 REGIMES: tuple[str, ...] = (
@@ -27,6 +35,20 @@ REGIMES: tuple[str, ...] = (
     "irregular",
     "failed",
 )
+#: Longest Poincare period looked for [section samples].
+PERIOD_MAX = 8
+#: A section has settled when its last ``2 * SETTLE_WINDOW`` samples, read as two windows, either repeat with a
+#: period of at most ``PERIOD_MAX`` or, where they do not repeat, spread alike (``SPREAD_RATIO``). The period is
+#: judged on these last ``PERIOD_WINDOW`` samples (a transient before them does not count).
+SETTLE_WINDOW = 16
+PERIOD_WINDOW = 2 * SETTLE_WINDOW
+#: Section samples count as repeating when they agree to this fraction of the scale ``v`` (velocities) or
+#: ``v / omega1`` (displacements).
+PERIOD_RTOL = 1e-4
+#: Where the section does not repeat, its two windows count as one steady (chaotic or quasi-periodic) motion when
+#: the range of each is at most this factor times the other's; a transient decaying to an orbit with a Floquet
+#: multiplier of modulus below 0.957 shrinks its range by more than that over 16 samples.
+SPREAD_RATIO = 2.0
 #: Where the Poincare section does not repeat (``"irregular"``) and the run carries its largest Lyapunov exponent
 #: ``lam`` [1/s] with the spread ``d`` of its running estimate (``lyapunov.largest_over``), the label is
 #: ``"chaotic"`` when ``lam > max(CHAOS_SPREAD_FACTOR d, CHAOS_FLOOR)`` and ``"quasi_periodic"`` otherwise. The
@@ -174,6 +196,101 @@ def impacts(result: Result, t_from: float = 0.0, t_to: float | None = None, peri
     )
 
 
+@dataclass(frozen=True, eq=False)
+class Sections(ReadOnlyArrays):
+    """The Poincare sections of a window of a run and what they say: the one reading of the period and of the
+    settling, shared by :func:`summarize` and the sweep (read-only arrays).
+
+    Attributes
+    ----------
+    impact_velocity : ndarray
+        The absolute bit velocity ``x1' + v`` [m/s] at each ``contact_on`` event of the window.
+    stick_x1 : ndarray
+        The relative bit displacement ``x1`` [m] at each ``slip`` event (end of a stick) of the window or, when the
+        window has none, at each upward zero crossing of ``x1'`` (from the samples, cubic Hermite).
+    at_slip : bool
+        Which of the two ``stick_x1`` holds (True: at ``slip`` events).
+    period_x1 : int
+        Period of ``stick_x1`` (0: none up to ``PERIOD_MAX``).
+    period : int
+        Period of the motion: ``period_x1`` and, where there are impacts, the period of ``impact_velocity``, the
+        larger of the two; 0 when either does not repeat.
+    settled : bool
+        The sections read the same over two windows of ``SETTLE_WINDOW`` samples: they repeat (``period > 0``) or
+        they spread alike (``SPREAD_RATIO``); also True where the window holds no section point at all.
+    """
+
+    impact_velocity: np.ndarray
+    stick_x1: np.ndarray
+    at_slip: bool
+    period_x1: int
+    period: int
+    settled: bool
+
+
+def section_period(values: np.ndarray, atol: float) -> int:
+    """The period of a Poincare section [samples], the one reading: ``signal.detect_period`` to ``atol`` over the
+    last ``PERIOD_WINDOW`` samples, up to ``PERIOD_MAX``, with at least ``max(2 q, 4)`` comparisons for period q."""
+    return detect_period(
+        values, rtol=0.0, atol=atol, max_period=PERIOD_MAX, min_repeats=2, window=PERIOD_WINDOW, min_comparisons=4
+    )
+
+
+def spread_alike(values: np.ndarray) -> bool:
+    """Whether the last two windows of ``SETTLE_WINDOW`` section samples spread alike: the range of each at most
+    ``SPREAD_RATIO`` times the other's (False with fewer than ``2 * SETTLE_WINDOW`` samples)."""
+    v = np.asarray(values, dtype=float)
+    if v.size < 2 * SETTLE_WINDOW:
+        return False
+    older, newer = np.ptp(v[-2 * SETTLE_WINDOW : -SETTLE_WINDOW]), np.ptp(v[-SETTLE_WINDOW:])
+    return bool(newer <= SPREAD_RATIO * older and older <= SPREAD_RATIO * newer)
+
+
+def read_sections(
+    result: Result, t_from: float, before: Sections | None = None, rtol: float = PERIOD_RTOL
+) -> Sections:
+    """The Poincare sections of ``result`` from ``t_from`` on (see :class:`Sections`) and their reading.
+
+    Parameters
+    ----------
+    result : Result
+        A run; samples are needed only where the window has no ``slip`` event (the ``stick_x1`` section is then
+        read at the upward zero crossings of ``x1'``).
+    t_from : float
+        Start of the window [s].
+    before : Sections, optional
+        The sections of the window just before this run (a run continued from where an earlier one ended): their
+        points come first, for the period and the settling (``stick_x1`` only where both read it alike).
+    rtol : float
+        Tolerance of the period, as a fraction of the scale ``v`` (velocities) or ``v / omega1`` (displacements).
+    """
+    p = result.params
+    ev = result.events
+    tail = ev.t >= t_from
+    impact_velocity = ev.state[tail & (ev.kind == "contact_on"), 2] + p.v
+    slip = tail & (ev.kind == "slip")
+    at_slip = bool(np.any(slip))
+    if at_slip:
+        stick_x1 = ev.state[slip, 0]
+    else:
+        w = result.t >= t_from
+        stick_x1 = values_at_upward_crossings(result.t[w], result.x1[w], result.v1[w])
+    if before is not None:
+        impact_velocity = np.concatenate([before.impact_velocity, impact_velocity])
+        if before.at_slip == at_slip:
+            stick_x1 = np.concatenate([before.stick_x1, stick_x1])
+    period_x1 = section_period(stick_x1, rtol * (p.v / p.omega1))
+    period_impact = section_period(impact_velocity, rtol * p.v) if impact_velocity.size else 1
+    period = 0 if (period_x1 == 0 or period_impact == 0) else max(period_x1, period_impact)
+    if period or stick_x1.size == 0:
+        settled = True
+    else:
+        settled = spread_alike(stick_x1) and (
+            impact_velocity.size < 2 * SETTLE_WINDOW or spread_alike(impact_velocity)
+        )
+    return Sections(impact_velocity, stick_x1, at_slip, period_x1, period, settled)
+
+
 @dataclass(frozen=True)
 class Summary:
     """Steady-state measures over the tail of a run.
@@ -182,7 +299,7 @@ class Summary:
     ----------
     frequency : float
         Cycle frequency [rad/s] from the upward zero crossings of the relative bit velocity ``x1'``
-        (a Poincare section; NaN if fewer than two cycles).
+        (NaN if fewer than two cycles).
     fft_frequency : float
         Dominant frequency [rad/s] of the bit's relative displacement ``x1`` over the window (Hann window,
         interpolated peak).
@@ -191,8 +308,8 @@ class Summary:
     cycles : int
         Number of full cycles measured.
     period_n : int
-        Period of the Poincare section (the bit's velocity maximum in each cycle): 1 periodic, n > 1 a
-        period-n (multi-cycle) orbit, 0 none found up to 8 (irregular).
+        Period of the Poincare sections (:func:`read_sections`: ``x1`` at each stick end, and the bit velocity at
+        each impact): 1 periodic, n > 1 a period-n (multi-cycle) orbit, 0 none found up to ``PERIOD_MAX``.
     stick_fraction : float
         Fraction of the measured time spent in stick [-].
     impacts_per_cycle : float
@@ -208,13 +325,15 @@ class Summary:
     bit_velocity_max : float
         Largest absolute bit velocity in the window [m/s].
     striker_extra_oscillation : bool
-        The striker's velocity has more local maxima than the bit has cycles (the paper's beta = 0.1 case).
+        The striker's velocity has more local maxima than the bit has cycles (the paper's beta = 0.1 case): a
+        descriptor beside the regime, not a regime of its own.
     reversals_per_cycle : float
         Backward-slip onsets per cycle.
     settling_time : float
-        Time [s] after which the section stays within 1 % of its final range (see ``settling_index``).
+        Time [s] after which the bit's velocity maximum per cycle stays within 1 % of its final range (see
+        ``settling_index``).
     regime : str
-        One of ``REGIMES``.
+        One of ``REGIMES`` (:func:`classify` of the event log and the sections).
     t_from : float
         Start of the measured window [s].
     lyapunov : float
@@ -222,6 +341,8 @@ class Summary:
         (``simulate(..., variational=True, lyapunov_interval=...)``); else NaN.
     lyapunov_spread : float
         How far its running estimate strays over the second half of the window [1/s] (NaN without a trace).
+    settled : bool
+        The sections have settled (``Sections.settled``).
     """
 
     frequency: float
@@ -243,6 +364,7 @@ class Summary:
     t_from: float
     lyapunov: float = float("nan")
     lyapunov_spread: float = float("nan")
+    settled: bool = True
 
 
 def failed_summary(t_from: float = float("nan")) -> Summary:
@@ -300,26 +422,16 @@ def _section_label(
     return "weak_impact_extra_oscillation" if extra_oscillation else "periodic_vibro_impact"
 
 
-def summarize(result: Result, t_from: float | None = None, section_rtol: float = 1e-3) -> Summary:
-    """Steady measures over the tail of a run: frequency, period, stick fraction, impacts, regime.
+class _Window(NamedTuple):
+    """The measured window of a run: from the first to the last upward zero crossing of ``x1'`` after ``t0``."""
 
-    Parameters
-    ----------
-    result : Result
-        A run with samples (``t_eval`` not empty), fine enough to resolve a cycle (the default 1 ms is).
-    t_from : float, optional
-        Start of the measured window [s]; default the second half of the run.
-    section_rtol : float
-        Relative tolerance of the period detection on the Poincare section.
+    t0: float
+    a: float
+    b: float
+    cycles: int
 
-    Raises
-    ------
-    TypeError
-        For ``result`` not a ``Result``.
-    ValueError
-        For fewer than 3 samples, or ``t_from`` outside the samples.
-    """
-    require("result", result, Result)
+
+def _window(result: Result, t_from: float | None) -> _Window:
     t = result.t
     if t.size < 3:
         raise ValueError(f"result has {t.size} samples which is out of range: summarize needs >= 3 (pass t_eval)")
@@ -330,62 +442,113 @@ def summarize(result: Result, t_from: float | None = None, section_rtol: float =
     crossings = upward_crossings(t[w], result.v1[w])
     cycles = max(crossings.size - 1, 0)
     if cycles >= 1:
-        a, b = crossings[0], crossings[-1]
-        frequency = 2.0 * np.pi * cycles / (b - a)
-    else:
-        a, b = t0, t[-1]
-        frequency = float("nan")
-    in_window = (t >= a) & (t <= b)
+        return _Window(float(t0), float(crossings[0]), float(crossings[-1]), int(cycles))
+    return _Window(float(t0), float(t0), float(t[-1]), 0)
+
+
+def _extra_oscillation(result: Result, win: _Window) -> bool:
+    """More local maxima of the striker's velocity in the window than 1.5 per cycle of the bit."""
+    t = result.t
+    inside = (t >= win.a) & (t <= win.b)
+    _, v2max = local_maxima(t[inside], result.v2[inside])
+    return bool(win.cycles and v2max.size > 1.5 * win.cycles)
+
+
+def _settling_time(result: Result) -> float:
+    """When the bit's velocity maximum per cycle settles over the whole run (``signal.settling_index``)."""
+    tm, um = local_maxima(result.t, result.bit_velocity)
+    k = settling_index(um)
+    return float(tm[k]) if um.size and k < tm.size else float("nan")
+
+
+def _mean_finite(x: np.ndarray) -> float:
+    x = x[np.isfinite(x)]
+    return float(x.mean()) if x.size else float("nan")
+
+
+def summarize(
+    result: Result, t_from: float | None = None, section_rtol: float = PERIOD_RTOL, *, before: Sections | None = None
+) -> Summary:
+    """Steady measures over the tail of a run: frequency, period, stick fraction, impacts, regime.
+
+    The period and the regime are read from the Poincare sections of :func:`read_sections`, the sweep's reading,
+    so a run and a sweep point of the same run get the same regime.
+
+    Parameters
+    ----------
+    result : Result
+        A run with samples (``t_eval`` not empty), fine enough to resolve a cycle (the default 1 ms is).
+    t_from : float, optional
+        Start of the measured window [s]; default the second half of the run.
+    section_rtol : float
+        Tolerance of the period of the Poincare sections, as a fraction of the scale ``v`` (velocities) or
+        ``v / omega1`` (displacements); default ``PERIOD_RTOL``, the sweep's.
+    before : Sections, optional
+        The sections read just before this run, for a run continued from where an earlier one ended
+        (:func:`read_sections`).
+
+    Raises
+    ------
+    TypeError
+        For ``result`` not a ``Result``.
+    ValueError
+        For fewer than 3 samples, or ``t_from`` outside the samples.
+    """
+    return summarize_with_sections(result, t_from, section_rtol, before=before)[0]
+
+
+def summarize_with_sections(
+    result: Result, t_from: float | None = None, section_rtol: float = PERIOD_RTOL, *, before: Sections | None = None
+) -> tuple[Summary, Sections]:
+    """:func:`summarize` and the :class:`Sections` it read the period from (for the sweep, which keeps them)."""
+    require("result", result, Result)
+    win = _window(result, t_from)
+    t = result.t
+    w = t >= win.t0
+    in_window = (t >= win.a) & (t <= win.b)
     stick_fraction = float(np.mean(result.mode[in_window] == STICK)) if np.any(in_window) else float("nan")
     ev = result.events
-    in_ev = (ev.t >= a) & (ev.t < b)
+    in_ev = (ev.t >= win.a) & (ev.t < win.b)
     n_imp = int(np.sum(in_ev & (ev.kind == "contact_on")))
     n_rev = int(np.sum(in_ev & (ev.kind == "reversal")))
-    v2 = result.v2[w]
-    u = result.bit_velocity
-    # Poincare section: the bit's velocity maximum in each cycle.
-    tm, um = local_maxima(t, u)
-    sec_all = um
-    sec_tail = um[tm >= a]
-    period_n = detect_period(sec_tail, rtol=section_rtol)
-    k_settle = settling_index(sec_all)
-    settling_time = float(tm[k_settle]) if sec_all.size and k_settle < tm.size else float("nan")
-    _, v2max = local_maxima(t[in_window], result.v2[in_window])
-    extra = bool(cycles and v2max.size > 1.5 * cycles)
-    imp = impacts(result, a, b, period=(b - a) / cycles if cycles else None)
+    sec = read_sections(result, win.t0, before, section_rtol)
+    cycles = win.cycles
+    imp = impacts(result, win.a, win.b, period=(win.b - win.a) / cycles if cycles else None)
     try:
         fft_f = fft_frequency(t[w], result.x1[w])
     except ValueError:
         fft_f = float("nan")
-    ipc = n_imp / cycles if cycles else float("nan")
-    has_stick = bool(stick_fraction > 0)  # False for NaN (no sample in the window)
-    has_impacts = bool(np.isfinite(ipc) and ipc > 0)
     lam = spread = float("nan")
     if result.lyapunov_times is not None and result.lyapunov_trace is not None:
-        lam, spread = largest_over(result.lyapunov_times, result.lyapunov_trace, t0)
-
-    def mean(x: np.ndarray) -> float:
-        x = x[np.isfinite(x)]
-        return float(x.mean()) if x.size else float("nan")
-
+        lam, spread = largest_over(result.lyapunov_times, result.lyapunov_trace, win.t0)
+    # Stick and impacts from the event log, so a stick shorter than a sample still counts (and a stick in the
+    # samples' modes, for a window that starts inside one).
+    tail = ev.t >= win.t0
+    has_stick = bool(np.any(tail & (ev.kind == "stick"))) or bool(stick_fraction > 0)
+    has_impacts = bool(np.any(tail & (ev.kind == "contact_on")))
+    frequency = 2.0 * np.pi * cycles / (win.b - win.a) if cycles else float("nan")
+    extra = _extra_oscillation(result, win)
+    v2 = result.v2[w]
     return Summary(
         frequency=float(frequency),
         fft_frequency=fft_f,
         period=float(2 * np.pi / frequency) if cycles else float("nan"),
         cycles=int(cycles),
-        period_n=period_n,
+        period_n=sec.period,
         stick_fraction=stick_fraction,
-        impacts_per_cycle=ipc,
-        impact_energy=mean(imp.energy),
-        impact_impulse=mean(imp.impulse),
-        impact_phase=mean(imp.phase),
+        impacts_per_cycle=n_imp / cycles if cycles else float("nan"),
+        impact_energy=_mean_finite(imp.energy),
+        impact_impulse=_mean_finite(imp.impulse),
+        impact_phase=_mean_finite(imp.phase),
         striker_velocity_swing=float(v2.max() - v2.min()),
-        bit_velocity_max=float(u[w].max()),
+        bit_velocity_max=float(result.bit_velocity[w].max()),
         striker_extra_oscillation=extra,
         reversals_per_cycle=n_rev / cycles if cycles else float("nan"),
-        settling_time=settling_time,
-        regime=classify(has_stick, has_impacts, period_n, extra, lyapunov=lam, lyapunov_spread=spread),
-        t_from=t0,
+        settling_time=_settling_time(result),
+        regime=classify(has_stick, has_impacts, sec.period, extra, oscillating=cycles > 0, lyapunov=lam,
+                        lyapunov_spread=spread),
+        t_from=win.t0,
         lyapunov=lam,
         lyapunov_spread=spread,
-    )
+        settled=sec.settled,
+    ), sec
