@@ -36,9 +36,9 @@ from .limit_cycle import _first_touches
 from .params import Params
 from .sweeps import (
     _FAILURES,
-    DEFAULT_SAMPLE_INTERVAL,
     PERIOD_RTOL,
     PERIOD_WINDOW,
+    TAIL_SAMPLE_INTERVAL,
     _check_solver,
     _error_text,
     _PointTask,
@@ -286,7 +286,7 @@ def basins(
     *,
     y0: Sequence[float] | np.ndarray | None = None,
     t_settle: float | None = None,
-    sample_interval: float = DEFAULT_SAMPLE_INTERVAL,
+    sample_interval: float = TAIL_SAMPLE_INTERVAL,
     match_rtol: float = MATCH_RTOL,
     lyapunov: bool = False,
     solver: Mapping[str, Any] | None = None,

@@ -76,7 +76,8 @@ BIT_MODES: tuple[str, ...] = tuple(_core.BIT_MODES)
 EVENT_KINDS: tuple[str, ...] = tuple(_core.EVENT_KINDS)
 ENERGY_COLUMNS: tuple[str, ...] = tuple(_core.ENERGY_COLUMNS)
 
-#: Default sampling interval when ``t_eval`` is None [s].
+#: Default sampling interval of the trajectory ``simulate`` returns when ``t_eval`` is None [s] (a sweep's tail
+#: has its own, coarser spacing: ``sweeps.TAIL_SAMPLE_INTERVAL``).
 DEFAULT_SAMPLE_INTERVAL = 1e-3
 
 

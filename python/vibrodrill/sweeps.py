@@ -76,8 +76,10 @@ SECTION_AT_SLIP = "section_at_slip"
 #: Poincare sections kept per point.
 SECTIONS: tuple[str, ...] = ("impact_velocity", "stick_x1")
 
-#: Default sample interval over the tail [s]: about 100 samples per stick-slip cycle of the paper's case.
-DEFAULT_SAMPLE_INTERVAL = 2e-3
+#: Default spacing of a sweep point's tail samples [s]: about 100 samples per stick-slip cycle of the paper's case,
+#: enough for the tail's reduction to metrics and sections. Not ``simulation.DEFAULT_SAMPLE_INTERVAL`` (1 ms), the
+#: spacing of a whole trajectory that ``simulate`` returns for plotting when it is given no ``t_eval``.
+TAIL_SAMPLE_INTERVAL = 2e-3
 #: Default number of section values kept per point and section (the last ones of the tail).
 DEFAULT_N_SECTION = 100
 
@@ -702,7 +704,7 @@ def sweep(
     t_settle: float | None = None,
     n_section: int = DEFAULT_N_SECTION,
     *,
-    sample_interval: float = DEFAULT_SAMPLE_INTERVAL,
+    sample_interval: float = TAIL_SAMPLE_INTERVAL,
     y0: Sequence[float] | np.ndarray | None = None,
     solver: Mapping[str, Any] | None = None,
     hold: Hold = DEFAULT_HOLD,
@@ -751,7 +753,8 @@ def sweep(
     n_section : int
         Most section values kept per point and section, the last of the tail (>= 0).
     sample_interval : float
-        Sample spacing over the tail [s] (> 0); default 2 ms, about 100 samples per cycle of the paper's case.
+        Sample spacing over the tail [s] (> 0); default ``TAIL_SAMPLE_INTERVAL`` (2 ms, about 100 samples per cycle
+        of the paper's case).
     y0 : array_like of 4 floats, optional
         Initial state of every point, as in ``simulate`` (default the paper's launch, zeros).
     solver : dict, optional
@@ -978,6 +981,7 @@ __all__ = [
     "REGIMES",
     "SECTIONS",
     "SECTION_AT_SLIP",
+    "TAIL_SAMPLE_INTERVAL",
     "SweepResult",
     "point_params",
     "sweep",
