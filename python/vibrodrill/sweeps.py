@@ -44,6 +44,8 @@ from .analysis.measures import (
     PERIOD_RTOL,
     PERIOD_WINDOW,
     REGIMES,
+    SETTLE_WINDOW,
+    Sections,
     impacts,
     summarize_with_sections,
 )
@@ -63,6 +65,7 @@ METRICS: tuple[str, ...] = (
     "cycles",
     "impact_energy",
     "impact_impulse",
+    "tail_extension",
     "section_period",
     "lyapunov",
     "lyapunov_spread",
@@ -73,6 +76,9 @@ FLOAT_METRICS: tuple[str, ...] = tuple(m for m in METRICS if m not in INT_METRIC
 #: Bool column: True where the ``stick_x1`` section holds ``x1`` at ``slip`` events (the bit sticks in the
 #: tail), False where it holds ``x1`` at the upward zero crossings of ``x1'`` (or the point failed).
 SECTION_AT_SLIP = "section_at_slip"
+#: Bool column beside ``regime``: the striker's velocity has more maxima than the bit has cycles (the paper's
+#: beta = 0.1 case), a descriptor of the curves within a period, not a regime (``Summary.striker_extra_oscillation``).
+EXTRA_OSCILLATION = "extra_oscillation"
 #: Poincare sections kept per point.
 SECTIONS: tuple[str, ...] = ("impact_velocity", "stick_x1")
 
@@ -95,13 +101,11 @@ DIRECTIONS_DIFFER = "directions_differ"
 DEFAULT_T_WARM_FRACTION = 0.1
 #: A warm point settles in this many equal pieces, checking its section after each.
 SETTLE_CHUNKS = 3
-#: The settling stops once this many last event-section values repeat (so at least this many cycles).
-SETTLE_WINDOW = 16
 #: Default short tail of a warm point, as a fraction of the cold tail ``t_end - t_settle``.
 DEFAULT_WARM_TAIL_FRACTION = 1 / 6
 
 _SOLVER_KEYS = ("method", "rtol", "atol", "max_step", "max_steps", "max_events", "detect_grazing")
-_RESERVED = set(AXES) | set(METRICS) | {SECTION_AT_SLIP, "regime", "ok", "error", DIRECTIONS_DIFFER}
+_RESERVED = set(AXES) | set(METRICS) | {SECTION_AT_SLIP, EXTRA_OSCILLATION, "regime", "ok", "error", DIRECTIONS_DIFFER}
 _FAILURES = (ValueError, ArithmeticError, IntegrationError)
 
 MetricFn = Callable[[Result], float]
@@ -123,8 +127,10 @@ class SweepResult(ReadOnlyArrays):
         the contact force over one contact, ``analysis.contact_impulses``), ``cycles`` (int),
         ``section_period`` (int: smallest ``q`` with the ``stick_x1`` section repeating every ``q`` samples, 0 if
         none up to ``PERIOD_MAX``),
-        ``section_at_slip`` (bool: which definition the ``stick_x1`` section used), then the user
-        metrics; ``regime`` (str, one of ``REGIMES``); ``ok`` (bool); ``error`` (str, ``""`` when ok).
+        ``tail_extension`` [s] (how much the tail was extended before its sections settled, see ``sweep``),
+        ``section_at_slip`` (bool: which definition the ``stick_x1`` section used), ``extra_oscillation`` (bool:
+        the striker's velocity has more maxima than the bit has cycles, a descriptor beside the regime), then the
+        user metrics; ``regime`` (str, one of ``REGIMES``); ``ok`` (bool); ``error`` (str, ``""`` when ok).
         Float metrics are NaN, integer ones -1 and ``regime`` ``""`` where ``ok`` is False.
     sections : dict of str to tuple of ndarray
         Per point, the Poincare-section samples over the tail (at most ``n_section``, the last ones):
@@ -142,7 +148,8 @@ class SweepResult(ReadOnlyArrays):
         ``ok = False`` and ``error = "interrupted"``.
     settings : dict
         ``t_end``, ``t_settle``, ``sample_interval``, ``n_section``, ``y0``, the solver options, the base
-        parameters, what a ``beta`` axis holds (``hold``), the executor kind and the number of workers.
+        parameters, what a ``beta`` axis holds (``hold``), the executor kind and the number of workers, the
+        section reading's constants and ``settle_cap``.
     wall_time : float
         Elapsed time of the sweep [s].
     """
@@ -230,6 +237,8 @@ class _PointTask:
     metrics: tuple[tuple[str, MetricFn], ...]
     #: Integrate the variational equations with Benettin's QR steps (the ``lyapunov`` column).
     lyapunov: bool = False
+    #: The most simulated time a tail whose sections have not settled is extended by [s] (0: read it as it is).
+    settle_cap: float = 0.0
 
 
 @dataclass(frozen=True)
@@ -243,6 +252,9 @@ class _PointOutcome:
     error: str
     #: The state at ``t_end`` (None where the point failed): where the next point of a warm line starts.
     y_end: tuple[float, ...] | None = None
+    extra_oscillation: bool = False
+    #: The last ``PERIOD_WINDOW`` points of each section, read before the next piece of an extended tail.
+    reading: Sections | None = None
 
 
 def _failed(index: int, error: str, metric_names: Sequence[str]) -> _PointOutcome:
@@ -254,6 +266,13 @@ def _failed(index: int, error: str, metric_names: Sequence[str]) -> _PointOutcom
         regime="",
         sections={name: np.empty(0) for name in SECTIONS},
         error=error,
+    )
+
+
+def _recent(sec: Sections) -> Sections:
+    """The sections' last ``PERIOD_WINDOW`` points: all that the reading of the next piece of a tail looks at."""
+    return dataclasses.replace(
+        sec, impact_velocity=sec.impact_velocity[-PERIOD_WINDOW:], stick_x1=sec.stick_x1[-PERIOD_WINDOW:]
     )
 
 
@@ -286,14 +305,28 @@ def _evaluate_point(task: _PointTask, cancel: threading.Event | None = None) -> 
     (threads only: an event does not cross to another process) stops the running simulate when the sweep is
     interrupted, with ``vibrodrill.Interrupted``.
     """
-    user_names = [name for name, _ in task.metrics]
+    return _read(task, None, task.t_end - task.t_settle, cancel)
+
+
+def _read(task: _PointTask, before: Sections | None, piece: float, cancel: threading.Event | None) -> _PointOutcome:
+    """Run ``task`` and read its tail; while its sections have not settled (regime ``"unsettled"``), extend the
+    tail by runs of ``piece`` seconds from where the last one ended, each read with the sections before it, until
+    they settle or ``task.settle_cap`` seconds have been added (the point then stays ``"unsettled"``). The table
+    reads the last piece, with the time added in ``tail_extension``. Failures as in :func:`_evaluate_point`."""
+    added = 0.0
     try:
         r = _simulate_point(task, cancel)
-        return dataclasses.replace(_reduce(task, r), y_end=tuple(float(y) for y in r.y_end))
+        o = _reduce(task, r, before)
+        while o.regime == "unsettled" and added + piece <= task.settle_cap * (1 + 1e-12):
+            task = dataclasses.replace(task, y0=o.y_end, t_end=piece, t_settle=0.0)
+            r = _simulate_point(task, cancel)
+            o = _reduce(task, r, o.reading)
+            added += piece
     except KeyboardInterrupt:
         raise  # Ctrl-C (or the sweep's cancel) stops the sweep: the point is not finished, not failed
     except _FAILURES as e:
-        return _failed(task.index, _error_text(e), user_names)
+        return _failed(task.index, _error_text(e), [name for name, _ in task.metrics])
+    return dataclasses.replace(o, floats={**o.floats, "tail_extension": added})
 
 
 @dataclass(frozen=True)
@@ -364,11 +397,12 @@ def _warm_point(point: _PointTask, y_start: tuple[float, ...], line: _LineTask,
         raise
     except _FAILURES as e:
         return _failed(point.index, _error_text(e), [name for name, _ in point.metrics])
-    first = _evaluate_point(dataclasses.replace(point, y0=y, t_end=line.warm_tail, t_settle=0.0), cancel)
+    first = _read(dataclasses.replace(point, y0=y, t_end=line.warm_tail, t_settle=0.0), None, line.warm_tail, cancel)
     if (not line.confirm_irregular or first.error or first.regime not in ("irregular", "quasi_periodic", "chaotic")
             or first.y_end is None):
         return first
-    return _evaluate_point(dataclasses.replace(point, y0=first.y_end, t_end=line.full_tail, t_settle=0.0), cancel)
+    return _read(dataclasses.replace(point, y0=first.y_end, t_end=line.full_tail, t_settle=0.0), first.reading,
+                 line.full_tail, cancel)
 
 
 def _evaluate_line(
@@ -389,10 +423,11 @@ def _evaluate_line(
     return tuple(out)
 
 
-def _reduce(task: _PointTask, r: Result) -> _PointOutcome:
+def _reduce(task: _PointTask, r: Result, before: Sections | None = None) -> _PointOutcome:
     """One point's run reduced to its metrics, its sections and its regime: ``summarize`` over the tail (the one
-    reading of the period and the regime), the blow energy and impulse, the user metrics."""
-    s, sec = summarize_with_sections(r, t_from=task.t_settle)
+    reading of the period and the regime; ``before``: the sections of the piece of tail before this run), the blow
+    energy and impulse, the user metrics."""
+    s, sec = summarize_with_sections(r, t_from=task.t_settle, before=before)
     imp = impacts(r, t_from=task.t_settle)
     impulses = imp.impulse[np.isfinite(imp.t_off)]  # the contacts that ended before t_end
     floats = {
@@ -405,6 +440,7 @@ def _reduce(task: _PointTask, r: Result) -> _PointOutcome:
         "impact_impulse": float(np.mean(impulses)) if impulses.size else math.nan,
         "lyapunov": s.lyapunov,
         "lyapunov_spread": s.lyapunov_spread,
+        "tail_extension": 0.0,
     }
     for name, fn in task.metrics:
         floats[name] = float(fn(r))
@@ -417,6 +453,9 @@ def _reduce(task: _PointTask, r: Result) -> _PointOutcome:
         regime=s.regime,
         sections={name: np.array(getattr(sec, name)[max(getattr(sec, name).size - n_sec, 0) :]) for name in SECTIONS},
         error="",
+        y_end=tuple(float(y) for y in r.y_end),
+        extra_oscillation=s.striker_extra_oscillation,
+        reading=_recent(sec),
     )
 
 
@@ -588,6 +627,7 @@ def _table(
         else:
             table[name] = np.array([o.floats[name] for o in final], dtype=float)
     table[SECTION_AT_SLIP] = np.array([o.at_slip for o in final], dtype=bool)
+    table[EXTRA_OSCILLATION] = np.array([o.extra_oscillation for o in final], dtype=bool)
     for name in user_names:
         table[name] = np.array([o.floats[name] for o in final], dtype=float)
     table["regime"] = np.array([o.regime for o in final], dtype="<U32")
@@ -715,6 +755,7 @@ def sweep(
     confirm_irregular: bool = False,
     direction: str = "up",
     lyapunov: bool = False,
+    settle_cap: float | None = None,
 ) -> SweepResult:
     """Simulate many parameter points and reduce each to steady-state metrics and Poincare sections.
 
@@ -804,6 +845,11 @@ def sweep(
         splits ``"irregular"`` into ``"chaotic"`` and ``"quasi_periodic"`` (``analysis.classify``). It costs the
         16 variational states over the whole run, and their error control changes the solver's steps: on chaotic
         points the other columns then differ from a ``lyapunov=False`` sweep as two runs at the tolerance do.
+    settle_cap : float, optional
+        The most simulated time by which a point's tail is extended while its sections have not settled [s]
+        (>= 0; default ``t_end``; 0: read every tail as it is). A cold point's tail is extended by pieces as long
+        as its tail ``t_end - t_settle``, a warm point's by pieces of ``warm_tail``; a point still unsettled at
+        the cap reads ``"unsettled"``.
 
     Returns
     -------
@@ -832,12 +878,15 @@ def sweep(
     be reached: they finish in the background and their results are dropped. Any other exception from a worker
     (a bug in a metric, say) cancels the pending points and propagates.
 
-    The regime of each point is ``analysis.classify`` of its tail: stick and impacts from the event log (so a
-    stick shorter than a sample still counts); the period from the Poincare sections (``stick_x1``, and
-    ``impact_velocity`` if there are impacts), ``"irregular"`` when one does not repeat with a period of at most
-    ``PERIOD_MAX`` samples to ``PERIOD_RTOL`` over its last ``PERIOD_WINDOW`` samples -- chaotic,
-    quasi-periodic, or not yet settled (a longer ``t_end`` tells which); ``"slip_only"`` also for steady
-    sliding with no oscillation left.
+    The regime of each point is ``summarize``'s of its tail (``analysis.classify``, the one reading): stick and
+    impacts from the event log (so a stick shorter than a sample still counts); the period from the Poincare
+    sections (``stick_x1``, and ``impact_velocity`` if there are impacts, ``analysis.read_sections``): periodic
+    when they repeat with a period of at most ``PERIOD_MAX`` samples to ``PERIOD_RTOL`` over their last
+    ``PERIOD_WINDOW`` samples; ``"slip_only"`` also for steady sliding with no oscillation left. A point is read
+    only once settled: where the sections do not repeat, its last two windows of ``SETTLE_WINDOW`` section
+    samples must spread alike (``SPREAD_RATIO``), else its tail is extended, piece by piece, up to ``settle_cap``
+    (the sections of the pieces before count too); settled, it reads ``"irregular"`` (``"chaotic"`` or
+    ``"quasi_periodic"`` with ``lyapunov``), else ``"unsettled"``. The table holds the last piece's reading.
 
     With ``warm_start`` the progress counts lines, not points; Ctrl-C keeps every finished point, also of a
     line cut short, when the lines run in this process's threads (from another process only whole lines
@@ -845,130 +894,210 @@ def sweep(
     function of its parameters.
     """
     wall_start = time.perf_counter()
-    # Check everything before the first run.
+    plan = _plan(
+        base_params, grid, points, t_end, t_settle, sample_interval, n_section, y0, solver, hold, metrics,
+        executor, workers, _Walk(warm_start, t_warm, warm_tail, stop_when_periodic, confirm_irregular, direction),
+        settle_cap, lyapunov,
+    )
+    # Points in this process's threads watch one event that Ctrl-C sets, so the running ones stop too.
+    in_process = executor is None or isinstance(executor, ThreadPoolExecutor)
+    cancel = threading.Event() if in_process else None
+    if plan.walk.warm_start:
+        assert plan.shape is not None
+        found, interrupted, mapped_executor, mapped_workers = _run_lines(
+            plan.tasks, plan.shape, plan.walks, plan.t_warm, plan.warm_tail, plan.t_end - plan.t_settle,
+            stop_when_periodic, confirm_irregular, executor, workers, progress, cancel, in_process,
+        )
+    else:
+        found, interrupted, mapped_executor, mapped_workers = _run_points(
+            plan.tasks, len(plan.values), executor, workers, progress, cancel
+        )
+    finals = _finals(found, plan, interrupted)
+    table, sections, metric_names = _table(plan.axes, plan.values, finals[plan.walks[0]], plan.user_names)
+    if direction == "both":
+        down = _table(plan.axes, plan.values, finals["down"], plan.user_names)
+        table, sections = _with_down(table, sections, plan.axes, down[0], down[1])
+    return SweepResult(
+        axes=plan.axes,
+        table=table,
+        sections=sections,
+        params=plan.params,
+        shape=plan.shape,
+        metric_names=metric_names,
+        interrupted=interrupted,
+        settings=_settings(plan, mapped_executor, mapped_workers),
+        wall_time=time.perf_counter() - wall_start,
+    )
+
+
+@dataclass(frozen=True)
+class _Walk:
+    """How a sweep walks its grid: cold points, or warm lines (``sweep``'s arguments of that name)."""
+
+    warm_start: bool
+    t_warm: float | None
+    warm_tail: float | None
+    stop_when_periodic: bool
+    confirm_irregular: bool
+    direction: str
+
+
+@dataclass(frozen=True)
+class _Plan:
+    """A sweep's checked arguments and its point tasks, made before the first run."""
+
+    axes: tuple[str, ...]
+    values: list[dict[str, float]]
+    shape: tuple[int, ...] | None
+    params: tuple[Params | None, ...]
+    tasks: list[_PointTask]
+    user_names: tuple[str, ...]
+    base: Params
+    hold: Hold
+    t_end: float
+    t_settle: float
+    sample_interval: float
+    n_section: int
+    y0: tuple[float, ...] | None
+    solver: tuple[tuple[str, Any], ...]
+    walk: _Walk
+    walks: tuple[str, ...]
+    t_warm: float
+    warm_tail: float
+    settle_cap: float
+    lyapunov: bool
+
+
+def _plan(
+    base_params: Params | None, grid: Mapping[str, Sequence[float] | np.ndarray] | None,
+    points: Sequence[Mapping[str, float]] | None, t_end: float, t_settle: float | None, sample_interval: float,
+    n_section: int, y0: Sequence[float] | np.ndarray | None, solver: Mapping[str, Any] | None, hold: Hold,
+    metrics: Mapping[str, MetricFn] | None, executor: Executor | None, workers: int | None, walk: _Walk,
+    settle_cap: float | None, lyapunov: bool,
+) -> _Plan:
+    """Check every argument of ``sweep`` and make its point tasks: every point's parameters are checked here, so a
+    bad axis value refuses the sweep before any run."""
     base = Params() if base_params is None else require("base_params", base_params, Params)
     if (grid is None) == (points is None):
         raise ValueError(
             f"grid = {grid!r}, points = {points!r} are out of range: give exactly one of grid and points"
         )
-    grid_shape: tuple[int, ...] | None = None
+    shape: tuple[int, ...] | None = None
     if grid is not None:
-        axes, values, grid_shape = _grid_points(grid)
+        axes, values, shape = _grid_points(grid)
     else:
         assert points is not None
         axes, values = _explicit_points(points)
     if hold not in HOLDS:
         raise ValueError(f"hold = {hold!r} is out of range: must be one of {list(HOLDS)}")
     t_end_f, t_settle_f, dt = _check_times(t_end, t_settle, sample_interval)
-    n_section = count_at_least("n_section", n_section, 0)
+    n_sec = int(count_at_least("n_section", n_section, 0))
     y0_t = _check_y0(y0)
     solver_d, options = _check_solver(solver, base)
     _check_samples(t_end_f, t_settle_f, dt, options)
     solver_items = tuple(sorted(solver_d.items()))
     user = _check_metrics(metrics)
     check_workers(executor, workers)
-    for name, flag in (
-        ("warm_start", warm_start), ("stop_when_periodic", stop_when_periodic),
-        ("confirm_irregular", confirm_irregular), ("lyapunov", lyapunov),
-    ):
-        if not isinstance(flag, bool):
-            raise ValueError(f"{name} = {flag!r} is out of range: must be True or False")
-    if direction not in DIRECTIONS:
-        raise ValueError(f"direction = {direction!r} is out of range: must be one of {list(DIRECTIONS)}")
-    if warm_start and grid_shape is None:
-        raise ValueError("warm_start = True is out of range with points: it needs a grid (lines along its last axis)")
-    if not warm_start and (t_warm is not None or warm_tail is not None or direction != "up"):
-        raise ValueError(
-            f"t_warm = {t_warm!r}, warm_tail = {warm_tail!r}, direction = {direction!r} are out of range without "
-            "warm_start = True"
-        )
-    full_tail = t_end_f - t_settle_f
-    t_warm_f = warm_tail_f = math.nan
-    if warm_start:
-        t_warm_f = DEFAULT_T_WARM_FRACTION * t_end_f if t_warm is None else finite_real("t_warm", t_warm)
-        if not (0.0 <= t_warm_f <= t_end_f):
-            raise ValueError(f"t_warm = {t_warm!r} is out of range: must lie in [0, t_end = {t_end_f:g}]")
-        warm_tail_f = (
-            DEFAULT_WARM_TAIL_FRACTION * full_tail if warm_tail is None else finite_real("warm_tail", warm_tail)
-        )
-        if not (2 * dt <= warm_tail_f <= full_tail):
-            raise ValueError(
-                f"warm_tail = {warm_tail_f:g} is out of range: must lie in [{2 * dt:g}, t_end - t_settle = "
-                f"{full_tail:g}] s (at least 3 samples of sample_interval = {dt:g} s, at most a cold tail)"
-            )
-
-    # The tasks: every point's parameters are checked here, so a bad axis value refuses the sweep before any run.
-    user_names = tuple(user)
-    n = len(values)
-    params_list: list[Params | None] = list(_point_params(base, axes, values, hold, grid_shape))
+    _check_flags(lyapunov=lyapunov)
+    t_warm_f, warm_tail_f = _check_walk(walk, shape, t_end_f, t_end_f - t_settle_f, dt)
+    cap = t_end_f if settle_cap is None else finite_real("settle_cap", settle_cap)
+    if cap < 0:
+        raise ValueError(f"settle_cap = {settle_cap!r} is out of range: must be finite and >= 0")
+    params_list: list[Params | None] = list(_point_params(base, axes, values, hold, shape))
     tasks = [
-        _PointTask(i, p, t_end_f, t_settle_f, dt, int(n_section), y0_t, solver_items, tuple(user.items()), lyapunov)
+        _PointTask(i, p, t_end_f, t_settle_f, dt, n_sec, y0_t, solver_items, tuple(user.items()), lyapunov, cap)
         for i, p in enumerate(params_list)
         if p is not None
     ]
+    walks = ("up", "down") if walk.direction == "both" else (walk.direction,)
+    return _Plan(axes, values, shape, tuple(params_list), tasks, tuple(user), base, hold, t_end_f, t_settle_f, dt,
+                 n_sec, y0_t, solver_items, walk, walks, t_warm_f, warm_tail_f, cap, lyapunov)
 
-    # The runs. Points in this process's threads watch one event that Ctrl-C sets, so the running ones stop too.
-    in_process = executor is None or isinstance(executor, ThreadPoolExecutor)
-    cancel = threading.Event() if in_process else None
-    walks = ("up", "down") if direction == "both" else (direction,)
-    if warm_start:
-        assert grid_shape is not None
-        found, interrupted, mapped_executor, mapped_workers = _run_lines(
-            tasks, grid_shape, walks, t_warm_f, warm_tail_f, full_tail, stop_when_periodic, confirm_irregular,
-            executor, workers, progress, cancel, in_process,
+
+def _check_flags(**flags: Any) -> None:
+    for name, flag in flags.items():
+        if not isinstance(flag, bool):
+            raise ValueError(f"{name} = {flag!r} is out of range: must be True or False")
+
+
+def _check_walk(
+    walk: _Walk, shape: tuple[int, ...] | None, t_end: float, full_tail: float, dt: float
+) -> tuple[float, float]:
+    """Check the warm-start arguments; the settling run ``t_warm`` and the short tail ``warm_tail`` of a warm point
+    [s] (NaN for a cold sweep)."""
+    _check_flags(warm_start=walk.warm_start, stop_when_periodic=walk.stop_when_periodic,
+                 confirm_irregular=walk.confirm_irregular)
+    if walk.direction not in DIRECTIONS:
+        raise ValueError(f"direction = {walk.direction!r} is out of range: must be one of {list(DIRECTIONS)}")
+    if walk.warm_start and shape is None:
+        raise ValueError("warm_start = True is out of range with points: it needs a grid (lines along its last axis)")
+    if not walk.warm_start:
+        if walk.t_warm is not None or walk.warm_tail is not None or walk.direction != "up":
+            raise ValueError(
+                f"t_warm = {walk.t_warm!r}, warm_tail = {walk.warm_tail!r}, direction = {walk.direction!r} are out "
+                "of range without warm_start = True"
+            )
+        return math.nan, math.nan
+    t_warm = DEFAULT_T_WARM_FRACTION * t_end if walk.t_warm is None else finite_real("t_warm", walk.t_warm)
+    if not (0.0 <= t_warm <= t_end):
+        raise ValueError(f"t_warm = {walk.t_warm!r} is out of range: must lie in [0, t_end = {t_end:g}]")
+    warm_tail = (
+        DEFAULT_WARM_TAIL_FRACTION * full_tail if walk.warm_tail is None else finite_real("warm_tail", walk.warm_tail)
+    )
+    if not (2 * dt <= warm_tail <= full_tail):
+        raise ValueError(
+            f"warm_tail = {warm_tail:g} is out of range: must lie in [{2 * dt:g}, t_end - t_settle = "
+            f"{full_tail:g}] s (at least 3 samples of sample_interval = {dt:g} s, at most a cold tail)"
         )
-    else:
-        found, interrupted, mapped_executor, mapped_workers = _run_points(
-            tasks, n, executor, workers, progress, cancel
-        )
+    return t_warm, warm_tail
+
+
+def _finals(
+    found: dict[str, dict[int, _PointOutcome]], plan: _Plan, interrupted: bool
+) -> dict[str, list[_PointOutcome]]:
+    """Every point's outcome per walk, in point order; the points an interrupt left unfinished marked so (and a
+    ``RuntimeWarning`` saying how many were done)."""
+    n = len(plan.values)
     finals: dict[str, list[_PointOutcome]] = {}
-    for walk in walks:
+    for walk in plan.walks:
         got = found.get(walk, {})
-        finals[walk] = [got.get(i) or _failed(i, "interrupted", user_names) for i in range(n)]
+        finals[walk] = [got.get(i) or _failed(i, "interrupted", plan.user_names) for i in range(n)]
     if interrupted:
-        done = sum(1 for o in finals[walks[0]] if o.error != "interrupted")
+        done = sum(1 for o in finals[plan.walks[0]] if o.error != "interrupted")
         warnings.warn(
             f"sweep interrupted: {done} of {n} points done, {n - done} marked ok=False, error='interrupted'",
             RuntimeWarning,
-            stacklevel=2,
+            stacklevel=3,
         )
+    return finals
 
-    # The table.
-    table, sections, metric_names = _table(axes, values, finals[walks[0]], user_names)
-    if direction == "both":
-        table, sections = _with_down(table, sections, axes, *_table(axes, values, finals["down"], user_names)[:2])
-    return SweepResult(
-        axes=axes,
-        table=table,
-        sections=sections,
-        params=tuple(params_list),
-        shape=grid_shape,
-        metric_names=metric_names,
-        interrupted=interrupted,
-        settings={
-            "t_end": t_end_f,
-            "t_settle": t_settle_f,
-            "sample_interval": dt,
-            "n_section": int(n_section),
-            "y0": y0_t,
-            "solver": dict(solver_items),
-            "base_params": base,
-            "hold": hold,
-            "executor": mapped_executor,
-            "workers": mapped_workers,
-            "period_max": PERIOD_MAX,
-            "period_window": PERIOD_WINDOW,
-            "period_rtol": PERIOD_RTOL,
-            "lyapunov_interval": LYAPUNOV_INTERVAL if lyapunov else None,
-            **(
-                {"warm_start": True, "direction": direction, "t_warm": t_warm_f, "warm_tail": warm_tail_f,
-                 "stop_when_periodic": stop_when_periodic, "confirm_irregular": confirm_irregular}
-                if warm_start
-                else {}
-            ),
-        },
-        wall_time=time.perf_counter() - wall_start,
-    )
+
+def _settings(plan: _Plan, executor: str, workers: int | None) -> dict[str, Any]:
+    """``SweepResult.settings``: what the sweep ran with."""
+    w = plan.walk
+    return {
+        "t_end": plan.t_end,
+        "t_settle": plan.t_settle,
+        "sample_interval": plan.sample_interval,
+        "n_section": plan.n_section,
+        "y0": plan.y0,
+        "solver": dict(plan.solver),
+        "base_params": plan.base,
+        "hold": plan.hold,
+        "executor": executor,
+        "workers": workers,
+        "period_max": PERIOD_MAX,
+        "period_window": PERIOD_WINDOW,
+        "period_rtol": PERIOD_RTOL,
+        "settle_cap": plan.settle_cap,
+        "lyapunov_interval": LYAPUNOV_INTERVAL if plan.lyapunov else None,
+        **(
+            {"warm_start": True, "direction": w.direction, "t_warm": plan.t_warm, "warm_tail": plan.warm_tail,
+             "stop_when_periodic": w.stop_when_periodic, "confirm_irregular": w.confirm_irregular}
+            if w.warm_start
+            else {}
+        ),
+    }
 
 
 __all__ = [

@@ -70,3 +70,35 @@ def test_impacts_refuses_a_window_that_ends_before_it_starts():
     with pytest.raises(ValueError, match=r"t_to = 1.0 is out of range: must be > t_from = 1.0 s"):
         vd.impacts(r, t_from=1.0, t_to=1.0)
     assert len(vd.impacts(r, t_from=0.5, t_to=2.5)) > 0
+
+
+def test_a_stable_period_1_vibro_impact_orbit_with_two_striker_velocity_maxima_is_periodic_vibro_impact():
+    """At beta 0.1, omega2/omega1 0.675 of the paper's scene the motion is a stable period-1 vibro-impact cycle (one
+    blow and one stick per period, Floquet multipliers inside the unit circle) whose striker velocity has two
+    maxima per period: the regime is the orbit's, periodic vibro-impact; the extra oscillation is a descriptor
+    beside it."""
+    p = vd.Params().with_ratios(beta=0.1, frequency_ratio=0.675)
+    r = vd.simulate(p, t_end=60.0, t_eval=30.0 + 1e-3 * np.arange(30001))
+    s = vd.summarize(r, t_from=30.0)
+    orbit = vd.find_periodic_orbit(p, z0=None, n_impacts=1)
+    assert orbit.stable and np.max(np.abs(orbit.multipliers)) < 0.9
+    assert orbit.events.count("contact_on") == 1 and orbit.events.count("stick") == 1
+    assert s.striker_extra_oscillation and s.impacts_per_cycle == 1.0 and s.period_n == 1
+    assert s.regime == "periodic_vibro_impact" and "weak_impact_extra_oscillation" not in vd.analysis.REGIMES
+
+
+def test_read_sections_settles_on_a_repeating_or_a_steadily_spread_section_not_on_a_decaying_one():
+    """Two windows of 16 section samples: a repeating section (period 3) and a chaotic one (the logistic map at
+    r = 4, whose spread is steady) have settled; a transient decaying geometrically (multiplier 0.8) has not."""
+    from vibrodrill.analysis.measures import SETTLE_WINDOW, section_period, spread_alike
+
+    n = 2 * SETTLE_WINDOW
+    x = np.empty(n)
+    x[0] = 0.3
+    for k in range(1, n):
+        x[k] = 4.0 * x[k - 1] * (1.0 - x[k - 1])
+    assert section_period(x, 1e-6) == 0 and spread_alike(x)
+    decaying = 1.0 + 0.8 ** np.arange(n) * np.cos(2.5 * np.arange(n))
+    assert section_period(decaying, 1e-6) == 0 and not spread_alike(decaying)
+    assert section_period(np.tile([0.1, 0.5, 0.2], 11), 1e-6) == 3
+    assert not spread_alike(x[:-1])  # fewer than two windows: not judged settled

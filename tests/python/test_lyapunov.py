@@ -85,11 +85,11 @@ def test_largest_over_a_window_uses_the_additive_sums():
 def test_classify_splits_irregular_by_the_largest_exponent():
     """Behaviour: where the section does not repeat, a clearly positive exponent reads chaotic, one within its
     tolerance of zero quasi-periodic, and without one the label stays irregular; the two labels have colours."""
-    assert classify(True, True, 0, False) == "irregular"
-    assert classify(True, True, 0, False, lyapunov=5.0, lyapunov_spread=0.5) == "chaotic"
-    assert classify(True, True, 0, False, lyapunov=5.0, lyapunov_spread=3.0) == "quasi_periodic"
-    assert classify(True, True, 0, False, lyapunov=0.5 * CHAOS_FLOOR, lyapunov_spread=0.0) == "quasi_periodic"
-    assert classify(True, True, 1, False, lyapunov=5.0, lyapunov_spread=0.1) == "periodic_vibro_impact"
+    assert classify(True, True, 0) == "irregular"
+    assert classify(True, True, 0, lyapunov=5.0, lyapunov_spread=0.5) == "chaotic"
+    assert classify(True, True, 0, lyapunov=5.0, lyapunov_spread=3.0) == "quasi_periodic"
+    assert classify(True, True, 0, lyapunov=0.5 * CHAOS_FLOOR, lyapunov_spread=0.0) == "quasi_periodic"
+    assert classify(True, True, 1, lyapunov=5.0, lyapunov_spread=0.1) == "periodic_vibro_impact"
     assert {"quasi_periodic", "chaotic"} <= set(REGIMES) <= set(REGIME_COLORS)
 
 
@@ -97,8 +97,8 @@ def test_sweep_gains_the_lyapunov_column():
     """Behaviour: sweep(lyapunov=True) fills the column with the largest exponent of each point's tail (the
     one summarize reads from the same run), NaN without it."""
     grid = {"beta": [0.3, 0.6]}
-    on = vd.sweep(ORBIT_PARAMS, grid, t_end=20.0, lyapunov=True, progress=False, workers=1)
-    off = vd.sweep(ORBIT_PARAMS, grid, t_end=20.0, progress=False, workers=1)
+    on = vd.sweep(ORBIT_PARAMS, grid, t_end=20.0, lyapunov=True, progress=False, workers=1, settle_cap=0.0)
+    off = vd.sweep(ORBIT_PARAMS, grid, t_end=20.0, progress=False, workers=1, settle_cap=0.0)
     assert np.isnan(off.column("lyapunov")).all() and np.isfinite(on.column("lyapunov")).all()
     assert on.settings["lyapunov_interval"] == LYAPUNOV_INTERVAL
     p = on.params[1]

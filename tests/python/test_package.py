@@ -166,7 +166,7 @@ def test_set_assignments_parse_numbers_flags_and_names():
 
 def test_impacts_and_the_sweep_share_one_impulse():
     p = vd.Params(gap=0.01)
-    s = sweep(p, grid={"c0": [p.c0]}, t_end=8.0, t_settle=4.0, y0=KICK, progress=False)
+    s = sweep(p, grid={"c0": [p.c0]}, t_end=8.0, t_settle=4.0, y0=KICK, progress=False, settle_cap=0.0)
     t_eval = 4.0 + 2e-3 * np.arange(2001)
     r = vd.simulate(p, t_end=8.0, y0=KICK, t_eval=t_eval)
     imp = vd.impacts(r, t_from=4.0)
@@ -176,9 +176,10 @@ def test_impacts_and_the_sweep_share_one_impulse():
 
 
 def test_classify_without_a_cycle_in_the_window():
-    assert classify(False, False, 0, False, oscillating=False) == "slip_only"
-    assert classify(True, False, 1, False, oscillating=False) == "irregular"
-    assert classify(False, True, 1, False, oscillating=False) == "irregular"
+    """No full cycle in the window: steady sliding when nothing sticks or strikes, else motion not yet settled."""
+    assert classify(False, False, 0, oscillating=False) == "slip_only"
+    assert classify(True, False, 1, oscillating=False) == "unsettled"
+    assert classify(False, True, 1, oscillating=False) == "unsettled"
 
 
 # --------------------------------------------------------------------------------------------- regime map

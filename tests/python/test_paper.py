@@ -59,13 +59,16 @@ def test_summary_stick_fraction_and_regime_on_the_coulomb_block_cycle():
     assert s.period_n == 1 and s.regime == "stick_slip"
 
 
-def test_classify_and_failed_summary():
-    assert classify(0.0, 0.0, 1, False) == "slip_only"
-    assert classify(0.1, 0.0, 1, False) == "stick_slip"
-    assert classify(0.0, 1.0, 1, False) == "periodic_vibro_impact"
-    assert classify(0.0, 1.0, 1, True) == "weak_impact_extra_oscillation"
-    assert classify(0.0, 0.5, 2, False) == "multi_cycle"
-    assert classify(0.0, 0.7, 0, False) == "irregular"
+def test_classify_reads_the_event_log_and_the_section_period_and_failed_summary():
+    """The class is the event log (stick, impact) and the section period: period 1 with impacts is periodic
+    vibro-impact, more is multi-cycle, none is irregular where the sections have settled, else unsettled."""
+    assert classify(False, False, 1) == "slip_only"
+    assert classify(True, False, 1) == "stick_slip"
+    assert classify(False, True, 1) == "periodic_vibro_impact"
+    assert classify(False, True, 2) == "multi_cycle"
+    assert classify(False, True, 0) == "irregular"
+    assert classify(False, True, 0, settled=False) == "unsettled"
+    assert classify(True, True, 0, oscillating=False) == "unsettled"
     assert failed_summary().regime == "failed" and set(REGIMES) >= {"failed", "irregular"}
 
 

@@ -60,7 +60,10 @@ def test_threads_1_2_4_workers_equal_serial_bitwise():
         threaded = _small(workers=w)
         assert threaded.settings["executor"] == "ThreadPoolExecutor"
         assert_same(serial, threaded)
-    # ... and the serial sweep equals a plain loop of simulate + summarize over the same tail grid.
+    assert serial.column("tail_extension").max() > 0  # the extended tails are as deterministic
+    # ... and, read as they are (no extension), the points equal a plain loop of simulate + summarize over the same
+    # tail grid.
+    serial = _small(workers=1, settle_cap=0.0)
     t_settle, dt = 3.0, serial.settings["sample_interval"]
     t_eval = t_settle + dt * np.arange(int(np.floor(3.0 / dt + 1e-9)) + 1)
     for i, p in enumerate(serial.params):
@@ -130,6 +133,7 @@ def test_integration_error_is_recorded_not_raised():
         progress=False,
         workers=1,
         solver={"max_events": 20},
+        settle_cap=0.0,
     )
     np.testing.assert_array_equal(r.ok, [True, False])
     assert r.column("error")[1].startswith("BudgetError")
@@ -344,7 +348,7 @@ def test_no_impact_frequency_is_the_linear_sliding_frequency_where_stick_slip_is
 
 def test_impact_energy_and_impulse_match_the_finely_sampled_contact_force():
     p = vd.Params(gap=0.01)
-    r = sweep(p, grid={"c0": [p.c0]}, t_end=8.0, t_settle=4.0, y0=KICK, progress=False)
+    r = sweep(p, grid={"c0": [p.c0]}, t_end=8.0, t_settle=4.0, y0=KICK, progress=False, settle_cap=0.0)
     assert r.ok.all() and r.column("impacts_per_cycle")[0] > 0
     fine = vd.simulate(p, t_end=8.0, y0=KICK, t_eval=np.arange(4.0, 8.0, 1e-5))
     ev = fine.events
@@ -369,7 +373,8 @@ def test_impact_energy_and_impulse_match_the_finely_sampled_contact_force():
 
 
 def test_sections_keep_the_last_n_section_values_of_the_tail():
-    r = sweep(vd.Params(impact=False), grid={"m2": [100.0]}, t_end=16.0, y0=KICK, progress=False, n_section=5)
+    r = sweep(vd.Params(impact=False), grid={"m2": [100.0]}, t_end=16.0, y0=KICK, progress=False, n_section=5,
+              settle_cap=0.0)
     ref = vd.simulate(r.params[0], t_end=16.0, y0=KICK, t_eval=[])
     slips = ref.events.state[(ref.events.kind == "slip") & (ref.events.t >= 8.0), 0]
     np.testing.assert_array_equal(r.section("stick_x1")[0], slips[-5:])
@@ -586,3 +591,36 @@ def test_a_process_pool_sweep_gets_no_cancel_event(monkeypatch):
 def test_a_tail_of_more_samples_than_max_samples_is_refused_before_any_point_runs():
     with pytest.raises(ValueError, match=r"sample_interval = 1e-09 is out of range: .* samples per point"):
         sweep(vd.Params(), grid={"m2": [90.0, 100.0]}, t_end=100.0, sample_interval=1e-9, progress=False)
+
+
+def test_a_point_that_does_not_settle_within_the_cap_is_unsettled_and_a_longer_cap_reads_it_settled():
+    """At beta 1.15, gap 11 mm the oscillation from rest takes about 20 s to settle on a stick-slip cycle. A 2-s
+    tail from t = 2 s cannot hold two windows of section points: with no extension, or 4 s of it, the point reads
+    'unsettled' (not 'irregular'); with a cap of 40 s its tail is extended until the sections repeat and it reads
+    the stick-slip of a 60-s cold run."""
+    pt = [{"beta": 1.15, "gap": 0.011}]
+    for cap in (0.0, 4.0):
+        s = sweep(vd.Params(), points=pt, t_end=4.0, progress=False, settle_cap=cap)
+        assert s.column("regime")[0] == "unsettled" and s.column("tail_extension")[0] == cap
+        assert s.column("section_period")[0] == 0
+    long = sweep(vd.Params(), points=pt, t_end=4.0, progress=False, settle_cap=40.0)
+    cold = sweep(vd.Params(), points=pt, t_end=60.0, progress=False)
+    assert 0.0 < long.column("tail_extension")[0] <= 40.0 and cold.column("tail_extension")[0] == 0.0
+    assert long.column("regime")[0] == cold.column("regime")[0] == "stick_slip"
+    assert long.settings["settle_cap"] == 40.0 and cold.settings["settle_cap"] == 60.0
+
+
+def test_summarize_and_sweep_read_one_regime_from_the_same_run():
+    """One regime reading: a cold sweep point and summarize of the same run (same samples, same window) give the
+    same regime, section period and frequency, bit for bit, over stick-slip, vibro-impact and irregular points."""
+    pts = [{"beta": b, "gap": g} for b, g in ((0.1, 0.03), (0.6, 0.03), (1.3, 0.02), (0.45, 0.011))]
+    base = vd.Params()
+    s = sweep(base, points=pts, t_end=30.0, progress=False, settle_cap=0.0)
+    for i, pt in enumerate(pts):
+        p = point_params(base, pt)
+        r = vd.simulate(p, t_end=30.0, t_eval=15.0 + s.settings["sample_interval"] * np.arange(7501))
+        summary = vd.summarize(r, t_from=15.0)
+        assert summary.regime == s.column("regime")[i]
+        assert summary.frequency == s.column("frequency")[i] or np.isnan(summary.frequency)
+        assert summary.striker_extra_oscillation == s.column("extra_oscillation")[i]
+    assert len(set(s.column("regime"))) >= 2

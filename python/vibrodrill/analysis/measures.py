@@ -23,16 +23,21 @@ from .signal import (
     values_at_upward_crossings,
 )
 
-#: Regime labels, in the order of the regime-map legend (``"failed"``: the run raised).
+#: Regime labels, in the order of the regime-map legend. Each is read from the event log (stick, impact) and the
+#: period of the Poincare sections (:func:`read_sections`); what the curves look like within a period (the
+#: striker's extra oscillation of the paper's beta = 0.1 case) is a descriptor beside the label
+#: (``Summary.striker_extra_oscillation``, the sweep's ``extra_oscillation`` column), not a class.
+#: ``"unsettled"``: the sections neither repeat nor have settled into a steady spread (a transient still decaying
+#: or growing at the end of the window); ``"failed"``: the run raised.
 REGIMES: tuple[str, ...] = (
     "slip_only",
     "stick_slip",
     "periodic_vibro_impact",
-    "weak_impact_extra_oscillation",
     "multi_cycle",
     "quasi_periodic",
     "chaotic",
     "irregular",
+    "unsettled",
     "failed",
 )
 #: Longest Poincare period looked for [section samples].
@@ -285,9 +290,7 @@ def read_sections(
     if period or stick_x1.size == 0:
         settled = True
     else:
-        settled = spread_alike(stick_x1) and (
-            impact_velocity.size < 2 * SETTLE_WINDOW or spread_alike(impact_velocity)
-        )
+        settled = spread_alike(stick_x1) and (impact_velocity.size == 0 or spread_alike(impact_velocity))
     return Sections(impact_velocity, stick_x1, at_slip, period_x1, period, settled)
 
 
@@ -342,7 +345,7 @@ class Summary:
     lyapunov_spread : float
         How far its running estimate strays over the second half of the window [1/s] (NaN without a trace).
     settled : bool
-        The sections have settled (``Sections.settled``).
+        The sections have settled (``Sections.settled``); False where the regime is ``"unsettled"``.
     """
 
     frequency: float
@@ -374,10 +377,10 @@ def failed_summary(t_from: float = float("nan")) -> Summary:
 
 
 def classify(
-    has_stick: bool, has_impacts: bool, period_n: int, extra_oscillation: bool, oscillating: bool = True,
-    lyapunov: float = float("nan"), lyapunov_spread: float = 0.0,
+    has_stick: bool, has_impacts: bool, period_n: int, oscillating: bool = True,
+    lyapunov: float = float("nan"), lyapunov_spread: float = 0.0, settled: bool = True,
 ) -> str:
-    """The regime label (one of ``REGIMES``) from what the steady window shows.
+    """The regime label (one of ``REGIMES``) from the event log and the Poincare sections of the steady window.
 
     Parameters
     ----------
@@ -386,40 +389,32 @@ def classify(
     has_impacts : bool
         The striker hits the bit in the window.
     period_n : int
-        Period of the Poincare section (0: none found, irregular).
-    extra_oscillation : bool
-        The striker's velocity has more maxima than the bit has cycles (the paper's beta = 0.1 case).
+        Period of the Poincare sections (0: none found). A periodic motion with impacts is
+        ``"periodic_vibro_impact"`` for period 1 and ``"multi_cycle"`` for more, whatever the shape of its curves
+        within the period.
     oscillating : bool
-        False when the window holds no full cycle: then steady sliding (``"slip_only"``), or ``"irregular"``
-        if it still sticks or strikes (not settled).
+        False when the window holds no full cycle: then steady sliding (``"slip_only"``), or ``"unsettled"`` if it
+        still sticks or strikes.
     lyapunov, lyapunov_spread : float
         The largest Lyapunov exponent over the window and the spread of its running estimate [1/s]. Where the
-        section does not repeat (``period_n == 0`` while oscillating) a finite exponent tells the two readings
-        apart: ``"chaotic"`` above ``max(CHAOS_SPREAD_FACTOR lyapunov_spread, CHAOS_FLOOR)``, else
-        ``"quasi_periodic"`` (a torus, or a periodic orbit longer than the section's window). NaN (not
-        computed): ``"irregular"``.
+        sections do not repeat but have settled, a finite exponent tells the two readings apart: ``"chaotic"``
+        above ``max(CHAOS_SPREAD_FACTOR lyapunov_spread, CHAOS_FLOOR)``, else ``"quasi_periodic"`` (a torus, or a
+        periodic orbit longer than the section's window). NaN (not computed): ``"irregular"``.
+    settled : bool
+        The sections have settled (``Sections.settled``). Where they neither repeat nor have settled:
+        ``"unsettled"``, whatever the exponent.
     """
-    label = _section_label(has_stick, has_impacts, period_n, extra_oscillation, oscillating)
-    if label != "irregular" or not oscillating or not np.isfinite(lyapunov):
-        return label
-    return "chaotic" if lyapunov > max(CHAOS_SPREAD_FACTOR * lyapunov_spread, CHAOS_FLOOR) else "quasi_periodic"
-
-
-def _section_label(
-    has_stick: bool, has_impacts: bool, period_n: int, extra_oscillation: bool, oscillating: bool
-) -> str:
-    """The label the Poincare section and the event log alone give (``classify`` without an exponent)."""
     if not oscillating:
-        return "irregular" if (has_stick or has_impacts) else "slip_only"
-    if not has_impacts:
-        if period_n == 0:
-            return "irregular"
-        return "stick_slip" if has_stick else "slip_only"
+        return "unsettled" if (has_stick or has_impacts) else "slip_only"
     if period_n == 0:
-        return "irregular"
-    if period_n > 1:
-        return "multi_cycle"
-    return "weak_impact_extra_oscillation" if extra_oscillation else "periodic_vibro_impact"
+        if not settled:
+            return "unsettled"
+        if not np.isfinite(lyapunov):
+            return "irregular"
+        return "chaotic" if lyapunov > max(CHAOS_SPREAD_FACTOR * lyapunov_spread, CHAOS_FLOOR) else "quasi_periodic"
+    if not has_impacts:
+        return "stick_slip" if has_stick else "slip_only"
+    return "multi_cycle" if period_n > 1 else "periodic_vibro_impact"
 
 
 class _Window(NamedTuple):
@@ -527,7 +522,6 @@ def summarize_with_sections(
     has_stick = bool(np.any(tail & (ev.kind == "stick"))) or bool(stick_fraction > 0)
     has_impacts = bool(np.any(tail & (ev.kind == "contact_on")))
     frequency = 2.0 * np.pi * cycles / (win.b - win.a) if cycles else float("nan")
-    extra = _extra_oscillation(result, win)
     v2 = result.v2[w]
     return Summary(
         frequency=float(frequency),
@@ -542,11 +536,11 @@ def summarize_with_sections(
         impact_phase=_mean_finite(imp.phase),
         striker_velocity_swing=float(v2.max() - v2.min()),
         bit_velocity_max=float(result.bit_velocity[w].max()),
-        striker_extra_oscillation=extra,
+        striker_extra_oscillation=_extra_oscillation(result, win),
         reversals_per_cycle=n_rev / cycles if cycles else float("nan"),
         settling_time=_settling_time(result),
-        regime=classify(has_stick, has_impacts, sec.period, extra, oscillating=cycles > 0, lyapunov=lam,
-                        lyapunov_spread=spread),
+        regime=classify(has_stick, has_impacts, sec.period, oscillating=cycles > 0, lyapunov=lam,
+                        lyapunov_spread=spread, settled=sec.settled),
         t_from=win.t0,
         lyapunov=lam,
         lyapunov_spread=spread,

@@ -4,7 +4,7 @@
 from __future__ import annotations
 
 import math
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -67,6 +67,11 @@ def gap_score(s: Summary) -> float:
     return score + (0.0 if s.regime == "periodic_vibro_impact" else 0.5)
 
 
+def _regime_text(s: Summary) -> str:
+    """The regime with its descriptor (the striker's extra oscillation) beside it."""
+    return s.regime + (" with an extra striker oscillation" if s.striker_extra_oscillation else "")
+
+
 def _verdict(ok: bool | str | None) -> str:
     """True, False, None as "reproduced", "not reproduced", "ambiguous"; a string as it is."""
     if isinstance(ok, str):
@@ -123,7 +128,7 @@ def claims(config: Config, base: Params, scenes: dict[str, Scene], cal: Calibrat
         "striker resting on the bit for most of the cycle in the paper's model")
     add("settling is shorter with impact (Fig 12 vs Fig 8), 'few cycles'", "few cycles",
         f"{s1.settling_time:.1f} s with impact vs {s0.settling_time:.1f} s without ({s1.regime})",
-        None if s1.regime == "irregular" else s1.settling_time < s0.settling_time,
+        None if s1.regime in ("irregular", "unsettled") else s1.settling_time < s0.settling_time,
         "the settling time of the Poincare section (velocity maximum per cycle) within 1 % of its final range")
     add("striker velocity change 'about 4 m/s' (Fig 15)", "~4 m/s",
         f"{s1.striker_velocity_swing:.2f} m/s at the defaults; up to "
@@ -134,17 +139,23 @@ def claims(config: Config, base: Params, scenes: dict[str, Scene], cal: Calibrat
         math.isfinite(s1.impact_phase) and (s1.impact_phase < 0.15 or s1.impact_phase > 0.95),
         "above resonance (29 vs 18.75 rad/s) the striker moves in antiphase with the bit, so its peak, and the "
         "blow, falls while the bit accelerates")
-    expected = {0.1: {"weak_impact_extra_oscillation"}, 0.3: {"periodic_vibro_impact"},
-                0.6: {"slip_only"}, 1.3: {"multi_cycle"}}
+    # The paper's beta = 0.1 case is a period-1 vibro-impact cycle whose striker oscillates once more per cycle:
+    # the regime and its descriptor beside it.
+    expected: dict[float, Callable[[Summary], bool]] = {
+        0.1: lambda s: s.regime == "periodic_vibro_impact" and s.striker_extra_oscillation,
+        0.3: lambda s: s.regime == "periodic_vibro_impact",
+        0.6: lambda s: s.regime == "slip_only",
+        1.3: lambda s: s.regime == "multi_cycle",
+    }
     text = {0.1: "weak impact, extra striker oscillation", 0.3: "stable periodic vibro-impact",
             0.6: "periodic, no sticking (slip only)", 1.3: "bifurcation, three cycles"}
     for b in config.betas:
         sr = scenes[beta_scene_name(b, "frequency_ratio")].summary
         sk = scenes[beta_scene_name(b, "k2")].summary
-        hit = [h for h, s in (("frequency_ratio", sr), ("k2", sk)) if s.regime in expected[b]]
+        hit = [h for h, s in (("frequency_ratio", sr), ("k2", sk)) if expected[b](s)]
         add(f"mass ratio beta = {b} (Figs {({0.1: '19-20', 0.3: '21-22', 0.6: '23-25', 1.3: '26-27'})[b]})",
-            text[b], f"omega2/omega1 kept: {sr.regime} (period-{sr.period_n}, {sr.impacts_per_cycle:.2f} "
-            f"impacts/cycle); k2 kept: {sk.regime} (period-{sk.period_n}, {sk.impacts_per_cycle:.2f})",
+            text[b], f"omega2/omega1 kept: {_regime_text(sr)} (period-{sr.period_n}, {sr.impacts_per_cycle:.2f} "
+            f"impacts/cycle); k2 kept: {_regime_text(sk)} (period-{sk.period_n}, {sk.impacts_per_cycle:.2f})",
             True if len(hit) == 2 else (None if hit else False),
             "reproduced under: " + (", ".join(hit) if hit else "neither reading of what is held fixed"))
     periodic = regimes == "periodic_vibro_impact"

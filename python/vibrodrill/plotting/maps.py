@@ -13,16 +13,17 @@ from ..sweeps import SweepResult
 from ._mpl import pyplot
 from .sweep import AXIS_LABELS
 
-#: Colour of each regime ("failed": a run that raised, or a sweep point with ok = False).
+#: Colour of each regime ("failed": a run that raised, or a sweep point with ok = False; "unsettled": a point
+#: whose sections had not settled by the cap, pale so that it does not read as a regime).
 REGIME_COLORS: dict[str, str] = {
     "slip_only": "#9ecae1",
     "stick_slip": "#3182bd",
     "periodic_vibro_impact": "#31a354",
-    "weak_impact_extra_oscillation": "#a1d99b",
     "multi_cycle": "#756bb1",
     "quasi_periodic": "#fdd0a2",
     "chaotic": "#d94801",
     "irregular": "#fd8d3c",
+    "unsettled": "#fee391",
     "failed": "#bdbdbd",
 }
 
