@@ -2,7 +2,19 @@
 and the measures of a run, its impacts, summary and regime (:mod:`.measures`)."""
 
 from .linear import NaturalFrequencies, natural_frequencies
-from .measures import REGIMES, Impacts, Summary, classify, contact_impulses, failed_summary, impacts, summarize
+from .measures import (
+    REGIMES,
+    Impacts,
+    Sections,
+    Summary,
+    classify,
+    contact_impulses,
+    failed_summary,
+    impacts,
+    read_sections,
+    section_period,
+    summarize,
+)
 from .signal import (
     detect_period,
     fft_frequency,
@@ -16,6 +28,7 @@ __all__ = [
     "REGIMES",
     "Impacts",
     "NaturalFrequencies",
+    "Sections",
     "Summary",
     "classify",
     "contact_impulses",
@@ -25,6 +38,8 @@ __all__ = [
     "impacts",
     "local_maxima",
     "natural_frequencies",
+    "read_sections",
+    "section_period",
     "settling_index",
     "summarize",
     "upward_crossings",

@@ -54,6 +54,10 @@ PERIOD_RTOL = 1e-4
 #: the range of each is at most this factor times the other's; a transient decaying to an orbit with a Floquet
 #: multiplier of modulus below 0.957 shrinks its range by more than that over 16 samples.
 SPREAD_RATIO = 2.0
+#: The same for the largest change over ``q`` samples (``spread_alike``), looser because a maximum over a few
+#: pairs of a chaotic section scatters more than its range: a transient closing in on a period-``q`` orbit with a
+#: multiplier of modulus below 0.917 shrinks it by more than that over 16 samples.
+CLOSING_RATIO = 4.0
 #: Where the Poincare section does not repeat (``"irregular"``) and the run carries its largest Lyapunov exponent
 #: ``lam`` [1/s] with the spread ``d`` of its running estimate (``lyapunov.largest_over``), the label is
 #: ``"chaotic"`` when ``lam > max(CHAOS_SPREAD_FACTOR d, CHAOS_FLOOR)`` and ``"quasi_periodic"`` otherwise. The
@@ -218,11 +222,14 @@ class Sections(ReadOnlyArrays):
     period_x1 : int
         Period of ``stick_x1`` (0: none up to ``PERIOD_MAX``).
     period : int
-        Period of the motion: ``period_x1`` and, where there are impacts, the period of ``impact_velocity``, the
-        larger of the two; 0 when either does not repeat.
+        Period of the motion, 0 when either section does not repeat: where there are impacts, the period of
+        ``impact_velocity`` (the blows per period of the orbit, ``n_impacts`` of ``find_periodic_orbit``), else
+        ``period_x1``. A vibro-impact orbit whose bit oscillates twice per blow is period 1, as its blows are.
     settled : bool
         The sections read the same over two windows of ``SETTLE_WINDOW`` samples: they repeat (``period > 0``) or
-        they spread alike (``SPREAD_RATIO``); also True where the window holds no section point at all.
+        they spread alike (``spread_alike``); also True where the window holds no section point at all. A period
+        whose divisor the last window alone repeats with is a spiral closing in on the shorter orbit: not settled
+        (and ``period`` 0).
     """
 
     impact_velocity: np.ndarray
@@ -242,13 +249,32 @@ def section_period(values: np.ndarray, atol: float) -> int:
 
 
 def spread_alike(values: np.ndarray) -> bool:
-    """Whether the last two windows of ``SETTLE_WINDOW`` section samples spread alike: the range of each at most
-    ``SPREAD_RATIO`` times the other's (False with fewer than ``2 * SETTLE_WINDOW`` samples)."""
+    """Whether the last two windows of ``SETTLE_WINDOW`` section samples spread alike (False with fewer than
+    ``2 * SETTLE_WINDOW`` samples): the range of each window at most ``SPREAD_RATIO`` times the other's, and, for
+    every ``q`` up to ``PERIOD_MAX``, the largest change over ``q`` samples at most ``CLOSING_RATIO`` times the
+    other window's. The changes over ``q`` samples shrink where the motion still closes in on a period-``q``
+    orbit, whose points keep their range; on a chaotic or quasi-periodic set none of them shrinks for long."""
     v = np.asarray(values, dtype=float)
     if v.size < 2 * SETTLE_WINDOW:
         return False
-    older, newer = np.ptp(v[-2 * SETTLE_WINDOW : -SETTLE_WINDOW]), np.ptp(v[-SETTLE_WINDOW:])
-    return bool(newer <= SPREAD_RATIO * older and older <= SPREAD_RATIO * newer)
+    older, newer = v[-2 * SETTLE_WINDOW : -SETTLE_WINDOW], v[-SETTLE_WINDOW:]
+    for q in range(PERIOD_MAX + 1):
+        a = np.ptp(older) if q == 0 else np.max(np.abs(older[q:] - older[:-q]))
+        b = np.ptp(newer) if q == 0 else np.max(np.abs(newer[q:] - newer[:-q]))
+        ratio = SPREAD_RATIO if q == 0 else CLOSING_RATIO
+        if not (b <= ratio * a and a <= ratio * b):
+            return False
+    return True
+
+
+def _closing_in(values: np.ndarray, period: int, atol: float) -> bool:
+    """Whether a section read as period ``period`` repeats with a divisor of it over its last ``SETTLE_WINDOW``
+    samples alone: a spiral closing in on that shorter orbit, which passes the longer period to ``atol`` first."""
+    newer = np.asarray(values, dtype=float)[-SETTLE_WINDOW:]
+    return any(
+        period % d == 0 and newer.size > 2 * d and bool(np.all(np.abs(newer[d:] - newer[:-d]) <= atol))
+        for d in range(1, period)
+    )
 
 
 def read_sections(
@@ -286,8 +312,15 @@ def read_sections(
             stick_x1 = np.concatenate([before.stick_x1, stick_x1])
     period_x1 = section_period(stick_x1, rtol * (p.v / p.omega1))
     period_impact = section_period(impact_velocity, rtol * p.v) if impact_velocity.size else 1
-    period = 0 if (period_x1 == 0 or period_impact == 0) else max(period_x1, period_impact)
-    if period or stick_x1.size == 0:
+    if period_x1 == 0 or period_impact == 0:
+        period = 0
+    else:  # in blows where it strikes: a stick-slip cycle or a bit oscillation more per blow is one orbit still
+        period = period_impact if impact_velocity.size else period_x1
+    deciding, atol = (impact_velocity, rtol * p.v) if impact_velocity.size else (stick_x1, rtol * (p.v / p.omega1))
+    if period and _closing_in(deciding, period, atol):
+        settled = False
+        period = 0
+    elif period or stick_x1.size == 0:
         settled = True
     else:
         settled = spread_alike(stick_x1) and (impact_velocity.size == 0 or spread_alike(impact_velocity))
@@ -311,8 +344,9 @@ class Summary:
     cycles : int
         Number of full cycles measured.
     period_n : int
-        Period of the Poincare sections (:func:`read_sections`: ``x1`` at each stick end, and the bit velocity at
-        each impact): 1 periodic, n > 1 a period-n (multi-cycle) orbit, 0 none found up to ``PERIOD_MAX``.
+        Period of the motion from its Poincare sections (``Sections.period``: in blows where it strikes, else in
+        stick ends or bit oscillations): 1 periodic, n > 1 a period-n (multi-cycle) orbit, 0 none found up to
+        ``PERIOD_MAX``.
     stick_fraction : float
         Fraction of the measured time spent in stick [-].
     impacts_per_cycle : float
@@ -389,9 +423,9 @@ def classify(
     has_impacts : bool
         The striker hits the bit in the window.
     period_n : int
-        Period of the Poincare sections (0: none found). A periodic motion with impacts is
-        ``"periodic_vibro_impact"`` for period 1 and ``"multi_cycle"`` for more, whatever the shape of its curves
-        within the period.
+        Period of the motion (``Sections.period``; 0: none found). A periodic motion with impacts is
+        ``"periodic_vibro_impact"`` for period 1 (every blow alike) and ``"multi_cycle"`` for more, whatever the
+        shape of its curves within the period.
     oscillating : bool
         False when the window holds no full cycle: then steady sliding (``"slip_only"``), or ``"unsettled"`` if it
         still sticks or strikes.

@@ -89,7 +89,8 @@ def test_a_stable_period_1_vibro_impact_orbit_with_two_striker_velocity_maxima_i
 
 def test_read_sections_settles_on_a_repeating_or_a_steadily_spread_section_not_on_a_decaying_one():
     """Two windows of 16 section samples: a repeating section (period 3) and a chaotic one (the logistic map at
-    r = 4, whose spread is steady) have settled; a transient decaying geometrically (multiplier 0.8) has not."""
+    r = 4, whose spread is steady) have settled; a transient decaying geometrically (multiplier 0.8) has not, nor
+    one closing in on a period-2 orbit (whose range stays that of the orbit's two points)."""
     from vibrodrill.analysis.measures import SETTLE_WINDOW, section_period, spread_alike
 
     n = 2 * SETTLE_WINDOW
@@ -100,5 +101,8 @@ def test_read_sections_settles_on_a_repeating_or_a_steadily_spread_section_not_o
     assert section_period(x, 1e-6) == 0 and spread_alike(x)
     decaying = 1.0 + 0.8 ** np.arange(n) * np.cos(2.5 * np.arange(n))
     assert section_period(decaying, 1e-6) == 0 and not spread_alike(decaying)
+    closing_in = np.tile([0.2, 0.7], SETTLE_WINDOW) + 0.9 ** np.arange(n) * 0.05  # onto a period-2 orbit
+    assert section_period(closing_in, 1e-6) == 0 and np.ptp(closing_in[:16]) < 2 * np.ptp(closing_in[16:])
+    assert not spread_alike(closing_in)
     assert section_period(np.tile([0.1, 0.5, 0.2], 11), 1e-6) == 3
     assert not spread_alike(x[:-1])  # fewer than two windows: not judged settled

@@ -152,3 +152,36 @@ def test_a_warm_result_pickles_with_read_only_arrays():
 def test_bad_warm_start_arguments_are_refused(kwargs, message):
     with pytest.raises(ValueError, match=message):
         sweep(vd.Params(), t_end=10.0, progress=False, **kwargs)
+
+
+def test_warm_and_cold_agree_on_a_small_grid_where_one_attractor_is_reached():
+    """Readings only once settled: on 18 points of the paper's case (beta 0.1, 0.45 and 1.5 x gap 5-35 mm, 60 s)
+    warm and cold read the same regime at 95 % of the points or more, though the warm tails are a sixth as long
+    and the unsettled ones are extended."""
+    grid = {"beta": [0.1, 0.45, 1.5], "gap": list(np.linspace(0.005, 0.035, 6))}
+    cold = sweep(vd.Params(), grid=grid, t_end=60.0, progress=False, workers=2)
+    warm = sweep(vd.Params(), grid=grid, t_end=60.0, progress=False, workers=2, warm_start=True)
+    assert cold.ok.all() and warm.ok.all()
+    assert np.mean(cold.column("regime") == warm.column("regime")) >= 0.95
+    assert len(set(cold.column("regime"))) >= 3  # slip-only, stick-slip and irregular points among them
+
+
+def test_where_warm_and_cold_differ_two_attractors_coexist():
+    """At beta 1.15, gap 11 mm the run from rest settles on stick-slip without impact, while the warm walk from the
+    gap-5-mm point carries an impacting orbit there. Shooting from the warm walk's ending (find_periodic_orbit)
+    finds that orbit stable (period 1, one blow per period): two attractors coexist, and each sweep reads its
+    own correctly."""
+    from vibrodrill.studies.orbits import first_touches
+
+    grid = {"beta": [1.15], "gap": [0.005, 0.011]}
+    cold = sweep(vd.Params(), grid=grid, t_end=60.0, progress=False, workers=1)
+    warm = sweep(vd.Params(), grid=grid, t_end=60.0, progress=False, workers=1, warm_start=True)
+    assert cold.column("regime")[1] == "stick_slip" and cold.column("impacts_per_cycle")[1] == 0
+    assert warm.column("regime")[1] == "periodic_vibro_impact"
+    p0, p = cold.params[0], cold.params[1]
+    assert p0 is not None and p is not None
+    start = vd.simulate(p0, t_end=60.0, t_eval=[]).y_end
+    walked = vd.simulate(p, t_end=60.0, y0=start, t_eval=[])
+    z = walked.events.state[first_touches(walked, p)[-1]][[0, 2, 3]]
+    orbit = vd.find_periodic_orbit(p, z0=z, n_impacts=1)
+    assert orbit.stable and orbit.events.count("contact_on") == 1
