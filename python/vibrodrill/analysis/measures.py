@@ -42,9 +42,9 @@ REGIMES: tuple[str, ...] = (
 )
 #: Longest Poincare period looked for [section samples].
 PERIOD_MAX = 8
-#: A section has settled when its last ``2 * SETTLE_WINDOW`` samples, read as two windows, either repeat with a
-#: period of at most ``PERIOD_MAX`` or, where they do not repeat, spread alike (``SPREAD_RATIO``). The period is
-#: judged on these last ``PERIOD_WINDOW`` samples (a transient before them does not count).
+#: A section has settled when its last samples, read as two windows of at least ``SETTLE_WINDOW`` each, either
+#: repeat with a period of at most ``PERIOD_MAX`` or, where they do not repeat, spread alike (``spread_alike``).
+#: The period is judged on the last ``PERIOD_WINDOW`` samples (a transient before them does not count).
 SETTLE_WINDOW = 16
 PERIOD_WINDOW = 2 * SETTLE_WINDOW
 #: Section samples count as repeating when they agree to this fraction of the scale ``v`` (velocities) or
@@ -54,6 +54,9 @@ PERIOD_RTOL = 1e-4
 #: the range of each is at most this factor times the other's; a transient decaying to an orbit with a Floquet
 #: multiplier of modulus below 0.957 shrinks its range by more than that over 16 samples.
 SPREAD_RATIO = 2.0
+#: The two windows of that comparison are as long as the samples allow up to this many each, so that the range of
+#: a chaotic section is read over enough of its points to be steady.
+SPREAD_WINDOW = 64
 #: The same for the largest change over ``q`` samples (``spread_alike``), looser because a maximum over a few
 #: pairs of a chaotic section scatters more than its range: a transient closing in on a period-``q`` orbit with a
 #: multiplier of modulus below 0.917 shrinks it by more than that over 16 samples.
@@ -249,15 +252,17 @@ def section_period(values: np.ndarray, atol: float) -> int:
 
 
 def spread_alike(values: np.ndarray) -> bool:
-    """Whether the last two windows of ``SETTLE_WINDOW`` section samples spread alike (False with fewer than
-    ``2 * SETTLE_WINDOW`` samples): the range of each window at most ``SPREAD_RATIO`` times the other's, and, for
+    """Whether the last two windows of section samples spread alike, each window half of the last samples, at
+    least ``SETTLE_WINDOW`` (else False) and at most ``SPREAD_WINDOW`` long: the range of each window at most
+    ``SPREAD_RATIO`` times the other's, and, for
     every ``q`` up to ``PERIOD_MAX``, the largest change over ``q`` samples at most ``CLOSING_RATIO`` times the
     other window's. The changes over ``q`` samples shrink where the motion still closes in on a period-``q``
     orbit, whose points keep their range; on a chaotic or quasi-periodic set none of them shrinks for long."""
     v = np.asarray(values, dtype=float)
     if v.size < 2 * SETTLE_WINDOW:
         return False
-    older, newer = v[-2 * SETTLE_WINDOW : -SETTLE_WINDOW], v[-SETTLE_WINDOW:]
+    w = min(v.size // 2, SPREAD_WINDOW)
+    older, newer = v[-2 * w : -w], v[-w:]
     for q in range(PERIOD_MAX + 1):
         a = np.ptp(older) if q == 0 else np.max(np.abs(older[q:] - older[:-q]))
         b = np.ptp(newer) if q == 0 else np.max(np.abs(newer[q:] - newer[:-q]))
@@ -323,7 +328,10 @@ def read_sections(
     elif period or stick_x1.size == 0:
         settled = True
     else:
-        settled = spread_alike(stick_x1) and (impact_velocity.size == 0 or spread_alike(impact_velocity))
+        # Blows sparser than one per two stick-section points (intermittent impacts) are too few to show a trend
+        # over the window: the stick section judges alone there.
+        sparse = 2 * impact_velocity.size < stick_x1.size and impact_velocity.size < 2 * SETTLE_WINDOW
+        settled = spread_alike(stick_x1) and (sparse or spread_alike(impact_velocity))
     return Sections(impact_velocity, stick_x1, at_slip, period_x1, period, settled)
 
 

@@ -45,6 +45,7 @@ from ..analysis.measures import (
     PERIOD_WINDOW,
     REGIMES,
     SETTLE_WINDOW,
+    SPREAD_WINDOW,
     Sections,
     impacts,
     summarize_with_sections,
@@ -253,7 +254,7 @@ class PointOutcome:
     #: The state at ``t_end`` (None where the point failed): where the next point of a warm line starts.
     y_end: tuple[float, ...] | None = None
     extra_oscillation: bool = False
-    #: The last ``PERIOD_WINDOW`` points of each section, read before the next piece of an extended tail.
+    #: The last points of each section (``_recent``), read before the next piece of an extended tail.
     reading: Sections | None = None
 
 
@@ -270,10 +271,10 @@ def _failed(index: int, error: str, metric_names: Sequence[str]) -> PointOutcome
 
 
 def _recent(sec: Sections) -> Sections:
-    """The sections' last ``PERIOD_WINDOW`` points: all that the reading of the next piece of a tail looks at."""
-    return dataclasses.replace(
-        sec, impact_velocity=sec.impact_velocity[-PERIOD_WINDOW:], stick_x1=sec.stick_x1[-PERIOD_WINDOW:]
-    )
+    """The sections' last ``2 * SPREAD_WINDOW`` points: all that the reading of the next piece of a tail looks
+    at."""
+    n = 2 * SPREAD_WINDOW
+    return dataclasses.replace(sec, impact_velocity=sec.impact_velocity[-n:], stick_x1=sec.stick_x1[-n:])
 
 
 def error_text(e: BaseException) -> str:
@@ -879,8 +880,8 @@ def sweep(
     sections (``stick_x1``, and ``impact_velocity`` if there are impacts, ``analysis.read_sections``): periodic
     when they repeat with a period of at most ``PERIOD_MAX`` samples to ``PERIOD_RTOL`` over their last
     ``PERIOD_WINDOW`` samples; ``"slip_only"`` also for steady sliding with no oscillation left. A point is read
-    only once settled: where the sections do not repeat, its last two windows of ``SETTLE_WINDOW`` section
-    samples must spread alike (``SPREAD_RATIO``), else its tail is extended, piece by piece, up to ``settle_cap``
+    only once settled: where the sections do not repeat, its last two windows of section samples must spread
+    alike (``analysis.measures.spread_alike``), else its tail is extended, piece by piece, up to ``settle_cap``
     (the sections of the pieces before count too); settled, it reads ``"irregular"`` (``"chaotic"`` or
     ``"quasi_periodic"`` with ``lyapunov``), else ``"unsettled"``. The table holds the last piece's reading.
 
