@@ -328,9 +328,10 @@ def read_sections(
     elif period or stick_x1.size == 0:
         settled = True
     else:
-        # Blows sparser than one per two stick-section points (intermittent impacts) are too few to show a trend
-        # over the window: the stick section judges alone there.
-        sparse = 2 * impact_velocity.size < stick_x1.size and impact_velocity.size < 2 * SETTLE_WINDOW
+        # Blows sparser than one per four stick-section points (intermittent impacts) are too few to show a trend
+        # over the window: the stick section judges alone there. An orbit with one blow per two bit oscillations
+        # is not sparse: its blows are judged.
+        sparse = 4 * impact_velocity.size < stick_x1.size and impact_velocity.size < 2 * SETTLE_WINDOW
         settled = spread_alike(stick_x1) and (sparse or spread_alike(impact_velocity))
     return Sections(impact_velocity, stick_x1, at_slip, period_x1, period, settled)
 
