@@ -313,21 +313,24 @@ def _read(task: PointTask, before: Sections | None, piece: float, cancel: thread
     """Run ``task`` and read its tail; while its sections have not settled (regime ``"unsettled"``), extend the
     tail by runs of ``piece`` seconds from where the last one ended, each read with the sections before it, until
     they settle or ``task.settle_cap`` seconds have been added (the point then stays ``"unsettled"``). The table
-    reads the last piece, with the time added in ``tail_extension``. Failures as in :func:`_evaluate_point`."""
+    reads the last piece, with the time added in ``tail_extension``; the user metrics are called once, with the
+    last piece's run. Failures as in :func:`_evaluate_point`."""
     added = 0.0
+    bare = dataclasses.replace(task, metrics=())
     try:
-        r = simulate_point(task, cancel)
-        o = reduce_point(task, r, before)
+        r = simulate_point(bare, cancel)
+        o = reduce_point(bare, r, before)
         while o.regime == "unsettled" and added + piece <= task.settle_cap * (1 + 1e-12):
-            task = dataclasses.replace(task, y0=o.y_end, t_end=piece, t_settle=0.0)
-            r = simulate_point(task, cancel)
-            o = reduce_point(task, r, o.reading)
+            bare = dataclasses.replace(bare, y0=o.y_end, t_end=piece, t_settle=0.0)
+            r = simulate_point(bare, cancel)
+            o = reduce_point(bare, r, o.reading)
             added += piece
+        user = {name: float(fn(r)) for name, fn in task.metrics}
     except KeyboardInterrupt:
         raise  # Ctrl-C (or the sweep's cancel) stops the sweep: the point is not finished, not failed
     except POINT_FAILURES as e:
         return _failed(task.index, error_text(e), [name for name, _ in task.metrics])
-    return dataclasses.replace(o, floats={**o.floats, "tail_extension": added})
+    return dataclasses.replace(o, index=task.index, floats={**o.floats, **user, "tail_extension": added})
 
 
 @dataclass(frozen=True)
@@ -772,8 +775,9 @@ def sweep(
     t_end : float
         Simulated time of every point [s] (> 0).
     metrics : dict of str to callable, optional
-        Extra columns: name -> ``f(result) -> float``, called with each point's ``Result`` (samples over the
-        tail only, every ``sample_interval``; the full event log). With a process pool or dask the
+        Extra columns: name -> ``f(result) -> float``, called once with each point's ``Result`` (samples over the
+        tail only, every ``sample_interval``; the full event log; where the tail was extended, the run of its last
+        piece, the one the table reads). With a process pool or dask the
         callables must be picklable (module-level functions, not lambdas).
     points : list of dict of str to float, optional
         Explicit points instead of a grid, each a dict with the same axis names.
