@@ -258,7 +258,8 @@ class PointOutcome:
     #: The state at ``t_end`` (None where the point failed): where the next point of a warm line starts.
     y_end: tuple[float, ...] | None = None
     extra_oscillation: bool = False
-    #: The last points of each section (``_recent``), read before the next piece of an extended tail.
+    #: The last points of each section (``_recent``), read before the next piece of an extended tail; dropped
+    #: once the point is finished.
     reading: Sections | None = None
 
 
@@ -310,7 +311,7 @@ def _evaluate_point(task: PointTask, cancel: threading.Event | None = None) -> P
     (threads only: an event does not cross to another process) stops the running simulate when the sweep is
     interrupted, with ``vibrodrill.Interrupted``.
     """
-    return _read(task, None, task.t_end - task.t_settle, cancel)
+    return dataclasses.replace(_read(task, None, task.t_end - task.t_settle, cancel), reading=None)
 
 
 def _read(task: PointTask, before: Sections | None, piece: float, cancel: threading.Event | None) -> PointOutcome:
@@ -424,6 +425,7 @@ def _evaluate_line(
     y_prev: tuple[float, ...] | None = None
     for point in task.points:
         o = _evaluate_point(point, cancel) if y_prev is None else _warm_point(point, y_prev, task, cancel)
+        o = dataclasses.replace(o, reading=None)  # read: only its numbers are kept (``POINT_BYTES``)
         if sink is not None:
             sink[(task.key, o.index)] = o
         out.append(o)
