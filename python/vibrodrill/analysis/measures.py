@@ -6,6 +6,7 @@ Post-processing of result arrays with numpy; no numerics that belong in the core
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import NamedTuple
 
 import numpy as np
 
@@ -13,20 +14,53 @@ from .._support.checks import finite_real, positive_real, reject, require, to_re
 from .._support.frozen import ReadOnlyArrays
 from ..core.simulation import STICK, Result
 from .lyapunov import largest_over
-from .signal import detect_period, fft_frequency, local_maxima, settling_index, upward_crossings
+from .signal import (
+    detect_period,
+    fft_frequency,
+    local_maxima,
+    settling_index,
+    upward_crossings,
+    values_at_upward_crossings,
+)
 
-#: Regime labels, in the order of the regime-map legend (``"failed"``: the run raised).
+#: Regime labels, in the order of the regime-map legend. Each is read from the event log (stick, impact) and the
+#: period of the Poincare sections (:func:`read_sections`); what the curves look like within a period (the
+#: striker's extra oscillation of the paper's beta = 0.1 case) is a descriptor beside the label
+#: (``Summary.striker_extra_oscillation``, the sweep's ``extra_oscillation`` column), not a class.
+#: ``"unsettled"``: the sections neither repeat nor have settled into a steady spread (a transient still decaying
+#: or growing at the end of the window); ``"failed"``: the run raised.
 REGIMES: tuple[str, ...] = (
     "slip_only",
     "stick_slip",
     "periodic_vibro_impact",
-    "weak_impact_extra_oscillation",
     "multi_cycle",
     "quasi_periodic",
     "chaotic",
     "irregular",
+    "unsettled",
     "failed",
 )
+#: Longest Poincare period looked for [section samples].
+PERIOD_MAX = 8
+#: A section has settled when its last samples, read as two windows of at least ``SETTLE_WINDOW`` each, either
+#: repeat with a period of at most ``PERIOD_MAX`` or, where they do not repeat, spread alike (``spread_alike``).
+#: The period is judged on the last ``PERIOD_WINDOW`` samples (a transient before them does not count).
+SETTLE_WINDOW = 16
+PERIOD_WINDOW = 2 * SETTLE_WINDOW
+#: Section samples count as repeating when they agree to this fraction of the scale ``v`` (velocities) or
+#: ``v / omega1`` (displacements).
+PERIOD_RTOL = 1e-4
+#: Where the section does not repeat, its two windows count as one steady (chaotic or quasi-periodic) motion when
+#: the range of each is at most this factor times the other's; a transient decaying to an orbit with a Floquet
+#: multiplier of modulus below 0.957 shrinks its range by more than that over 16 samples.
+SPREAD_RATIO = 2.0
+#: The two windows of that comparison are as long as the samples allow up to this many each, so that the range of
+#: a chaotic section is read over enough of its points to be steady.
+SPREAD_WINDOW = 64
+#: The same for the largest change over ``q`` samples (``spread_alike``), looser because a maximum over a few
+#: pairs of a chaotic section scatters more than its range: a transient closing in on a period-``q`` orbit with a
+#: multiplier of modulus below 0.917 shrinks it by more than that over 16 samples.
+CLOSING_RATIO = 4.0
 #: Where the Poincare section does not repeat (``"irregular"``) and the run carries its largest Lyapunov exponent
 #: ``lam`` [1/s] with the spread ``d`` of its running estimate (``lyapunov.largest_over``), the label is
 #: ``"chaotic"`` when ``lam > max(CHAOS_SPREAD_FACTOR d, CHAOS_FLOOR)`` and ``"quasi_periodic"`` otherwise. The
@@ -174,6 +208,134 @@ def impacts(result: Result, t_from: float = 0.0, t_to: float | None = None, peri
     )
 
 
+@dataclass(frozen=True, eq=False)
+class Sections(ReadOnlyArrays):
+    """The Poincare sections of a window of a run and what they say: the one reading of the period and of the
+    settling, shared by :func:`summarize` and the sweep (read-only arrays).
+
+    Attributes
+    ----------
+    impact_velocity : ndarray
+        The absolute bit velocity ``x1' + v`` [m/s] at each ``contact_on`` event of the window.
+    stick_x1 : ndarray
+        The relative bit displacement ``x1`` [m] at each ``slip`` event (end of a stick) of the window or, when the
+        window has none, at each upward zero crossing of ``x1'`` (from the samples, cubic Hermite).
+    at_slip : bool
+        Which of the two ``stick_x1`` holds (True: at ``slip`` events).
+    period_x1 : int
+        Period of ``stick_x1`` (0: none up to ``PERIOD_MAX``).
+    period : int
+        Period of the motion, 0 when either section does not repeat: where there are impacts, the period of
+        ``impact_velocity`` (the blows per period of the orbit, ``n_impacts`` of ``find_periodic_orbit``), else
+        ``period_x1``. A vibro-impact orbit whose bit oscillates twice per blow is period 1, as its blows are.
+    settled : bool
+        The sections read the same over two windows of ``SETTLE_WINDOW`` samples: they repeat (``period > 0``) or
+        they spread alike (``spread_alike``); also True where the window holds no section point at all. A period
+        whose divisor the last window alone repeats with is a spiral closing in on the shorter orbit: not settled
+        (and ``period`` 0).
+    """
+
+    impact_velocity: np.ndarray
+    stick_x1: np.ndarray
+    at_slip: bool
+    period_x1: int
+    period: int
+    settled: bool
+
+
+def section_period(values: np.ndarray, atol: float) -> int:
+    """The period of a Poincare section [samples], the one reading: ``signal.detect_period`` to ``atol`` over the
+    last ``PERIOD_WINDOW`` samples, up to ``PERIOD_MAX``, with at least ``max(2 q, 4)`` comparisons for period q."""
+    return detect_period(
+        values, rtol=0.0, atol=atol, max_period=PERIOD_MAX, min_repeats=2, window=PERIOD_WINDOW, min_comparisons=4
+    )
+
+
+def spread_alike(values: np.ndarray) -> bool:
+    """Whether the last two windows of section samples spread alike, each window half of the last samples, at
+    least ``SETTLE_WINDOW`` (else False) and at most ``SPREAD_WINDOW`` long: the range of each window at most
+    ``SPREAD_RATIO`` times the other's, and, for
+    every ``q`` up to ``PERIOD_MAX``, the largest change over ``q`` samples at most ``CLOSING_RATIO`` times the
+    other window's. The changes over ``q`` samples shrink where the motion still closes in on a period-``q``
+    orbit, whose points keep their range; on a chaotic or quasi-periodic set none of them shrinks for long."""
+    v = np.asarray(values, dtype=float)
+    if v.size < 2 * SETTLE_WINDOW:
+        return False
+    w = min(v.size // 2, SPREAD_WINDOW)
+    older, newer = v[-2 * w : -w], v[-w:]
+    for q in range(PERIOD_MAX + 1):
+        a = np.ptp(older) if q == 0 else np.max(np.abs(older[q:] - older[:-q]))
+        b = np.ptp(newer) if q == 0 else np.max(np.abs(newer[q:] - newer[:-q]))
+        ratio = SPREAD_RATIO if q == 0 else CLOSING_RATIO
+        if not (b <= ratio * a and a <= ratio * b):
+            return False
+    return True
+
+
+def _closing_in(values: np.ndarray, period: int, atol: float) -> bool:
+    """Whether a section read as period ``period`` repeats with a divisor of it over its last ``SETTLE_WINDOW``
+    samples alone: a spiral closing in on that shorter orbit, which passes the longer period to ``atol`` first."""
+    newer = np.asarray(values, dtype=float)[-SETTLE_WINDOW:]
+    return any(
+        period % d == 0 and newer.size > 2 * d and bool(np.all(np.abs(newer[d:] - newer[:-d]) <= atol))
+        for d in range(1, period)
+    )
+
+
+def read_sections(
+    result: Result, t_from: float, before: Sections | None = None, rtol: float = PERIOD_RTOL
+) -> Sections:
+    """The Poincare sections of ``result`` from ``t_from`` on (see :class:`Sections`) and their reading.
+
+    Parameters
+    ----------
+    result : Result
+        A run; samples are needed only where the window has no ``slip`` event (the ``stick_x1`` section is then
+        read at the upward zero crossings of ``x1'``).
+    t_from : float
+        Start of the window [s].
+    before : Sections, optional
+        The sections of the window just before this run (a run continued from where an earlier one ended): their
+        points come first, for the period and the settling (``stick_x1`` only where both read it alike).
+    rtol : float
+        Tolerance of the period, as a fraction of the scale ``v`` (velocities) or ``v / omega1`` (displacements).
+    """
+    p = result.params
+    ev = result.events
+    tail = ev.t >= t_from
+    impact_velocity = ev.state[tail & (ev.kind == "contact_on"), 2] + p.v
+    slip = tail & (ev.kind == "slip")
+    at_slip = bool(np.any(slip))
+    if at_slip:
+        stick_x1 = ev.state[slip, 0]
+    else:
+        w = result.t >= t_from
+        stick_x1 = values_at_upward_crossings(result.t[w], result.x1[w], result.v1[w])
+    if before is not None:
+        impact_velocity = np.concatenate([before.impact_velocity, impact_velocity])
+        if before.at_slip == at_slip:
+            stick_x1 = np.concatenate([before.stick_x1, stick_x1])
+    period_x1 = section_period(stick_x1, rtol * (p.v / p.omega1))
+    period_impact = section_period(impact_velocity, rtol * p.v) if impact_velocity.size else 1
+    if period_x1 == 0 or period_impact == 0:
+        period = 0
+    else:  # in blows where it strikes: a stick-slip cycle or a bit oscillation more per blow is one orbit still
+        period = period_impact if impact_velocity.size else period_x1
+    deciding, atol = (impact_velocity, rtol * p.v) if impact_velocity.size else (stick_x1, rtol * (p.v / p.omega1))
+    if period and _closing_in(deciding, period, atol):
+        settled = False
+        period = 0
+    elif period or stick_x1.size == 0:
+        settled = True
+    else:
+        # Blows sparser than one per four stick-section points (intermittent impacts) are too few to show a trend
+        # over the window: the stick section judges alone there. An orbit with one blow per two bit oscillations
+        # is not sparse: its blows are judged.
+        sparse = 4 * impact_velocity.size < stick_x1.size and impact_velocity.size < 2 * SETTLE_WINDOW
+        settled = spread_alike(stick_x1) and (sparse or spread_alike(impact_velocity))
+    return Sections(impact_velocity, stick_x1, at_slip, period_x1, period, settled)
+
+
 @dataclass(frozen=True)
 class Summary:
     """Steady-state measures over the tail of a run.
@@ -182,7 +344,7 @@ class Summary:
     ----------
     frequency : float
         Cycle frequency [rad/s] from the upward zero crossings of the relative bit velocity ``x1'``
-        (a Poincare section; NaN if fewer than two cycles).
+        (NaN if fewer than two cycles).
     fft_frequency : float
         Dominant frequency [rad/s] of the bit's relative displacement ``x1`` over the window (Hann window,
         interpolated peak).
@@ -191,8 +353,9 @@ class Summary:
     cycles : int
         Number of full cycles measured.
     period_n : int
-        Period of the Poincare section (the bit's velocity maximum in each cycle): 1 periodic, n > 1 a
-        period-n (multi-cycle) orbit, 0 none found up to 8 (irregular).
+        Period of the motion from its Poincare sections (``Sections.period``: in blows where it strikes, else in
+        stick ends or bit oscillations): 1 periodic, n > 1 a period-n (multi-cycle) orbit, 0 none found up to
+        ``PERIOD_MAX``.
     stick_fraction : float
         Fraction of the measured time spent in stick [-].
     impacts_per_cycle : float
@@ -208,13 +371,15 @@ class Summary:
     bit_velocity_max : float
         Largest absolute bit velocity in the window [m/s].
     striker_extra_oscillation : bool
-        The striker's velocity has more local maxima than the bit has cycles (the paper's beta = 0.1 case).
+        The striker's velocity has more local maxima than the bit has cycles (the paper's beta = 0.1 case): a
+        descriptor beside the regime, not a regime of its own.
     reversals_per_cycle : float
         Backward-slip onsets per cycle.
     settling_time : float
-        Time [s] after which the section stays within 1 % of its final range (see ``settling_index``).
+        Time [s] after which the bit's velocity maximum per cycle stays within 1 % of its final range (see
+        ``settling_index``).
     regime : str
-        One of ``REGIMES``.
+        One of ``REGIMES`` (:func:`classify` of the event log and the sections).
     t_from : float
         Start of the measured window [s].
     lyapunov : float
@@ -222,6 +387,8 @@ class Summary:
         (``simulate(..., variational=True, lyapunov_interval=...)``); else NaN.
     lyapunov_spread : float
         How far its running estimate strays over the second half of the window [1/s] (NaN without a trace).
+    settled : bool
+        The sections have settled (``Sections.settled``); False where the regime is ``"unsettled"``.
     """
 
     frequency: float
@@ -243,6 +410,7 @@ class Summary:
     t_from: float
     lyapunov: float = float("nan")
     lyapunov_spread: float = float("nan")
+    settled: bool = True
 
 
 def failed_summary(t_from: float = float("nan")) -> Summary:
@@ -252,10 +420,10 @@ def failed_summary(t_from: float = float("nan")) -> Summary:
 
 
 def classify(
-    has_stick: bool, has_impacts: bool, period_n: int, extra_oscillation: bool, oscillating: bool = True,
-    lyapunov: float = float("nan"), lyapunov_spread: float = 0.0,
+    has_stick: bool, has_impacts: bool, period_n: int, oscillating: bool = True,
+    lyapunov: float = float("nan"), lyapunov_spread: float = 0.0, settled: bool = True,
 ) -> str:
-    """The regime label (one of ``REGIMES``) from what the steady window shows.
+    """The regime label (one of ``REGIMES``) from the event log and the Poincare sections of the steady window.
 
     Parameters
     ----------
@@ -264,62 +432,44 @@ def classify(
     has_impacts : bool
         The striker hits the bit in the window.
     period_n : int
-        Period of the Poincare section (0: none found, irregular).
-    extra_oscillation : bool
-        The striker's velocity has more maxima than the bit has cycles (the paper's beta = 0.1 case).
+        Period of the motion (``Sections.period``; 0: none found). A periodic motion with impacts is
+        ``"periodic_vibro_impact"`` for period 1 (every blow alike) and ``"multi_cycle"`` for more, whatever the
+        shape of its curves within the period.
     oscillating : bool
-        False when the window holds no full cycle: then steady sliding (``"slip_only"``), or ``"irregular"``
-        if it still sticks or strikes (not settled).
+        False when the window holds no full cycle: then steady sliding (``"slip_only"``), or ``"unsettled"`` if it
+        still sticks or strikes.
     lyapunov, lyapunov_spread : float
         The largest Lyapunov exponent over the window and the spread of its running estimate [1/s]. Where the
-        section does not repeat (``period_n == 0`` while oscillating) a finite exponent tells the two readings
-        apart: ``"chaotic"`` above ``max(CHAOS_SPREAD_FACTOR lyapunov_spread, CHAOS_FLOOR)``, else
-        ``"quasi_periodic"`` (a torus, or a periodic orbit longer than the section's window). NaN (not
-        computed): ``"irregular"``.
+        sections do not repeat but have settled, a finite exponent tells the two readings apart: ``"chaotic"``
+        above ``max(CHAOS_SPREAD_FACTOR lyapunov_spread, CHAOS_FLOOR)``, else ``"quasi_periodic"`` (a torus, or a
+        periodic orbit longer than the section's window). NaN (not computed): ``"irregular"``.
+    settled : bool
+        The sections have settled (``Sections.settled``). Where they neither repeat nor have settled:
+        ``"unsettled"``, whatever the exponent.
     """
-    label = _section_label(has_stick, has_impacts, period_n, extra_oscillation, oscillating)
-    if label != "irregular" or not oscillating or not np.isfinite(lyapunov):
-        return label
-    return "chaotic" if lyapunov > max(CHAOS_SPREAD_FACTOR * lyapunov_spread, CHAOS_FLOOR) else "quasi_periodic"
-
-
-def _section_label(
-    has_stick: bool, has_impacts: bool, period_n: int, extra_oscillation: bool, oscillating: bool
-) -> str:
-    """The label the Poincare section and the event log alone give (``classify`` without an exponent)."""
     if not oscillating:
-        return "irregular" if (has_stick or has_impacts) else "slip_only"
-    if not has_impacts:
-        if period_n == 0:
-            return "irregular"
-        return "stick_slip" if has_stick else "slip_only"
+        return "unsettled" if (has_stick or has_impacts) else "slip_only"
     if period_n == 0:
-        return "irregular"
-    if period_n > 1:
-        return "multi_cycle"
-    return "weak_impact_extra_oscillation" if extra_oscillation else "periodic_vibro_impact"
+        if not settled:
+            return "unsettled"
+        if not np.isfinite(lyapunov):
+            return "irregular"
+        return "chaotic" if lyapunov > max(CHAOS_SPREAD_FACTOR * lyapunov_spread, CHAOS_FLOOR) else "quasi_periodic"
+    if not has_impacts:
+        return "stick_slip" if has_stick else "slip_only"
+    return "multi_cycle" if period_n > 1 else "periodic_vibro_impact"
 
 
-def summarize(result: Result, t_from: float | None = None, section_rtol: float = 1e-3) -> Summary:
-    """Steady measures over the tail of a run: frequency, period, stick fraction, impacts, regime.
+class _Window(NamedTuple):
+    """The measured window of a run: from the first to the last upward zero crossing of ``x1'`` after ``t0``."""
 
-    Parameters
-    ----------
-    result : Result
-        A run with samples (``t_eval`` not empty), fine enough to resolve a cycle (the default 1 ms is).
-    t_from : float, optional
-        Start of the measured window [s]; default the second half of the run.
-    section_rtol : float
-        Relative tolerance of the period detection on the Poincare section.
+    t0: float
+    a: float
+    b: float
+    cycles: int
 
-    Raises
-    ------
-    TypeError
-        For ``result`` not a ``Result``.
-    ValueError
-        For fewer than 3 samples, or ``t_from`` outside the samples.
-    """
-    require("result", result, Result)
+
+def _window(result: Result, t_from: float | None) -> _Window:
     t = result.t
     if t.size < 3:
         raise ValueError(f"result has {t.size} samples which is out of range: summarize needs >= 3 (pass t_eval)")
@@ -330,62 +480,112 @@ def summarize(result: Result, t_from: float | None = None, section_rtol: float =
     crossings = upward_crossings(t[w], result.v1[w])
     cycles = max(crossings.size - 1, 0)
     if cycles >= 1:
-        a, b = crossings[0], crossings[-1]
-        frequency = 2.0 * np.pi * cycles / (b - a)
-    else:
-        a, b = t0, t[-1]
-        frequency = float("nan")
-    in_window = (t >= a) & (t <= b)
+        return _Window(float(t0), float(crossings[0]), float(crossings[-1]), int(cycles))
+    return _Window(float(t0), float(t0), float(t[-1]), 0)
+
+
+def _extra_oscillation(result: Result, win: _Window) -> bool:
+    """More local maxima of the striker's velocity in the window than 1.5 per cycle of the bit."""
+    t = result.t
+    inside = (t >= win.a) & (t <= win.b)
+    _, v2max = local_maxima(t[inside], result.v2[inside])
+    return bool(win.cycles and v2max.size > 1.5 * win.cycles)
+
+
+def _settling_time(result: Result) -> float:
+    """When the bit's velocity maximum per cycle settles over the whole run (``signal.settling_index``)."""
+    tm, um = local_maxima(result.t, result.bit_velocity)
+    k = settling_index(um)
+    return float(tm[k]) if um.size and k < tm.size else float("nan")
+
+
+def _mean_finite(x: np.ndarray) -> float:
+    x = x[np.isfinite(x)]
+    return float(x.mean()) if x.size else float("nan")
+
+
+def summarize(
+    result: Result, t_from: float | None = None, section_rtol: float = PERIOD_RTOL, *, before: Sections | None = None
+) -> Summary:
+    """Steady measures over the tail of a run: frequency, period, stick fraction, impacts, regime.
+
+    The period and the regime are read from the Poincare sections of :func:`read_sections`, the sweep's reading,
+    so a run and a sweep point of the same run get the same regime.
+
+    Parameters
+    ----------
+    result : Result
+        A run with samples (``t_eval`` not empty), fine enough to resolve a cycle (the default 1 ms is).
+    t_from : float, optional
+        Start of the measured window [s]; default the second half of the run.
+    section_rtol : float
+        Tolerance of the period of the Poincare sections, as a fraction of the scale ``v`` (velocities) or
+        ``v / omega1`` (displacements); default ``PERIOD_RTOL``, the sweep's.
+    before : Sections, optional
+        The sections read just before this run, for a run continued from where an earlier one ended
+        (:func:`read_sections`).
+
+    Raises
+    ------
+    TypeError
+        For ``result`` not a ``Result``.
+    ValueError
+        For fewer than 3 samples, or ``t_from`` outside the samples.
+    """
+    return summarize_with_sections(result, t_from, section_rtol, before=before)[0]
+
+
+def summarize_with_sections(
+    result: Result, t_from: float | None = None, section_rtol: float = PERIOD_RTOL, *, before: Sections | None = None
+) -> tuple[Summary, Sections]:
+    """:func:`summarize` and the :class:`Sections` it read the period from (for the sweep, which keeps them)."""
+    require("result", result, Result)
+    win = _window(result, t_from)
+    t = result.t
+    w = t >= win.t0
+    in_window = (t >= win.a) & (t <= win.b)
     stick_fraction = float(np.mean(result.mode[in_window] == STICK)) if np.any(in_window) else float("nan")
     ev = result.events
-    in_ev = (ev.t >= a) & (ev.t < b)
+    in_ev = (ev.t >= win.a) & (ev.t < win.b)
     n_imp = int(np.sum(in_ev & (ev.kind == "contact_on")))
     n_rev = int(np.sum(in_ev & (ev.kind == "reversal")))
-    v2 = result.v2[w]
-    u = result.bit_velocity
-    # Poincare section: the bit's velocity maximum in each cycle.
-    tm, um = local_maxima(t, u)
-    sec_all = um
-    sec_tail = um[tm >= a]
-    period_n = detect_period(sec_tail, rtol=section_rtol)
-    k_settle = settling_index(sec_all)
-    settling_time = float(tm[k_settle]) if sec_all.size and k_settle < tm.size else float("nan")
-    _, v2max = local_maxima(t[in_window], result.v2[in_window])
-    extra = bool(cycles and v2max.size > 1.5 * cycles)
-    imp = impacts(result, a, b, period=(b - a) / cycles if cycles else None)
+    sec = read_sections(result, win.t0, before, section_rtol)
+    cycles = win.cycles
+    imp = impacts(result, win.a, win.b, period=(win.b - win.a) / cycles if cycles else None)
     try:
         fft_f = fft_frequency(t[w], result.x1[w])
     except ValueError:
         fft_f = float("nan")
-    ipc = n_imp / cycles if cycles else float("nan")
-    has_stick = bool(stick_fraction > 0)  # False for NaN (no sample in the window)
-    has_impacts = bool(np.isfinite(ipc) and ipc > 0)
     lam = spread = float("nan")
     if result.lyapunov_times is not None and result.lyapunov_trace is not None:
-        lam, spread = largest_over(result.lyapunov_times, result.lyapunov_trace, t0)
-
-    def mean(x: np.ndarray) -> float:
-        x = x[np.isfinite(x)]
-        return float(x.mean()) if x.size else float("nan")
-
+        lam, spread = largest_over(result.lyapunov_times, result.lyapunov_trace, win.t0)
+    # Stick and impacts from the event log, so a stick shorter than a sample still counts (and a stick in the
+    # samples' modes, for a window that starts inside one).
+    tail = ev.t >= win.t0
+    has_stick = bool(np.any(tail & (ev.kind == "stick"))) or bool(stick_fraction > 0)
+    has_impacts = bool(np.any(tail & (ev.kind == "contact_on")))
+    frequency = 2.0 * np.pi * cycles / (win.b - win.a) if cycles else float("nan")
+    v2 = result.v2[w]
     return Summary(
         frequency=float(frequency),
         fft_frequency=fft_f,
         period=float(2 * np.pi / frequency) if cycles else float("nan"),
         cycles=int(cycles),
-        period_n=period_n,
+        period_n=sec.period,
         stick_fraction=stick_fraction,
-        impacts_per_cycle=ipc,
-        impact_energy=mean(imp.energy),
-        impact_impulse=mean(imp.impulse),
-        impact_phase=mean(imp.phase),
+        impacts_per_cycle=n_imp / cycles if cycles else float("nan"),
+        impact_energy=_mean_finite(imp.energy),
+        impact_impulse=_mean_finite(imp.impulse),
+        impact_phase=_mean_finite(imp.phase),
         striker_velocity_swing=float(v2.max() - v2.min()),
-        bit_velocity_max=float(u[w].max()),
-        striker_extra_oscillation=extra,
+        bit_velocity_max=float(result.bit_velocity[w].max()),
+        striker_extra_oscillation=_extra_oscillation(result, win),
         reversals_per_cycle=n_rev / cycles if cycles else float("nan"),
-        settling_time=settling_time,
-        regime=classify(has_stick, has_impacts, period_n, extra, lyapunov=lam, lyapunov_spread=spread),
-        t_from=t0,
+        settling_time=_settling_time(result),
+        regime=classify(has_stick, has_impacts, sec.period, oscillating=cycles > 0, lyapunov=lam,
+                        lyapunov_spread=spread, settled=sec.settled),
+        t_from=win.t0,
         lyapunov=lam,
         lyapunov_spread=spread,
-    )
+        settled=sec.settled,
+    ), sec
