@@ -6,7 +6,7 @@ import dataclasses
 import functools
 import math
 import warnings
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
 from typing import TYPE_CHECKING, Any, TypedDict
 
@@ -79,7 +79,8 @@ EVENT_KINDS: tuple[str, ...] = tuple(_core.EVENT_KINDS)
 STICK, SLIP_FORWARD, SLIP_BACKWARD = (BIT_MODES.index(name) for name in ("stick", "slip_forward", "slip_backward"))
 ENERGY_COLUMNS: tuple[str, ...] = tuple(_core.ENERGY_COLUMNS)
 
-#: Default sampling interval when ``t_eval`` is None [s].
+#: Default sampling interval of the trajectory ``simulate`` returns when ``t_eval`` is None [s] (a sweep's tail
+#: has its own, coarser spacing: ``sweeps.TAIL_SAMPLE_INTERVAL``).
 DEFAULT_SAMPLE_INTERVAL = 1e-3
 
 
@@ -123,8 +124,7 @@ class Events:
 
     def of_kind(self, kind: str) -> np.ndarray:
         """Times [s] of the events of one kind."""
-        if kind not in EVENT_KINDS:
-            raise ValueError(f"kind = {kind!r} is out of range: must be one of {EVENT_KINDS}")
+        _fields.to_choice("kind", kind, EVENT_KINDS)
         return self.t[self.kind == kind]
 
 
@@ -345,6 +345,26 @@ def simulate(
         When BDF (chosen or picked by ``"auto"``) runs regularised friction with ``epsilon < 1e-6`` m/s at
         ``rtol > 1e-10``: measured wrong there (docs/performance.md, section 6).
     """
+    p, given = _checked_call(params, options, cancel, shortcuts)
+    y = _state(y0)
+    opts, choice = given.resolve(p, y)
+    _warn_if_bdf_is_measured_wrong(opts)
+    core_options = _core_options(opts)
+    t_end_f = _fields.to_real("t_end", t_end, "must be finite and > 0")  # its range is the core's
+    times = _sample_times(t_eval, t_end_f, core_options)
+    wrap = _Wrapper(p, opts.method, opts.friction, opts.event_location, choice)
+    try:
+        sol = _core.simulate(p._core_view(), core_options, t_end_f, y, times, watched(cancel))
+    except (IntegrationError, Interrupted) as e:
+        wrap.attach(e)
+        raise
+    return wrap(sol)
+
+
+def _checked_call(params: Params | None, options: SolverOptions | None, cancel: Cancel | None,
+                  shortcuts: Mapping[str, object]) -> tuple[Params, SolverOptions]:
+    """``simulate``'s scene and options, their types checked (``TypeError`` naming the argument), the keyword
+    shortcuts applied over ``options``."""
     p = Params() if params is None else params
     _fields.require("params", p, Params)
     if options is not None:
@@ -357,18 +377,7 @@ def simulate(
         raise TypeError(f"simulate() got an unexpected keyword argument {unknown[0]!r}: the solver options are "
                         f"{list(NAMES)}")
     given = options if options is not None else _DEFAULT_OPTIONS
-    opts, choice = (given.replace(**shortcuts) if shortcuts else given).resolve(p)
-    _warn_if_bdf_is_measured_wrong(opts)
-    core_options = _core_options(opts)
-    t_end_f = _fields.to_real("t_end", t_end, "must be finite and > 0")  # its range is the core's
-    times = _sample_times(t_eval, t_end_f, core_options)
-    wrap = _Wrapper(p, opts.method, opts.friction, opts.event_location, choice)
-    try:
-        sol = _core.simulate(p._core_view(), core_options, t_end_f, _state(y0), times, watched(cancel))
-    except (IntegrationError, Interrupted) as e:
-        wrap.attach(e)
-        raise
-    return wrap(sol)
+    return p, (given.replace(**shortcuts) if shortcuts else given)
 
 
 @functools.lru_cache(maxsize=256)

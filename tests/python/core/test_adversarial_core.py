@@ -72,29 +72,57 @@ def test_lyapunov_exponents_names_the_argument_the_caller_passed(kwargs, message
         vd.lyapunov_exponents(vd.Params(), t_end, **kwargs)
 
 
+DERIVED = [
+    dict(t_end=1e10),  # the default t_transient = 5e9 s is beyond the transient run's bound
+    dict(t_end=1e10, t_transient=1.0),
+    dict(t_end=3e9, t_transient=1e9),  # k0's bound over the transient's span
+    dict(t_end=1.0, interval=1e-12),
+    dict(t_end=2.0, t_transient=1.0, interval=1e-12),
+    dict(t_end=2.0, t_transient=1.0, max_step=5e-324),
+    dict(t_end=1e-140, t_transient=1e-200),
+]
+
+
+@pytest.mark.parametrize("kwargs", DERIVED, ids=[str(k) for k in DERIVED])
+def test_messages_about_the_derived_runs_name_only_what_the_caller_wrote(kwargs):
+    """Behaviour (messages name what the caller wrote): every message about the two runs lyapunov_exponents derives
+    blames an argument the caller passed (or t_end, whose half is the default transient), and writes the runs' spans
+    in the caller's arguments: lyapunov_exponents(Params(), 1e10) blamed "t_transient = 5e9", never passed."""
+    with pytest.raises(ValueError) as e:
+        vd.lyapunov_exponents(vd.Params(), **kwargs)
+    text = str(e.value)
+    assert text.split(" = ")[0] in {*kwargs, "t_end - t_transient", "k0"}, text
+    assert "lyapunov_interval =" not in text, text
+    assert "t_transient" in kwargs or not re.search(r"t_transient = \d", text), text  # no value never passed
+    for value in re.findall(r"\bt_end = ([^ ;:,)]+)", text):  # a bare t_end is the caller's own
+        assert float(value) == kwargs["t_end"], text
+
+
 def test_other_messages_of_the_derived_runs_are_unchanged():
     """Behaviour: only the derived names are renamed; a solver option's message reads as simulate's."""
     with pytest.raises(ValueError, match=r"^rtol = 1\.0 is out of range: must be <= 0\.001"):
         vd.lyapunov_exponents(ORBIT_PARAMS, 1.0, rtol=1.0)
 
 
-@pytest.mark.parametrize(("args", "name"), [
-    (([0.1, 0.2, 0.3], np.ones((3, 4)), "a"), "t_from"),
-    (([0.1, 0.2, 0.3], np.ones((3, 4)), float("nan")), "t_from"),
-    (([0.1, 0.2, 0.3], np.ones((3, 4)), True), "t_from"),
-    (([0.1, 0.2], np.ones((3, 4)), 0.0), "trace"),
-    (([0.1, 0.2, 0.3], [[1.0, 0.0, 0.0, 0.0]] * 2, 0.0), "trace"),
-    (([0.1, 0.2, 0.3], np.ones((3, 3)), 0.0), "trace"),
-    (([0.1, 0.2, 0.3], "abc", 0.0), "trace"),
-    (([0.1, 0.1, 0.3], np.ones((3, 4)), 0.0), "times"),
-    (([0.3, 0.2, 0.1], np.ones((3, 4)), 0.0), "times"),
-    (([0.1, float("inf"), 0.3], np.ones((3, 4)), 0.0), "times"),
-    ((np.ones((3, 1)), np.ones((3, 4)), 0.0), "times"),
+@pytest.mark.parametrize(("args", "name", "error"), [
+    (([0.1, 0.2, 0.3], np.ones((3, 4)), "a"), "t_from", TypeError),
+    (([0.1, 0.2, 0.3], np.ones((3, 4)), float("nan")), "t_from", ValueError),
+    (([0.1, 0.2, 0.3], np.ones((3, 4)), True), "t_from", TypeError),
+    (([0.1, 0.2], np.ones((3, 4)), 0.0), "trace", ValueError),
+    (([0.1, 0.2, 0.3], [[1.0, 0.0, 0.0, 0.0]] * 2, 0.0), "trace", ValueError),
+    (([0.1, 0.2, 0.3], np.ones((3, 3)), 0.0), "trace", ValueError),
+    (([0.1, 0.2, 0.3], "abc", 0.0), "trace", TypeError),
+    (([0.1, 0.1, 0.3], np.ones((3, 4)), 0.0), "times", ValueError),
+    (([0.3, 0.2, 0.1], np.ones((3, 4)), 0.0), "times", ValueError),
+    (([0.1, float("inf"), 0.3], np.ones((3, 4)), 0.0), "times", ValueError),
+    ((np.ones((3, 1)), np.ones((3, 4)), 0.0), "times", ValueError),
 ])
-def test_largest_over_refuses_malformed_traces_naming_the_argument(args, name):
-    """Behaviour (bad input is a ValueError naming the argument): a str t_from read as NaN, a trace of the wrong
-    length failed inside numpy's broadcasting and repeated times divided by zero (NaN with a RuntimeWarning)."""
-    with pytest.raises(ValueError, match=rf"(?s)^{name} = .* is out of range: must be"):
+def test_largest_over_refuses_malformed_traces_naming_the_argument(args, name, error):
+    """Behaviour (the one rule: a value of the wrong type is a TypeError, of the right type out of range a
+    ValueError, each naming the argument): a str t_from read as NaN, a trace of the wrong length failed inside
+    numpy's broadcasting and repeated times divided by zero (NaN with a RuntimeWarning)."""
+    form = "has type" if error is TypeError else "is out of range"
+    with pytest.raises(error, match=rf"(?s)^{name} = .* {form}.*: must be"):
         largest_over(*args)
 
 

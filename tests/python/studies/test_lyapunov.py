@@ -86,11 +86,11 @@ def test_largest_over_a_window_uses_the_additive_sums():
 def test_classify_splits_irregular_by_the_largest_exponent():
     """Behaviour: where the section does not repeat, a clearly positive exponent reads chaotic, one within its
     tolerance of zero quasi-periodic, and without one the label stays irregular; the two labels have colours."""
-    assert classify(True, True, 0, False) == "irregular"
-    assert classify(True, True, 0, False, lyapunov=5.0, lyapunov_spread=0.5) == "chaotic"
-    assert classify(True, True, 0, False, lyapunov=5.0, lyapunov_spread=3.0) == "quasi_periodic"
-    assert classify(True, True, 0, False, lyapunov=0.5 * CHAOS_FLOOR, lyapunov_spread=0.0) == "quasi_periodic"
-    assert classify(True, True, 1, False, lyapunov=5.0, lyapunov_spread=0.1) == "periodic_vibro_impact"
+    assert classify(True, True, 0) == "irregular"
+    assert classify(True, True, 0, lyapunov=5.0, lyapunov_spread=0.5) == "chaotic"
+    assert classify(True, True, 0, lyapunov=5.0, lyapunov_spread=3.0) == "quasi_periodic"
+    assert classify(True, True, 0, lyapunov=0.5 * CHAOS_FLOOR, lyapunov_spread=0.0) == "quasi_periodic"
+    assert classify(True, True, 1, lyapunov=5.0, lyapunov_spread=0.1) == "periodic_vibro_impact"
     assert {"quasi_periodic", "chaotic"} <= set(REGIMES) <= set(REGIME_COLORS)
 
 
@@ -98,8 +98,8 @@ def test_sweep_gains_the_lyapunov_column():
     """Behaviour: sweep(lyapunov=True) fills the column with the largest exponent of each point's tail (the
     one summarize reads from the same run), NaN without it."""
     grid = {"beta": [0.3, 0.6]}
-    on = vd.sweep(ORBIT_PARAMS, grid, t_end=20.0, lyapunov=True, progress=False, workers=1)
-    off = vd.sweep(ORBIT_PARAMS, grid, t_end=20.0, progress=False, workers=1)
+    on = vd.sweep(ORBIT_PARAMS, grid, t_end=20.0, lyapunov=True, progress=False, workers=1, settle_cap=0.0)
+    off = vd.sweep(ORBIT_PARAMS, grid, t_end=20.0, progress=False, workers=1, settle_cap=0.0)
     assert np.isnan(off.column("lyapunov")).all() and np.isfinite(on.column("lyapunov")).all()
     assert on.settings["lyapunov_interval"] == LYAPUNOV_INTERVAL
     p = on.params[1]
@@ -262,3 +262,36 @@ def test_a_scene_without_located_switches_is_refused_in_the_callers_terms(kw):
     options and their valid values, not the variational run lyapunov_exponents adds itself."""
     with pytest.raises(ValueError, match="lyapunov_exponents needs friction='switched' and event_location='roots'"):
         vd.lyapunov_exponents(vd.Params(), 2.0, **kw)
+
+
+#: A stable steady sliding (v_cr = 1 m/s below the drive speed: no self-excitation, no impact), reached from the
+#: paper's launch: every exponent is negative, the frame shrinks uniformly between QR steps.
+SLIDING = vd.Params(impact=False, v_cr=1.0)
+
+
+@pytest.fixture(scope="module")
+def sliding_equilibrium():
+    y0 = vd.simulate(SLIDING, t_end=40.0, t_eval=[], rtol=1e-12).y_end
+    jac = np.asarray(_core.jacobian(SLIDING.to_core(), list(y0), 1, False, _core.Friction.Switched, 0.0))
+    return y0, jac.reshape(4, 4)
+
+
+@pytest.mark.parametrize("interval", [10.0, 20.0, 1e300])
+@pytest.mark.parametrize("atol", [1e-12, 1e-10, 1e-7])
+def test_a_contracting_frame_keeps_the_jacobians_exponents_at_any_interval_and_atol(sliding_equilibrium, interval,
+                                                                                    atol):
+    """Analytic fact: at a stable equilibrium the exponents are the real parts of the Jacobian's eigenvalues (here two
+    complex pairs, -1.44 and -2.26 1/s twice), and their sum is its trace (Liouville). Long intervals let the frame
+    shrink uniformly under atol, which gave -1.12, -1.24, -1.38, -1.47 at interval 20 and atol-dependent exponents at
+    1e300; the QR step also fires on shrinking, so every interval and atol gives the default interval's spectrum."""
+    y0, jac = sliding_equilibrium
+    real = np.sort(np.linalg.eigvals(jac).real)[::-1]
+    s = vd.lyapunov_exponents(SLIDING, 60.0, y0=y0, t_transient=0.0, interval=interval, atol=atol)
+    reference = vd.lyapunov_exponents(SLIDING, 60.0, y0=y0, t_transient=0.0, atol=1e-12)
+    np.testing.assert_allclose(s.exponents, reference.exponents, rtol=0, atol=1e-6)
+    assert s.exponents.sum() == pytest.approx(np.trace(jac), rel=1e-6)
+    # each complex pair shares its real part: the pair's mean converges like 1/T from the initial frame (5e-3 at
+    # T = 60 s)
+    pair_means = s.exponents.reshape(2, 2).mean(axis=1)
+    np.testing.assert_allclose(pair_means, real.reshape(2, 2).mean(axis=1), atol=1e-2)
+    np.testing.assert_allclose(s.exponents, real, atol=0.05)
