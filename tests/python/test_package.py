@@ -166,7 +166,7 @@ def test_set_assignments_parse_numbers_flags_and_names():
 
 def test_impacts_and_the_sweep_share_one_impulse():
     p = vd.Params(gap=0.01)
-    s = sweep(p, grid={"c0": [p.c0]}, t_end=8.0, t_settle=4.0, y0=KICK, progress=False)
+    s = sweep(p, grid={"c0": [p.c0]}, t_end=8.0, t_settle=4.0, y0=KICK, progress=False, settle_cap=0.0)
     t_eval = 4.0 + 2e-3 * np.arange(2001)
     r = vd.simulate(p, t_end=8.0, y0=KICK, t_eval=t_eval)
     imp = vd.impacts(r, t_from=4.0)
@@ -176,9 +176,10 @@ def test_impacts_and_the_sweep_share_one_impulse():
 
 
 def test_classify_without_a_cycle_in_the_window():
-    assert classify(False, False, 0, False, oscillating=False) == "slip_only"
-    assert classify(True, False, 1, False, oscillating=False) == "irregular"
-    assert classify(False, True, 1, False, oscillating=False) == "irregular"
+    """No full cycle in the window: steady sliding when nothing sticks or strikes, else motion not yet settled."""
+    assert classify(False, False, 0, oscillating=False) == "slip_only"
+    assert classify(True, False, 1, oscillating=False) == "unsettled"
+    assert classify(False, True, 1, oscillating=False) == "unsettled"
 
 
 # --------------------------------------------------------------------------------------------- regime map
@@ -244,10 +245,11 @@ def test_the_type_error_names_the_public_type():
 # --------------------------------------------------------------------------------------- strict conversions
 
 
-@pytest.mark.parametrize("workers, message", [(2.5, "must be an integer"), (True, "must be an integer"),
-                                              ("2", "must be an integer"), (0, "must be an integer >= 1")])
-def test_workers_are_converted_strictly(workers, message):
-    with pytest.raises(ValueError, match=rf"^workers = {workers!r} is out of range: {message}"):
+@pytest.mark.parametrize("workers, error, message", [
+    (2.5, TypeError, "has type float: must be an integer"), (True, TypeError, "has type bool: must be an integer"),
+    ("2", TypeError, "has type str: must be an integer"), (0, ValueError, "is out of range: must be an integer >= 1")])
+def test_workers_are_converted_strictly(workers, error, message):
+    with pytest.raises(error, match=rf"^workers = {workers!r} {message}"):
         parallel_map(_square, [1, 2], workers=workers, progress=False)
 
 

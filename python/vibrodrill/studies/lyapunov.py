@@ -14,6 +14,7 @@ mode sequence, never from a rounding residue of ``R_44``); the three others are 
 from __future__ import annotations
 
 import math
+import re
 from collections.abc import Sequence
 from dataclasses import dataclass
 from typing import TYPE_CHECKING, Any
@@ -22,7 +23,7 @@ import numpy as np
 
 from .. import _core
 from .._core import IntegrationError, Interrupted
-from .._support.checks import finite_real, positive_real, reject, renamed, require
+from .._support.checks import finite_real, positive_real, reject, require
 from .._support.frozen import ReadOnlyArrays
 from ..analysis.lyapunov import largest_over
 from ..core.options import SolverOptions
@@ -95,17 +96,69 @@ class LyapunovSpectrum(ReadOnlyArrays):
         return largest_over(self.times, self.trace, self.t_from, origin=self.t_from)[1]
 
 
-def _lyapunov_run_error(e: ValueError, given: SolverOptions) -> ValueError:
+@dataclass(frozen=True)
+class _Derived:
+    """One run ``lyapunov_exponents`` derives, and how its ``t_end`` reads in the caller's terms.
+
+    ``expression`` is that ``t_end`` written in the caller's arguments (``t_transient``, ``t_end - t_transient``,
+    ``t_end / 2`` where the caller left ``t_transient`` at its default); ``name`` and ``value`` are the argument a
+    message about it blames (``t_end`` itself when the run's ``t_end`` is its default half); ``role`` what the run
+    is."""
+
+    name: str
+    value: float
+    expression: str
+    role: str
+
+    def message(self, e: ValueError) -> ValueError:
+        """The core's message about this run (``name = value is out of range: ...``) in the caller's terms: its
+        ``t_end`` as ``expression`` and its ``lyapunov_interval`` as ``interval``, whichever argument it names."""
+        head, sep, rest = str(e).partition(" is out of range: ")
+        if not sep:
+            return e
+        rest = _T_END.sub(self._t_end, rest).replace("lyapunov_interval", "interval")
+        core_name, _, core_value = head.partition(" = ")
+        if core_name == "t_end":
+            if self.name == self.expression:
+                return ValueError(f"{self.name} = {core_value} is out of range (as {self.role}): {rest}")
+            return ValueError(f"{self.name} = {self.value!r} is out of range ({self.expression} = {core_value} s is "
+                              f"{self.role}): {rest}")
+        if core_name == "lyapunov_interval":
+            return ValueError(f"interval = {core_value} is out of range (as the Lyapunov run's lyapunov_interval): "
+                              f"{rest}")
+        return ValueError(f"{head} is out of range: {rest}")
+
+    def _t_end(self, match: re.Match[str]) -> str:
+        """The run's ``t_end`` in a message as ``expression``, in parentheses inside a formula (``(t_end -
+        t_transient) / interval``)."""
+        bare = match.group(1) is not None or " " not in self.expression
+        return self.expression + (match.group(1) or "") if bare else f"({self.expression})"
+
+
+#: A ``t_end`` of the core's messages, which names the derived run's own span (with its `` = `` when it gives it).
+_T_END = re.compile(r"\bt_end\b( = )?")
+
+
+def _derived_runs(t_end: float, t_transient: float | None, t_from: float) -> tuple[_Derived, _Derived]:
+    """The transient run (to ``t_from``) and the Lyapunov run (over ``t_end - t_from``) in the caller's terms."""
+    if t_transient is None:
+        note = ", with the default t_transient = t_end / 2"
+        return (_Derived("t_end", t_end, "t_end / 2", "the transient run's t_end" + note),
+                _Derived("t_end", t_end, "t_end / 2", "the Lyapunov run's t_end" + note))
+    window = "t_end" if t_from == 0.0 else "t_end - t_transient"
+    return (_Derived("t_transient", t_from, "t_transient", "the transient run's t_end; 0 skips that run"),
+            _Derived(window, t_end - t_from, window, "the Lyapunov run's t_end"))
+
+
+def _lyapunov_run_error(e: ValueError, given: SolverOptions, run: _Derived) -> ValueError:
     """The core's refusal of the Lyapunov run, naming what the caller wrote: the variational run this module adds
-    needs switched friction and located events; its ``t_end`` and ``lyapunov_interval`` are the caller's
-    ``t_end - t_transient`` and ``interval``."""
+    needs switched friction and located events; any other message in the caller's terms (``run``)."""
     if str(e).startswith("variational = "):  # the variational run this function adds, not the caller's option
         return ValueError(
             f"friction = {given.friction!r}, event_location = {given.event_location!r} is out of range: "
             "lyapunov_exponents needs friction='switched' and event_location='roots' (the exponents come from "
             "the variational equations with the saltation matrix at every located switch)")
-    return renamed(e, {"t_end": ("t_end - t_transient", "the Lyapunov run's t_end"),
-                       "lyapunov_interval": ("interval", "the Lyapunov run's lyapunov_interval")})
+    return run.message(e)
 
 
 def _spectrum(r: Result, p: Params, t_from: float, interval: float) -> LyapunovSpectrum:
@@ -192,27 +245,43 @@ def lyapunov_exponents(
         if name in shortcuts:
             raise TypeError(f"lyapunov_exponents() sets {name} itself: pass interval, not {name}")
     given = (SolverOptions() if options is None else require("options", options, SolverOptions)).replace(**shortcuts)
+    transient, window = _derived_runs(t_end_f, t_transient, t_from)
     lyapunov_run = given.replace(variational=True, lyapunov_interval=interval_f)
     try:  # the Lyapunov run's checks, before the transient run (which would otherwise run first, for nothing)
         _core.check_run(p._core_view(), lyapunov_run.resolve(p)[0].to_core(), t_end_f - t_from, [0.0] * 4)
     except ValueError as e:
-        raise _lyapunov_run_error(e, given) from None
-    y = y0
-    if t_from > 0.0:
-        try:
-            warm = simulate(p, t_end=t_from, y0=y0, t_eval=[], options=given, cancel=cancel)
-        except (IntegrationError, Interrupted) as e:
-            e.spectrum = None  # type: ignore[union-attr]
-            raise
-        except ValueError as e:
-            raise renamed(e, {"t_end": ("t_transient", "the transient run's t_end; 0 skips that run")}) from None
-        y = warm.y_end
+        raise _lyapunov_run_error(e, given, window) from None
+    y = _after_transient(p, t_from, y0, given, cancel, transient)
+    return _measure(p, t_end_f - t_from, y, given, lyapunov_run, cancel, window, t_from, interval_f)
+
+
+def _after_transient(p: Params, t_from: float, y0: Sequence[float] | np.ndarray | None, given: SolverOptions,
+                     cancel: Cancel | None, run: _Derived) -> Sequence[float] | np.ndarray | None:
+    """The state at ``t_from`` from ``y0``: an events-only run through the transient (none for ``t_from = 0``);
+    an early stop carries no spectrum, a bad argument is named in the caller's terms."""
+    if t_from == 0.0:
+        return y0
     try:
-        r = simulate(p, t_end=t_end_f - t_from, y0=y, t_eval=[], cancel=cancel, options=lyapunov_run)
+        return simulate(p, t_end=t_from, y0=y0, t_eval=[], options=given, cancel=cancel).y_end
+    except (IntegrationError, Interrupted) as e:
+        e.spectrum = None  # type: ignore[union-attr]
+        raise
     except ValueError as e:
-        raise _lyapunov_run_error(e, given) from None
+        raise run.message(e) from None
+
+
+def _measure(p: Params, span: float, y: Sequence[float] | np.ndarray | None, given: SolverOptions,
+             lyapunov_run: SolverOptions, cancel: Cancel | None, run: _Derived, t_from: float,
+             interval: float) -> LyapunovSpectrum:
+    """The Lyapunov run over ``span`` from ``y`` with ``lyapunov_run`` (the variational equations with a QR step
+    every ``interval``); an early stop carries its partial spectrum, a bad argument is named in the caller's
+    terms."""
+    try:
+        r = simulate(p, t_end=span, y0=y, t_eval=[], cancel=cancel, options=lyapunov_run)
+    except ValueError as e:
+        raise _lyapunov_run_error(e, given, run) from None
     except (IntegrationError, Interrupted) as e:
         partial = getattr(e, "result", None)
-        e.spectrum = None if partial is None else _spectrum(partial, p, t_from, interval_f)  # type: ignore[union-attr]
+        e.spectrum = None if partial is None else _spectrum(partial, p, t_from, interval)  # type: ignore[union-attr]
         raise
-    return _spectrum(r, p, t_from, interval_f)
+    return _spectrum(r, p, t_from, interval)
