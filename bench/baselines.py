@@ -12,6 +12,12 @@ and atol 1e-10 for every run, events only (``t_eval=[]``) unless said. The runs:
 * ``CVODE from Python (pycvodes, Adams)``: ``tests/reference/cvode_model.py``, the same hybrid logic with each
   piece by CVODE through pycvodes, a Python right-hand side (left out, with a message, where pycvodes is not
   installed: ``PYCVODES_NO_LAPACK=1 PYCVODES_NO_KLU=1 pip install -e ".[bench]"``).
+* ``diffrax peer (dopri5, compiled)``: ``bench/peer_diffrax.py``, the model in diffrax with the pieces, guards
+  and mode switches in one ``jax.jit`` loop (left out, with a message, where jax and diffrax are not installed:
+  ``pip install ".[peer]"`` in a venv of its own). Its compile is done before the rounds and printed apart; its
+  right-hand-side count is the Dormand-Prince count per attempted step (6, FSAL), as diffrax does not count them.
+  ``--peer-sweep N`` adds ``peer_diffrax.sweep``: an N-point m2 sweep, ``vd.sweep`` on 2 workers against the
+  peer as a loop over two XLA host devices and as vmap.
 
 CPU time is ``time.process_time``, best of ``--repeats``; the runs are timed in rounds (each run once per round,
 all in this process), so that load from other users of the machine, which drifts over minutes, falls on all of
@@ -45,6 +51,11 @@ from reference import cvode_model, hybrid_model, scipy_model
 
 import vibrodrill as vd
 
+try:
+    import peer_diffrax
+except ImportError:  # the peer extra (jax, diffrax) is not installed
+    peer_diffrax = None
+
 T_END = 60.0  # [s]
 RTOL, ATOL = 1e-8, 1e-10
 REF = dict(method="dopri5", rtol=1e-14, atol=1e-16)  # the work-precision study's reference
@@ -56,6 +67,7 @@ DEFAULT = "vibrodrill default"
 SAMPLED = "vibrodrill default, 1-ms samples"
 LSODA = "scipy LSODA (event-driven)"
 CVODE = wp.CVODE_FROM_PYTHON
+PEER = "diffrax peer (dopri5, compiled)"
 
 
 def log(msg: str) -> None:
@@ -105,7 +117,31 @@ def runs(p: vd.Params) -> list[Run]:
     ]
     if cvode_model.available():
         out.append(Run(CVODE, lambda: wp.cvode_runner()(p, y0, RTOL, None), cvode_at))
+    if peer_diffrax is not None:
+        out.append(peer_run(p))
     return out
+
+
+def peer_run(p: vd.Params) -> Run:
+    """The diffrax peer's row: compiled here (its compile time printed apart), then timed like the others."""
+    import jax
+
+    q = jax.numpy.asarray(peer_diffrax.param_vector(p))
+    t0 = time.perf_counter()
+    compiled = jax.jit(peer_diffrax.make_peer(p.impact, T_END, RTOL, ATOL)).lower(q).compile()
+    log(f"   {PEER}: compiled in {time.perf_counter() - t0:.1f} s (wall; not in its timed runs)")
+
+    def timed() -> wp.Outcome:
+        r = peer_diffrax.result(jax.block_until_ready(compiled(q)))
+        return wp.Outcome(y_end=r.y_end, event_t=r.event_t, event_kind=r.event_kind, t=np.empty(0), v1=np.empty(0),
+                          stick=None, stick_time=None, rhs_evals=6 * (r.steps + r.rejected), steps=r.steps)
+
+    def at(t: float) -> tuple[np.ndarray, dict[str, int]]:  # the run stopped at t: its end state
+        f = jax.jit(peer_diffrax.make_peer(p.impact, t, RTOL, ATOL))
+        r = peer_diffrax.result(f(q))
+        return r.y_end, {"segments": r.pieces}
+
+    return Run(PEER, timed, at)
 
 
 # ---------------------------------------------------------------------------------------------------------------
@@ -153,16 +189,17 @@ def accuracy(ref: Reference, o: wp.Outcome, at_window: np.ndarray) -> dict[str, 
 
 
 def check(scene: str, ref: Reference, rows: list[dict[str, Any]]) -> None:
-    """The Python baselines against vibrodrill: the reference's event sequence over the check window (and over
+    """The baselines (and the compiled peer) against vibrodrill: the reference's event sequence over the check window (and over
     the whole run without impact), event times within EVENT_TIME_TOL there. Raises SystemExit on a failure."""
     for r in rows:
-        if r["run"] not in (LSODA, CVODE):
+        if r["run"] not in (LSODA, CVODE, PEER):
             continue
         bad = []
         if not r["window_same_sequence"]:
             bad.append("event sequence in the window")
-        if r["window_event_time"] > EVENT_TIME_TOL:
-            bad.append(f"event times off by {r['window_event_time']:.1e} s > {EVENT_TIME_TOL:g} s")
+        tol = peer_diffrax.EVENT_TIME_TOL if r["run"] == PEER else EVENT_TIME_TOL  # its own bound, with the reason
+        if r["window_event_time"] > tol:
+            bad.append(f"event times off by {r['window_event_time']:.1e} s > {tol:g} s")
         if scene == "no_impact" and r["sequence"] != "same":
             bad.append(f"event sequence {r['sequence']}")
         verdict = "ok" if not bad else "FAIL: " + "; ".join(bad)
@@ -373,9 +410,14 @@ def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("--out", type=Path, default=wp.ROOT / "bench" / "results")
     ap.add_argument("--repeats", type=int, default=5, help="timing rounds (best of)")
+    ap.add_argument("--peer-sweep", type=int, default=0, help="points of the peer's m2 sweep (even; 0: none)")
     a = ap.parse_args(argv)
     if a.repeats < 1:
         raise ValueError(f"--repeats = {a.repeats} is out of range: must be >= 1")
+    if a.peer_sweep < 0 or a.peer_sweep % 2:
+        raise ValueError(f"--peer-sweep = {a.peer_sweep} is out of range: must be an even count >= 0")
+    if peer_diffrax is None:
+        log("(no row for the diffrax peer: jax and diffrax are not installed; pip install '.[peer]')")
     a.out.mkdir(parents=True, exist_ok=True)
     if not cvode_model.available():
         log(f"(no row for {CVODE}: pycvodes is not installed; {cvode_model.INSTALL_HINT})")
@@ -384,6 +426,13 @@ def main(argv: list[str] | None = None) -> int:
     rows = measure(a.repeats)
     info["load_after"] = os.getloadavg()[0]
     md = table_md(rows, info)
+    if a.peer_sweep:
+        if peer_diffrax is None:
+            raise SystemExit(f"--peer-sweep = {a.peer_sweep} needs the peer extra: pip install '.[peer]'")
+        sw = peer_diffrax.sweep(vd, a.peer_sweep, a.repeats, "dopri5")
+        md += (f"\n\n{sw['points']}-point m2 sweep (no impact, v_cr = 3 m/s), wall time, median of {a.repeats}: "
+               f"the peer's time over `vd.sweep`'s on 2 workers: {sw['loop_s'] / sw['vd.sweep_s']:.2f} as a loop on "
+               f"{sw['devices']} XLA host devices, {sw['vmap_s'] / sw['vd.sweep_s']:.2f} as vmap.")
     write(a.out, rows, md)
     log("")
     log(md)
