@@ -152,8 +152,9 @@ def make_peer(impact: bool, t_end: float, rtol: float = 1e-8, atol: float = 1e-1
     tolerances are baked in; ``jax.jit`` of it is compiled at its first call."""
     stepper = {"dopri5": diffrax.Dopri5, "tsit5": diffrax.Tsit5}[solver]()
     controller = diffrax.PIDController(rtol=rtol, atol=atol)
-    # both the bracket [s] and the scaled guard must fall below atol (optimistix ends on both)
-    finder = optx.Bisection(rtol=1e-14, atol=1e-9)
+    # both the bracket [s] and the scaled guard must fall below atol (optimistix ends on both); under vmap the
+    # finder also runs, masked, on points without an event, whose bracket holds no root: expand, not raise
+    finder = optx.Bisection(rtol=1e-14, atol=1e-9, expand_if_necessary=True)
 
     def field(t: Any, y: jax.Array, args: tuple) -> jax.Array:
         bit, touching, qv = args
