@@ -15,6 +15,7 @@ impacts on the sweep's ``stick_x1`` section (``x1`` at each stick end, or at eac
 
 from __future__ import annotations
 
+import dataclasses
 import functools
 import math
 import threading
@@ -122,6 +123,9 @@ class _CellOutcome:
     section_kind: str
     section: np.ndarray
     error: str
+    #: The last first touch of the tail ``(x1, x1', x2')`` [m, m/s, m/s] (empty without one): where shooting
+    #: for a periodic orbit starts from (:mod:`vibrodrill.census`).
+    z_last: np.ndarray = dataclasses.field(default_factory=lambda: np.empty(0))
 
 
 def _sorted_section(points: np.ndarray) -> np.ndarray:
@@ -151,16 +155,17 @@ def _evaluate_cell(task: _CellTask, cancel: threading.Event | None = None) -> _C
         raise
     except _FAILURES as e:
         return _CellOutcome(task.index, "failed", 0, "none", np.empty((0, 0)), _error_text(e))
-    if o.regime in SECTIONLESS:
-        return _CellOutcome(task.index, o.regime, 0, "none", np.empty((0, 0)), "")
     touches = _first_touches(r, p)
     touches = touches[r.events.t[touches] >= task.t_settle][-PERIOD_WINDOW:]
+    z = r.events.state[touches][:, [0, 2, 3]]
+    z_last = z[-1].copy() if touches.size else np.empty(0)
+    if o.regime in SECTIONLESS:
+        return _CellOutcome(task.index, o.regime, 0, "none", np.empty((0, 0)), "", z_last)
     if touches.size:
-        z = r.events.state[touches][:, [0, 2, 3]]
         q = _joint_period(z, p)
         if q == 0 or z.shape[0] < q:
-            return _CellOutcome(task.index, o.regime, 0, "none", np.empty((0, 0)), "")
-        return _CellOutcome(task.index, o.regime, q, "contact", _sorted_section(z[-q:]), "")
+            return _CellOutcome(task.index, o.regime, 0, "none", np.empty((0, 0)), "", z_last)
+        return _CellOutcome(task.index, o.regime, q, "contact", _sorted_section(z[-q:]), "", z_last)
     x1 = o.sections["stick_x1"]
     q = int(o.ints["section_period"])
     if q == 0 or x1.size < q:  # steady sliding: no section point to tell it by
