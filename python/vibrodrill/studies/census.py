@@ -79,6 +79,9 @@ class CensusOptions:
     lyapunov : bool
         Read the launches with the largest Lyapunov exponent (``"chaotic"`` / ``"quasi_periodic"`` instead of
         ``"irregular"``; about twice the cost of the launches).
+    rest : tuple of 4 float
+        The state "from rest" starts from ``(x1, x2, x1', x2')`` [m, m, m/s, m/s]: the paper's launch, zeros (a
+        perturbed one checks that an answer does not hang on the launch's last digits).
     """
 
     t_rest: float = 60.0
@@ -89,6 +92,7 @@ class CensusOptions:
     max_iter: int = 12
     settle_periods: int = 20
     lyapunov: bool = False
+    rest: tuple[float, ...] = (0.0, 0.0, 0.0, 0.0)
 
     def checked(self) -> CensusOptions:
         """A copy with every field converted strictly (a ``ValueError`` naming the first bad one)."""
@@ -103,7 +107,7 @@ class CensusOptions:
                     raise ValueError(f"options.bounds key {k!r} is out of range: must be one of "
                                      f"{list(STATE_COMPONENTS)}")
                 bounds[k] = check_range(f"options.bounds[{k!r}]", rng)
-        if isinstance(self.lyapunov, bool) is False:
+        if not isinstance(self.lyapunov, bool):
             raise ValueError(f"options.lyapunov = {self.lyapunov!r} is out of range: must be True or False")
         return CensusOptions(
             t_rest=positive_real("options.t_rest", self.t_rest),
@@ -114,7 +118,15 @@ class CensusOptions:
             max_iter=count_at_least("options.max_iter", self.max_iter, 1),
             settle_periods=count_at_least("options.settle_periods", self.settle_periods, 0),
             lyapunov=self.lyapunov,
+            rest=_rest_state(self.rest),
         )
+
+
+def _rest_state(rest: Any) -> tuple[float, ...]:
+    y = finite_reals("options.rest", rest)
+    if len(y) != 4:
+        raise ValueError(f"options.rest = {rest!r} is out of range: must be 4 finite numbers (x1, x2, x1', x2')")
+    return tuple(y)
 
 
 @dataclass(frozen=True, eq=False)
@@ -442,7 +454,7 @@ def _search(p: Params, starts: Sequence[_Start], known: list[CensusOrbit], opts:
 def _readings(p: Params, launches: np.ndarray, opts: CensusOptions, cancel: threading.Event | None,
               executor: Executor | None, workers: int | None, progress: ProgressArg) -> tuple[list[Any], bool]:
     """The run from rest and every launch, read as a sweep point (``basins._evaluate_cell``); index 0 is rest."""
-    tasks = [_CellTask(0, p, (0.0, 0.0, 0.0, 0.0), opts.t_rest, 0.5 * opts.t_rest, DEFAULT_SAMPLE_INTERVAL, (),
+    tasks = [_CellTask(0, p, opts.rest, opts.t_rest, 0.5 * opts.t_rest, DEFAULT_SAMPLE_INTERVAL, (),
                        opts.lyapunov)]
     tasks += [_CellTask(k + 1, p, tuple(float(c) for c in y), opts.t_launch, 0.5 * opts.t_launch,
                         DEFAULT_SAMPLE_INTERVAL, (), opts.lyapunov) for k, y in enumerate(launches)]
