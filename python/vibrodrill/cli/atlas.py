@@ -9,7 +9,7 @@ import time
 import warnings
 from typing import Any
 
-from ..studies.atlas import DEFAULT_AXES, atlas
+from ..studies.atlas import DEFAULT_AXES, DEFAULT_CENSUS, atlas
 from ._assign import base_params
 from ._common import (
     EXIT_INTERRUPTED,
@@ -45,6 +45,8 @@ def run(args: argparse.Namespace) -> int:
             t_settle=args.t_settle,
             lyapunov=not args.no_lyapunov,
             boundaries=not args.no_boundaries,
+            census=not args.no_census,
+            census_options={"launches": args.census_launches, "max_period": args.census_period},
             workers=args.workers,
             progress=not args.no_progress,
         )
@@ -54,11 +56,21 @@ def run(args: argparse.Namespace) -> int:
     n = a.numbers
     share = n["box_share_stable"]
     inside = f"{100 * share:.0f} % stable" if math.isfinite(share) else "the box lies outside the plane"
-    print(f"stable periodic vibro-impact: {int(n['stable_cells'])} of {int(n['cells'])} cells; paper's box "
+    by = "a stable orbit exists (census)" if a.settings["stable_by"] == "existence" else "stable from rest"
+    print(f"stable periodic vibro-impact ({by}): {int(n['stable_cells'])} of {int(n['cells'])} cells; paper's box "
           f"beta {a.box['beta'][0]:g}-{a.box['beta'][1]:g}, ratio {a.box['frequency_ratio'][0]:g}-"
           f"{a.box['frequency_ratio'][1]:g}: {inside}, distance to the stable "
           f"region {n['box_distance_to_stable']:.3g}, to the nearest non-stable cell "
           f"{n['box_distance_to_unstable']:.3g}")
+    if a.census is not None:
+        cost = a.settings["census_cost"]
+        wall = cost["first_pass"] + cost["continuation"]
+        print(f"reached from rest: {int(n['reached_stable_cells'])} cells (box "
+              f"{100 * n['reached_box_share_stable']:.0f} %); the sweep from rest reads {int(n['sweep_stable_cells'])} "
+              f"cells periodic vibro-impact; attractors coexist in {int(n['coexisting_cells'])} cells "
+              f"({int(n['box_cells_coexisting'])} in the box); census {wall:.1f} s "
+              f"wall ({cost['runs'] / n['cells']:.2f} s of runs and {cost['shooting'] / n['cells']:.2f} s of shooting "
+              f"per cell, continuation gained {a.settings['census_rounds']} orbits)")
     for key, value in n.items():
         if key.startswith("box_distance_to_") and key not in ("box_distance_to_stable", "box_distance_to_unstable"):
             print(f"{key}: {value:.3g}")
@@ -100,5 +112,11 @@ def register(subparsers: Any) -> None:
                     help="override a base parameter, e.g. --set gap=0.02 --set v_cr=3")
     ap.add_argument("--no-lyapunov", action="store_true", help="skip the Lyapunov-exponent panel")
     ap.add_argument("--no-boundaries", action="store_true", help="skip the boundary curves")
+    ap.add_argument("--no-census", action="store_true",
+                    help="no orbit census: the stable region is what the launch from rest reaches")
+    ap.add_argument("--census-launches", type=int, default=DEFAULT_CENSUS["launches"], metavar="N",
+                    help="launches over the state space per cell (default %(default)s)")
+    ap.add_argument("--census-period", type=int, default=DEFAULT_CENSUS["max_period"], metavar="Q",
+                    help="longest orbit looked for, in impacts per period (default %(default)s)")
     ap.add_argument("--no-progress", action="store_true", help="no progress bar on stderr")
     ap.set_defaults(func=run)

@@ -1,5 +1,6 @@
-"""The design atlas figure: the regime map (:func:`.maps.regime_map`) with the stable region shaded, the boundary
-curves and the paper's box over it, and the largest Lyapunov exponent as a second panel."""
+"""The design atlas figure: the regime map from rest (:func:`.maps.regime_map`) with the stable region hatched (where
+a stable orbit exists, with the census), the cells whose launch from rest reaches it and those where attractors
+coexist marked, the boundary curves and the paper's box over it, and the largest Lyapunov exponent beside it."""
 
 from __future__ import annotations
 
@@ -92,7 +93,29 @@ def _answer(a: Atlas) -> str:
         where = f"the stable region is {d_st:.3g} away from the box"
     else:
         where = f"nearest non-stable cell {d_un:.3g} from the box"
-    return f"paper's box: {100 * share:.0f} % inside the stable region; {where}"
+    by = ("a stable orbit exists (census)" if a.settings.get("stable_by") == "existence"
+          else "stable from rest")
+    rest = n.get("reached_box_share_stable")
+    reached = f"; reached from rest: {100 * rest:.0f} %" if rest is not None and np.isfinite(rest) else ""
+    return f"paper's box: {100 * share:.0f} % where {by}{reached}; {where}"
+
+
+#: Cell marks of the census: the launch from rest reaches a stable orbit; several attractors coexist.
+_REACHED: dict[str, Any] = {"ls": "none", "marker": "o", "ms": 6, "mfc": "white", "mec": "#005a32", "mew": 1.6}
+_COEXIST: dict[str, Any] = {"ls": "none", "marker": "x", "ms": 5, "color": "#6a00a8", "mew": 1.4}
+
+
+def _census_marks(ax: Any, a: Atlas, X: np.ndarray, Y: np.ndarray, sx: float, sy: float,
+                  handles: list[Any]) -> None:
+    """Mark the cells whose launch from rest reaches a stable orbit, and those where several attractors coexist."""
+    from matplotlib.lines import Line2D
+
+    for mask, style, label in ((a.reached_from_rest, _REACHED, "stable orbit reached from rest"),
+                               (a.coexisting, _COEXIST, "several attractors coexist")):
+        if mask is None:
+            continue
+        ax.plot(sx * X[mask], sy * Y[mask], zorder=8, **style)
+        handles.append(Line2D([], [], label=f"{label} ({int(np.sum(mask))})", **style))
 
 
 def plot_atlas(atlas_result: Atlas, title: str | None = None) -> Any:
@@ -125,13 +148,16 @@ def plot_atlas(atlas_result: Atlas, title: str | None = None) -> Any:
     regime_map(X[reached], Y[reached], a.regimes[reached], xn, yn, ax=ax)
     ex, ey = sx * cell_edges(a.values[0]), sy * cell_edges(a.values[1])
     _hatch(ax, ex, ey, a.stable)
+    what = ("a stable periodic vibro-impact orbit exists" if a.settings.get("stable_by") == "existence"
+            else "stable periodic vibro-impact from rest")
     handles: list[Any] = [Patch(facecolor="none", edgecolor=_STABLE_EDGE["color"], hatch="///", lw=1.5,
-                                label=f"stable periodic vibro-impact ({int(np.sum(a.stable))})")]
+                                label=f"{what} ({int(np.sum(a.stable))})")]
     impacts = np.nan_to_num(np.asarray(a.sweep.as_grid("impacts_per_cycle"), dtype=float)) > 0
     if np.any(impacts):  # where the striker hits the bit at all: the regimes alone do not all say
         ax.plot(sx * X[impacts], sy * Y[impacts], ls="none", marker=".", ms=2.5, color="k", zorder=3)
         handles.append(Line2D([], [], ls="none", marker=".", ms=5, color="k",
                               label=f"impacts in the tail ({int(np.sum(impacts))})"))
+    _census_marks(ax, a, X, Y, sx, sy, handles)
     _overlays(ax, a, sx, sy, handles)
     if len(a.box) == 2:
         handles.append(Patch(label="paper's box (sec. 3.2.4, 5)", **{k: v for k, v in _BOX.items() if k != "zorder"}))

@@ -27,7 +27,7 @@ from typing import Any
 
 import numpy as np
 
-from .._support.checks import check_range, check_resolution, require
+from .._support.checks import check_range, check_resolution, count_at_least, require
 from .._support.frozen import ReadOnlyArrays
 from .._support.jsonio import json_float, jsonable, write_json
 from .._support.parallel import ProgressArg
@@ -36,6 +36,7 @@ from ..core.params import Params, check_axis_names
 from . import boundaries as regime_boundaries
 from .boundaries import BoundaryCurve
 from .boundaries import boundaries as boundary_curves
+from .census import CensusMap, CensusOptions, census_map
 from .sweep import SweepResult, sweep
 
 #: The regime of stable periodic vibro-impact operation: the bit sticks or slows, the striker hits it once per
@@ -60,7 +61,9 @@ class Atlas(ReadOnlyArrays):
     regimes : ndarray of str, shape (n_x, n_y)
         Each cell's regime (``"failed"`` where the run raised, ``""`` where Ctrl-C stopped the sweep before it).
     stable : ndarray of bool, shape (n_x, n_y)
-        The cells of stable periodic vibro-impact operation: ``regime == STABLE_REGIME`` and ok.
+        The cells of stable periodic vibro-impact operation: with the census, where a stable orbit with one first
+        touch per period exists (``settings["stable_by"] == "existence"``); without, where the launch from rest
+        reads ``regime == STABLE_REGIME`` (``"from_rest"``).
     lyapunov : ndarray of float, shape (n_x, n_y), or None
         The largest Lyapunov exponent of each cell [1/s] (NaN where it failed); None when not computed.
     curves : tuple of BoundaryCurve
@@ -69,7 +72,10 @@ class Atlas(ReadOnlyArrays):
         The paper's claimed box on the plane's axes (``PAPER_BOX``), or the one given.
     numbers : dict of str to float
         :func:`box_numbers` of the grid (the box against the stable region), plus ``box_distance_to_<kind>``
-        for each kind of boundary curve: the shortest distance from the box to the curve's points [-].
+        for each kind of boundary curve: the shortest distance from the box to the curve's points [-];
+        ``sweep_stable_cells``: the cells the sweep from rest reads ``STABLE_REGIME``; with the census also
+        ``reached_box_share_stable``, ``reached_stable_cells``, ... (the same numbers for the cells whose launch
+        from rest reaches a stable orbit), ``coexisting_cells`` and ``box_cells_coexisting``.
     interrupted : bool
         Ctrl-C stopped the atlas: the cells not reached are ``""``, and the boundary curves are missing (Ctrl-C
         during the map) or those finished only (during the curves).
@@ -78,6 +84,12 @@ class Atlas(ReadOnlyArrays):
         the options passed on), the base parameters.
     wall_time : float
         Elapsed time [s].
+    census : CensusMap or None
+        The census of every cell (None without it).
+    reached_from_rest : ndarray of bool, shape (n_x, n_y), or None
+        With the census: the launch from rest ends on a stable periodic vibro-impact orbit.
+    coexisting : ndarray of bool, shape (n_x, n_y), or None
+        With the census: two attractors or more were found (stable orbits, and what the launches end on besides).
     """
 
     axes: tuple[str, str]
@@ -92,6 +104,9 @@ class Atlas(ReadOnlyArrays):
     interrupted: bool
     settings: dict[str, Any]
     wall_time: float
+    census: CensusMap | None = None
+    reached_from_rest: np.ndarray | None = None
+    coexisting: np.ndarray | None = None
 
     def __repr__(self) -> str:
         return (
@@ -174,6 +189,128 @@ def check_plane_box(box: Any, names: tuple[str, str]) -> dict[str, tuple[float, 
     return {name: check_range(f"box[{name!r}]", rng) for name, rng in box.items()}
 
 
+#: The census settings of an atlas cell by default (``census_options``): period up to 2 on the contact section, 6
+#: launches of 30 s, Newton for 8 iterations per start (a start that converges takes 3-6 here), and up to 2 rounds
+#: of continuation across the grid (both ways along each axis); about 2 s of CPU per impacting cell.
+DEFAULT_CENSUS: dict[str, Any] = {"max_period": 2, "launches": 6, "rounds": 2,
+                                  "options": CensusOptions(max_iter=8)}
+
+
+@dataclass(frozen=True)
+class _Plan:
+    """An atlas's arguments, checked."""
+
+    base: Params
+    ranges: dict[str, tuple[float, float]]
+    names: tuple[str, str]
+    x: np.ndarray
+    y: np.ndarray
+    box: dict[str, tuple[float, float]]
+    census: dict[str, Any] | None
+    boundaries: dict[str, Any] | None
+
+
+def _check_flag(name: str, value: Any) -> bool:
+    if not isinstance(value, bool):
+        raise ValueError(f"{name} = {value!r} is out of range: must be True or False")
+    return value
+
+
+def _check_options(name: str, options: Any, allowed: Sequence[str]) -> dict[str, Any]:
+    """A dict of options passed on, refused before any work if it names an option the callee does not tune."""
+    if options is None:
+        return {}
+    if not isinstance(options, Mapping):
+        raise ValueError(f"{name} = {options!r} is out of range: must be a dict")
+    for key in options:
+        if key not in allowed:
+            raise ValueError(f"{name}[{key!r}] is out of range: must be one of {sorted(allowed)}")
+    return dict(options)
+
+
+def _plan(base: Any, axes: Any, resolution: Any, box: Any, lyapunov: Any, boundaries: Any,
+          boundary_options: Any, census: Any, census_options: Any) -> _Plan:
+    base_p = Params() if base is None else require("base", base, Params)
+    ranges = check_plane_axes(DEFAULT_AXES if axes is None else axes)
+    names: tuple[str, str] = tuple(ranges)  # type: ignore[assignment]
+    nx, ny = check_resolution(resolution)
+    box_d = check_plane_box(box, names)
+    _check_flag("lyapunov", lyapunov)
+    # only boundaries' own tuning options: the atlas passes the base, the plane and its progress and workers itself
+    tunable = set(inspect.signature(regime_boundaries.boundaries).parameters) - {"base", "axes", "progress",
+                                                                                     "workers"}
+    curves = _check_options("boundary_options", boundary_options, sorted(tunable))
+    cens = {**DEFAULT_CENSUS, **_check_options("census_options", census_options, sorted(DEFAULT_CENSUS))}
+    if _check_flag("census", census):
+        if not base_p.impact:
+            raise ValueError("census = True is out of range with base.impact = False: the census needs impacts "
+                             "(pass census=False)")
+        count_at_least("census_options['max_period']", cens["max_period"], 1)
+        count_at_least("census_options['launches']", cens["launches"], 0)
+        count_at_least("census_options['rounds']", cens["rounds"], 0)
+        require("census_options['options']", cens["options"], CensusOptions).checked()
+    return _Plan(base_p, ranges, names, np.linspace(*ranges[names[0]], nx), np.linspace(*ranges[names[1]], ny),
+                 box_d, cens if census else None, curves if _check_flag("boundaries", boundaries) else None)
+
+
+def _map(plan: _Plan, t_end: float, t_settle: float | None, lyapunov: bool, solver: Any,
+         executor: Executor | None, workers: int | None, progress: ProgressArg) -> SweepResult:
+    """The regime map: one cold sweep of the grid from the paper's launch."""
+    with warnings.catch_warnings():
+        warnings.filterwarnings("ignore", message=r"sweep interrupted", category=RuntimeWarning)
+        return sweep(plan.base, grid={plan.names[0]: plan.x, plan.names[1]: plan.y}, t_end=t_end, t_settle=t_settle,
+                     solver=solver, executor=executor, workers=workers, progress=progress, lyapunov=lyapunov)
+
+
+def _census(plan: _Plan, t_end: float, executor: Executor | None, workers: int | None,
+            progress: ProgressArg) -> CensusMap:
+    """The census of every cell, continued across the grid; its run from rest is as long as the map's."""
+    c = dict(plan.census or {})
+    opts = dataclasses.replace(c.pop("options"), t_rest=t_end)
+    with warnings.catch_warnings():
+        warnings.filterwarnings("ignore", message=r"census interrupted", category=RuntimeWarning)
+        return census_map(plan.base, {plan.names[0]: plan.x, plan.names[1]: plan.y}, options=opts, executor=executor,
+                          workers=workers, progress=progress, **c)
+
+
+def _curves(plan: _Plan, workers: int | None, progress: ProgressArg) -> tuple[tuple[BoundaryCurve, ...], str]:
+    """The boundary curves, and the note of an interrupt inside them ("" when none)."""
+    options = {"progress": progress, "workers": workers, **(plan.boundaries or {})}
+    note = ""
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        curves = tuple(boundary_curves(plan.base, axes=plan.ranges, **options))
+    for w in caught:  # Ctrl-C inside boundaries returns the curves it finished, and says so in a warning
+        if issubclass(w.category, RuntimeWarning) and "boundaries interrupted" in str(w.message):
+            note = f", {len(curves)} boundary curves finished ({w.message})"
+        else:
+            warnings.warn_explicit(w.message, w.category, w.filename, w.lineno)
+    return curves, note
+
+
+def _numbers(plan: _Plan, stable: np.ndarray, by_sweep: np.ndarray, done: np.ndarray,
+             from_rest: np.ndarray | None, coexisting: np.ndarray | None,
+             curves: Sequence[BoundaryCurve]) -> dict[str, float]:
+    """The box against the stable region (by existence when there is a census), against the cells whose launch from
+    rest reaches a stable orbit, and the coexistence counts."""
+    if len(plan.box) != 2:
+        return {}
+    box_xy = (plan.box[plan.names[0]], plan.box[plan.names[1]])
+    numbers = box_numbers(plan.x, plan.y, stable, box_xy, done)
+    if from_rest is not None:
+        rest = box_numbers(plan.x, plan.y, from_rest, box_xy, done)
+        numbers.update({f"reached_{k}": v for k, v in rest.items() if "stable" in k})
+    numbers["sweep_stable_cells"] = float(np.sum(by_sweep & done))
+    if coexisting is not None:
+        X, Y = np.meshgrid(plan.x, plan.y, indexing="ij")
+        (bx0, bx1), (by0, by1) = box_xy
+        inside = (bx0 <= X) & (bx1 >= X) & (by0 <= Y) & (by1 >= Y) & done
+        numbers["coexisting_cells"] = float(np.sum(coexisting & done))
+        numbers["box_cells_coexisting"] = float(np.sum(coexisting & inside))
+    numbers.update(_curve_distances(curves, box_xy))
+    return numbers
+
+
 def atlas(
     base: Params | None = None,
     axes: Mapping[str, tuple[float, float]] | None = None,
@@ -184,6 +321,8 @@ def atlas(
     lyapunov: bool = True,
     boundaries: bool = True,
     boundary_options: Mapping[str, Any] | None = None,
+    census: bool = True,
+    census_options: Mapping[str, Any] | None = None,
     box: Mapping[str, tuple[float, float]] | None = None,
     solver: Mapping[str, Any] | None = None,
     executor: Executor | None = None,
@@ -211,17 +350,24 @@ def atlas(
         ``"chaotic"`` or ``"quasi_periodic"`` where the sections alone read irregular). Default True.
     boundaries : bool
         Compute the boundary curves of the period-1 vibro-impact orbit in the plane (:func:`vibrodrill.boundaries`:
-        fold, period doubling, Neimark-Sacker, grazing; each checked by simulation there). Default True; it costs
-        about as much as the map (a minute for the committed atlases).
+        fold, period doubling, Neimark-Sacker, grazing; each checked by simulation there). Default True.
     boundary_options : dict, optional
-        Passed on to :func:`vibrodrill.boundaries` (``seeds``, ``max_points``, ...; checked there).
+        Passed on to :func:`vibrodrill.boundaries` (``seeds``, ``max_points``, ...).
+    census : bool
+        Take the orbit census of every cell (:func:`vibrodrill.studies.census.census_map`: shooting from the run
+        from rest, from launches over the state space and from the neighbouring cells' orbits), so that the stable
+        region is where a stable periodic vibro-impact orbit exists, whether or not the launch from rest reaches
+        it. Default True; False reads the stable region off the launch from rest alone (the sweep's regime).
+    census_options : dict, optional
+        ``max_period``, ``launches``, ``rounds`` (of continuation) and ``options`` (a ``CensusOptions``) of the
+        census (default ``DEFAULT_CENSUS``); the census's run from rest lasts ``t_end``.
     box : dict of str to (float, float), optional
         The box to measure (default ``PAPER_BOX`` on the axes it names).
     solver : dict, optional
-        Solver options of every run, as for :func:`vibrodrill.sweep`.
+        Solver options of every run of the map, as for :func:`vibrodrill.sweep`.
     executor, workers, progress
         Where and how the cells run and what is shown, as for :func:`vibrodrill.sweep` (``workers`` and
-        ``progress`` also for the boundary curves).
+        ``progress`` also for the census and the boundary curves).
 
     Returns
     -------
@@ -237,103 +383,61 @@ def atlas(
 
     Notes
     -----
-    The stable region is the cells the sweep's one classifier calls ``"periodic_vibro_impact"``: impacts in the
-    tail, and both Poincare sections (the bit's ``x1`` at each stick end, the bit velocity at each impact)
-    repeating with period 1 to ``sweeps.PERIOD_RTOL``. That is attraction as simulated from the paper's launch
-    (the cold map), not a proof of uniqueness: a cell can hold a second attractor (:func:`vibrodrill.basins`).
-    A cell that settles slowly reads ``"irregular"`` (with the exponent: ``"quasi_periodic"`` or ``"chaotic"``) at
-    a short ``t_end``.
+    With the census, a cell is stable when a stable orbit with one first touch of the bit per period exists there
+    (``CensusOrbit.vibro_impact``: Newton converged, every Floquet multiplier inside the unit circle), whatever else
+    its cycle does (sticks, the striker's extra oscillations); ``reached_from_rest`` says whether the launch from rest
+    ends on one, ``coexisting`` whether the census found two attractors or more. The box numbers then use existence
+    (``settings["stable_by"]`` says which). Without it, the stable region is the cells the sweep's classifier calls
+    ``"periodic_vibro_impact"`` (attraction as simulated from the paper's launch, one trajectory).
 
     Ctrl-C stops the atlas cleanly, as it stops a sweep: the finished cells are kept, the others have regime
-    ``""``; during the map the boundary curves are not computed, during the curves those finished are kept;
-    ``interrupted`` is True and a ``RuntimeWarning`` says so.
+    ``""``; the stages after the one interrupted are skipped, those finished are kept; ``interrupted`` is True and
+    a ``RuntimeWarning`` says so.
     """
     wall_start = time.perf_counter()
-    base_p = Params() if base is None else require("base", base, Params)
-    ranges = check_plane_axes(DEFAULT_AXES if axes is None else axes)
-    names: tuple[str, str] = tuple(ranges)  # type: ignore[assignment]
-    nx, ny = check_resolution(resolution)
-    box_d = check_plane_box(box, names)
-    if not isinstance(lyapunov, bool):
-        raise ValueError(f"lyapunov = {lyapunov!r} is out of range: must be True or False")
-    if not isinstance(boundaries, bool):
-        raise ValueError(f"boundaries = {boundaries!r} is out of range: must be True or False")
-    if boundary_options is not None and not isinstance(boundary_options, Mapping):
-        raise ValueError(f"boundary_options = {boundary_options!r} is out of range: must be a dict")
-    # Refused before the sweep, not after minutes of it: only boundaries' own tuning options (the atlas passes
-    # the base, the plane and its progress and workers itself).
-    tunable = sorted(set(inspect.signature(regime_boundaries.boundaries).parameters)
-                     - {"base", "axes", "progress", "workers"})
-    for key in boundary_options or {}:
-        if key not in tunable:
-            raise ValueError(f"boundary_options[{key!r}] is out of range: must be one of {tunable}")
-    with_lyapunov = lyapunov
-    with_boundaries = boundaries
-    x = np.linspace(*ranges[names[0]], nx)
-    y = np.linspace(*ranges[names[1]], ny)
-
-    with warnings.catch_warnings():
-        warnings.filterwarnings("ignore", message=r"sweep interrupted", category=RuntimeWarning)
-        s = sweep(
-            base_p, grid={names[0]: x, names[1]: y}, t_end=t_end, t_settle=t_settle, solver=solver,
-            executor=executor, workers=workers, progress=progress, lyapunov=with_lyapunov,
-        )
+    plan = _plan(base, axes, resolution, box, lyapunov, boundaries, boundary_options, census, census_options)
+    s = _map(plan, t_end, t_settle, lyapunov, solver, executor, workers, progress)
+    shape = (plan.x.size, plan.y.size)
     interrupted = s.interrupted
-    reached = ~(s.column("error") == "interrupted")
-    regimes = np.where(s.ok, s.column("regime"), np.where(reached, "failed", "")).reshape(nx, ny)
-    stable = (s.ok & (s.column("regime") == STABLE_REGIME)).reshape(nx, ny)
-    lyap = np.asarray(s.as_grid("lyapunov"), dtype=float) if with_lyapunov else None
-
+    done = ~(s.column("error") == "interrupted")
+    regimes = np.where(s.ok, s.column("regime"), np.where(done, "failed", "")).reshape(shape)
+    by_sweep = (s.ok & (s.column("regime") == STABLE_REGIME)).reshape(shape)
+    cmap = _census(plan, s.settings["t_end"], executor, workers, progress) if plan.census and not interrupted else None
+    if cmap is not None:
+        interrupted = cmap.interrupted
+        done = done.reshape(shape) & (cmap.cells != None)  # noqa: E711 (an object array: elementwise)
+        exists, from_rest = cmap.grid("stable_vibro_impact"), cmap.grid("reached_from_rest")
+        coexisting: np.ndarray | None = cmap.grid("coexisting")
+    else:
+        done = done.reshape(shape)
+        exists, from_rest, coexisting = by_sweep, None, None
     curves: tuple[BoundaryCurve, ...] = ()
-    curves_note = ", boundary curves not computed" if with_boundaries else ""
-    if with_boundaries and not interrupted:
-        options = {"progress": progress, "workers": workers, **dict(boundary_options or {})}
-        with warnings.catch_warnings(record=True) as caught:
-            warnings.simplefilter("always")
-            curves = tuple(boundary_curves(base_p, axes=ranges, **options))
-        for w in caught:  # Ctrl-C inside boundaries returns the curves it finished, and says so in a warning
-            if issubclass(w.category, RuntimeWarning) and "boundaries interrupted" in str(w.message):
-                interrupted = True
-                curves_note = f", {len(curves)} boundary curves finished ({w.message})"
-            else:
-                warnings.warn_explicit(w.message, w.category, w.filename, w.lineno)
-        curves_note = curves_note if interrupted else ""
+    note = ", the later stages not computed"
+    if plan.boundaries is not None and not interrupted:
+        curves, note = _curves(plan, workers, progress)
+        interrupted = bool(note)
     if interrupted:
-        warnings.warn(
-            f"atlas interrupted: {int(np.sum(reached))} of {reached.size} cells done" + curves_note,
-            RuntimeWarning,
-            stacklevel=2,
-        )
-
-    numbers: dict[str, float] = {}
-    if len(box_d) == 2:
-        box_xy = (box_d[names[0]], box_d[names[1]])
-        numbers = box_numbers(x, y, stable, box_xy, reached.reshape(nx, ny))
-        numbers.update(_curve_distances(curves, box_xy))
+        warnings.warn(f"atlas interrupted: {int(np.sum(done))} of {done.size} cells done" + note, RuntimeWarning,
+                      stacklevel=2)
     return Atlas(
-        axes=names,
-        values=(x, y),
-        sweep=s,
-        regimes=regimes,
-        stable=stable,
-        lyapunov=lyap,
-        curves=curves,
-        box=box_d,
-        numbers=numbers,
-        interrupted=interrupted,
+        axes=plan.names, values=(plan.x, plan.y), sweep=s, regimes=regimes, stable=exists & done,
+        lyapunov=np.asarray(s.as_grid("lyapunov"), dtype=float) if lyapunov else None, curves=curves, box=plan.box,
+        numbers=_numbers(plan, exists, by_sweep, done, from_rest, coexisting, curves), interrupted=interrupted,
         settings={
-            "t_end": s.settings["t_end"],
-            "t_settle": s.settings["t_settle"],
-            "resolution": (nx, ny),
-            "ranges": {k: list(v) for k, v in ranges.items()},
-            "lyapunov": with_lyapunov,
-            "boundaries": with_boundaries,
-            "boundary_options": dict(boundary_options or {}),
-            "solver": s.settings["solver"],
-            "workers": s.settings["workers"],
-            "stable_regime": STABLE_REGIME,
-            "base_params": base_p,
+            "t_end": s.settings["t_end"], "t_settle": s.settings["t_settle"], "resolution": shape,
+            "ranges": {k: list(v) for k, v in plan.ranges.items()}, "lyapunov": lyapunov,
+            "boundaries": plan.boundaries is not None, "boundary_options": dict(plan.boundaries or {}),
+            "census": plan.census is not None, "census_options": {k: dataclasses.asdict(v) if isinstance(v, CensusOptions) else v
+                               for k, v in (plan.census or {}).items()},
+            "census_cost": dict(cmap.cost) if cmap is not None else {},
+            "census_rounds": list(cmap.gained) if cmap is not None else [],
+            "stable_by": "existence" if cmap is not None else "from_rest",
+            "solver": s.settings["solver"], "workers": s.settings["workers"], "stable_regime": STABLE_REGIME,
+            "base_params": plan.base,
         },
+        census=cmap,
+        reached_from_rest=from_rest,
+        coexisting=coexisting,
         wall_time=time.perf_counter() - wall_start,
     )
 

@@ -523,7 +523,7 @@ def _conclude(p: Params, known: list[CensusOrbit], readings: Sequence[_CellOutco
     order = sorted(range(len(orbits)), key=lambda i: (not orbits[i].stable, -np.nan_to_num(orbits[i].basin_share),
                                                       orbits[i].n_impacts, i))
     rank = {i: r for r, i in enumerate(order)}
-    on_orbit = np.array([rank[i] if i >= 0 else -1 for i in on_orbit], dtype=np.int64)
+    on_orbit = np.array([rank[int(i)] if i >= 0 else -1 for i in on_orbit], dtype=np.int64)
     rest_on_orbit = any(o.reached_from_rest for o in orbits)
     others, on_other = _other_attractors(p, readings, on_orbit, rest_on_orbit, launches, n_ok)
     return Census(
@@ -550,7 +550,7 @@ def _other_attractors(p: Params, readings: Sequence[_CellOutcome | None], on_orb
             refs.append(o)
             groups.append([k])
     on_other = np.full(max(len(readings) - 1, 0), -1, dtype=np.int64)
-    out = []
+    out: list[Attractor] = []
     for members, ref in zip(groups, refs):
         cells = [k for k in members if k > 0]
         for k in cells:
