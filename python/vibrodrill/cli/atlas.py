@@ -74,7 +74,7 @@ def run(args: argparse.Namespace) -> int:
     for key, value in n.items():
         if key.startswith("box_distance_to_") and key not in ("box_distance_to_stable", "box_distance_to_unstable"):
             print(f"{key}: {value:.3g}")
-    a.sweep.to_csv(out / "atlas.csv")
+    a.to_csv(out / "atlas.csv")
     a.to_json(out / "atlas.json")
     from ..plotting import plot_atlas, save_figure
 

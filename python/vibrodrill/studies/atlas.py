@@ -37,7 +37,7 @@ from . import boundaries as regime_boundaries
 from .boundaries import BoundaryCurve
 from .boundaries import boundaries as boundary_curves
 from .census import CensusMap, CensusOptions, census_map
-from .sweep import SweepResult, sweep
+from .sweep import SweepResult, sweep, write_table_csv
 
 #: The regime of stable periodic vibro-impact operation: the bit sticks or slows, the striker hits it once per
 #: cycle and the motion repeats (the paper's "stable vibro-impact process", section 4.2.3).
@@ -149,6 +149,33 @@ class Atlas(ReadOnlyArrays):
     def to_json(self, path: str | Path) -> None:
         """Write :meth:`summary` as strict JSON (NaN and infinities written as ``null``)."""
         write_json(path, self.summary())
+
+    def table(self) -> dict[str, np.ndarray]:
+        """One row per cell: the sweep's table, then (with the census) ``stable_orbit`` (a stable period-1
+        vibro-impact orbit exists), ``reached_from_rest``, ``coexisting``, ``orbits`` and ``stable_orbits`` (counts),
+        and of the stable period-1 orbit with the largest basin: ``orbit_max_multiplier`` [-], ``orbit_blow`` (the
+        striker's velocity at first touch) [m/s], ``orbit_sticks`` and ``orbit_basin_share`` (NaN / -1 without)."""
+        t = dict(self.sweep.table)
+        if self.census is None:
+            return t
+        cells = list(self.census.cells.ravel())
+        best = [next((o for o in c.orbits if o.vibro_impact), None) if c is not None else None for c in cells]
+        t["stable_orbit"] = np.array([o is not None for o in best], dtype=bool)
+        t["reached_from_rest"] = np.asarray(self.census.grid("reached_from_rest")).ravel()
+        t["coexisting"] = np.asarray(self.census.grid("coexisting")).ravel()
+        t["orbits"] = np.array([len(c.orbits) if c is not None else -1 for c in cells], dtype=np.int64)
+        t["stable_orbits"] = np.array([sum(o.stable for o in c.orbits) if c is not None else -1 for c in cells],
+                                      dtype=np.int64)
+        t["orbit_max_multiplier"] = np.array([float(np.max(np.abs(o.multipliers))) if o else math.nan
+                                              for o in best])
+        t["orbit_blow"] = np.array([float(o.impact_velocity[0]) if o else math.nan for o in best])
+        t["orbit_sticks"] = np.array([o.sticks if o else -1 for o in best], dtype=np.int64)
+        t["orbit_basin_share"] = np.array([o.basin_share if o else math.nan for o in best])
+        return t
+
+    def to_csv(self, path: str | Path) -> None:
+        """:meth:`table` as CSV, one row per cell (as ``SweepResult.to_csv`` writes a table)."""
+        write_table_csv(path, self.table())
 
 
 # ------------------------------------------------------------------------------------------ the box, in numbers
@@ -427,7 +454,8 @@ def atlas(
             "t_end": s.settings["t_end"], "t_settle": s.settings["t_settle"], "resolution": shape,
             "ranges": {k: list(v) for k, v in plan.ranges.items()}, "lyapunov": lyapunov,
             "boundaries": plan.boundaries is not None, "boundary_options": dict(plan.boundaries or {}),
-            "census": plan.census is not None, "census_options": {k: dataclasses.asdict(v) if isinstance(v, CensusOptions) else v
+            "census": plan.census is not None,
+            "census_options": {k: dataclasses.asdict(v) if isinstance(v, CensusOptions) else v
                                for k, v in (plan.census or {}).items()},
             "census_cost": dict(cmap.cost) if cmap is not None else {},
             "census_rounds": list(cmap.gained) if cmap is not None else [],

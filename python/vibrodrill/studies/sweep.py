@@ -197,12 +197,18 @@ class SweepResult(ReadOnlyArrays):
 
     def to_csv(self, path: str | Path) -> None:
         """The table as CSV, one row per point (floats in full precision, bools as ``true``/``false``)."""
-        names = list(self.table)
-        with open(path, "w", newline="") as fh:
-            w = csv.writer(fh)
-            w.writerow(names)
-            for i in range(len(self)):
-                w.writerow([_csv_cell(self.table[n][i]) for n in names])
+        write_table_csv(path, self.table)
+
+
+def write_table_csv(path: str | Path, table: Mapping[str, np.ndarray]) -> None:
+    """Columns of equal length as CSV, one row each (floats in full precision, bools as ``true``/``false``)."""
+    names = list(table)
+    rows = len(table[names[0]]) if names else 0
+    with open(path, "w", newline="") as fh:
+        w = csv.writer(fh)
+        w.writerow(names)
+        for i in range(rows):
+            w.writerow([_csv_cell(table[n][i]) for n in names])
 
 
 def _csv_cell(x: Any) -> str:
