@@ -65,8 +65,9 @@ def run(args: argparse.Namespace) -> int:
     if a.census is not None:
         cost = a.settings["census_cost"]
         wall = cost["first_pass"] + cost["continuation"]
-        print(f"reached from rest: {int(n['reached_stable_cells'])} cells (box "
-              f"{100 * n['reached_box_share_stable']:.0f} %); the sweep from rest reads {int(n['sweep_stable_cells'])} "
+        rest = n["reached_box_share_stable"]
+        rest_box = f"box {100 * rest:.0f} %" if math.isfinite(rest) else "the box lies outside the plane"
+        print(f"reached from rest: {int(n['reached_stable_cells'])} cells ({rest_box}); the sweep from rest reads {int(n['sweep_stable_cells'])} "
               f"cells periodic vibro-impact; attractors coexist in {int(n['coexisting_cells'])} cells "
               f"({int(n['box_cells_coexisting'])} in the box); census {wall:.1f} s "
               f"wall ({cost['runs'] / n['cells']:.2f} s of runs and {cost['shooting'] / n['cells']:.2f} s of shooting "

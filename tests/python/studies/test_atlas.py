@@ -1,5 +1,7 @@
-"""The design atlas: its stable region is the sweep's, its box numbers follow from the table, the figure and the CLI
-write what they say, bad axes are refused by name, Ctrl-C keeps the finished cells."""
+"""The design atlas: without the census its stable region is the sweep's, with it the cells where a stable orbit
+exists (a stable orbit the launch from rest misses counts, with coexistence marked; a weak-impact cell counts when its
+orbit is stable); its box numbers follow from the table, the figure and the CLI write what they say, bad axes are
+refused by name, Ctrl-C keeps the finished cells."""
 
 import dataclasses
 import json
@@ -24,10 +26,17 @@ AXES = {"beta": (0.4, 0.6), "frequency_ratio": (0.65, 0.75)}
 
 @pytest.fixture(scope="module")
 def small_atlas():
-    return vd.atlas(SCENE, axes=AXES, resolution=(3, 3), t_end=40.0, progress=False, workers=2, boundaries=False)
+    return vd.atlas(SCENE, axes=AXES, resolution=(3, 3), t_end=40.0, progress=False, workers=2, boundaries=False,
+                    census=False)
 
 
-def test_the_stable_region_is_exactly_the_cells_the_table_calls_stable_periodic_impact(small_atlas):
+@pytest.fixture(scope="module")
+def census_atlas():
+    return vd.atlas(SCENE, axes=AXES, resolution=(3, 3), t_end=40.0, progress=False, workers=2, boundaries=False,
+                    lyapunov=False)
+
+
+def test_without_the_census_the_stable_region_is_the_cells_the_table_calls_stable(small_atlas):
     a = small_atlas
     table = a.sweep.table
     expected = (table["ok"] & (table["regime"] == STABLE_REGIME)).reshape(3, 3)
@@ -40,6 +49,47 @@ def test_the_stable_region_is_exactly_the_cells_the_table_calls_stable_periodic_
     # the flow), never clearly positive
     assert np.array_equal(a.lyapunov, a.sweep.as_grid("lyapunov"), equal_nan=True)
     assert np.all(a.lyapunov[a.stable] < 0.1)
+    assert a.settings["stable_by"] == "from_rest" and a.census is None
+
+
+def test_with_the_census_every_cell_that_settles_on_a_periodic_cycle_from_rest_has_that_stable_orbit(census_atlas):
+    """Cross-check of the census against the sweep: where the launch from rest settles on a period-1 vibro-impact
+    cycle, shooting confirms a stable orbit there and finds the launch on it; stable by existence contains reached."""
+    a = census_atlas
+    by_sweep = (a.sweep.ok & (a.sweep.column("regime") == STABLE_REGIME)).reshape(3, 3)
+    assert by_sweep.any()
+    assert np.all(a.stable[by_sweep]) and np.all(a.reached_from_rest[by_sweep])
+    assert np.all(a.stable[a.reached_from_rest])
+    assert a.stable[2, 2] and a.reached_from_rest[2, 2]  # the README's orbit
+    assert a.settings["stable_by"] == "existence"
+    t = a.table()
+    assert np.array_equal(t["stable_orbit"].reshape(3, 3), a.stable)
+    assert np.all(t["orbit_max_multiplier"][t["stable_orbit"]] < 1.0)
+    own = box_numbers(*a.values, a.stable, (a.box["beta"], a.box["frequency_ratio"]))
+    assert {k: a.numbers[k] for k in own} == pytest.approx(own, nan_ok=True)
+
+
+def test_the_atlas_counts_the_stable_orbit_at_the_box_corner_that_rest_misses():
+    """The issue's cell (gap 20 mm, v_cr 3, beta 0.25, ratio 0.78): stable by existence, not reached from rest, several
+    attractors coexisting; the box's share by existence is above its share reached from rest."""
+    a = vd.atlas(SCENE, axes={"beta": (0.2, 0.25), "frequency_ratio": (0.76, 0.78)}, resolution=2, progress=False,
+                 workers=2, boundaries=False, lyapunov=False)
+    assert a.stable[1, 1] and not a.reached_from_rest[1, 1] and a.coexisting[1, 1]
+    assert a.sweep.as_grid("regime")[1, 1] != STABLE_REGIME
+    assert a.numbers["box_share_stable"] > 0 and a.numbers["reached_box_share_stable"] == 0
+    assert a.numbers["box_cells_coexisting"] >= 1
+
+
+def test_a_weak_impact_cell_whose_orbit_is_stable_counts_as_stable_vibro_impact():
+    """At the paper's scene (gap 30 mm, v_cr 2) the cell beta 0.1, ratio 0.675 reads "weak_impact_extra_oscillation"
+    from rest (the striker's velocity has two maxima a cycle), and its motion is a stable period-1 orbit with one blow
+    and one stick per period: by the orbit it is stable vibro-impact, reached from rest."""
+    a = vd.atlas(vd.Params(), axes={"beta": (0.1, 0.15), "frequency_ratio": (0.65, 0.675)}, resolution=2,
+                 progress=False, workers=2, boundaries=False, lyapunov=False)
+    assert a.sweep.as_grid("regime")[0, 1] == "weak_impact_extra_oscillation"
+    assert a.stable[0, 1] and a.reached_from_rest[0, 1]
+    orbit = next(o for o in a.census.cells[0, 1].orbits if o.vibro_impact)
+    assert orbit.impacts == 1 and orbit.sticks == 1 and orbit.reached_from_rest
 
 
 def test_the_box_numbers_follow_from_the_table(small_atlas):
@@ -63,7 +113,8 @@ def test_the_box_numbers_follow_from_the_table(small_atlas):
     assert n["box_distance_to_unstable"] == pytest.approx(d[~st].min())
     # the atlas's own numbers: the paper's box on this plane (it overlaps the grid's top-left corner only)
     own = box_numbers(x, y, st, (a.box["beta"], a.box["frequency_ratio"]))
-    assert a.numbers == pytest.approx(own, nan_ok=True)
+    assert {k: a.numbers[k] for k in own} == pytest.approx(own, nan_ok=True)
+    assert a.numbers["sweep_stable_cells"] == own["stable_cells"]
     assert 0 < a.numbers["box_covered"] < 1
 
 
@@ -89,6 +140,17 @@ def test_the_figure_hatches_each_stable_cell_and_draws_the_box(small_atlas):
     vd.plotting.pyplot().close(fig)
 
 
+def test_the_figure_marks_reach_from_rest_and_coexistence_apart_from_existence(census_atlas):
+    fig = vd.plotting.plot_atlas(census_atlas)
+    labels = [t.get_text() for t in fig.legends[0].get_texts()]
+    assert any("orbit exists" in t for t in labels)
+    assert any(t.startswith("stable orbit reached from rest") for t in labels)
+    assert any(t.startswith("several attractors coexist") for t in labels)
+    reached = [ln for ln in fig.axes[0].lines if ln.get_marker() == "o"]
+    assert len(reached) == 1 and len(reached[0].get_xdata()) == int(census_atlas.reached_from_rest.sum())
+    vd.plotting.pyplot().close(fig)
+
+
 def test_the_cli_writes_its_files_and_exits_0(tmp_path, capsys):
     out = tmp_path / "atlas"
     code = main(["atlas", "--out", str(out), "--n", "3", "3", "--beta", "0.4", "0.6", "--ratio", "0.65", "0.75",
@@ -107,7 +169,8 @@ def test_the_cli_writes_its_files_and_exits_0(tmp_path, capsys):
     header = rows[0].split(",")
     cells = [dict(zip(header, r.split(","))) for r in rows[1:]]
     assert len(cells) == 9
-    stable = np.array([c["regime"] == STABLE_REGIME and c["ok"] == "true" for c in cells]).reshape(3, 3)
+    # the stable region by existence, from the census's column of the table
+    stable = np.array([c["stable_orbit"] == "true" for c in cells]).reshape(3, 3)
     x, y = (np.array(summary["values"][k]) for k in ("beta", "frequency_ratio"))
     again = box_numbers(x, y, stable, (tuple(summary["box"]["beta"]), tuple(summary["box"]["frequency_ratio"])))
     assert summary["numbers"]["stable_cells"] == stable.sum()
@@ -165,7 +228,8 @@ def test_the_boundary_curves_of_the_plane_are_drawn_and_measured_against_the_box
         return (curve,)
 
     monkeypatch.setattr("vibrodrill.studies.atlas.boundary_curves", fake_boundaries)
-    a = vd.atlas(SCENE, axes=AXES, resolution=2, t_end=10.0, progress=False, boundary_options={"seeds": 3})
+    a = vd.atlas(SCENE, axes=AXES, resolution=2, t_end=10.0, progress=False, boundary_options={"seeds": 3},
+                 census=False)
     assert asked == {"base": SCENE, "axes": AXES, "seeds": 3, "progress": False, "workers": None}
     assert a.curves == (curve,)
     # the shortest distance from the paper's box (beta 0.25-0.4, ratio 0.75-0.8) to the curve's points
@@ -186,7 +250,7 @@ def test_ctrl_c_during_the_boundary_curves_keeps_the_map_and_the_curves_finished
 
     monkeypatch.setattr("vibrodrill.studies.atlas.boundary_curves", interrupted_boundaries)
     with pytest.warns(RuntimeWarning, match="atlas interrupted: 4 of 4 cells done, 1 boundary curves finished"):
-        a = vd.atlas(SCENE, axes=AXES, resolution=2, t_end=10.0, progress=False)
+        a = vd.atlas(SCENE, axes=AXES, resolution=2, t_end=10.0, progress=False, census=False)
     assert a.interrupted and a.curves == (curve,) and np.all(a.regimes != "")
 
 
@@ -232,3 +296,18 @@ def test_the_cli_says_when_the_paper_box_lies_outside_the_plane(tmp_path, capsys
                  "0.7", "--t-end", "5", "--workers", "1", "--no-progress", "--no-boundaries"])
     out = capsys.readouterr().out
     assert code == 0 and "the box lies outside the plane" in out and "nan %" not in out
+
+
+@pytest.mark.parametrize(("options", "named"), [({"nope": 1}, "census_options['nope']"),
+                                                ({"launches": -1}, "census_options['launches']"),
+                                                ({"options": {"t_launch": 1.0}}, "census_options['options']")])
+def test_bad_census_options_are_refused_before_the_sweep(options, named, monkeypatch):
+    import vibrodrill.studies.atlas as da
+
+    def no_sweep(*args, **kwargs):
+        raise AssertionError("the sweep ran before the options were checked")
+
+    monkeypatch.setattr(da, "sweep", no_sweep)
+    with pytest.raises((ValueError, TypeError)) as e:
+        vd.atlas(SCENE, axes=AXES, resolution=2, t_end=5.0, progress=False, census_options=options)
+    assert named in str(e.value)
