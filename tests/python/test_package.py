@@ -42,7 +42,8 @@ def test_all_holds_entry_points_types_and_errors_only():
         "NaturalFrequencies", "SweepResult", "PeriodicOrbit", "Branch", "Design", "IntegrationError", "Interrupted",
         "SolverError", "ZenoError", "BudgetError", "plotting", "__version__", "lyapunov_exponents",
         "LyapunovSpectrum", "atlas", "basins", "Atlas", "Attractor", "Basins",
-        "BifurcationPoint", "boundaries", "continue_boundary", "BoundaryCurve",
+        "BifurcationPoint", "boundaries", "continue_boundary", "BoundaryCurve", "orbit_census", "Census",
+        "CensusOptions",
     }
     assert set(vd.__all__) <= expected and expected - set(vd.__all__) <= {"SolverOptions"}
     for name in vd.__all__:
@@ -54,7 +55,8 @@ def test_all_holds_entry_points_types_and_errors_only():
 
 def test_no_module_is_shadowed_by_a_function_of_its_name():
     for module in ("studies.sweep", "studies.design", "analysis", "plotting", "paper", "cli", "studies.orbits",
-                   "studies.atlas", "studies.basins", "studies.boundaries", "studies.lyapunov", "core.simulation"):
+                   "studies.atlas", "studies.basins", "studies.boundaries", "studies.lyapunov", "core.simulation",
+                   "studies.census"):
         assert isinstance(importlib.import_module(f"vibrodrill.{module}"), types.ModuleType)
     assert callable(vd.sweep) and callable(vd.design) and callable(vd.atlas) and callable(vd.basins)
 

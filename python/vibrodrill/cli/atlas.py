@@ -67,8 +67,9 @@ def run(args: argparse.Namespace) -> int:
         wall = cost["first_pass"] + cost["continuation"]
         rest = n["reached_box_share_stable"]
         rest_box = f"box {100 * rest:.0f} %" if math.isfinite(rest) else "the box lies outside the plane"
-        print(f"reached from rest: {int(n['reached_stable_cells'])} cells ({rest_box}); the sweep from rest reads {int(n['sweep_stable_cells'])} "
-              f"cells periodic vibro-impact; attractors coexist in {int(n['coexisting_cells'])} cells "
+        print(f"reached from rest: {int(n['reached_stable_cells'])} cells ({rest_box}); the sweep from rest reads "
+              f"{int(n['sweep_stable_cells'])} cells periodic vibro-impact; attractors coexist in "
+              f"{int(n['coexisting_cells'])} cells "
               f"({int(n['box_cells_coexisting'])} in the box); census {wall:.1f} s "
               f"wall ({cost['runs'] / n['cells']:.2f} s of runs and {cost['shooting'] / n['cells']:.2f} s of shooting "
               f"per cell, continuation gained {a.settings['census_rounds']} orbits)")

@@ -358,12 +358,7 @@ def basins(
     ranges = check_state_axes(axes)
     names: tuple[str, str] = tuple(ranges)  # type: ignore[assignment]
     n0, n1 = check_resolution(resolution)
-    t_end_f = positive_real("t_end", t_end)
-    t_settle_f = 0.5 * t_end_f if t_settle is None else finite_real("t_settle", t_settle)
-    dt = positive_real("sample_interval", sample_interval)
-    if not (0.0 <= t_settle_f <= t_end_f - 2 * dt):
-        raise ValueError(f"t_settle = {t_settle!r} is out of range: must lie in [0, t_end - 2 sample_interval = "
-                         f"{t_end_f - 2 * dt:g}] s (a tail of at least 3 samples)")
+    t_end_f, t_settle_f, dt = _check_times(t_end, t_settle, sample_interval)
     rtol = positive_real("match_rtol", match_rtol)
     if not isinstance(lyapunov, bool):
         raise ValueError(f"lyapunov = {lyapunov!r} is out of range: must be True or False")
@@ -376,45 +371,15 @@ def basins(
 
     v0 = np.linspace(*ranges[names[0]], n0)
     v1 = np.linspace(*ranges[names[1]], n1)
-    k0, k1 = STATE_COMPONENTS.index(names[0]), STATE_COMPONENTS.index(names[1])
-    tasks = []
-    for i in range(n0):
-        for j in range(n1):
-            y = base_y.copy()
-            y[k0], y[k1] = v0[i], v1[j]
-            tasks.append(_CellTask(i * n1 + j, p, tuple(float(c) for c in y), t_end_f, t_settle_f, dt, solver_items,
-                                   lyapunov))
+    tasks = [_CellTask(k, p, y, t_end_f, t_settle_f, dt, solver_items, lyapunov)
+             for k, y in enumerate(_initial_states(base_y, names, v0, v1))]
     in_process = executor is None or isinstance(executor, ThreadPoolExecutor)
     cancel = threading.Event() if in_process else None
     fn = _evaluate_cell if cancel is None else functools.partial(_evaluate_cell, cancel=cancel)
     mapped = parallel_map(fn, tasks, executor=executor, workers=workers, progress=progress, desc="basins",
                           unit="cells", failed=lambda o: bool(o.error), cancel=cancel)
-
-    # Group the cells into attractors, in grid order, then label them by decreasing basin size.
     outcomes = mapped.results
-    groups: list[list[int]] = []
-    refs: list[_CellOutcome] = []
-    for k, o in enumerate(outcomes):
-        if o is None or o.error:
-            continue
-        for g, ref in enumerate(refs):
-            if _same(o, ref, p, rtol):
-                groups[g].append(k)
-                break
-        else:
-            refs.append(o)
-            groups.append([k])
-    order = sorted(range(len(groups)), key=lambda g: (-len(groups[g]), groups[g][0]))
-    computed = sum(len(g) for g in groups)
-    labels = np.full(n0 * n1, NO_LABEL, dtype=np.int64)
-    attractors = []
-    for label, g in enumerate(order):
-        labels[groups[g]] = label
-        ref = refs[g]
-        attractors.append(Attractor(
-            label=label, regime=ref.regime, period=ref.period, section_kind=ref.section_kind, section=ref.section,
-            share=len(groups[g]) / computed, cells=len(groups[g]), y0=np.array(tasks[groups[g][0]].y0),
-        ))
+    labels, attractors = _label(outcomes, group_outcomes(outcomes, p, rtol), tasks)
     regimes = np.array([("" if o is None else o.regime) for o in outcomes], dtype="<U32")
     errors = np.array([("interrupted" if o is None else o.error) for o in outcomes], dtype=str)
     if mapped.interrupted:
@@ -422,28 +387,71 @@ def basins(
         warnings.warn(f"basins interrupted: {done} of {len(tasks)} cells done, the others labelled {NO_LABEL} "
                       "with error 'interrupted'", RuntimeWarning, stacklevel=2)
     return Basins(
-        params=p,
-        axes=names,
-        values=(v0, v1),
-        y0=base_y,
-        labels=labels.reshape(n0, n1),
-        regimes=regimes.reshape(n0, n1),
-        errors=errors.reshape(n0, n1),
-        attractors=tuple(attractors),
+        params=p, axes=names, values=(v0, v1), y0=base_y, labels=labels.reshape(n0, n1),
+        regimes=regimes.reshape(n0, n1), errors=errors.reshape(n0, n1), attractors=tuple(attractors),
         interrupted=mapped.interrupted,
-        settings={
-            "t_end": t_end_f,
-            "t_settle": t_settle_f,
-            "sample_interval": dt,
-            "resolution": (n0, n1),
-            "match_rtol": rtol,
-            "lyapunov": lyapunov,
-            "solver": dict(solver_items),
-            "executor": mapped.executor,
-            "workers": mapped.workers,
-        },
+        settings={"t_end": t_end_f, "t_settle": t_settle_f, "sample_interval": dt, "resolution": (n0, n1),
+                  "match_rtol": rtol, "lyapunov": lyapunov, "solver": dict(solver_items),
+                  "executor": mapped.executor, "workers": mapped.workers},
         wall_time=time.perf_counter() - wall_start,
     )
+
+
+def _check_times(t_end: Any, t_settle: Any, sample_interval: Any) -> tuple[float, float, float]:
+    """``t_end``, ``t_settle`` (default ``t_end / 2``) and the sample interval, with a tail of at least 3 samples."""
+    t_end_f = positive_real("t_end", t_end)
+    t_settle_f = 0.5 * t_end_f if t_settle is None else finite_real("t_settle", t_settle)
+    dt = positive_real("sample_interval", sample_interval)
+    if not (0.0 <= t_settle_f <= t_end_f - 2 * dt):
+        raise ValueError(f"t_settle = {t_settle!r} is out of range: must lie in [0, t_end - 2 sample_interval = "
+                         f"{t_end_f - 2 * dt:g}] s (a tail of at least 3 samples)")
+    return t_end_f, t_settle_f, dt
+
+
+def _initial_states(base_y: np.ndarray, names: tuple[str, str], v0: np.ndarray,
+                    v1: np.ndarray) -> list[tuple[float, ...]]:
+    """The initial state of every cell, in grid order: ``base_y`` with the two axes' components set."""
+    k0, k1 = STATE_COMPONENTS.index(names[0]), STATE_COMPONENTS.index(names[1])
+    states = []
+    for a in v0:
+        for b in v1:
+            y = base_y.copy()
+            y[k0], y[k1] = a, b
+            states.append(tuple(float(c) for c in y))
+    return states
+
+
+def group_outcomes(outcomes: Sequence[_CellOutcome | None], p: Params,
+                   rtol: float) -> list[tuple[list[int], _CellOutcome]]:
+    """The runs read the same way grouped into attractors, in order: the same regime, period and section points
+    (``_same`` to ``rtol``); each group's indices and its first reading. Failed and missing runs are left out."""
+    groups: list[tuple[list[int], _CellOutcome]] = []
+    for k, o in enumerate(outcomes):
+        if o is None or o.error:
+            continue
+        for members, ref in groups:
+            if _same(o, ref, p, rtol):
+                members.append(k)
+                break
+        else:
+            groups.append(([k], o))
+    return groups
+
+
+def _label(outcomes: Sequence[_CellOutcome | None], groups: list[tuple[list[int], _CellOutcome]],
+           tasks: Sequence[_CellTask]) -> tuple[np.ndarray, list[Attractor]]:
+    """Each cell's label, the attractors by decreasing basin size (ties: the first in grid order)."""
+    order = sorted(groups, key=lambda g: (-len(g[0]), g[0][0]))
+    computed = sum(len(m) for m, _ in groups)
+    labels = np.full(len(outcomes), NO_LABEL, dtype=np.int64)
+    attractors = []
+    for label, (members, ref) in enumerate(order):
+        labels[members] = label
+        attractors.append(Attractor(
+            label=label, regime=ref.regime, period=ref.period, section_kind=ref.section_kind, section=ref.section,
+            share=len(members) / computed, cells=len(members), y0=np.array(tasks[members[0]].y0),
+        ))
+    return labels, attractors
 
 
 __all__ = ["MATCH_RTOL", "NO_LABEL", "SECTIONLESS", "STATE_COMPONENTS", "Attractor", "Basins", "basins"]

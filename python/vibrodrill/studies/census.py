@@ -40,7 +40,16 @@ from .._support.frozen import ReadOnlyArrays
 from .._support.parallel import ProgressArg, check_workers, parallel_map
 from ..core.params import Params
 from ..core.simulation import simulate
-from .basins import MATCH_RTOL, STATE_COMPONENTS, Attractor, _CellOutcome, _CellTask, _evaluate_cell, _same
+from .basins import (
+    MATCH_RTOL,
+    STATE_COMPONENTS,
+    Attractor,
+    _CellOutcome,
+    _CellTask,
+    _evaluate_cell,
+    _same,
+    group_outcomes,
+)
 from .orbits import PeriodicOrbit, event_counts, find_periodic_orbit, first_touches, poincare_map
 from .sweep import DEFAULT_SAMPLE_INTERVAL
 
@@ -535,23 +544,13 @@ def _conclude(p: Params, known: list[CensusOrbit], readings: Sequence[_CellOutco
 
 def _other_attractors(p: Params, readings: Sequence[_CellOutcome | None], on_orbit: np.ndarray, rest_on_orbit: bool,
                       launches: np.ndarray, n_ok: int) -> tuple[list[Attractor], np.ndarray]:
-    """The launches (and the run from rest) that end on no orbit, grouped as basins groups its cells: the same
-    regime, period and section points (``basins._same``); ``share`` counts the launches only."""
-    groups: list[list[int]] = []
-    refs: list[_CellOutcome] = []
-    for k, o in enumerate(readings):
-        if o is None or o.error or (k == 0 and rest_on_orbit) or (k > 0 and on_orbit[k - 1] >= 0):
-            continue
-        for g, ref in enumerate(refs):
-            if _same(o, ref, p, MATCH_RTOL):
-                groups[g].append(k)
-                break
-        else:
-            refs.append(o)
-            groups.append([k])
+    """The launches (and the run from rest) that end on no orbit, grouped as basins groups its cells
+    (``basins.group_outcomes``); ``share`` counts the launches only."""
+    off = [o if (k == 0 and not rest_on_orbit) or (k > 0 and on_orbit[k - 1] < 0) else None
+           for k, o in enumerate(readings)]
     on_other = np.full(max(len(readings) - 1, 0), -1, dtype=np.int64)
     out: list[Attractor] = []
-    for members, ref in zip(groups, refs):
+    for members, ref in group_outcomes(off, p, MATCH_RTOL):
         cells = [k for k in members if k > 0]
         for k in cells:
             on_other[k - 1] = len(out)
