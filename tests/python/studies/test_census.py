@@ -15,6 +15,8 @@ from vibrodrill.studies.orbits import finite_difference_jacobian, first_touches
 CORNER = vd.Params(gap=0.02, v_cr=3.0).with_ratios(beta=0.25, frequency_ratio=0.78)
 #: A cell of the atlas's stable strip (beta 0.3, ratio 0.6), whose orbit attracts the launch from rest.
 STRIP = vd.Params(gap=0.02, v_cr=3.0).with_ratios(beta=0.3, frequency_ratio=0.6)
+#: The README's gap and v_cr, which the grids below vary beta and the ratio of.
+BASE = vd.Params(gap=0.02, v_cr=3.0)
 
 
 def _scale(p):
@@ -122,3 +124,22 @@ def test_ctrl_c_keeps_the_runs_finished_and_says_so():
     assert c.interrupted
     assert sum(r is not None for r in c.readings) == 2
     assert c.orbits == ()
+
+
+def test_continuation_across_a_grid_carries_a_stable_branch_into_cells_whose_own_starts_miss_it():
+    """Without launches, only the cell (beta 0.15, ratio 0.74) finds the stable orbit from its own run from rest; walked
+    across the grid both ways along each axis, the branch reaches the other cells, the box's corner among them, and
+    each orbit found there is a converged stable orbit of that cell's parameters (its residual within Newton's
+    tolerance, checked again by one application of the map)."""
+    from vibrodrill.studies.census import census_map
+    from vibrodrill.studies.orbits import poincare_map
+
+    grid = {"beta": [0.15, 0.2], "frequency_ratio": [0.74, 0.78]}
+    alone = census_map(BASE, grid, launches=0, rounds=0, workers=2, progress=False)
+    walked = census_map(BASE, grid, launches=0, rounds=2, workers=2, progress=False)
+    assert alone.grid("stable_vibro_impact").sum() < walked.grid("stable_vibro_impact").sum()
+    assert walked.grid("stable_vibro_impact").all() and walked.gained[0] > 0
+    for c in walked.cells.ravel():
+        o = next(o for o in c.orbits if o.vibro_impact)
+        z, _, _, _ = poincare_map(c.params, o.section[0], 1, variational=False)
+        assert np.all(np.abs(z - o.section[0]) < 1e-8 * _scale(c.params))
