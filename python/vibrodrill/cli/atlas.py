@@ -71,8 +71,9 @@ def run(args: argparse.Namespace) -> int:
               f"{int(n['sweep_stable_cells'])} cells periodic vibro-impact; attractors coexist in "
               f"{int(n['coexisting_cells'])} cells "
               f"({int(n['box_cells_coexisting'])} in the box); census {wall:.1f} s "
-              f"wall ({cost['runs'] / n['cells']:.2f} s of runs and {cost['shooting'] / n['cells']:.2f} s of shooting "
-              f"per cell, continuation gained {a.settings['census_rounds']} orbits)")
+              f"wall; CPU per cell {cost['runs_cpu'] / n['cells']:.2f} s of runs and "
+              f"{cost['shooting_cpu'] / n['cells']:.2f} s of shooting; continuation gained "
+              f"{a.settings['census_rounds']} orbits)")
     for key, value in n.items():
         if key.startswith("box_distance_to_") and key not in ("box_distance_to_stable", "box_distance_to_unstable"):
             print(f"{key}: {value:.3g}")

@@ -42,6 +42,7 @@ from ..core.params import Params
 from ..core.simulation import simulate
 from .basins import (
     MATCH_RTOL,
+    SECTIONLESS,
     STATE_COMPONENTS,
     Attractor,
     _CellOutcome,
@@ -230,10 +231,13 @@ class Census(ReadOnlyArrays):
     settings : dict
         ``max_period``, the options, the launch box, the number of shooting starts and converged solves.
     cost : dict of str to float
-        CPU-side wall time [s] of the runs (``"runs"``) and of the shooting (``"shooting"``), and the number of
-        shooting starts (``"starts"``).
+        Wall time [s] of the runs (``"runs"``) and of the shooting (``"shooting"``), the CPU time of the thread that
+        took the census in each (``"runs_cpu"``: all of the runs' when they ran in that thread, ``workers=1``;
+        ``"shooting_cpu"``) [s], and the number of shooting starts (``"starts"``).
     interrupted : bool
         Ctrl-C stopped it: what was found so far is kept.
+    rest_attractor : int
+        Index into ``attractors`` of what the run from rest settles on, -1 when it is one of ``orbits`` (or failed).
     """
 
     params: Params
@@ -247,6 +251,7 @@ class Census(ReadOnlyArrays):
     settings: dict[str, Any] = field(default_factory=dict)
     cost: dict[str, float] = field(default_factory=dict)
     interrupted: bool = False
+    rest_attractor: int = -1
 
     def __repr__(self) -> str:
         return (f"Census(orbits={len(self.orbits)}, stable={sum(o.stable for o in self.orbits)}, "
@@ -264,8 +269,13 @@ class Census(ReadOnlyArrays):
 
     @property
     def n_attractors(self) -> int:
-        """Distinct attractors found: the stable orbits, and what the launches or the run from rest end on besides."""
-        return sum(o.stable for o in self.orbits) + len(self.attractors)
+        """Distinct attractors found: the stable orbits, and what the launches or the run from rest settle on besides.
+
+        A launch that reads irregular (``basins.SECTIONLESS``) over its short run is not taken as an attractor of its
+        own: it may still be on its way (a transient of tens of seconds is common here); irregular motion counts when
+        the run from rest, the longest run, reads it too."""
+        settled = [a for a in self.attractors if a.regime not in SECTIONLESS or a.label == self.rest_attractor]
+        return sum(o.stable for o in self.orbits) + len(settled)
 
     @property
     def coexisting(self) -> bool:
@@ -535,10 +545,15 @@ def _conclude(p: Params, known: list[CensusOrbit], readings: Sequence[_CellOutco
     on_orbit = np.array([rank[int(i)] if i >= 0 else -1 for i in on_orbit], dtype=np.int64)
     rest_on_orbit = any(o.reached_from_rest for o in orbits)
     others, on_other = _other_attractors(p, readings, on_orbit, rest_on_orbit, launches, n_ok)
+    rest_group = -1
+    if rest is not None and not rest.error and not rest_on_orbit:
+        rest_group = next((a.label for a in others if _same(rest, _CellOutcome(0, a.regime, a.period, a.section_kind,
+                                                                               a.section, ""), p, MATCH_RTOL)), -1)
     return Census(
         params=p, orbits=tuple(orbits[i] for i in order), attractors=tuple(others),
         rest_regime="" if rest is None else rest.regime, launches=launches, launch_orbit=on_orbit,
         launch_attractor=on_other, readings=tuple(readings), settings=settings, cost=cost, interrupted=interrupted,
+        rest_attractor=rest_group,
     )
 
 
@@ -574,9 +589,9 @@ def _census(p: Params, max_period: int, starts: list[_Start], launches: np.ndarr
             cancel: threading.Event | None, executor: Executor | None, workers: int | None,
             progress: ProgressArg) -> Census:
     """The census with its arguments checked: the runs, then the shooting from every start."""
-    t0 = time.perf_counter()
+    t0, c0 = time.perf_counter(), time.thread_time()
     readings, interrupted = _readings(p, launches, opts, cancel, executor, workers, progress)
-    t1 = time.perf_counter()
+    t1, c1 = time.perf_counter(), time.thread_time()
     known: list[CensusOrbit] = []
     shots = 0
     if not interrupted:
@@ -586,7 +601,8 @@ def _census(p: Params, max_period: int, starts: list[_Start], launches: np.ndarr
             interrupted = True
     settings = {"max_period": max_period, "launches": len(launches), "options": opts,
                 "bounds": {**state_bounds(p), **dict(opts.bounds or {})}}
-    cost = {"runs": t1 - t0, "shooting": time.perf_counter() - t1, "starts": float(shots)}
+    cost = {"runs": t1 - t0, "shooting": time.perf_counter() - t1, "starts": float(shots),
+            "runs_cpu": c1 - c0, "shooting_cpu": time.thread_time() - c1}
     return _conclude(p, known, readings, launches, settings, cost, interrupted)
 
 
@@ -670,12 +686,12 @@ def with_seeds(census: Census, seeds: Sequence[Any], cancel: threading.Event | N
     if not starts:
         return c
     known = list(c.orbits)
-    t0 = time.perf_counter()
+    t0, c0 = time.perf_counter(), time.thread_time()
     shots = _search(c.params, starts, known, c.settings["options"], cancel)
+    cost = dict(c.cost, shooting=c.cost["shooting"] + time.perf_counter() - t0, starts=c.cost["starts"] + shots,
+                shooting_cpu=c.cost["shooting_cpu"] + time.thread_time() - c0)
     if len(known) == len(c.orbits):
-        cost = dict(c.cost, shooting=c.cost["shooting"] + time.perf_counter() - t0, starts=c.cost["starts"] + shots)
         return dataclasses.replace(c, cost=cost)
-    cost = dict(c.cost, shooting=c.cost["shooting"] + time.perf_counter() - t0, starts=c.cost["starts"] + shots)
     return _conclude(c.params, known, list(c.readings), c.launches, c.settings, cost, c.interrupted)
 
 
@@ -732,7 +748,8 @@ class CensusMap(ReadOnlyArrays):
     interrupted : bool
     cost : dict of str to float
         Wall time [s] of the first pass (every cell's own census) and of the continuation, and the sums over the
-        cells of the runs' and the shooting's time.
+        cells of the runs' and the shooting's wall and CPU time [s] and starts (each cell runs in one thread, so its
+        CPU time is its cost whatever else the machine runs).
     """
 
     axes: tuple[str, str]
@@ -831,8 +848,8 @@ def census_map(
             break
     done = [c for c in cells.ravel() if c is not None]
     cost = {"first_pass": t1 - t0, "continuation": time.perf_counter() - t1,
-            "runs": float(sum(c.cost["runs"] for c in done)), "shooting": float(sum(c.cost["shooting"] for c in done)),
-            "starts": float(sum(c.cost["starts"] for c in done))}
+            **{k: float(sum(c.cost[k] for c in done)) for k in ("runs", "shooting", "starts", "runs_cpu",
+                                                                 "shooting_cpu")}}
     return CensusMap(names, (x, y), cells, len(gained), tuple(gained), interrupted, cost)
 
 

@@ -63,6 +63,7 @@ def test_a_scene_of_the_stable_strip_is_one_stable_orbit_reached_from_rest():
     c = vd.orbit_census(STRIP, max_period=2, launches=8, workers=2)
     o = c.orbits[0]
     assert o.vibro_impact and o.reached_from_rest and c.reached_from_rest
+    assert c.cost["shooting_cpu"] > 0 and c.cost["starts"] >= 1
     assert o.basin_share > 0.5
     ref = vd.find_periodic_orbit(STRIP)
     assert np.all(np.abs(o.section[0] - ref.z) <= 1e-6 * _scale(STRIP))
