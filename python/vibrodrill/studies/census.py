@@ -34,7 +34,7 @@ from typing import Any
 
 import numpy as np
 
-from .._core import IntegrationError, Interrupted
+from .._core import IntegrationError
 from .._support.checks import check_range, count_at_least, finite_reals, positive_real, require
 from .._support.frozen import ReadOnlyArrays
 from .._support.parallel import ProgressArg, check_workers, parallel_map
@@ -442,9 +442,10 @@ def _search(p: Params, starts: Sequence[_Start], known: list[CensusOrbit], opts:
     shots = 0
 
     def add(z: np.ndarray, n: int, origin: str) -> bool:
+        """Shoot from ``z`` for period ``n``; True when it converged."""
         nonlocal shots
         if cancel is not None and cancel.is_set():
-            raise Interrupted("census cancelled")
+            raise KeyboardInterrupt  # the map's cancel: stop between two solves
         if not z.size or not z[2] > 0:
             return False
         shots += 1
@@ -459,6 +460,7 @@ def _search(p: Params, starts: Sequence[_Start], known: list[CensusOrbit], opts:
     for s in starts:
         z = np.asarray(s.z, dtype=float)
         hits = [add(z, n, s.origin) for n in s.periods]
+        # a stable neighbour's point where Newton finds nothing: let the flow bring it onto the orbit first
         if s.state is not None and not any(hits):
             zs = _settled_start(p, s, opts)
             if zs is not None:
