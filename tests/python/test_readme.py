@@ -61,6 +61,12 @@ def test_design_example_gives_the_documented_optimum(namespace):
 
 def test_atlas_example_gives_the_documented_answer(namespace):
     a = namespace["atlas"]
-    # "# 0 cells, 0 % of the box" and the regime counts of the 40 cells
-    assert a.numbers["stable_cells"] == 0 and a.numbers["box_share_stable"] == 0 and a.lyapunov is not None
+    # "# 4 cells hold a stable orbit, 0 % of the box", "# 0: from rest, none ..." and the regime counts from rest
+    assert a.numbers["stable_cells"] == 4 and a.numbers["box_share_stable"] == 0 and a.lyapunov is not None
+    assert a.numbers["reached_stable_cells"] == 0 and a.numbers["sweep_stable_cells"] == 0
     assert a.summary()["regime_counts"] == {"chaotic": 1, "quasi_periodic": 5, "slip_only": 6, "stick_slip": 28}
+    # the census of the box's corner at gap 20 mm: its stable period-1 orbit, not reached from rest
+    (o,) = [o for o in namespace["c"].orbits if o.vibro_impact]
+    assert o.stable and o.impacts == 1 and o.sticks == 1 and not o.reached_from_rest
+    assert o.impact_velocity[0] == pytest.approx(2.15, abs=0.005)
+    assert float(np.max(np.abs(o.multipliers))) == pytest.approx(0.622, abs=0.001)

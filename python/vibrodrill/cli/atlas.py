@@ -64,13 +64,13 @@ def run(args: argparse.Namespace) -> int:
           f"{n['box_distance_to_unstable']:.3g}")
     if a.census is not None:
         cost = a.settings["census_cost"]
-        wall = cost["first_pass"] + cost["continuation"]
+        census_wall = cost["first_pass"] + cost["continuation"]
         rest = n["reached_box_share_stable"]
         rest_box = f"box {100 * rest:.0f} %" if math.isfinite(rest) else "the box lies outside the plane"
         print(f"reached from rest: {int(n['reached_stable_cells'])} cells ({rest_box}); the sweep from rest reads "
               f"{int(n['sweep_stable_cells'])} cells periodic vibro-impact; attractors coexist in "
               f"{int(n['coexisting_cells'])} cells "
-              f"({int(n['box_cells_coexisting'])} in the box); census {wall:.1f} s "
+              f"({int(n['box_cells_coexisting'])} in the box); census {census_wall:.1f} s "
               f"wall; CPU per cell {cost['runs_cpu'] / n['cells']:.2f} s of runs and "
               f"{cost['shooting_cpu'] / n['cells']:.2f} s of shooting; continuation gained "
               f"{a.settings['census_rounds']} orbits)")

@@ -86,7 +86,10 @@ def test_a_weak_impact_cell_whose_orbit_is_stable_counts_as_stable_vibro_impact(
     and one stick per period: by the orbit it is stable vibro-impact, reached from rest."""
     a = vd.atlas(vd.Params(), axes={"beta": (0.1, 0.15), "frequency_ratio": (0.65, 0.675)}, resolution=2,
                  progress=False, workers=2, boundaries=False, lyapunov=False)
-    assert a.sweep.as_grid("regime")[0, 1] == "weak_impact_extra_oscillation"
+    # the striker's extra oscillation, from a run of the cell (a label of its own, or a descriptor beside the class)
+    run = vd.simulate(vd.Params().with_ratios(beta=0.1, frequency_ratio=0.675), t_end=60.0)
+    assert vd.summarize(run).striker_extra_oscillation
+    assert a.sweep.as_grid("regime")[0, 1] in ("weak_impact_extra_oscillation", STABLE_REGIME)
     assert a.stable[0, 1] and a.reached_from_rest[0, 1]
     orbit = next(o for o in a.census.cells[0, 1].orbits if o.vibro_impact)
     assert orbit.impacts == 1 and orbit.sticks == 1 and orbit.reached_from_rest
