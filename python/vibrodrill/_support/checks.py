@@ -224,12 +224,76 @@ def check_range(label: str, rng: Any) -> tuple[float, float]:
     return lo, hi
 
 
-def check_resolution(resolution: Any) -> tuple[int, int]:
-    """Values per axis of a two-axis grid: one int for both, or a pair (each >= 2)."""
+def check_resolution(resolution: Any, bytes_each: float = 0.0) -> tuple[int, int]:
+    """Values per axis of a two-axis grid: one int for both, or a pair (each >= 2), of at most ``MAX_WORK_UNITS``
+    cells in all and ``bytes_each`` per cell within ``MAX_WORK_BYTES`` (:func:`check_work`)."""
     if isinstance(resolution, (tuple, list)):
         if len(resolution) != 2:
             raise ValueError(f"resolution = {resolution!r} is out of range: must be an int or a pair of ints")
         nx, ny = (count_at_least(f"resolution[{k}]", r, 2) for k, r in enumerate(resolution))
-        return int(nx), int(ny)
-    n = count_at_least("resolution", resolution, 2)
-    return int(n), int(n)
+    else:
+        nx = ny = count_at_least("resolution", resolution, 2)
+    check_work("resolution", repr(resolution), nx * ny, bytes_each, "cells")
+    return int(nx), int(ny)
+
+
+STATE_TEXT = "must be 4 real numbers (x1, x2, x1', x2'), shape (4,)"
+
+
+def to_state(name: str, value: Any, finite: bool = False) -> np.ndarray:
+    """A state ``y = (x1, x2, x1', x2')`` [m, m, m/s, m/s] as a float64 array of shape exactly (4,) (a (4, 1)
+    array is refused, not flattened). With ``finite`` each value must be a finite real too, and a message names
+    the entry at fault (``y0[2]``): for a state that many runs start from, checked once rather than failing in
+    every run; a single run leaves that check to the core."""
+    if finite:
+        values = finite_reals(name, value)
+        if len(values) != 4:
+            raise reject(name, value, STATE_TEXT.replace("real", "finite"))
+        return np.array(values, dtype=np.float64)
+    y = to_reals(name, value, STATE_TEXT)
+    if y.shape != (4,):
+        raise reject(name, value, STATE_TEXT)
+    return y
+
+
+#: The most units of work (grid points, cells, seeds, continuation points) one call takes, and the most memory
+#: [bytes] its bookkeeping may be estimated to hold: above either, the call is refused before anything is
+#: allocated. A million units is days of runs on one machine; 2**31 bytes is the core's sample cap's order.
+MAX_WORK_UNITS = 2**20
+MAX_WORK_BYTES = 2**31
+
+
+def memory_text(n_bytes: float) -> str:
+    """``"2.15 GB"``, ``"512 bytes"``: a memory size for a message (decimal units, as the core writes them)."""
+    for unit in ("bytes", "kB", "MB", "GB", "TB", "PB"):
+        if n_bytes < 1000.0 or unit == "PB":
+            return f"{n_bytes:.3g} {unit}"
+        n_bytes /= 1000.0
+    raise AssertionError("unreachable")
+
+
+def check_work(name: str, shown: str, units: int, bytes_each: float, unit: str) -> int:
+    """``units`` (the count of ``unit`` an argument asks for) if it is within ``MAX_WORK_UNITS`` and its estimated
+    bookkeeping (``bytes_each`` per unit) within ``MAX_WORK_BYTES``; else a ``ValueError`` naming the argument
+    (``name = shown``), the count and the memory. Call it before the work's lists are made."""
+    memory = float(units) * bytes_each if units < 2**1000 else math.inf
+    if units > MAX_WORK_UNITS or memory > MAX_WORK_BYTES:
+        raise ValueError(f"{name} = {shown} is out of range: it asks for {units} {unit}, about "
+                         f"{memory_text(memory)} of bookkeeping before the first run; the bound is "
+                         f"{MAX_WORK_UNITS} {unit} and {memory_text(MAX_WORK_BYTES)}")
+    return units
+
+
+def renamed(e: ValueError, names: Mapping[str, tuple[str, str]]) -> ValueError:
+    """A message about a value the caller did not pass under that name (``name = value is out of range: ...``, from
+    a run or a stage the entry point derives) naming what the caller wrote instead, with the role it was checked
+    in: ``names`` maps the message's name to ``(the caller's name, the role)`` (``lyapunov_exponents``: the
+    transient run's ``t_end`` is the caller's ``t_transient``; the atlas: a boundary option's ``seeds`` is its
+    ``boundary_options['seeds']``). Any other message is returned unchanged."""
+    text = str(e)
+    for core_name, (name, role) in names.items():
+        if text.startswith(core_name + " = "):
+            head, sep, rest = text[len(core_name):].partition(" is out of range: ")
+            if sep:
+                return ValueError(f"{name}{head} is out of range (as {role}): {rest}")
+    return e

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import dataclasses
+import itertools
 import math
 from collections.abc import Mapping
 from dataclasses import dataclass
@@ -36,6 +37,13 @@ DERIVED_AXES: tuple[str, ...] = ("beta", "frequency_ratio")
 #: Every name accepted as an axis: the float fields, then the derived ones.
 AXES: tuple[str, ...] = _FLOAT_FIELDS + DERIVED_AXES
 _CONFLICTS = {"beta": "m2", "frequency_ratio": "k2"}
+
+
+def check_hold(hold: Any) -> Hold:
+    """``hold`` if it is one of ``HOLDS`` (what a change of ``beta`` alone keeps); else a ValueError naming it."""
+    if not isinstance(hold, str) or hold not in HOLDS:
+        raise ValueError(f"hold = {hold!r} is out of range: must be one of {list(HOLDS)}")
+    return hold  # type: ignore[return-value]
 
 
 def check_axis_names(names: tuple[str, ...] | list[str], arg: str) -> None:
@@ -152,8 +160,7 @@ class Params:
             ``DEFAULT_HOLD``) keeps the spring, so ``omega2`` changes with ``m2``; ``"frequency_ratio"`` keeps
             ``omega2 / omega1`` by scaling ``k2`` with ``m2``. Ignored when ``frequency_ratio`` is given.
         """
-        if hold not in HOLDS:
-            raise ValueError(f"hold = {hold!r} is out of range: must be one of {list(HOLDS)}")
+        check_hold(hold)
         p = self
         if beta is not None:
             if frequency_ratio is None and hold == "frequency_ratio":
@@ -218,3 +225,18 @@ class Params:
         """The C++ parameter struct (names match one to one)."""
         return _fields.fill(_core.Params(), self, FIELDS, _CHOICES)
 
+
+
+def check_box(base: Params, label: str, box: Mapping[str, tuple[float, float]], hold: Hold = DEFAULT_HOLD) -> None:
+    """Refuse a box of axes (``{axis: (lo, hi)}``, ranges already checked) where the parameters leave their
+    ranges: :meth:`Params.with_axes` at each of its corners, the message naming the box (``label``), the corner
+    and the parameter's own message. The corners stand for the whole box: every field's range is an interval and
+    every axis moves the fields it sets monotonically (``m2 = beta m1``, ``k2 = (ratio omega1)^2 m2``)."""
+    for corner in itertools.product(*box.values()):
+        values = dict(zip(box, corner))
+        try:
+            base.with_axes(values, hold)
+        except ValueError as e:
+            where = ", ".join(f"{k} = {v!r}" for k, v in values.items())
+            shown = {k: tuple(v) for k, v in box.items()}
+            raise ValueError(f"{label} = {shown!r} is out of range: at its corner {where}: {e}") from None

@@ -27,7 +27,7 @@ from typing import Any
 
 import numpy as np
 
-from .._support.checks import check_range, check_resolution, count_at_least, require
+from .._support.checks import check_range, check_resolution, count_at_least, renamed, require
 from .._support.frozen import ReadOnlyArrays
 from .._support.jsonio import json_float, jsonable, write_json
 from .._support.parallel import ProgressArg
@@ -37,7 +37,7 @@ from . import boundaries as regime_boundaries
 from .boundaries import BoundaryCurve
 from .boundaries import boundaries as boundary_curves
 from .census import CensusMap, CensusOptions, census_map
-from .sweep import SweepResult, sweep, write_table_csv
+from .sweep import POINT_BYTES, SweepResult, sweep, write_table_csv
 
 #: The regime of stable periodic vibro-impact operation: the bit sticks or slows, the striker hits it once per
 #: cycle and the motion repeats (the paper's "stable vibro-impact process", section 4.2.3).
@@ -256,17 +256,24 @@ def _check_options(name: str, options: Any, allowed: Sequence[str]) -> dict[str,
 
 
 def _plan(base: Any, axes: Any, resolution: Any, box: Any, lyapunov: Any, boundaries: Any,
-          boundary_options: Any, census: Any, census_options: Any) -> _Plan:
+          boundary_options: Any, census: Any, census_options: Any, workers: Any, progress: Any) -> _Plan:
     base_p = Params() if base is None else require("base", base, Params)
     ranges = check_plane_axes(DEFAULT_AXES if axes is None else axes)
     names: tuple[str, str] = tuple(ranges)  # type: ignore[assignment]
-    nx, ny = check_resolution(resolution)
+    nx, ny = check_resolution(resolution, POINT_BYTES)
     box_d = check_plane_box(box, names)
     _check_flag("lyapunov", lyapunov)
     # only boundaries' own tuning options: the atlas passes the base, the plane and its progress and workers itself
     tunable = set(inspect.signature(regime_boundaries.boundaries).parameters) - {"base", "axes", "progress",
                                                                                      "workers"}
     curves = _check_options("boundary_options", boundary_options, sorted(tunable))
+    if curves and not _check_flag("boundaries", boundaries):  # an option for a stage that does not run is refused
+        raise ValueError(f"boundary_options = {curves!r} is out of range: only with boundaries=True")
+    if boundaries:  # the boundaries' own checks (values, the box against the parameters' ranges), before the map
+        try:
+            regime_boundaries.check_search(base_p, ranges, **curves, workers=workers, progress=progress)
+        except ValueError as e:
+            raise renamed(e, {k: (f"boundary_options[{k!r}]", f"the boundaries' {k}") for k in curves}) from None
     cens = {**DEFAULT_CENSUS, **_check_options("census_options", census_options, sorted(DEFAULT_CENSUS))}
     if _check_flag("census", census):
         if not base_p.impact:
@@ -379,7 +386,8 @@ def atlas(
         Compute the boundary curves of the period-1 vibro-impact orbit in the plane (:func:`vibrodrill.boundaries`:
         fold, period doubling, Neimark-Sacker, grazing; each checked by simulation there). Default True.
     boundary_options : dict, optional
-        Passed on to :func:`vibrodrill.boundaries` (``seeds``, ``max_points``, ...).
+        Passed on to :func:`vibrodrill.boundaries` (``seeds``, ``max_points``, ...), and checked by it
+        (``studies.boundaries.check_search``) before the map runs; refused with ``boundaries=False``.
     census : bool
         Take the orbit census of every cell (:func:`vibrodrill.studies.census.census_map`: shooting from the run
         from rest, from launches over the state space and from the neighbouring cells' orbits), so that the stable
@@ -406,7 +414,9 @@ def atlas(
         For ``base`` not a ``Params``.
     ValueError
         For a bad argument: the message names it, its value and the valid range (an unknown axis name, a range
-        with ``low >= high``, a resolution below 2, a value that puts a cell's parameters out of range).
+        with ``low >= high``, a resolution below 2 or of more cells than ``_support.checks.MAX_WORK_UNITS``, a
+        value that puts a cell's parameters out of range, a bad boundary option). Every argument, the boundary
+        options included, is checked before the first run.
 
     Notes
     -----
@@ -422,7 +432,8 @@ def atlas(
     a ``RuntimeWarning`` says so.
     """
     wall_start = time.perf_counter()
-    plan = _plan(base, axes, resolution, box, lyapunov, boundaries, boundary_options, census, census_options)
+    plan = _plan(base, axes, resolution, box, lyapunov, boundaries, boundary_options, census, census_options,
+                 workers, progress)
     s = _map(plan, t_end, t_settle, lyapunov, solver, executor, workers, progress)
     shape = (plan.x.size, plan.y.size)
     interrupted = s.interrupted

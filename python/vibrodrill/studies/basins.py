@@ -28,7 +28,7 @@ from typing import Any
 
 import numpy as np
 
-from .._support.checks import check_range, check_resolution, finite_real, finite_reals, positive_real, require
+from .._support.checks import check_range, check_resolution, positive_real, require, to_state
 from .._support.frozen import ReadOnlyArrays
 from .._support.parallel import ProgressArg, check_workers, parallel_map
 from ..core.params import Params
@@ -37,9 +37,11 @@ from .sweep import (
     DEFAULT_SAMPLE_INTERVAL,
     PERIOD_RTOL,
     PERIOD_WINDOW,
+    POINT_BYTES,
     POINT_FAILURES,
     PointTask,
     check_solver,
+    check_tail,
     error_text,
     reduce_point,
     section_period,
@@ -255,9 +257,7 @@ class Basins(ReadOnlyArrays):
     def identify(self, y0: Sequence[float] | np.ndarray) -> int:
         """Simulate from ``y0`` as every cell was and return the label of the attractor reached (``NO_LABEL`` if it
         is none of ``attractors``): a check of a cell, or the basin of any other initial state."""
-        y = finite_reals("y0", y0)
-        if len(y) != 4:
-            raise ValueError(f"y0 = {y0!r} is out of range: must be 4 finite numbers (x1, x2, x1', x2')")
+        y = [float(v) for v in to_state("y0", y0, finite=True)]
         s = self.settings
         o = _evaluate_cell(_CellTask(0, self.params, tuple(y), s["t_end"], s["t_settle"], s["sample_interval"],
                                      tuple(sorted(s["solver"].items())), s["lyapunov"]))
@@ -357,14 +357,12 @@ def basins(
     p = require("params", params, Params)
     ranges = check_state_axes(axes)
     names: tuple[str, str] = tuple(ranges)  # type: ignore[assignment]
-    n0, n1 = check_resolution(resolution)
-    t_end_f, t_settle_f, dt = _check_times(t_end, t_settle, sample_interval)
+    n0, n1 = check_resolution(resolution, POINT_BYTES)
+    t_end_f, t_settle_f, dt = check_tail(t_end, t_settle, sample_interval)
     rtol = positive_real("match_rtol", match_rtol)
     if not isinstance(lyapunov, bool):
         raise ValueError(f"lyapunov = {lyapunov!r} is out of range: must be True or False")
-    base_y = np.zeros(4) if y0 is None else np.array(finite_reals("y0", y0), dtype=float)
-    if base_y.shape != (4,):
-        raise ValueError(f"y0 = {y0!r} is out of range: must be 4 finite numbers (x1, x2, x1', x2')")
+    base_y = np.zeros(4) if y0 is None else to_state("y0", y0, finite=True)
     solver_d, _ = check_solver(solver, p)
     solver_items = tuple(sorted(solver_d.items()))
     check_workers(executor, workers)
@@ -395,17 +393,6 @@ def basins(
                   "executor": mapped.executor, "workers": mapped.workers},
         wall_time=time.perf_counter() - wall_start,
     )
-
-
-def _check_times(t_end: Any, t_settle: Any, sample_interval: Any) -> tuple[float, float, float]:
-    """``t_end``, ``t_settle`` (default ``t_end / 2``) and the sample interval, with a tail of at least 3 samples."""
-    t_end_f = positive_real("t_end", t_end)
-    t_settle_f = 0.5 * t_end_f if t_settle is None else finite_real("t_settle", t_settle)
-    dt = positive_real("sample_interval", sample_interval)
-    if not (0.0 <= t_settle_f <= t_end_f - 2 * dt):
-        raise ValueError(f"t_settle = {t_settle!r} is out of range: must lie in [0, t_end - 2 sample_interval = "
-                         f"{t_end_f - 2 * dt:g}] s (a tail of at least 3 samples)")
-    return t_end_f, t_settle_f, dt
 
 
 def _initial_states(base_y: np.ndarray, names: tuple[str, str], v0: np.ndarray,

@@ -35,7 +35,7 @@ from typing import Any
 import numpy as np
 
 from .._core import IntegrationError
-from .._support.checks import check_range, count_at_least, finite_reals, positive_real, require
+from .._support.checks import check_range, count_at_least, finite_reals, positive_real, require, to_state
 from .._support.frozen import ReadOnlyArrays
 from .._support.parallel import ProgressArg, check_workers, parallel_map
 from ..core.params import Params
@@ -133,10 +133,7 @@ class CensusOptions:
 
 
 def _rest_state(rest: Any) -> tuple[float, ...]:
-    y = finite_reals("options.rest", rest)
-    if len(y) != 4:
-        raise ValueError(f"options.rest = {rest!r} is out of range: must be 4 finite numbers (x1, x2, x1', x2')")
-    return tuple(y)
+    return tuple(float(v) for v in to_state("options.rest", rest, finite=True))
 
 
 @dataclass(frozen=True, eq=False)

@@ -35,14 +35,14 @@ import numpy as np
 
 from .. import _core
 from .._core import IntegrationError
-from .._support.checks import count_at_least, finite_real, finite_reals, require
+from .._support.checks import check_work, count_at_least, finite_real, require, to_state
 from .._support.frozen import ReadOnlyArrays
 from .._support.optional import optional_import
 from .._support.parallel import Progress, ProgressArg, check_workers, parallel_map
 from ..analysis.measures import REGIMES, classify, impacts, summarize
 from ..analysis.signal import detect_period, values_at_upward_crossings
 from ..core.options import SolverOptions
-from ..core.params import AXES, DEFAULT_HOLD, HOLDS, Hold, Params, check_axis_names
+from ..core.params import AXES, DEFAULT_HOLD, Hold, Params, check_axis_names, check_hold
 from ..core.simulation import Result, simulate
 from .lyapunov import LYAPUNOV_INTERVAL
 
@@ -100,6 +100,10 @@ SETTLE_WINDOW = 16
 #: Default short tail of a warm point, as a fraction of the cold tail ``t_end - t_settle``.
 DEFAULT_WARM_TAIL_FRACTION = 1 / 6
 
+#: Estimated bookkeeping of one sweep point [bytes] (``_support.checks.check_work``): measured 660 bytes for its
+#: axis values, ``Params`` and task before the runs; its outcome's columns and two sections of 100 values add
+#: about 3 kB.
+POINT_BYTES = 4000
 _SOLVER_KEYS = ("method", "rtol", "atol", "max_step", "max_steps", "max_events", "detect_grazing")
 _RESERVED = set(AXES) | set(METRICS) | {SECTION_AT_SLIP, "regime", "ok", "error", DIRECTIONS_DIFFER}
 POINT_FAILURES = (ValueError, ArithmeticError, IntegrationError)
@@ -464,11 +468,16 @@ def _grid_points(grid: Mapping[str, Any]) -> tuple[tuple[str, ...], list[dict[st
         raise ValueError(f"grid = {grid!r} is out of range: must be a non-empty dict axis name -> values")
     names = tuple(grid)
     check_axis_names(names, "grid")
-    columns: list[list[float]] = []
     for name in names:
         raw = grid[name]
         if isinstance(raw, (str, bytes)) or np.ndim(raw) != 1:
             raise ValueError(f"grid[{name!r}] = {raw!r} is out of range: must be a 1-D sequence of numbers")
+    lengths = [len(grid[name]) for name in names]
+    check_work("grid", "{" + ", ".join(f"{k!r}: <{m} values>" for k, m in zip(names, lengths)) + "}",
+               math.prod(lengths), POINT_BYTES, "points")
+    columns: list[list[float]] = []
+    for name in names:
+        raw = grid[name]
         values = [finite_real(f"grid[{name!r}][{i}]", v) for i, v in enumerate(raw)]
         if not values:
             raise ValueError(f"grid[{name!r}] = {raw!r} is out of range: must hold at least one value")
@@ -480,6 +489,7 @@ def _grid_points(grid: Mapping[str, Any]) -> tuple[tuple[str, ...], list[dict[st
 def _explicit_points(points: Sequence[Mapping[str, Any]]) -> tuple[tuple[str, ...], list[dict[str, float]]]:
     if isinstance(points, (str, bytes, Mapping)) or not isinstance(points, Sequence) or len(points) == 0:
         raise ValueError(f"points = {points!r} is out of range: must be a non-empty list of dicts")
+    check_work("points", f"<{len(points)} points>", len(points), POINT_BYTES, "points")
     first = points[0]
     if not isinstance(first, Mapping) or not first:
         raise ValueError(
@@ -497,7 +507,9 @@ def _explicit_points(points: Sequence[Mapping[str, Any]]) -> tuple[tuple[str, ..
     return names, out
 
 
-def _check_times(t_end: float, t_settle: float | None, sample_interval: float) -> tuple[float, float, float]:
+def check_tail(t_end: float, t_settle: float | None, sample_interval: float) -> tuple[float, float, float]:
+    """``(t_end, t_settle, sample_interval)`` checked [s]: ``t_settle`` (default ``t_end / 2``) in ``[0, t_end)``
+    with a tail ``[t_settle, t_end]`` of at least 3 samples; the one rule of a run read over its tail."""
     t_end_f = finite_real("t_end", t_end)
     if t_end_f <= 0:
         raise ValueError(f"t_end = {t_end!r} is out of range: must be finite and > 0")
@@ -516,13 +528,7 @@ def _check_times(t_end: float, t_settle: float | None, sample_interval: float) -
 
 
 def _check_y0(y0: Sequence[float] | np.ndarray | None) -> tuple[float, ...] | None:
-    # Checked up front so that a bad y0 raises once instead of failing every point.
-    if y0 is None:
-        return None
-    values = finite_reals("y0", y0)
-    if len(values) != 4:
-        raise ValueError(f"y0 = {y0!r} is out of range: must be 4 finite numbers (x1, x2, x1', x2')")
-    return tuple(values)
+    return None if y0 is None else tuple(float(v) for v in to_state("y0", y0, finite=True))
 
 
 def check_solver(solver: Mapping[str, Any] | None, base: Params) -> tuple[dict[str, Any], _core.Options]:
@@ -891,9 +897,8 @@ def sweep(
     else:
         assert points is not None
         axes, values = _explicit_points(points)
-    if hold not in HOLDS:
-        raise ValueError(f"hold = {hold!r} is out of range: must be one of {list(HOLDS)}")
-    t_end_f, t_settle_f, dt = _check_times(t_end, t_settle, sample_interval)
+    check_hold(hold)
+    t_end_f, t_settle_f, dt = check_tail(t_end, t_settle, sample_interval)
     n_section = count_at_least("n_section", n_section, 0)
     y0_t = _check_y0(y0)
     solver_d, options = check_solver(solver, base)
