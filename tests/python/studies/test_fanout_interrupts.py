@@ -194,17 +194,21 @@ def test_continue_boundary_interrupted_after_three_points_exits_with_them():
     assert out["points"] >= 3 and "interrupted" in out["stopped"]
 
 
-@pytest.mark.parametrize("at, interrupted_in", [(1, "the map"), (5, "the boundary curves")])
-def test_an_atlas_interrupted_in_its_map_or_in_its_boundaries_exits_with_what_it_had(at, interrupted_in):
+@pytest.mark.parametrize("at, census, interrupted_in", [(1, False, "the map"), (5, False, "the boundary curves"),
+                                                        (5, True, "the census")])
+def test_an_atlas_interrupted_in_its_map_or_in_its_boundaries_exits_with_what_it_had(at, census, interrupted_in):
     # Depth 1: the map's cells in two threads; depth 2: the boundaries' seeds in two threads, inside the atlas
-    # (the four cells take the first four calls).
+    # (the four cells take the first four calls); with the census, the fifth call is its first cell. A cell counts
+    # once every stage that answers for it has (with the census: once its census has).
     out = _check(*_interrupted_child(f"""
-        a = vd.atlas(STICK, axes=BOX, resolution=2, t_end=10.0, lyapunov=False, workers=2,
+        a = vd.atlas(STICK, axes=BOX, resolution=2, t_end=10.0, lyapunov=False, workers=2, census={census},
                      boundary_options={{"seeds": 3, "verify": 0}}, progress=stop_at({at}))
         report(interrupted=a.interrupted, cells=int(a.numbers["cells"]), curves=len(a.curves))
     """))
     assert out["interrupted"]
-    assert (1 <= out["cells"] < 4) if interrupted_in == "the map" else out["cells"] == 4
+    assert (1 <= out["cells"] < 4) if interrupted_in != "the boundary curves" else out["cells"] == 4
+    if interrupted_in == "the census":
+        assert out["curves"] == 0
 
 
 def test_a_design_search_interrupted_in_its_sweep_raises_with_the_rounds_it_ran():
