@@ -57,7 +57,7 @@ STATE_COMPONENTS: tuple[str, ...] = ("x1", "x2", "x1'", "x2'")
 #: sooner from another cell.
 MATCH_RTOL = 10 * PERIOD_RTOL
 #: Regimes without a section point to tell one attractor from another: each forms one attractor of the map.
-SECTIONLESS: tuple[str, ...] = ("irregular", "quasi_periodic", "chaotic", "failed")
+SECTIONLESS: tuple[str, ...] = ("irregular", "quasi_periodic", "chaotic", "unsettled", "failed")
 #: Label of a cell that failed (its run raised) or was not reached (Ctrl-C).
 NO_LABEL = -1
 

@@ -52,7 +52,7 @@ from .basins import (
     group_outcomes,
 )
 from .orbits import PeriodicOrbit, event_counts, find_periodic_orbit, first_touches, poincare_map
-from .sweep import DEFAULT_SAMPLE_INTERVAL
+from .sweep import TAIL_SAMPLE_INTERVAL
 
 #: Two converged orbits are one when every section point of one lies within this fraction of the scale ``v``
 #: (velocities) or ``v / omega1`` (displacements) of a point of the other: Newton stops at ``|P(z) - z| < 1e-10``
@@ -472,10 +472,10 @@ def _search(p: Params, starts: Sequence[_Start], known: list[CensusOrbit], opts:
 def _readings(p: Params, launches: np.ndarray, opts: CensusOptions, cancel: threading.Event | None,
               executor: Executor | None, workers: int | None, progress: ProgressArg) -> tuple[list[Any], bool]:
     """The run from rest and every launch, read as a sweep point (``basins._evaluate_cell``); index 0 is rest."""
-    tasks = [_CellTask(0, p, opts.rest, opts.t_rest, 0.5 * opts.t_rest, DEFAULT_SAMPLE_INTERVAL, (),
+    tasks = [_CellTask(0, p, opts.rest, opts.t_rest, 0.5 * opts.t_rest, TAIL_SAMPLE_INTERVAL, (),
                        opts.lyapunov)]
     tasks += [_CellTask(k + 1, p, tuple(float(c) for c in y), opts.t_launch, 0.5 * opts.t_launch,
-                        DEFAULT_SAMPLE_INTERVAL, (), opts.lyapunov) for k, y in enumerate(launches)]
+                        TAIL_SAMPLE_INTERVAL, (), opts.lyapunov) for k, y in enumerate(launches)]
     fn = _evaluate_cell if cancel is None else functools.partial(_evaluate_cell, cancel=cancel)
     mapped = parallel_map(fn, tasks, executor=executor, workers=workers, progress=progress, desc="census",
                           unit="runs", failed=lambda o: bool(o.error), cancel=cancel)
