@@ -80,10 +80,11 @@ def test_the_atlas_counts_the_stable_orbit_at_the_box_corner_that_rest_misses():
     assert a.numbers["box_cells_coexisting"] >= 1
 
 
-def test_a_weak_impact_cell_whose_orbit_is_stable_counts_as_stable_vibro_impact():
-    """At the paper's scene (gap 30 mm, v_cr 2) the cell beta 0.1, ratio 0.675 reads "weak_impact_extra_oscillation"
-    from rest (the striker's velocity has two maxima a cycle), and its motion is a stable period-1 orbit with one blow
-    and one stick per period: by the orbit it is stable vibro-impact, reached from rest."""
+def test_a_cell_with_the_extra_oscillation_whose_orbit_is_stable_counts_as_stable_vibro_impact():
+    """At the paper's scene (gap 30 mm, v_cr 2) the striker's velocity at the cell beta 0.1, ratio 0.675 has two
+    maxima a cycle (the paper's extra oscillation of its beta = 0.1 case), and its motion is a stable period-1 orbit
+    with one blow and one stick per period: by the orbit it is stable vibro-impact, reached from rest, whatever label
+    the curve's shape would give it."""
     a = vd.atlas(vd.Params(), axes={"beta": (0.1, 0.15), "frequency_ratio": (0.65, 0.675)}, resolution=2,
                  progress=False, workers=2, boundaries=False, lyapunov=False)
     # the striker's extra oscillation, from a run of the cell (a label of its own, or a descriptor beside the class)
