@@ -2,6 +2,7 @@
 # Every test and gate, in order: the C++ suite through CTest (plain CMake dev tree in build/dev), pytest on the
 # installed package, ruff, mypy, stubtest of the compiled module against its stub, the documentation site with
 # warnings as errors, and the C++ suite again under AddressSanitizer + UBSan (CMake preset "asan", build/asan).
+# First it checks that the gate tools are at the versions of constraints/gates.txt (scripts/setup.sh installs them).
 # Each gate prints a "=== gate:" header; the first failure stops the script and is named on the last line.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -13,6 +14,9 @@ step() {
   echo
   echo "=== gate: $1"
 }
+
+step "gate tools at the versions of constraints/gates.txt"
+"$PY" scripts/check_pins.py
 
 step "C++ tests (CTest, build/dev)"
 cmake -S . -B build/dev -G Ninja -DCMAKE_BUILD_TYPE=Release -DVIBRODRILL_WERROR=ON >/dev/null

@@ -258,8 +258,9 @@ class SolverOptions:
         if unknown:
             raise TypeError(f"unknown solver option {unknown[0]!r}: the options are {list(NAMES)}")
         if all(type(v) in _PLAIN for v in changes.values()):
-            # keyed on each value's type and repr, so that True and 1, or 0.0 and -0.0, are different changes
-            return _replaced(self, tuple((k, type(v), repr(v), v) for k, v in changes.items()))
+            # keyed on each value's type name and repr, so that True and 1, or 0.0 and -0.0, are different changes
+            # (the names of the plain types differ; a type object itself is not Hashable to a type checker)
+            return _replaced(self, tuple((k, type(v).__name__, repr(v), v) for k, v in changes.items()))
         return dataclasses.replace(self, **changes)
 
     def resolve(self, params: Params) -> tuple[SolverOptions, str | None]:
@@ -288,7 +289,7 @@ _PLAIN = (bool, int, float, str, type(None))
 
 
 @functools.lru_cache(maxsize=1024)
-def _replaced(options: SolverOptions, changes: tuple[tuple[str, type, str, Any], ...]) -> SolverOptions:
+def _replaced(options: SolverOptions, changes: tuple[tuple[str, str, str, Any], ...]) -> SolverOptions:
     """``dataclasses.replace`` for ``SolverOptions.replace``, cached: the strict conversion of all sixteen fields
     costs about as much as the core's set-up of a short run, and the Poincare map, continuation and sweeps ask for
     the same few changes at every call. A ``ValueError`` is not cached."""
