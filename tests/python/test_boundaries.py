@@ -40,6 +40,45 @@ def test_period_doubling_curve_keeps_a_multiplier_at_minus_one(pd_curve, pd_star
     assert c.points.flags.writeable is False
 
 
+#: How far a corrected point of a curve may lie off the true curve in the unit box: the corrector stops at
+#: |g| < 1e-9 and |P(z) - z| < 1e-10 with O(1) gradients, so 1e-8 holds it with room (the chord error is 1e-4).
+_CORRECTED = 1e-8
+
+
+def _chord_errors(pts: np.ndarray) -> np.ndarray:
+    """The chord error (sagitta) of each segment of the polyline through ``pts``: an arc of curvature kappa
+    leaves its chord of length h by at most (h/2)**2 kappa / (1 + sqrt(1 - (h kappa / 2)**2)), about
+    h**2 kappa / 8. The curvature is that of the circle through three
+    consecutive points, the largest of the estimates at the segment's ends and their neighbours (it varies
+    along the curve). A point of the same curve found from another seed falls anywhere between two vertices,
+    so its distance from the polyline is anything up to this; the test's bound is that of its own step, not a
+    guess: on the period-doubling curve (steps up to 0.058 of the box, kappa 0.39) it is 1.5e-4."""
+    a, b, c = pts[:-2], pts[1:-1], pts[2:]
+    cross = np.abs((b - a)[:, 0] * (c - b)[:, 1] - (b - a)[:, 1] * (c - b)[:, 0])
+    sides = np.linalg.norm(b - a, axis=1) * np.linalg.norm(c - b, axis=1) * np.linalg.norm(c - a, axis=1)
+    kappa = np.concatenate([[0.0], 2 * cross / sides, [0.0]])  # per vertex; none at the two ends
+    near = np.array([kappa[max(i - 1, 0):i + 3].max() for i in range(len(pts) - 1)])
+    half = np.linalg.norm(np.diff(pts, axis=0), axis=1) / 2
+    return half**2 * near / (1 + np.sqrt(1 - (half * near) ** 2))
+
+
+def _nearest_segment(pts: np.ndarray, x: np.ndarray) -> int:
+    """The segment of the polyline through ``pts`` nearest to ``x``."""
+    return int(np.argmin([_polyline_distance(pts[i:i + 2], x) for i in range(len(pts) - 1)]))
+
+
+def test_chord_error_of_a_polyline_on_a_circle_is_the_sagitta():
+    # Geometry: vertices every 0.1 rad on a circle of radius 2 (kappa 0.5); each chord's midpoint lies
+    # R (1 - cos(0.05)) = 2.5e-3 from the arc, the largest distance of the arc's points from the polyline.
+    t = np.arange(0.0, 1.0, 0.1)
+    pts = 2.0 * np.column_stack([np.cos(t), np.sin(t)])
+    bound = _chord_errors(pts)
+    sagitta = 2.0 * (1 - np.cos(0.05))
+    assert np.allclose(bound, sagitta, rtol=1e-9)
+    mid = 2.0 * np.array([np.cos(0.35), np.sin(0.35)])
+    assert _nearest_segment(pts, mid) == 3 and abs(_polyline_distance(pts, mid) - sagitta) < 1e-12
+
+
 def test_boundaries_of_a_small_box_find_the_period_doubling_curve(pd_curve):
     # Cross-check: vd.boundaries seeds from its own one-parameter runs across the box and finds the curve that
     # continue_boundary followed from the gap run's located point: the same curve from a different seed.
@@ -51,11 +90,14 @@ def test_boundaries_of_a_small_box_find_the_period_doubling_curve(pd_curve):
     lo, hi = np.array(list(box.values())).T
     for c in curves:
         assert np.all((c.points >= lo) & (c.points <= hi))
-    # the two seeds agree: every point of the box's curve lies on the other one (within 1e-4 of the box's size)
+    # the two seeds agree: every point of the box's curve lies on the other one, to within the chord error of that
+    # curve's polyline where the point falls (in the box scaled to the unit square)
     ref = (pd_curve.points - lo) / (hi - lo)
+    bound = _chord_errors(ref)
     for c in pds:
         for x in (c.points - lo) / (hi - lo):
-            assert _polyline_distance(ref, x) < 1e-4
+            segment = _nearest_segment(ref, x)
+            assert _polyline_distance(ref, x) < bound[segment] + _CORRECTED
 
 
 def test_either_side_of_the_period_doubling_curve_simulation_shows_period_one_and_period_two(pd_curve):

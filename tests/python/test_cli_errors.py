@@ -6,10 +6,12 @@ from __future__ import annotations
 
 import json
 import os
+import re
+import select
 import signal
 import subprocess
 import sys
-import time
+from collections.abc import Callable
 from pathlib import Path
 
 import pytest
@@ -294,42 +296,81 @@ def test_a_warning_is_one_line_on_stderr(tmp_path, capsys):
 # ------------------------------------------------------------------------------------------------- Ctrl-C
 
 
-#: About 4 s of integration (4.2M Dormand-Prince steps): Ctrl-C after 2 s lands inside simulate.
+#: About 4 s of integration (4.2M Dormand-Prince steps): long enough that the signal, sent once the run is inside
+#: simulate, arrives long before it would end.
 LONG_RUN = ["run", "--t-end", "1200", "--rtol", "1e-12", "--atol", "1e-14", "--no-plot", "--out", "res"]
 
+#: ``vibrodrill ARGS`` whose run says "ready" on stdout from its own second cancellation poll. The signal sent
+#: after it is taken at that poll (its handler runs in ``is_set``'s Python frame) or a later one: always inside
+#: simulate, never during start-up, the import or the command's Python code, and after at least 16 solver
+#: returns (a poll reads the clock every 8), which at rtol 1e-12 from the paper's launch reach t = 6 ms, past
+#: the first 1-ms sample, so the partial run has something in it.
+_RUN_SAYING_READY = """
+import sys
+import vibrodrill.cli.run as command
+from vibrodrill.cli import main
 
-def _interrupt_after(args: list[str], delay: float, cwd: Path) -> tuple[subprocess.CompletedProcess[str], float]:
-    """Run ``vibrodrill args`` in a subprocess, send it SIGINT after ``delay`` s; the result and the seconds from
-    the signal to its exit."""
+class Ready:
+    polls = 0
+    def is_set(self):
+        self.polls += 1
+        if self.polls == 2:
+            print("ready", flush=True)
+        return False
+
+real = command.simulate
+command.simulate = lambda *args, **kwargs: real(*args, cancel=Ready(), **kwargs)
+sys.exit(main(sys.argv[1:]))
+"""
+
+#: A progress line of a sweep of 40 points: ``sweep 3/40 [###...`` (tqdm redraws it after ``\r``).
+_SWEEP_DONE = re.compile(r"sweep (\d+)/40 ")
+
+
+def _interrupt_when(command: list[str], ready: Callable[[str], bool], stream: str, cwd: Path
+                    ) -> subprocess.CompletedProcess[str]:
+    """Run ``command`` in a subprocess, read its ``stream`` ("stdout" or "stderr") until ``ready(text so far)``,
+    then send it SIGINT; the result, with everything it wrote. No sleep: the signal follows what the child says
+    it has done, however loaded the machine."""
     # The child gets SIGINT's default disposition even where the test runner ignores SIGINT (CI may): a process
     # that starts with SIGINT ignored keeps ignoring it, as a shell's background jobs do.
-    proc = subprocess.Popen([sys.executable, "-m", "vibrodrill", *args], stdout=subprocess.PIPE,
-                            stderr=subprocess.PIPE, text=True, cwd=cwd,
+    proc = subprocess.Popen(command, stdout=subprocess.PIPE, stderr=subprocess.PIPE, cwd=cwd,
                             preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL))
-    # Ctrl-C during the interpreter's start-up or the import is Python's, not the CLI's: wait until the child has
-    # loaded the extension (its mapping shows in /proc) before the delay starts, however loaded the machine is.
-    maps = Path(f"/proc/{proc.pid}/maps")
-    for _ in range(12000):  # a hang guard: 120 s
-        if proc.poll() is not None or (maps.exists() and "_core." in maps.read_text()):
-            break
-        time.sleep(0.01)
-    time.sleep(delay)
-    proc.send_signal(signal.SIGINT)
-    t0 = time.perf_counter()
-    out, err = proc.communicate(timeout=120)
-    return subprocess.CompletedProcess(proc.args, proc.returncode, out, err), time.perf_counter() - t0
+    pipe = proc.stdout if stream == "stdout" else proc.stderr
+    assert pipe is not None
+    seen = b""
+    try:
+        while not ready(seen.decode(errors="replace")):
+            if not select.select([pipe], [], [], 120.0)[0]:  # a hang guard only
+                raise AssertionError(f"no {stream} from the child for 120 s; so far {seen!r}")
+            chunk = os.read(pipe.fileno(), 4096)
+            if not chunk:
+                raise AssertionError(f"the child ended before it was ready: {seen.decode(errors='replace')}")
+            seen += chunk
+        proc.send_signal(signal.SIGINT)
+        out, err = proc.communicate(timeout=120)
+    finally:
+        proc.kill()
+    out, err = (seen + out, err) if stream == "stdout" else (out, seen + err)
+    return subprocess.CompletedProcess(proc.args, proc.returncode, out.decode(), err.decode())
+
+
+def _interrupted_run(tmp_path: Path) -> subprocess.CompletedProcess[str]:
+    return _interrupt_when([sys.executable, "-c", _RUN_SAYING_READY, *LONG_RUN], lambda out: "ready\n" in out,
+                           "stdout", tmp_path)
 
 
 @pytest.mark.skipif(os.name != "posix", reason="SIGINT to a child process")
 def test_run_on_ctrl_c_exits_130_with_one_line_and_no_traceback(tmp_path):
-    r, _ = _interrupt_after(LONG_RUN, 2.0, tmp_path)
+    r = _interrupted_run(tmp_path)
     assert r.returncode == 130, r.stderr
     assert "Traceback" not in r.stderr and "interrupted" in r.stderr
     assert len(r.stderr.strip().splitlines()) == 1, r.stderr
 
 
+@pytest.mark.skipif(os.name != "posix", reason="SIGINT to a child process")
 def test_run_on_ctrl_c_writes_the_partial_run_and_says_so(tmp_path):
-    r, _ = _interrupt_after(LONG_RUN, 2.0, tmp_path)
+    r = _interrupted_run(tmp_path)
     assert r.returncode == 130, r.stderr
     assert "interrupted at t = " in r.stderr and "res" in r.stderr
     s = json.loads((tmp_path / "res" / "summary.json").read_text())
@@ -339,11 +380,18 @@ def test_run_on_ctrl_c_writes_the_partial_run_and_says_so(tmp_path):
 
 @pytest.mark.skipif(os.name != "posix", reason="SIGINT to a child process")
 def test_sweep_on_ctrl_c_writes_the_finished_points_and_exits_130(tmp_path):
-    r, _ = _interrupt_after(["sweep", "m2", "90", "110", "--n", "40", "--t-end", "1000", "--workers", "2",
-                             "--no-progress", "--csv", "s.csv"], 3.0, tmp_path)
+    # The signal goes once the progress bar shows a finished point: there is always one to write, and (40
+    # points of 1000 s on two workers) many still to run.
+    def one_done(err: str) -> bool:
+        return any(int(n) >= 1 for n in _SWEEP_DONE.findall(err))
+
+    r = _interrupt_when([sys.executable, "-m", "vibrodrill", "sweep", "m2", "90", "110", "--n", "40", "--t-end",
+                         "1000", "--workers", "2", "--csv", "s.csv"], one_done, "stderr", tmp_path)
     assert r.returncode == 130, r.stderr
-    assert "Traceback" not in r.stderr and len(r.stderr.strip().splitlines()) == 1, r.stderr
-    assert "interrupted" in r.stderr and "s.csv" in r.stderr
+    # besides the progress bar (its redraws end with \r), one line: what was interrupted and where it went
+    said = [line for line in r.stderr.strip().splitlines() if not _SWEEP_DONE.search(line)]
+    assert "Traceback" not in r.stderr and len(said) == 1, r.stderr
+    assert "interrupted" in said[0] and "s.csv" in said[0]
     rows = (tmp_path / "s.csv").read_text().splitlines()
     assert len(rows) == 41  # a header and every point, the unfinished ones marked
     assert any(",true," in row for row in rows[1:]) and any("interrupted" in row for row in rows[1:])
