@@ -2,10 +2,16 @@
 
 Everything a run of :func:`vibrodrill.paper.reproduce` varies lives in one frozen :class:`Config`, passed down to
 every function (the full run or ``Config.quick()``); nothing is rewritten at run time.
+
+Every scene is run from a small ensemble of launches (:func:`launch_state`): the paper's launch from rest and
+``launches - 1`` launches perturbed by ``perturbation`` (1e-12) in one state component each. The impact scenes
+are chaotic near the paper's box, so one trajectory's numbers move with every change of rounding; the report
+gives each reading over the ensemble with its spread, and a verdict only when every launch gives it.
 """
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from dataclasses import dataclass, field
 from typing import Any
@@ -13,8 +19,9 @@ from typing import Any
 import numpy as np
 
 from .._core import IntegrationError
+from .._support.checks import count_at_least, positive_real
 from ..analysis.grid import PAPER_BETA_STABLE, PAPER_RATIO_RULE
-from ..analysis.measures import Summary, failed_summary, summarize
+from ..analysis.measures import Summary, failed_summary, impacts, summarize
 from ..core.params import Hold, Params
 from ..core.simulation import Result, simulate
 
@@ -64,6 +71,13 @@ class Config:
         The gap calibration sweep [m] (with impact, default ``v_cr``).
     map_betas, map_ratios : tuple of float
         The regime map's mass ratios and frequency ratios ``omega2/omega1`` [-].
+    launches : int
+        Launches of every scene: the paper's (from rest) and ``launches - 1`` perturbed ones (>= 1).
+    perturbation : float
+        Size of each launch's perturbation of the rest state [m or m/s].
+    first_launch : int
+        Index of the ensemble's first launch (0: the paper's; 1: start at the first perturbed one, to check that
+        the verdicts do not depend on which launches are drawn).
     """
 
     t_run: float = 60.0
@@ -74,22 +88,49 @@ class Config:
     gap_grid: tuple[float, ...] = (0.002, 0.005, 0.0075, 0.01, 0.0125, 0.015, 0.02, 0.025, 0.0275, 0.03, 0.032, 0.034)
     map_betas: tuple[float, ...] = (0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 0.8, 1.0, 1.3)
     map_ratios: tuple[float, ...] = (0.6, 0.65, 0.7, 0.75, 0.8, 0.85, 0.9, 1.0)
+    launches: int = 3
+    perturbation: float = 1e-12
+    first_launch: int = 0
+
+    def __post_init__(self) -> None:
+        count_at_least("launches", self.launches, 1)
+        count_at_least("first_launch", self.first_launch, 0)
+        positive_real("perturbation", self.perturbation)
+
+    @property
+    def launch_ids(self) -> range:
+        """The launches run: ``first_launch``, ..., ``first_launch + launches - 1`` (see :func:`launch_state`)."""
+        return range(self.first_launch, self.first_launch + self.launches)
 
     @classmethod
     def quick(cls) -> Config:
-        """A smoke run: 12-s scenes and two-point sweeps (the numbers are then not the paper's steady state)."""
+        """A smoke run: 12-s scenes, two-point sweeps and two launches (the numbers are then not the paper's
+        steady state)."""
         return cls(t_run=12.0, t_tail=6.0, vcr_grid=(2.0, 3.0), gap_grid=(0.01, 0.03), map_betas=(0.3, 0.6),
-                   map_ratios=(0.75, 0.9))
+                   map_ratios=(0.75, 0.9), launches=2)
+
+
+def launch_state(launch: int, perturbation: float) -> np.ndarray:
+    """The initial state ``(x1, x2, x1', x2')`` of launch number ``launch``: rest for 0 (the paper's), else rest
+    moved by ``perturbation`` along component ``(launch - 1) % 4``, in the positive direction for launches
+    1-4, the negative for 5-8, and so on [m, m, m/s, m/s]."""
+    y0 = np.zeros(4)
+    if launch > 0:
+        k = launch - 1
+        y0[k % 4] = perturbation * (1.0 if (k // 4) % 2 == 0 else -1.0)
+    return y0
 
 
 @dataclass(frozen=True)
 class SceneSpec:
-    """One run to make: its name, parameters, solver options and whether its trajectory is kept for figures."""
+    """One run to make: its name, parameters, solver options, whether its trajectory is kept for figures, and its
+    launch (:func:`launch_state`)."""
 
     name: str
     params: Params
     keep: bool = False
     solver: tuple[tuple[str, Any], ...] = ()
+    launch: int = 0
 
 
 @dataclass(frozen=True)
@@ -97,7 +138,8 @@ class Scene:
     """One simulated scene of the reproduction and its steady measures.
 
     ``result`` is kept only for the scenes that figures draw; ``failure`` says why a run that is only
-    summarised raised (its summary is then ``failed_summary``).
+    summarised raised (its summary is then ``failed_summary``); ``contact_time`` is the mean duration of the
+    contacts that start in the steady window [s] (NaN without impacts).
     """
 
     name: str
@@ -105,6 +147,8 @@ class Scene:
     result: Result | None = field(repr=False)
     summary: Summary
     failure: str = ""
+    contact_time: float = math.nan
+    launch: int = 0
 
 
 def beta_scene_name(beta: float, hold: str) -> str:
@@ -139,11 +183,14 @@ def scene_specs(config: Config, base: Params) -> list[SceneSpec]:
     specs += [SceneSpec(f"gap{g}", base.replace(gap=g)) for g in config.gap_grid]
     specs += [SceneSpec(map_scene_name(b, r), base.with_ratios(beta=b, frequency_ratio=r))
               for b in config.map_betas for r in config.map_ratios]
-    return specs
+    # the figures draw the first launch; the others are summarised (and a failure of theirs is recorded)
+    first = config.first_launch
+    return [dataclasses.replace(spec, launch=k, keep=spec.keep and k == first)
+            for k in config.launch_ids for spec in specs]
 
 
 def run_scene(spec: SceneSpec, config: Config) -> Scene:
-    """Simulate one scene over ``config.t_run`` from the paper's launch and summarise its tail.
+    """Simulate one scene over ``config.t_run`` from its launch and summarise its tail.
 
     A kept scene that raises an ``IntegrationError`` stops the reproduction (its figures cannot be drawn); a
     summarised one records the failure.
@@ -151,13 +198,17 @@ def run_scene(spec: SceneSpec, config: Config) -> Scene:
     t_end, dt = config.t_run, config.sample_interval
     try:
         r = simulate(spec.params, t_end=t_end, t_eval=np.arange(round(t_end / dt) + 1) * dt,
-                     **dict(spec.solver))
+                     y0=launch_state(spec.launch, config.perturbation), **dict(spec.solver))
     except KeyboardInterrupt:
         raise  # Ctrl-C stops the reproduction; it is not a failed scene
     except IntegrationError as e:
         if spec.keep:
             raise
         return Scene(spec.name, spec.params, None, failed_summary(config.t_tail),
-                     f"{type(e).__name__} at t = {e.t:.1f} s in {e.mode}")
-    s = summarize(r, t_from=min(config.t_tail, 0.5 * t_end))
-    return Scene(spec.name, spec.params, r if spec.keep else None, s)
+                     f"{type(e).__name__} at t = {e.t:.1f} s in {e.mode}", launch=spec.launch)
+    t_from = min(config.t_tail, 0.5 * t_end)
+    s = summarize(r, t_from=t_from)
+    imp = impacts(r, t_from=t_from)
+    durations = (imp.t_off - imp.t_on)[np.isfinite(imp.t_off)]  # a contact still on at the end has no t_off
+    contact = float(durations.mean()) if durations.size else math.nan
+    return Scene(spec.name, spec.params, r if spec.keep else None, s, contact_time=contact, launch=spec.launch)
