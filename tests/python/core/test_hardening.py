@@ -9,7 +9,6 @@ import signal
 import subprocess
 import sys
 import threading
-import time
 import tracemalloc
 from concurrent.futures import ProcessPoolExecutor
 
@@ -34,29 +33,54 @@ ENDLESS = dict(t_end=1e5, t_eval=[])
 # ---------------------------------------------------------------------------------------------------- interrupts
 
 
-def _send_sigint_after(delay: float, sent: list[float]) -> threading.Thread:
-    """A timer thread that sends a real SIGINT to the main thread after `delay` seconds, noting when."""
+class _Polls:
+    """A ``cancel`` object that says (``reached``) when the run has polled it ``n`` times, and stops the run only
+    once ``then`` is set. What a test does at the run's n-th poll happens inside the run, after at least 8 n solver
+    returns (the core reads the clock every 8), however loaded the machine: no sleep decides it."""
+
+    def __init__(self, n: int, then: threading.Event | None = None) -> None:
+        self.n, self.count, self.then = n, 0, then
+        self.reached = threading.Event()
+
+    def is_set(self) -> bool:
+        self.count += 1
+        if self.count == self.n:
+            self.reached.set()
+        return self.then is not None and self.then.is_set()
+
+
+def _signal_at(polls: _Polls, signum: int) -> threading.Thread:
+    """A thread that sends ``signum`` to the main thread once the run has polled ``polls.n`` times."""
     main = threading.main_thread().ident
 
     def fire() -> None:
-        time.sleep(delay)
-        sent.append(time.perf_counter())
-        signal.pthread_kill(main, signal.SIGINT)
+        if polls.reached.wait(60.0):  # a hang guard only
+            signal.pthread_kill(main, signum)
 
     thread = threading.Thread(target=fire, daemon=True)
     thread.start()
     return thread
 
 
+@pytest.fixture(scope="module")
+def near_a_blow() -> np.ndarray:
+    """The state 0.1 ms before the first blow of the paper's run from rest: a run launched there has events
+    within its first few steps (dopri5 at its 1st, BDF by its 16th), so one stopped at its 3rd poll has some."""
+    first = vd.simulate(t_end=30.0, t_eval=[]).events
+    t_blow = float(first.t[first.kind == "contact_on"][0])
+    return vd.simulate(t_end=t_blow - 1e-4, t_eval=[]).y_end
+
+
 @pytest.mark.parametrize("method", ["dopri5", "bdf"])
-def test_sigint_stops_a_running_simulate_early_with_its_result(sigint_raises, method):
+def test_sigint_stops_a_running_simulate_early_with_its_result(sigint_raises, method, near_a_blow):
     # Regression: Ctrl-C must not be ignored for the whole run (46 s of a t_end = 1e5 run), nor the result lost.
-    sent: list[float] = []
+    # The signal goes once the run has polled three times, so it always arrives inside simulate.
     fallback = threading.Event()  # ends the run after 10 s should the signal be ignored: a failure, not a hang
     threading.Timer(10.0, fallback.set).start()
-    thread = _send_sigint_after(0.3, sent)
+    polls = _Polls(3, fallback)
+    thread = _signal_at(polls, signal.SIGINT)
     with pytest.raises(vd.Interrupted) as info:
-        vd.simulate(method=method, cancel=fallback, energy=True, **ENDLESS)
+        vd.simulate(method=method, cancel=polls, energy=True, y0=near_a_blow, **ENDLESS)
     fallback.set()
     thread.join()
     e = info.value
@@ -92,8 +116,7 @@ def test_ctrl_c_during_a_run_that_would_then_hit_its_budget_ends_with_interrupte
     proc = subprocess.Popen([sys.executable, "-c", child], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
     try:
         assert proc.stdout is not None and proc.stdout.readline().strip() == "ready"
-        time.sleep(0.2)  # inside simulate, well before its budget
-        proc.send_signal(signal.SIGINT)
+        proc.send_signal(signal.SIGINT)  # inside simulate (at this poll or the next), long before its budget
         _, err = proc.communicate(timeout=60.0)  # a hang guard only
     finally:
         proc.kill()
@@ -104,40 +127,37 @@ def test_ctrl_c_during_a_run_that_would_then_hit_its_budget_ends_with_interrupte
 
 
 def test_a_signal_handler_that_does_not_raise_lets_the_run_go_on():
-    # The hook runs the handlers; only an exception from one stops the run.
+    # The hook runs the handlers; only an exception from one stops the run. The signal goes at the run's second
+    # poll, so it arrives while the run goes on.
     if threading.current_thread() is not threading.main_thread():
         pytest.skip("signal handlers can only be installed from the main thread")
     calls = []
     previous = signal.signal(signal.SIGUSR1, lambda *_: calls.append(1))
     try:
-        thread = _send_signal_after(0.05, signal.SIGUSR1)
-        r = vd.simulate(t_end=400.0, t_eval=[])  # about 0.2 s of wall time
+        polls = _Polls(2)
+        thread = _signal_at(polls, signal.SIGUSR1)
+        r = vd.simulate(t_end=400.0, t_eval=[], cancel=polls)  # about 0.2 s of wall time: many polls
         thread.join()
     finally:
         signal.signal(signal.SIGUSR1, previous)
-    assert calls == [1] and r.settings["t_end"] == 400.0 and r.settings["stopped"] is None
+    assert polls.count > 2 and calls == [1] and r.settings["t_end"] == 400.0 and r.settings["stopped"] is None
 
 
-def _send_signal_after(delay: float, signum: int) -> threading.Thread:
-    main = threading.main_thread().ident
-    thread = threading.Thread(target=lambda: (time.sleep(delay), signal.pthread_kill(main, signum)), daemon=True)
-    thread.start()
-    return thread
-
-
-def test_cancel_stops_a_run_in_a_worker_thread_early_with_its_result():
-    # Signal handlers run only in the main thread; a worker's run is stopped through `cancel` (a threading.Event).
+def test_cancel_stops_a_run_in_a_worker_thread_early_with_its_result(near_a_blow):
+    # Signal handlers run only in the main thread; a worker's run is stopped through `cancel` (a threading.Event),
+    # set here once the run has polled three times.
     cancel, out = threading.Event(), {}
+    polls = _Polls(3, cancel)
 
     def worker() -> None:
         try:
-            vd.simulate(cancel=cancel, **ENDLESS)
+            vd.simulate(cancel=polls, y0=near_a_blow, **ENDLESS)
         except vd.Interrupted as e:
             out["e"] = e
 
     thread = threading.Thread(target=worker)
     thread.start()
-    time.sleep(0.3)
+    assert polls.reached.wait(60.0)
     cancel.set()
     thread.join(60.0)  # a hang guard only: the run would otherwise take about a minute
     assert not thread.is_alive() and "e" in out

@@ -9,6 +9,7 @@ import io
 import multiprocessing
 import os
 import signal
+import threading
 from concurrent.futures import ProcessPoolExecutor
 
 import numpy as np
@@ -497,25 +498,25 @@ def test_solver_options_take_the_auto_method_and_reject_a_bad_one():
 # --------------------------------------------------------------------------- Ctrl-C inside running points
 
 
-def _sigint_after(delay: float) -> dict[str, float]:
-    """Send SIGINT to this process from a timer thread after ``delay`` s; the dict gets the time it was sent."""
-    import threading
+def _sigint_when(started: threading.Event) -> dict[str, float]:
+    """Send SIGINT to this process from a thread once ``started`` is set (by the points, when they run): the
+    signal always lands inside the sweep, however loaded the machine. The dict gets the time it was sent."""
     import time
 
     sent: dict[str, float] = {}
 
     def fire() -> None:
-        sent["t"] = time.perf_counter()
-        os.kill(os.getpid(), signal.SIGINT)
+        if started.wait(60.0):  # a hang guard only
+            sent["t"] = time.perf_counter()
+            os.kill(os.getpid(), signal.SIGINT)
 
-    threading.Timer(delay, fire).start()
+    threading.Thread(target=fire, daemon=True).start()
     return sent
 
 
 def _seconds_until_the_workers_stop(since: float, limit: float = 30.0) -> float:
     """Seconds from ``since`` until no thread of the sweep's pool runs: a sweep's own pool does not wait for its
     running points when interrupted, so a point that was not stopped keeps a core busy (and holds the exit)."""
-    import threading
     import time
 
     while any(t.name.startswith("vibrodrill") for t in threading.enumerate()):
@@ -526,11 +527,21 @@ def _seconds_until_the_workers_stop(since: float, limit: float = 30.0) -> float:
 
 
 @pytest.mark.parametrize("workers", [1, 2])
-def test_ctrl_c_stops_the_running_points_instead_of_waiting_for_them(sigint_raises, workers):
+def test_ctrl_c_stops_the_running_points_instead_of_waiting_for_them(sigint_raises, workers, monkeypatch):
 
-    # each point runs ~10 s (events only over a long span, a short sampled tail): far longer than the latency
+    # each point runs ~10 s (events only over a long span, a short sampled tail): far longer than the latency;
+    # the signal goes once the first point has started its run
+    import vibrodrill.studies.sweep as sweeps_module
+
     grid = {"m2": [90.0, 100.0, 110.0, 120.0]}
-    sent = _sigint_after(1.0)
+    started, real = threading.Event(), sweeps_module.simulate
+
+    def simulate(*args, **kwargs):
+        started.set()
+        return real(*args, **kwargs)
+
+    monkeypatch.setattr(sweeps_module, "simulate", simulate)
+    sent = _sigint_when(started)
     with pytest.warns(RuntimeWarning, match="sweep interrupted: 0 of 4 points done"):
         r = sweep(vd.Params(), grid=grid, t_end=20000.0, t_settle=19999.0, progress=False, workers=workers)
     _seconds_until_the_workers_stop(sent["t"])  # no thread left behind for the next test
@@ -543,20 +554,22 @@ def test_ctrl_c_stops_the_running_points_instead_of_waiting_for_them(sigint_rais
 def test_ctrl_c_sets_the_cancel_event_every_running_point_watches(sigint_raises, monkeypatch):
     # The sweep's side of the cancellation, with a stand-in simulate that runs until its cancel event is set and
     # then stops as the core's does (a KeyboardInterrupt): the sweep returns at once, nothing finished.
-    import threading
 
     import vibrodrill.studies.sweep as sweeps_module
 
     events: list[threading.Event] = []
+    both = threading.Event()  # the signal goes once both workers run a point
 
     def simulate(params, t_end, y0=None, t_eval=None, cancel=None, **options):
         events.append(cancel)
+        if len(events) == 2:
+            both.set()
         if cancel.wait(30.0):
             raise KeyboardInterrupt
         raise AssertionError("never cancelled")
 
     monkeypatch.setattr(sweeps_module, "simulate", simulate)
-    sent = _sigint_after(0.5)
+    sent = _sigint_when(both)
     with pytest.warns(RuntimeWarning, match="sweep interrupted: 0 of 6 points done"):
         r = sweep(vd.Params(), grid={"m2": np.linspace(90.0, 120.0, 6)}, t_end=2.0, progress=False, workers=2)
     _seconds_until_the_workers_stop(sent["t"])
