@@ -54,3 +54,22 @@ def test_the_committed_reproduction_holds_for_the_claims_without_impact():
     fresh = "\n".join(table_row(r) for r in rows)
     committed = (DOCS / "REPRODUCTION.md").read_text()
     assert report_differences(committed, fresh, only=[r[0] for r in rows]) == []
+
+
+def test_paper_check_says_a_report_with_a_changed_number_is_stale(tmp_path, capsys):
+    # The full check's failure path, on the quick reproduction: a report whose normal frequency was edited is
+    # found stale (exit 1), with the line that differs; nothing is written into the checked folder.
+    from vibrodrill.cli import main
+
+    out = tmp_path / "paper"
+    assert main(["paper", "--out", str(out), "--quick", "--quiet"]) == 0
+    report = out / "REPRODUCTION.md"
+    text = report.read_text()
+    assert "29.37, 15.96 rad/s" in text
+    report.write_text(text.replace("29.37, 15.96 rad/s", "29.47, 15.96 rad/s"))
+    before = sorted(p.name for p in out.iterdir())
+    capsys.readouterr()
+    assert main(["paper", "--check", str(out), "--quick", "--quiet"]) == 1
+    said = capsys.readouterr().out
+    assert "is stale: 1 lines differ" in said and "29.47" in said and "29.37" in said
+    assert sorted(p.name for p in out.iterdir()) == before

@@ -49,10 +49,11 @@ _CORRECTED = 1e-8
 def _chord_errors(pts: np.ndarray) -> np.ndarray:
     """The chord error (sagitta) of each segment of the polyline through ``pts``: an arc of curvature kappa
     leaves its chord of length h by at most (h/2)**2 kappa / (1 + sqrt(1 - (h kappa / 2)**2)), about
-    h**2 kappa / 8. The curvature is that of the circle through three consecutive points, the largest of the estimates at the segment's ends and their neighbours (it varies
-    along the curve). A point of the same curve found from another seed falls anywhere between two vertices,
-    so its distance from the polyline is anything up to this; the test's bound is that of its own step, not a
-    guess: on the period-doubling curve (steps up to 0.058 of the box, kappa 0.39) it is 1.5e-4."""
+    h**2 kappa / 8. The curvature is that of the circle through three consecutive points, the largest of the
+    estimates at the segment's ends and their neighbours (it varies along the curve). A point of the same curve
+    found from another seed falls anywhere between two vertices, so its distance from the polyline is anything
+    up to this: the test's bound is that of its own step, not a guess (on the period-doubling curve, steps up
+    to 0.058 of the box and kappa 0.39, it is 1.5e-4)."""
     a, b, c = pts[:-2], pts[1:-1], pts[2:]
     cross = np.abs((b - a)[:, 0] * (c - b)[:, 1] - (b - a)[:, 1] * (c - b)[:, 0])
     sides = np.linalg.norm(b - a, axis=1) * np.linalg.norm(c - b, axis=1) * np.linalg.norm(c - a, axis=1)
