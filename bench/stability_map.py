@@ -19,6 +19,7 @@ from __future__ import annotations
 import argparse
 import json
 import math
+import sys
 import time
 from pathlib import Path
 from typing import Any
@@ -28,6 +29,11 @@ import numpy as np
 import vibrodrill as vd
 
 ROOT = Path(__file__).resolve().parents[1]
+sys.path.insert(0, str(ROOT / "bench"))
+from provenance import provenance
+
+#: The command that makes this map's committed tables (scripts/regenerate.py runs it).
+COMMAND = ".venv/bin/python bench/stability_map.py --out bench/results"
 
 
 def cpu(fn: Any, repeats: int = 3) -> tuple[float, Any]:
@@ -168,7 +174,8 @@ def brief_events() -> list[dict[str, Any]]:
 
 
 def tables(res: dict[str, Any]) -> str:
-    out = ["### Contact stiffness (striker launched at the gap, 2 s, two blows, rtol 1e-8): steps / CPU ms / events\n",
+    out = [res["provenance"], ""] if "provenance" in res else []
+    out += ["### Contact stiffness (striker launched at the gap, 2 s, two blows, rtol 1e-8): steps / CPU ms / events\n",
            "| k0 [N/m] | " + " | ".join(("bdf", "adams", "dopri5", "verner")) + " |", "|---|---|---|---|---|"]
     for k0 in sorted({r["k0"] for r in res["k0"]}):
         cells = []
@@ -244,7 +251,8 @@ def main(argv: list[str] | None = None) -> int:
         chart(res, a.out / "stability_k0.png")
         print(tables(res))
         return 0
-    res = {"k0": k0_map(), "epsilon": epsilon_map(), "fixed_step": fixed_step_map(), "brief": brief_events()}
+    res = {"k0": k0_map(), "epsilon": epsilon_map(), "fixed_step": fixed_step_map(), "brief": brief_events(),
+           "provenance": provenance(COMMAND)}
     (a.out / "stability_map.json").write_text(json.dumps(res, indent=1, default=float))
     md = tables(res)
     (a.out / "stability_map.md").write_text(md)

@@ -41,7 +41,11 @@ import numpy as np
 
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT / "tests"))
+sys.path.insert(0, str(ROOT / "bench"))
+#: The command that makes this study's committed tables (scripts/regenerate.py runs it).
+COMMAND = ".venv/bin/python bench/work_precision.py --out bench/results"
 
+from provenance import provenance
 from reference import cvode_model, hybrid_model, scipy_model
 
 import vibrodrill as vd
@@ -568,7 +572,7 @@ def interp_at(rows: list[dict[str, Any]], scene: str, method: str, target: float
     return interp_cpu_at(keyed, scene, method, target)
 
 
-def crossovers_md(rows: list[dict[str, Any]]) -> str:
+def crossovers_md(rows: list[dict[str, Any]], provenance: str = "") -> str:
     """Two tables per predictable scene: the cost of each method to reach a final-state error (CPU ms and
     right-hand sides, interpolated along its sweep), with the cheapest; and each method at the same rtol (CPU ms
     and the error it delivers), with the cheapest at equal or better accuracy than Dormand-Prince's."""
@@ -630,7 +634,7 @@ def summary_md(report: dict[str, Any]) -> str:
     """Markdown tables: per scene, each method's cheapest CPU time to reach 1e-4/1e-6/1e-8 final-state error and
     1e-6 s event-time error, and its event-sequence record over its sweep."""
     rows = report["rows"]
-    out = []
+    out = [report["provenance"], ""] if "provenance" in report else []
     for scene, info in report["scenes"].items():
         out.append(f"### {scene} ({info['t_end']:g} s)\n")
         out.append("| method | final state 1e-4 | 1e-6 | 1e-8 | event time 1e-6 s | event sequence over the sweep |")
@@ -657,7 +661,7 @@ def main(argv: list[str] | None = None) -> int:
     if a.table_only:  # tables and charts again from the JSON, without re-running
         rep = json.loads((a.out / "work_precision.json").read_text())
         (a.out / "work_precision_summary.md").write_text(summary_md(rep))
-        (a.out / "crossovers.md").write_text(crossovers_md(rep["rows"]))
+        (a.out / "crossovers.md").write_text(crossovers_md(rep["rows"], rep.get("provenance", "")))
         for scene, info in rep["scenes"].items():
             ms = [Method(n, "", [], vd_runner()) for n in info["methods"]]
             for m in ms:
@@ -668,7 +672,10 @@ def main(argv: list[str] | None = None) -> int:
         return 0
     t0 = time.time()
     rep = study(a.out, a.quick)
+    rep["provenance"] = provenance(COMMAND + (" --quick" if a.quick else ""))
+    (a.out / "work_precision.json").write_text(json.dumps(rep, indent=1, default=float))
     (a.out / "work_precision_summary.md").write_text(summary_md(rep))
+    (a.out / "crossovers.md").write_text(crossovers_md(rep["rows"], rep["provenance"]))
     log(summary_md(rep))
     log(crossovers_md(rep["rows"]))
     log(json.dumps(rep["targets"], indent=1, default=float))

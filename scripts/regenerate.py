@@ -2,6 +2,7 @@
 
     python scripts/regenerate.py paper         # docs/paper: vibrodrill paper --out docs/paper (about 1 min)
     python scripts/regenerate.py atlas         # docs/atlas: every `vibrodrill atlas` command of commands.txt
+    python scripts/regenerate.py performance   # docs/performance: the work-precision study and the stability map
     python scripts/regenerate.py check         # docs/paper against the code now (vibrodrill paper --check)
     python scripts/regenerate.py commands      # print the commands, run nothing
 
@@ -14,6 +15,7 @@ from __future__ import annotations
 
 import argparse
 import shlex
+import shutil
 import subprocess
 import sys
 from pathlib import Path
@@ -23,6 +25,13 @@ ROOT = Path(__file__).resolve().parent.parent
 PAPER = ["vibrodrill", "paper", "--out", "docs/paper"]
 #: The file that lists the commands behind docs/atlas, beside the time each took.
 ATLAS_COMMANDS = ROOT / "docs" / "atlas" / "commands.txt"
+#: The benchmarks behind docs/performance, each with the files of bench/results it copies there. Their tables
+#: are measurements: each starts with the command, commit, date and machine that made it (bench/provenance.py).
+PERFORMANCE = {
+    ".venv/bin/python bench/work_precision.py --out bench/results": (
+        "work_precision_summary.md", "crossovers.md", "work_precision.csv", "wp_*.png"),
+    ".venv/bin/python bench/stability_map.py --out bench/results": ("stability_map.md", "stability_k0.png"),
+}
 
 
 def atlas_commands(path: Path = ATLAS_COMMANDS) -> list[list[str]]:
@@ -51,14 +60,32 @@ def _run(argv: list[str]) -> int:
     return subprocess.call([sys.executable, "-m", "vibrodrill", *argv[1:]], cwd=ROOT)
 
 
+def _performance() -> int:
+    """Run each benchmark of ``PERFORMANCE`` and copy its tables and charts into docs/performance."""
+    results, docs = ROOT / "bench" / "results", ROOT / "docs" / "performance"
+    for command, files in PERFORMANCE.items():
+        print("$", command, flush=True)
+        argv = shlex.split(command)
+        status = subprocess.call([sys.executable, *argv[1:]], cwd=ROOT)
+        if status:
+            return status
+        for pattern in files:
+            for f in sorted(results.glob(pattern)):
+                shutil.copy2(f, docs / f.name)
+    return 0
+
+
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    ap.add_argument("what", choices=("paper", "atlas", "check", "commands"))
+    ap.add_argument("what", choices=("paper", "atlas", "performance", "check", "commands"))
     a = ap.parse_args(argv)
     if a.what == "commands":
         for argv_ in [PAPER, *atlas_commands()]:
             print(shlex.join(argv_))
+        print(*PERFORMANCE, sep="\n")
         return 0
+    if a.what == "performance":
+        return _performance()
     if a.what == "paper":
         return _run(PAPER)
     if a.what == "check":
