@@ -14,6 +14,7 @@ ones under ``nice -n 10`` on a shared machine. The suite checks a cheap subset o
 from __future__ import annotations
 
 import argparse
+import re
 import shlex
 import shutil
 import subprocess
@@ -60,6 +61,22 @@ def _run(argv: list[str]) -> int:
     return subprocess.call([sys.executable, "-m", "vibrodrill", *argv[1:]], cwd=ROOT)
 
 
+#: docs/performance.md's copies of generated tables: each between these markers, naming the file it copies.
+_BEGIN = re.compile(r"<!-- generated: docs/performance/(\S+) .*-->\n")
+_END = "<!-- end of generated -->"
+
+
+def sync_generated(doc: str, folder: Path) -> str:
+    """``doc`` with the text between each ``<!-- generated: docs/performance/NAME ... -->`` marker and the next
+    ``<!-- end of generated -->`` replaced by the file ``folder/NAME``."""
+    out, at = [], 0
+    for m in _BEGIN.finditer(doc):
+        end = doc.index(_END, m.end())
+        out += [doc[at:m.end()], (folder / m.group(1)).read_text().rstrip("\n") + "\n"]
+        at = end
+    return "".join(out) + doc[at:]
+
+
 def _performance() -> int:
     """Run each benchmark of ``PERFORMANCE`` and copy its tables and charts into docs/performance."""
     results, docs = ROOT / "bench" / "results", ROOT / "docs" / "performance"
@@ -72,6 +89,8 @@ def _performance() -> int:
         for pattern in files:
             for f in sorted(results.glob(pattern)):
                 shutil.copy2(f, docs / f.name)
+    page = ROOT / "docs" / "performance.md"
+    page.write_text(sync_generated(page.read_text(), docs))
     return 0
 
 

@@ -3,6 +3,7 @@ or say "sensitive", and the same verdicts when other launches are drawn."""
 
 from __future__ import annotations
 
+import dataclasses
 from functools import partial
 
 import numpy as np
@@ -79,7 +80,7 @@ def test_the_verdicts_are_the_same_when_other_launches_are_drawn():
     # one of the two ensembles already calls it sensitive to the launch.
     quick = Config.quick()
     first = _ensemble_rows(quick)
-    other = _ensemble_rows(Config(**{**quick.__dict__, "first_launch": 1}))
+    other = _ensemble_rows(dataclasses.replace(quick, first_launch=1))
     assert [r[0] for r in first] == [r[0] for r in other]
     for a, b in zip(first, other):
         assert a[3] == b[3] or SENSITIVE in (a[3], b[3]), (table_row(a), table_row(b))
