@@ -103,7 +103,7 @@ def claims(config: Config, base: Params, run: Launch) -> list[Row]:
     out = _Rows()
     _linear_claims(out, base)
     _no_impact_claims(out, run)
-    _impact_claims(out, config, base, run)
+    _impact_claims(out, base, run)
     _beta_claims(out, config, run)
     _design_rule_claims(out, config, run.regimes)
     _conclusion_claims(out, base, run)
@@ -153,7 +153,7 @@ def _no_impact_claims(out: _Rows, run: Launch) -> None:
             f"over the v_cr sweep, backward slides each cycle for v_cr = {backward} m/s")
 
 
-def _impact_claims(out: _Rows, config: Config, base: Params, run: Launch) -> None:
+def _impact_claims(out: _Rows, base: Params, run: Launch) -> None:
     """Section 4.2.2, Figs 12-18: the vibro-impact regime at the defaults, the gap sweep and the readings."""
     sc = run.scenes
     s0, s1 = sc["no_impact"].summary, sc["impact"].summary
