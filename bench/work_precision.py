@@ -575,8 +575,9 @@ def interp_at(rows: list[dict[str, Any]], scene: str, method: str, target: float
 def crossovers_md(rows: list[dict[str, Any]], provenance: str = "") -> str:
     """Two tables per predictable scene: the cost of each method to reach a final-state error (CPU ms and
     right-hand sides, interpolated along its sweep), with the cheapest; and each method at the same rtol (CPU ms
-    and the error it delivers), with the cheapest at equal or better accuracy than Dormand-Prince's."""
-    out = []
+    and the error it delivers), with the cheapest at equal or better accuracy than Dormand-Prince's.
+    ``provenance`` (the command and commit that measured them) heads the tables."""
+    out = [provenance, ""] if provenance else []
     for scene in CROSSOVER_SCENES:
         if not any(r["scene"] == scene for r in rows):
             continue

@@ -3,6 +3,7 @@
     python scripts/regenerate.py paper         # docs/paper: vibrodrill paper --out docs/paper (about 1 min)
     python scripts/regenerate.py atlas         # docs/atlas: every `vibrodrill atlas` command of commands.txt
     python scripts/regenerate.py performance   # docs/performance: the work-precision study and the stability map
+                                               # (--no-run: copy bench/results there, run nothing)
     python scripts/regenerate.py check         # docs/paper against the code now (vibrodrill paper --check)
     python scripts/regenerate.py commands      # print the commands, run nothing
 
@@ -77,15 +78,17 @@ def sync_generated(doc: str, folder: Path) -> str:
     return "".join(out) + doc[at:]
 
 
-def _performance() -> int:
-    """Run each benchmark of ``PERFORMANCE`` and copy its tables and charts into docs/performance."""
+def _performance(run: bool = True) -> int:
+    """Run each benchmark of ``PERFORMANCE`` (unless ``run`` is false), then copy their tables and charts into
+    docs/performance and rewrite docs/performance.md's copies of them. The copies come after every benchmark
+    has run, so that each one records a clean commit."""
     results, docs = ROOT / "bench" / "results", ROOT / "docs" / "performance"
-    for command, files in PERFORMANCE.items():
+    for command in PERFORMANCE if run else ():
         print("$", command, flush=True)
-        argv = shlex.split(command)
-        status = subprocess.call([sys.executable, *argv[1:]], cwd=ROOT)
+        status = subprocess.call([sys.executable, *shlex.split(command)[1:]], cwd=ROOT)
         if status:
             return status
+    for files in PERFORMANCE.values():
         for pattern in files:
             for f in sorted(results.glob(pattern)):
                 shutil.copy2(f, docs / f.name)
@@ -97,6 +100,8 @@ def _performance() -> int:
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("what", choices=("paper", "atlas", "performance", "check", "commands"))
+    ap.add_argument("--no-run", action="store_true",
+                    help="performance: copy bench/results into docs/performance without running the benchmarks")
     a = ap.parse_args(argv)
     if a.what == "commands":
         for argv_ in [PAPER, *atlas_commands()]:
@@ -104,7 +109,7 @@ def main(argv: list[str] | None = None) -> int:
         print(*PERFORMANCE, sep="\n")
         return 0
     if a.what == "performance":
-        return _performance()
+        return _performance(run=not a.no_run)
     if a.what == "paper":
         return _run(PAPER)
     if a.what == "check":
