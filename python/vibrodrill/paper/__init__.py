@@ -17,7 +17,7 @@ from typing import Any
 import numpy as np
 
 from .._support.checks import require
-from .._support.parallel import Progress, ProgressArg, parallel_map
+from .._support.parallel import PartialInterrupt, Progress, ProgressArg, parallel_map
 from ..core.params import Params
 from . import figures
 from .report import Launch, calibrate, ensemble_claims, markdown
@@ -50,6 +50,12 @@ def reproduce(out: str | Path, progress: ProgressArg = True, quick: bool = False
         ``{"figures": [paths], "report": path, "rows": [...], "scenes": {name: Summary},
         "launches": [{name: Summary} per launch], "calibrated": {"v_cr": ..., "gap": ...}}``; ``scenes`` and
         ``calibrated`` are the first launch's (the figures'), ``rows`` the ensemble's.
+
+    Raises
+    ------
+    KeyboardInterrupt
+        Ctrl-C during the runs (the report needs every one): its ``partial`` holds the scenes run, by
+        ``(scene name, launch)``.
     """
     cfg = require("config", config, Config) if config is not None else (Config.quick() if quick else Config())
     out = Path(out)
@@ -58,8 +64,10 @@ def reproduce(out: str | Path, progress: ProgressArg = True, quick: bool = False
     specs = scene_specs(cfg, base)
     mapped = parallel_map(partial(run_scene, config=cfg), specs, progress=progress, desc="paper runs", unit="runs",
                           failed=lambda s: bool(s.failure))
-    if mapped.interrupted:
-        raise KeyboardInterrupt  # the report needs every run
+    if mapped.interrupted:  # the report needs every run
+        done = {(spec.name, spec.launch): s for spec, s in zip(specs, mapped.results) if s is not None}
+        raise PartialInterrupt(f"reproduction interrupted: {len(done)} of {len(specs)} runs done, in .partial "
+                               "((scene name, launch) -> Scene)", done)
     runs = launches(cfg, specs, mapped.results)
     first = runs[0]
     scenes = first.scenes
