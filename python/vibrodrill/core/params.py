@@ -40,10 +40,9 @@ _CONFLICTS = {"beta": "m2", "frequency_ratio": "k2"}
 
 
 def check_hold(hold: Any) -> Hold:
-    """``hold`` if it is one of ``HOLDS`` (what a change of ``beta`` alone keeps); else a ValueError naming it."""
-    if not isinstance(hold, str) or hold not in HOLDS:
-        raise ValueError(f"hold = {hold!r} is out of range: must be one of {list(HOLDS)}")
-    return hold  # type: ignore[return-value]
+    """``hold`` if it is one of ``HOLDS`` (what a change of ``beta`` alone keeps); else a ValueError naming it (a
+    TypeError for a value that is not a str)."""
+    return _fields.to_choice("hold", hold, HOLDS)  # type: ignore[return-value]
 
 
 def check_axis_names(names: tuple[str, ...] | list[str], arg: str) -> None:

@@ -30,20 +30,20 @@ import numpy as np
 from .._support.checks import check_range, positive_real, require, to_state
 from .._support.frozen import ReadOnlyArrays
 from .._support.parallel import ProgressArg, check_workers, parallel_map
+from ..analysis.measures import section_period
 from ..core.params import Params
 from .atlas import check_resolution
 from .orbits import first_touches
 from .sweep import (
-    DEFAULT_SAMPLE_INTERVAL,
     PERIOD_RTOL,
     PERIOD_WINDOW,
     POINT_FAILURES,
+    TAIL_SAMPLE_INTERVAL,
     PointTask,
     check_solver,
     check_tail,
     error_text,
     reduce_point,
-    section_period,
     simulate_point,
 )
 
@@ -285,7 +285,7 @@ def basins(
     *,
     y0: Sequence[float] | np.ndarray | None = None,
     t_settle: float | None = None,
-    sample_interval: float = DEFAULT_SAMPLE_INTERVAL,
+    sample_interval: float = TAIL_SAMPLE_INTERVAL,
     match_rtol: float = MATCH_RTOL,
     lyapunov: bool = False,
     solver: Mapping[str, Any] | None = None,

@@ -18,8 +18,16 @@ import pytest
 import vibrodrill as vd
 from vibrodrill import _core
 from vibrodrill._support import checks
+from vibrodrill.analysis.lyapunov import largest_over
 from vibrodrill.core import simulation
-from vibrodrill.core.options import MAX_SAMPLES, STEP_FLOOR, STEPS_PER_SECOND, SolverOptions, choose_method
+from vibrodrill.core.options import (
+    MAX_SAMPLES,
+    STEP_FLOOR,
+    STEPS_PER_SECOND,
+    SolverOptions,
+    blow_speed,
+    choose_method,
+)
 from vibrodrill.core.simulation import DEFAULT_SAMPLE_INTERVAL, ENERGY_COLUMNS
 
 #: The launched striker of the C++ reference problems: it reaches the gap in the first cycle, so a short run
@@ -304,6 +312,30 @@ def test_the_energy_balance_closes_for_every_contact_law(c0, k0, reading):
     assert e["contact_release"] >= -1e-12 * e["drive_work"]  # releases above the gap give energy up
 
 
+#: The energy bound of docs/reliability.rst per method, at rtol 1e-10 and atol 1e-12 (the atol it needs: at the
+#: default 1e-10 BDF's residual on the literal reading with c0 = 100 N s/m is 1.1e-7). Measured worst over
+#: ENERGY_METHOD_GRID: BDF 9.1e-9, Adams 8.3e-10, Dormand-Prince 5.4e-11, Verner 5.1e-12, Fehlberg 3.1e-12.
+ENERGY_LAW_BOUND = {"bdf": 2e-8, "adams": 1e-8, "dopri5": 1e-8, "verner": 1e-8, "fehlberg8": 1e-8}
+ENERGY_METHOD_GRID = [(c0, k0, reading) for c0 in (0.0, 1e2, 1e4, 1e6) for k0 in (1e3, 9e6, 1e12)
+                      for reading in ("normal_force", "literal")]
+
+
+@pytest.mark.parametrize("method", sorted(ENERGY_LAW_BOUND))
+def test_the_energy_bound_holds_for_every_method_at_the_atol_it_states(method):
+    """Invariant (energy conservation, README decision 9): the residual stays below the stated fraction of the drive
+    work at rtol 1e-10 with atol 1e-12 for every contact law and method; at the default atol BDF does not meet it,
+    which is why the bound names its atol."""
+    for c0, k0, reading in ENERGY_METHOD_GRID:
+        p = LAUNCHED.replace(c0=c0, k0=k0, added_friction=reading)
+        e = vd.simulate(p, t_end=3.0, t_eval=[], method=method, rtol=1e-10, atol=1e-12, energy=True,
+                        **LAUNCH).energy_end
+        assert abs(e["residual"]) < ENERGY_LAW_BOUND[method] * e["drive_work"], (method, c0, k0, reading)
+    if method == "bdf":
+        p = LAUNCHED.replace(c0=100.0, k0=9e6, added_friction="literal")
+        e = vd.simulate(p, t_end=3.0, t_eval=[], method=method, rtol=1e-10, energy=True, **LAUNCH).energy_end
+        assert abs(e["residual"]) > 1e-8 * e["drive_work"]  # the default atol 1e-10 is not enough
+
+
 def test_the_released_energy_is_what_the_old_account_lost():
     p = LAUNCHED.replace(c0=1e4, k0=1e6)
     e = vd.simulate(p, t_end=3.0, t_eval=[], rtol=1e-10, atol=1e-12, energy=True, **LAUNCH).energy_end
@@ -375,6 +407,44 @@ def test_auto_finishes_whenever_bdf_or_dopri5_does_at_no_more_than_3x_the_better
     assert auto <= 3 * min(finished), (name, picked, auto, bdf, dopri5)
 
 
+#: Scenes whose stiffest mode is a contact: a 5-kg bit on eq 1's rising branch (v_cr = 0.065 m/s, driven at 5-60
+#: m/s) launched 10 mm inside a contact of 4.7e9-4.7e11 N/m, so each blow's force multiplies the friction's slope
+#: (the normal-force reading of eq 4) to rates of 1e9 1/s and more. In free flight none of them is stiff.
+CONTACT_STIFF_BASE = vd.Params(m1=5.0, m2=0.7, k1=150.0, k2=1.5e7, c2=0.1, v=20.0, mu=1e-3, g=40.0, v_cr=0.065,
+                               gap=1.6e-3, k0=4.7e10, c0=0.007)
+CONTACT_STIFF_LAUNCH = [0.043, 0.012, -0.8, 2.05]
+CONTACT_STIFF = [
+    *[(f"k0={k0:g},mu={mu:g}", CONTACT_STIFF_BASE.replace(k0=k0, mu=mu)) for k0 in (4.7e9, 4.7e10, 4.7e11)
+      for mu in (3e-4, 3e-3)],
+    *[(f"v={v:g}", CONTACT_STIFF_BASE.replace(v=v)) for v in (5.0, 20.0, 60.0)],
+    ("k2=1.5e5", CONTACT_STIFF_BASE.replace(k2=1.5e5)),
+]
+
+
+@pytest.mark.parametrize("name, p", CONTACT_STIFF, ids=[c[0] for c in CONTACT_STIFF])
+def test_auto_finishes_where_a_contact_is_the_stiffest_mode(name, p):
+    """Invariant: auto finishes whenever a method does, also where only the touching modes are stiff (every explicit
+    pair stops there with x1'' = inf, BDF finishes); the reason names the touching mode."""
+    assert choose_method(p.replace(impact=False))[0] == "dopri5", name  # not stiff in free flight
+    kw = dict(t_end=0.6, y0=CONTACT_STIFF_LAUNCH, t_eval=[], max_steps=AUTO_BUDGET)
+    assert vd.simulate(p, method="bdf", **kw).settings["t_end"] == 0.6
+    r = vd.simulate(p, **kw)
+    assert r.settings["t_end"] == 0.6 and r.settings["method"] == "bdf", name
+    assert "touching at the deepest point of a blow" in r.settings["method_choice"], r.settings["method_choice"]
+
+
+def test_a_launch_deep_in_the_contact_sets_the_blow_of_the_stiffness_test():
+    """The blow speed of auto's stiffness test: the drive speed for a launch of no more energy, else the speed the
+    launch's energy (a contact spring compressed by 10 mm at 4.7e10 N/m: 2.5 MJ) would give the striker."""
+    p = CONTACT_STIFF_BASE
+    assert blow_speed(p) == blow_speed(p, np.zeros(4)) == p.v
+    e0 = 0.5 * (p.m1 * 0.8**2 + p.m2 * 2.05**2 + p.k1 * 0.043**2 + p.k2 * 0.031**2 + p.k0 * (0.012 - p.gap) ** 2)
+    w = blow_speed(p, np.array(CONTACT_STIFF_LAUNCH))
+    assert (2 * e0 / p.m2) ** 0.5 <= w < 2 * (2 * e0 / p.m2) ** 0.5  # rounded up to a power of two
+    assert choose_method(p.replace(v=5.0))[0] == "dopri5"  # a blow at 5 m/s does not make it stiff
+    assert choose_method(p.replace(v=5.0), y0=np.array(CONTACT_STIFF_LAUNCH))[0] == "bdf"
+
+
 def test_auto_records_its_numbers():
     why = vd.simulate(vd.Params(m2=1e-6), t_end=0.1, t_eval=[]).settings["method_choice"]
     assert why.startswith("stiff scene: Dormand-Prince's stability step 3.3/rho = ")
@@ -388,57 +458,102 @@ def test_auto_records_its_numbers():
 
 
 @pytest.mark.parametrize("kwargs, message", [
-    (dict(energy="False"), r"^energy = 'False' is out of range: must be True or False$"),
-    (dict(detect_grazing=1), r"^detect_grazing = 1 is out of range: must be True or False$"),
-    (dict(max_events=2.7), r"^max_events = 2.7 is out of range: must be an integer$"),
     (dict(max_steps=1e30), r"^max_steps = 1e\+30 is out of range: must be an integer that fits"),
-    (dict(max_samples=True), r"^max_samples = True is out of range: must be an integer$"),
     (dict(rtol=1.0), r"^rtol = 1.0 is out of range: must be <= 0.001 \(above it the error control"),
-    (dict(rtol=1j), r"^rtol = 1j is out of range: must be a real number$"),
     (dict(atol=5e-324), r"^atol = 5e-324 is out of range: must be >= 1e-30"),
     (dict(atol=1.0), r"^atol = 1.0 is out of range: must be <= 0.001"),
     (dict(max_step=5e-324), r"^max_step = 5e-324 is out of range: must be >= 1.4\d*e-14 s for t_end = 1.0 s"),
     (dict(method="dopri5", fixed_step=2.0), r"^fixed_step = 2.0 is out of range: must be <= t_end = 1.0 s"),
-    (dict(y0=[[1.0], 0, 0, 0]), r"^y0 = \[\[1.0\], 0, 0, 0\] is out of range: must be 4 real numbers"),
+    (dict(method="rk45"), r"^method = 'rk45' is out of range: must be one of \["),
     (dict(y0=np.zeros((4, 1))), r"(?s)^y0 = array\(.* is out of range: must be 4 real numbers .* shape \(4,\)$"),
     (dict(y0=[0.0] * 5), r"^y0 = \[0.0, 0.0, 0.0, 0.0, 0.0\] is out of range"),
-    (dict(y0="abcd"), r"^y0 = 'abcd' is out of range"),
     (dict(y0=[0.0, math.inf, 0.0, 0.0]), r"^y0\[1\] = inf is out of range: must be finite$"),
-    (dict(t_eval="abc"), r"^t_eval = 'abc' is out of range: must be a one-dimensional sequence of real"),
     (dict(t_eval=[[0.0, 0.5]]), r"^t_eval = \[\[0.0, 0.5\]\] is out of range: must be a one-dimensional"),
-    (dict(t_eval=[0.0, 1j]), r"^t_eval = .* is out of range: must be a one-dimensional sequence of real"),
     (dict(t_eval=[0.0, math.nan]), r"^t_eval\[1\] = nan is out of range: must be finite and strictly increasing"),
     (dict(t_end=1e-300), r"^t_end = 1e-300 is out of range: must be >= 1e-150 s"),
     (dict(t_end=5e-324), r"^t_end = 5e-324 is out of range: must be >= 1e-150 s"),
     (dict(t_end=10**400), r"^t_end = 1.000e\+400 is out of range: must be finite and > 0 \(it overflows"),
 ])
 def test_bad_input_is_a_value_error_naming_the_argument_its_value_and_the_range(kwargs, message):
+    """The one rule, its range half: a value of the right type out of its range is a ValueError naming the argument,
+    its value and the valid range."""
     args = dict(t_end=1.0, t_eval=[])
     args.update(kwargs)
     with pytest.raises(ValueError, match=message):
         vd.simulate(**args)
 
 
+@pytest.mark.parametrize("kwargs, message", [
+    (dict(rtol="1e-8"), r"^rtol = '1e-8' has type str: must be a real number$"),
+    (dict(rtol=1j), r"^rtol = 1j has type complex: must be a real number$"),
+    (dict(t_end=None), r"^t_end = None has type NoneType: must be a real number$"),
+    (dict(t_end=True), r"^t_end = True has type bool: must be a real number$"),
+    (dict(energy=1), r"^energy = 1 has type int: must be True or False$"),
+    (dict(energy="False"), r"^energy = 'False' has type str: must be True or False$"),
+    (dict(detect_grazing=1), r"^detect_grazing = 1 has type int: must be True or False$"),
+    (dict(max_steps=1.5), r"^max_steps = 1.5 has type float: must be an integer$"),
+    (dict(max_events=2.7), r"^max_events = 2.7 has type float: must be an integer$"),
+    (dict(max_samples=True), r"^max_samples = True has type bool: must be an integer$"),
+    (dict(method=1), r"^method = 1 has type int: must be one of \["),
+    (dict(y0=[True, 0, 0, 0]), r"^y0\[0\] = True has type bool: must be a real number$"),
+    (dict(y0=[0.0, 0.0, np.bool_(False), 0.0]), r"^y0\[2\] = (np.)?(F|f)alse_?\)? has type bool_?: must be a real"),
+    (dict(y0=[[1.0], 0, 0, 0]), r"^y0\[0\] = \[1.0\] has type list: must be a real number$"),
+    (dict(y0="abcd"), r"^y0 = 'abcd' has type str: must be 4 real numbers"),
+    (dict(y0=[0.0, None, 0.0, 0.0]), r"^y0\[1\] = None has type NoneType: must be a real number$"),
+    (dict(t_eval=[0, True]), r"^t_eval\[1\] = True has type bool: must be a real number$"),
+    (dict(t_eval="abc"), r"^t_eval = 'abc' has type str: must be a one-dimensional sequence of real"),
+    (dict(t_eval=[0.0, 1j]), r"^t_eval\[1\] = 1j has type complex: must be a real number$"),
+    (dict(t_eval=np.array([False, True])), r"(?s)^t_eval = array\(.* has type ndarray of bool: must be a one-dim"),
+])
+def test_a_value_of_the_wrong_type_is_a_type_error_naming_the_argument_its_value_and_its_type(kwargs, message):
+    """The one rule, its type half: a str, None, a complex or a bool where a real is expected (a bool is not a
+    number, also inside a list: y0 = [True, 0, 0, 0] ran with x1 = 1 m), a fraction where a count is, anything but a
+    bool where a flag is, is a TypeError naming the argument (the element), its value, its type and what it must
+    be; the CLI reports it in one line like a ValueError (ArgumentTypeError)."""
+    args = dict(t_end=1.0, t_eval=[])
+    args.update(kwargs)
+    with pytest.raises(checks.ArgumentTypeError, match=message):
+        vd.simulate(**args)
+
+
+@pytest.mark.parametrize("call", [
+    lambda: vd.lyapunov_exponents(vd.Params(), 1.0, y0=[True, 0, 0, 0]),
+    lambda: vd.sweep(vd.Params(), grid={"m2": [100.0]}, t_end=1.0, y0=[True, 0, 0, 0]),
+    lambda: vd.sweep(vd.Params(), grid={"m2": [100.0, True]}, t_end=1.0),
+    lambda: largest_over(np.array([0.0, 1.0]), [[0.0] * 4, [0.0, 0.0, True, 0.0]], 0.0),
+    lambda: largest_over([0, True], np.zeros((2, 4)), 0.0),
+], ids=["lyapunov_exponents", "sweep_y0", "sweep_grid", "largest_over_trace", "largest_over_times"])
+def test_a_bool_in_a_list_of_numbers_is_refused_everywhere_through_the_one_conversion(call):
+    """The one rule in every entry point that takes a list of numbers: a bool among them is a TypeError naming
+    its index, before anything runs (lyapunov_exponents and largest_over took [True, 0, 0, 0] as [1, 0, 0, 0])."""
+    with pytest.raises(checks.ArgumentTypeError, match=r"\[\d\]\]? = True has type bool: must be a real number$"):
+        call()
+
+
 @pytest.mark.parametrize("name", ["y0", "t_eval"])
 def test_a_masked_array_is_refused_by_name_and_a_float_array_is_not_copied(name):
-    # np.asarray dropped the mask: y0 = masked_array([0, 1, 0, 0], mask=[0, 1, 0, 0]) ran with x2 = 1.0 (FINDINGS N13).
+    # np.asarray dropped the mask: y0 = masked_array([0, 1, 0, 0], mask=[0, 1, 0, 0]) ran with x2 = 1.0.
     masked = np.ma.masked_array([0.0, 1.0, 0.0, 0.0], mask=[0, 1, 0, 0])
-    with pytest.raises(ValueError, match=rf"(?s)^{name} = masked_array\(.* is out of range: .*not a masked array"):
+    with pytest.raises(TypeError, match=rf"(?s)^{name} = masked_array\(.* has type MaskedArray: .*not a masked array"):
         vd.simulate(t_end=1.0, **{name: masked})
     plain = np.linspace(0.0, 1.0, 11)
     assert checks.to_reals(name, plain, "") is plain  # the zero-copy path for a contiguous float64 array
 
 
-@pytest.mark.parametrize("value, message", [
-    (10**400, r"^m1 = 1.000e\+400 is out of range: must be finite and > 0 \(it overflows a double\)$"),
-    (-(10**5000), r"^m1 = -1.000e\+5000 is out of range"),
-    (1e400, r"^m1 = inf is out of range: must be finite and > 0$"),
-    (np.float64("nan"), r"^m1 = nan is out of range: must be finite and > 0$"),
-    ("250", r"^m1 = '250' is out of range: must be a real number$"),
-    (250 + 0j, r"^m1 = \(250\+0j\) is out of range: must be a real number$"),
-], ids=["10**400", "-10**5000", "1e400", "nan", "str", "complex"])
-def test_params_refuse_overflow_non_finite_and_non_real_values_naming_the_field(value, message):
-    with pytest.raises(ValueError, match=message):
+@pytest.mark.parametrize("value, error, message", [
+    (10**400, ValueError, r"^m1 = 1.000e\+400 is out of range: must be finite and > 0 \(it overflows a double\)$"),
+    (-(10**5000), ValueError, r"^m1 = -1.000e\+5000 is out of range"),
+    (1e400, ValueError, r"^m1 = inf is out of range: must be finite and > 0$"),
+    (np.float64("nan"), ValueError, r"^m1 = nan is out of range: must be finite and > 0$"),
+    ("250", TypeError, r"^m1 = '250' has type str: must be a real number$"),
+    (250 + 0j, TypeError, r"^m1 = \(250\+0j\) has type complex: must be a real number$"),
+    (None, TypeError, r"^m1 = None has type NoneType: must be a real number$"),
+    (True, TypeError, r"^m1 = True has type bool: must be a real number$"),
+], ids=["10**400", "-10**5000", "1e400", "nan", "str", "complex", "None", "bool"])
+def test_params_refuse_overflow_non_finite_and_non_real_values_naming_the_field(value, error, message):
+    """The one rule on a parameter: out of range (too large for a double, not finite) is a ValueError; not a real
+    number (a str, a complex, None, a bool) is a TypeError."""
+    with pytest.raises(error, match=message):
         vd.Params(m1=value)
 
 
