@@ -46,10 +46,13 @@ def merge_texts(texts: Sequence[str], launches: Sequence[int]) -> str:
 
 def merge_table_line(lines: Sequence[str], launches: Sequence[int]) -> str:
     """One markdown table row (or any line) for the ensemble, merged cell by cell."""
+    if len(set(lines)) == 1:
+        return lines[0]
     cells = [line.split("|") for line in lines]
-    if len({len(c) for c in cells}) != 1:
+    if "|" not in lines[0] or len({len(c) for c in cells}) != 1:
         return merge_texts(lines, launches)
-    return "|".join(merge_texts([c[i] for c in cells], launches) for i in range(len(cells[0])))
+    merged = [merge_texts([c[i].strip() for c in cells], launches) for i in range(len(cells[0]))]
+    return "|".join(f" {m} " if m else "" for m in merged)
 
 
 def merge_verdict(verdicts: Sequence[str], launches: Sequence[int], perturbation: float) -> tuple[str, str]:

@@ -32,7 +32,7 @@ def test_launches_that_differ_in_words_are_listed_with_the_launches_that_gave_th
     assert merged == "irregular (period-0) (launches 0, 2); stick_slip (period-1) (launch 1)"
     # a table row is merged cell by cell, so the table keeps its columns
     row = merge_table_line(["| 0.03 | 29.525 | irregular |", "| 0.03 | 29.527 | stick_slip |"], [0, 1])
-    assert row.count("|") == 4 and "29.526 [29.525, 29.527]" in row and "stick_slip  (launch 1)" in row
+    assert row == "| 0.03 | 29.526 [29.525, 29.527] | irregular (launch 0); stick_slip (launch 1) |"
 
 
 def test_a_verdict_is_given_only_when_every_launch_gives_it():
