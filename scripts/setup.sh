@@ -4,7 +4,8 @@
 # scripts/build_sundials.sh, once, into ~/.cache/vibrodrill; without network the system's -O0 library is used and
 # configure says so), a virtual environment in .venv, and vibrodrill installed into it with its test extras
 # (pytest and the tools of the gates in scripts/test.sh: ruff, mypy with stubtest, Sphinx with numpydoc and
-# myst-parser).
+# myst-parser), the gate tools at the versions of constraints/gates.txt (a tool's new release must not change a
+# gate's verdict by accident).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 SUDO=""
@@ -32,7 +33,7 @@ if bash scripts/build_sundials.sh >/dev/null; then
 fi
 .venv/bin/python -m pip install -q --upgrade pip
 echo "== building and installing vibrodrill into .venv"
-.venv/bin/python -m pip install -q "${sundials[@]}" ".[test]"
+.venv/bin/python -m pip install -q -c constraints/gates.txt "${sundials[@]}" ".[test]"
 .venv/bin/python -m ruff --version
 .venv/bin/python -c "import mypy.stubtest, myst_parser, numpydoc, sphinx; print('sphinx', sphinx.__version__)"
 .venv/bin/python -c "import vibrodrill; print('vibrodrill', vibrodrill.__version__, 'ready, SUNDIALS:', vibrodrill._core.SUNDIALS_BUILD)"
