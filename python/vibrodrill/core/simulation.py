@@ -6,7 +6,7 @@ import dataclasses
 import functools
 import math
 import warnings
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
 from typing import TYPE_CHECKING, Any, TypedDict
 
@@ -72,10 +72,11 @@ __all__ = [
     "simulate",
 ]
 
-#: Bit mode codes used in ``Result.mode`` and ``Events.mode``.
-STICK, SLIP_FORWARD, SLIP_BACKWARD = 0, 1, 2
+#: The names of the core's codes, indexed by code (its EnumTables of BitMode and EventKind).
 BIT_MODES: tuple[str, ...] = tuple(_core.BIT_MODES)
 EVENT_KINDS: tuple[str, ...] = tuple(_core.EVENT_KINDS)
+#: Bit mode codes used in ``Result.mode`` and ``Events.mode``.
+STICK, SLIP_FORWARD, SLIP_BACKWARD = (BIT_MODES.index(name) for name in ("stick", "slip_forward", "slip_backward"))
 ENERGY_COLUMNS: tuple[str, ...] = tuple(_core.ENERGY_COLUMNS)
 
 #: Default sampling interval of the trajectory ``simulate`` returns when ``t_eval`` is None [s] (a sweep's tail
@@ -123,8 +124,7 @@ class Events:
 
     def of_kind(self, kind: str) -> np.ndarray:
         """Times [s] of the events of one kind."""
-        if kind not in EVENT_KINDS:
-            raise ValueError(f"kind = {kind!r} is out of range: must be one of {EVENT_KINDS}")
+        _fields.to_choice("kind", kind, EVENT_KINDS)
         return self.t[self.kind == kind]
 
 
@@ -170,8 +170,12 @@ class Result:
         State at ``t_end``.
     settings : dict
         Every approximation of the run: method, rtol, atol, max_step, max_steps (the budget used),
-        detect_grazing, ...; ``t_end`` where the run ended, ``t_requested``, and ``stopped``: None, or why an
-        early stop ended it (the ``result`` of ``Interrupted``, ``SolverError``, ``ZenoError``, ``BudgetError``).
+        detect_grazing and reintegrate_events (as the core decided them), ...; ``sundials_build``, the SUNDIALS
+        the core links ("debian-source <version> -O2", Debian's source package built by
+        ``scripts/build_sundials.sh``, or "system <version>"); ``t_end`` where the run ended, ``t_requested``,
+        ``stop_reason`` (``"reached_t_end"``, or the early stop's ``"interrupted"``, ``"budget"``, ``"zeno"``,
+        ``"solver_failure"``), and ``stopped``: None, or why an early stop ended it (the ``result`` of
+        ``Interrupted``, ``SolverError``, ``ZenoError``, ``BudgetError``).
     params : Params
         The parameters used.
     phi_end : ndarray, shape (4, 4), or None
@@ -343,6 +347,26 @@ def simulate(
         When BDF (chosen or picked by ``"auto"``) runs regularised friction with ``epsilon < 1e-6`` m/s at
         ``rtol > 1e-10``: measured wrong there (docs/performance.md, section 6).
     """
+    p, given = _checked_call(params, options, cancel, shortcuts)
+    y = _state(y0)
+    opts, choice = given.resolve(p, y)
+    _warn_if_bdf_is_measured_wrong(opts)
+    core_options = _core_options(opts)
+    t_end_f = _fields.to_real("t_end", t_end, "must be finite and > 0")  # its range is the core's
+    times = _sample_times(t_eval, t_end_f, core_options)
+    wrap = _Wrapper(p, opts.method, opts.friction, opts.event_location, choice)
+    try:
+        sol = _core.simulate(p._core_view(), core_options, t_end_f, y, times, watched(cancel))
+    except (IntegrationError, Interrupted) as e:
+        wrap.attach(e)
+        raise
+    return wrap(sol)
+
+
+def _checked_call(params: Params | None, options: SolverOptions | None, cancel: Cancel | None,
+                  shortcuts: Mapping[str, object]) -> tuple[Params, SolverOptions]:
+    """``simulate``'s scene and options, their types checked (``TypeError`` naming the argument), the keyword
+    shortcuts applied over ``options``."""
     p = Params() if params is None else params
     _fields.require("params", p, Params)
     if options is not None:
@@ -355,18 +379,7 @@ def simulate(
         raise TypeError(f"simulate() got an unexpected keyword argument {unknown[0]!r}: the solver options are "
                         f"{list(NAMES)}")
     given = options if options is not None else _DEFAULT_OPTIONS
-    opts, choice = (given.replace(**shortcuts) if shortcuts else given).resolve(p)
-    _warn_if_bdf_is_measured_wrong(opts)
-    core_options = _core_options(opts)
-    t_end_f = _fields.to_real("t_end", t_end, "must be finite and > 0")  # its range is the core's
-    times = _sample_times(t_eval, t_end_f, core_options)
-    wrap = _Wrapper(p, opts.method, opts.friction, opts.event_location, choice)
-    try:
-        sol = _core.simulate(p._core_view(), core_options, t_end_f, _state(y0), times, watched(cancel))
-    except (IntegrationError, Interrupted) as e:
-        wrap.attach(e)
-        raise
-    return wrap(sol)
+    return p, (given.replace(**shortcuts) if shortcuts else given)
 
 
 @functools.lru_cache(maxsize=256)
@@ -459,9 +472,7 @@ def _wrap(sol: Any, p: Params, method: str, friction: str = "switched", event_lo
         "max_steps": o.max_steps,  # the budget the run used (scaled with t_end unless given)
         "max_events": o.max_events,
         "max_samples": o.max_samples,
-        # the extremum companions exist only where guards exist and roots are located
-        "detect_grazing": bool(o.detect_grazing and event_location == "roots"
-                               and (friction == "switched" or (friction == "regularised" and p.impact))),
+        "detect_grazing": sol.detect_grazing,  # the core's decision: located guards only
         "energy": o.energy,
         "variational": o.variational,
         "lyapunov_interval": o.lyapunov_interval if o.lyapunov_interval > 0 else None,
@@ -472,10 +483,11 @@ def _wrap(sol: Any, p: Params, method: str, friction: str = "switched", event_lo
         "epsilon": o.epsilon if friction == "regularised" else None,
         "event_location": event_location if friction != "sign" else None,
         "fixed_step": o.fixed_step if o.fixed_step > 0 else None,
-        # event states from a real step of the method (explicit pairs; CVODE keeps its own interpolant)
-        "reintegrate_events": bool(o.reintegrate_events and method in ("dopri5", "verner", "fehlberg8")),
+        "reintegrate_events": sol.reintegrate_events,  # the core's decision: explicit pairs only
+        "sundials_build": _core.SUNDIALS_BUILD,  # "debian-source <version> -O2" or "system <version>"
         "t_end": sol.t_end,  # where the run ended: t_requested, or where an early stop settled last
         "t_requested": sol.t_requested,
+        "stop_reason": sol.stop_reason,
         "stopped": None,
     }
     energy = energy_end = None

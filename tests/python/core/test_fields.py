@@ -11,6 +11,7 @@ import pytest
 
 import vibrodrill as vd
 from vibrodrill import _core, _version
+from vibrodrill.core import simulation
 from vibrodrill.core.options import (
     CORE_ONLY,
     EVENT_LOCATIONS,
@@ -106,19 +107,23 @@ def test_solver_options_are_frozen_and_their_defaults_equal_the_cores():
 ], ids=["Params.m1", "SolverOptions.rtol", "simulate.t_end"])
 @pytest.mark.parametrize("value", [True, np.bool_(True), "1.0", None], ids=["bool", "numpy_bool", "str", "None"])
 def test_a_real_refuses_bools_strings_and_none(make, value):
-    with pytest.raises(ValueError, match=r"= .* is out of range: must be a real number$"):
+    """The one rule: a bool, a str or None where a real is expected is a TypeError naming the argument, the value,
+    its type and what it must be."""
+    with pytest.raises(TypeError, match=r"= .* has type \w+: must be a real number$"):
         make(value)
 
 
 @pytest.mark.parametrize("value", [2.7, True, "3", float("inf")])
 def test_a_count_refuses_fractions_bools_and_strings(value):
-    with pytest.raises(ValueError, match=r"^max_steps = .* is out of range: must be an integer$"):
+    """The one rule: a float without an integral value, a bool or a str where a count is expected is a TypeError."""
+    with pytest.raises(TypeError, match=r"^max_steps = .* has type \w+: must be an integer$"):
         SolverOptions(max_steps=value)
 
 
 @pytest.mark.parametrize("value", [1, 0, "yes", None])
 def test_a_flag_is_a_bool(value):
-    with pytest.raises(ValueError, match=r"^energy = .* is out of range: must be True or False$"):
+    """The one rule: anything but a bool where a flag is expected is a TypeError (1 is not True)."""
+    with pytest.raises(TypeError, match=r"^energy = .* has type \w+: must be True or False$"):
         SolverOptions(energy=value)
 
 
@@ -205,3 +210,44 @@ def test_old_imports_from_simulate_still_work():
 
 def test_one_version_read_by_the_metadata_and_by_cmake():
     assert _version.__version__ == importlib.metadata.version("vibrodrill") == _core.__version__
+
+
+# A 1-DOF block on falling friction (striker decoupled): a stick-slip cycle, so every bit mode occurs.
+STICK_SLIP = vd.Params(m1=1.0, k1=100.0, k2=1e-9, m2=1.0, c2=0.0, mu=0.5, v=0.2, v_cr=0.5, impact=False)
+
+
+def test_result_codes_are_the_core_enum_tables_and_mean_what_they_name():
+    # Fact: the names of the event kinds, bit modes and stop reasons are the core's EnumTables (a code indexes
+    # its name), unchanged; the run agrees with them: after a stick the bit is stuck and after a slip it slides,
+    # the samples in STICK hold the bit still and those in SLIP_FORWARD / SLIP_BACKWARD move it that way.
+    assert simulation.EVENT_KINDS == _core.EVENT_KINDS == ("stick", "slip", "reversal", "contact_on", "contact_off")
+    assert simulation.BIT_MODES == _core.BIT_MODES == ("stick", "slip_forward", "slip_backward")
+    assert _core.STOP_REASONS == ("reached_t_end", "interrupted", "budget", "zeno", "solver_failure")
+    codes = (simulation.STICK, simulation.SLIP_FORWARD, simulation.SLIP_BACKWARD)
+    assert [simulation.BIT_MODES[c] for c in codes] == ["stick", "slip_forward", "slip_backward"]
+    assert codes == (0, 1, 2)
+    for bad in (-1, len(simulation.BIT_MODES)):  # the vector field takes exactly the table's codes
+        with pytest.raises(ValueError, match=rf"bit_mode = {bad} is out of range: must be 0, 1 or 2$"):
+            _core.vector_field(_core.Params(), [0.0] * 4, bad, False)
+    r = vd.simulate(STICK_SLIP, t_end=5.0, t_eval=np.arange(5001) * 1e-3)
+    ev = r.events
+    assert set(ev.kind) == {"stick", "slip"}
+    assert np.all(ev.mode[ev.kind == "stick"] == simulation.STICK)
+    assert np.all(ev.mode[ev.kind == "slip"] != simulation.STICK) and np.any(ev.kind == "slip")
+    u = r.bit_velocity
+    assert np.all(u[r.mode == simulation.STICK] == 0.0) and np.any(r.mode == simulation.STICK)
+    assert np.all(u[r.mode == simulation.SLIP_FORWARD] >= -1e-9) and np.any(u[r.mode == simulation.SLIP_FORWARD] > 0)
+    assert np.all(u[r.mode == simulation.SLIP_BACKWARD] <= 1e-9)
+
+
+def test_counters_are_the_core_stats_table_in_order():
+    # Fact: Solution.stats is the core's FieldTable<Stats>, row by row and in order: counts are ints, times are
+    # floats in seconds that add up to the run over the bit modes; the stub lists the same names.
+    r = vd.simulate(STICK_SLIP, t_end=5.0, t_eval=[])
+    rows = _core.Stats.fields()
+    assert list(r.stats) == _names(_core.Stats) == _stub_members("Stats")
+    for f in rows:
+        assert f.kind in ("count", "real") and (f.unit == "s") == (f.kind == "real"), f.name
+        assert isinstance(r.stats[f.name], int if f.kind == "count" else float), f.name
+    in_modes = sum(r.stats[f"time_{m}"] for m in simulation.BIT_MODES)
+    assert in_modes == pytest.approx(5.0, abs=1e-12) and r.stats["events"] == len(r.events)

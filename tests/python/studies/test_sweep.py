@@ -9,6 +9,7 @@ import io
 import multiprocessing
 import os
 import signal
+import threading
 from concurrent.futures import ProcessPoolExecutor
 
 import numpy as np
@@ -284,7 +285,7 @@ def test_explicit_points_keep_their_order_and_have_no_grid_shape():
         (dict(grid={"impact": [1.0]}), "grid axis 'impact' is out of range"),
         (dict(grid={"m2": []}), r"grid\['m2'\] = \[\] is out of range: must hold at least one value"),
         (dict(grid={"m2": [1.0, float("nan")]}), r"grid\['m2'\]\[1\] = nan is out of range: must be finite"),
-        (dict(grid={"m2": ["a"]}), r"grid\['m2'\]\[0\] = 'a' is out of range: must be a real number"),
+        (dict(grid={"m2": ["a"]}), r"grid\['m2'\]\[0\] = 'a' has type str: must be a real number"),
         (dict(grid={"m2": [100.0], "beta": [0.4]}), "'beta' and 'm2' are out of range together"),
         (dict(grid={"m2": [100.0]}, t_end=0.0), "t_end = 0.0 is out of range: must be finite and > 0"),
         (
@@ -311,19 +312,23 @@ def test_explicit_points_keep_their_order_and_have_no_grid_shape():
             r"points\[1\] = .* must be a dict with exactly the keys",
         ),
         (dict(points=[]), r"points = \[\] is out of range"),
-        (dict(grid={"m2": [100.0]}, n_section=2.7), "n_section = 2.7 is out of range: must be an integer"),
-        (dict(grid={"m2": [100.0]}, workers=1.5), "workers = 1.5 is out of range: must be an integer"),
-        (dict(grid={"m2": [100.0]}, y0=[[0.0], 0.0, 0.0, 0.0]), r"y0\[0\] = \[0.0\] is out of range"),
-        (dict(grid={"m2": [100.0]}, y0=["0", 0.0, 0.0, 0.0]), r"y0\[0\] = '0' is out of range"),
+        (dict(grid=[("m2", [100.0])]), r"grid = .* has type list: must be a non-empty dict"),
+        (dict(points=[{"m2": 90.0}, 95.0]), r"points\[1\] = 95.0 has type float: must be a dict with exactly"),
+        (dict(grid={"m2": [100.0]}, metrics=[len]), r"metrics = .* has type list: must be a dict"),
+        (dict(grid={"m2": [100.0]}, n_section=2.7), "n_section = 2.7 has type float: must be an integer"),
+        (dict(grid={"m2": [100.0]}, workers=1.5), "workers = 1.5 has type float: must be an integer"),
+        (dict(grid={"m2": [100.0]}, y0=[[0.0], 0.0, 0.0, 0.0]), r"y0\[0\] = \[0.0\] has type list"),
+        (dict(grid={"m2": [100.0]}, y0=["0", 0.0, 0.0, 0.0]), r"y0\[0\] = '0' has type str"),
         (dict(grid={"m2": [100.0]}, y0=np.zeros((4, 1))), r"(?s)y0 = .* is out of range: must be a 1-D sequence"),
-        (dict(grid={"m2": [100.0]}, t_settle="0.5"), r"t_settle = '0.5' is out of range: must be a real"),
-        (dict(grid={"m2": [1 + 2j]}), r"grid\['m2'\]\[0\] = \(1\+2j\) is out of range: must be a real"),
-        (dict(grid={"m2": [100.0]}, solver=[("rtol", 1e-6)]), r"solver = .* is out of range: must be a dict"),
+        (dict(grid={"m2": [100.0]}, t_settle="0.5"), r"t_settle = '0.5' has type str: must be a real"),
+        (dict(grid={"m2": [1 + 2j]}), r"grid\['m2'\]\[0\] = \(1\+2j\) has type complex: must be a real"),
+        (dict(grid={"m2": [100.0]}, solver=[("rtol", 1e-6)]), r"solver = .* has type list: must be a dict"),
     ],
 )
 def test_bad_arguments_raise_value_error_naming_them(kwargs, message):
+    """The one rule: of the right type out of range a ValueError, of the wrong type a TypeError, naming them."""
     kwargs.setdefault("t_end", 1.0)
-    with pytest.raises(ValueError, match=message):
+    with pytest.raises(TypeError if "has type" in message else ValueError, match=message):
         sweep(vd.Params(), progress=False, **kwargs)
 
 
@@ -503,25 +508,25 @@ def test_solver_options_take_the_auto_method_and_reject_a_bad_one():
 # --------------------------------------------------------------------------- Ctrl-C inside running points
 
 
-def _sigint_after(delay: float) -> dict[str, float]:
-    """Send SIGINT to this process from a timer thread after ``delay`` s; the dict gets the time it was sent."""
-    import threading
+def _sigint_when(started: threading.Event) -> dict[str, float]:
+    """Send SIGINT to this process from a thread once ``started`` is set (by the points, when they run): the
+    signal always lands inside the sweep, however loaded the machine. The dict gets the time it was sent."""
     import time
 
     sent: dict[str, float] = {}
 
     def fire() -> None:
-        sent["t"] = time.perf_counter()
-        os.kill(os.getpid(), signal.SIGINT)
+        if started.wait(60.0):  # a hang guard only
+            sent["t"] = time.perf_counter()
+            os.kill(os.getpid(), signal.SIGINT)
 
-    threading.Timer(delay, fire).start()
+    threading.Thread(target=fire, daemon=True).start()
     return sent
 
 
 def _seconds_until_the_workers_stop(since: float, limit: float = 30.0) -> float:
     """Seconds from ``since`` until no thread of the sweep's pool runs: a sweep's own pool does not wait for its
     running points when interrupted, so a point that was not stopped keeps a core busy (and holds the exit)."""
-    import threading
     import time
 
     while any(t.name.startswith("vibrodrill") for t in threading.enumerate()):
@@ -532,11 +537,21 @@ def _seconds_until_the_workers_stop(since: float, limit: float = 30.0) -> float:
 
 
 @pytest.mark.parametrize("workers", [1, 2])
-def test_ctrl_c_stops_the_running_points_instead_of_waiting_for_them(sigint_raises, workers):
+def test_ctrl_c_stops_the_running_points_instead_of_waiting_for_them(sigint_raises, workers, monkeypatch):
 
-    # each point runs ~10 s (events only over a long span, a short sampled tail): far longer than the latency
+    # each point runs ~10 s (events only over a long span, a short sampled tail): far longer than the latency;
+    # the signal goes once the first point has started its run
+    import vibrodrill.studies.sweep as sweeps_module
+
     grid = {"m2": [90.0, 100.0, 110.0, 120.0]}
-    sent = _sigint_after(1.0)
+    started, real = threading.Event(), sweeps_module.simulate
+
+    def simulate(*args, **kwargs):
+        started.set()
+        return real(*args, **kwargs)
+
+    monkeypatch.setattr(sweeps_module, "simulate", simulate)
+    sent = _sigint_when(started)
     with pytest.warns(RuntimeWarning, match="sweep interrupted: 0 of 4 points done"):
         r = sweep(vd.Params(), grid=grid, t_end=20000.0, t_settle=19999.0, progress=False, workers=workers)
     _seconds_until_the_workers_stop(sent["t"])  # no thread left behind for the next test
@@ -549,20 +564,22 @@ def test_ctrl_c_stops_the_running_points_instead_of_waiting_for_them(sigint_rais
 def test_ctrl_c_sets_the_cancel_event_every_running_point_watches(sigint_raises, monkeypatch):
     # The sweep's side of the cancellation, with a stand-in simulate that runs until its cancel event is set and
     # then stops as the core's does (a KeyboardInterrupt): the sweep returns at once, nothing finished.
-    import threading
 
     import vibrodrill.studies.sweep as sweeps_module
 
     events: list[threading.Event] = []
+    both = threading.Event()  # the signal goes once both workers run a point
 
     def simulate(params, t_end, y0=None, t_eval=None, cancel=None, **options):
         events.append(cancel)
+        if len(events) == 2:
+            both.set()
         if cancel.wait(30.0):
             raise KeyboardInterrupt
         raise AssertionError("never cancelled")
 
     monkeypatch.setattr(sweeps_module, "simulate", simulate)
-    sent = _sigint_after(0.5)
+    sent = _sigint_when(both)
     with pytest.warns(RuntimeWarning, match="sweep interrupted: 0 of 6 points done"):
         r = sweep(vd.Params(), grid={"m2": np.linspace(90.0, 120.0, 6)}, t_end=2.0, progress=False, workers=2)
     _seconds_until_the_workers_stop(sent["t"])
