@@ -31,6 +31,7 @@ from .options import SolverOptions
 from .params import Params
 from .regime_boundaries import BoundaryCurve, boundaries, continue_boundary
 from .simulation import Events, Result, simulate
+from .storage import load, save
 from .sweeps import SweepResult, sweep
 
 if TYPE_CHECKING:
@@ -87,10 +88,12 @@ __all__ = [
     "design",
     "find_periodic_orbit",
     "impacts",
+    "load",
     "lyapunov_exponents",
     "natural_frequencies",
     "plotting",
     "reproduce",
+    "save",
     "simulate",
     "summarize",
     "sweep",

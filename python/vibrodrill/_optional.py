@@ -7,9 +7,10 @@ from types import ModuleType
 
 #: How to install each optional top-level module.
 _INSTALL = {
-    "pandas": "pip install pandas",
-    "dask": "pip install vibrodrill[dask]",
-    "distributed": "pip install vibrodrill[dask]",
+    "pandas": "pip install 'vibrodrill[pandas]'",
+    "xarray": "pip install 'vibrodrill[xarray]'",
+    "dask": "pip install 'vibrodrill[dask]'",
+    "distributed": "pip install 'vibrodrill[dask]'",
     "matplotlib": "pip install matplotlib",
 }
 

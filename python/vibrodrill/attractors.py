@@ -27,6 +27,7 @@ from typing import Any
 
 import numpy as np
 
+from ._display import html_repr, text
 from ._fields import check_range, finite_real, finite_reals, positive_real, require
 from ._frozen import ReadOnlyArrays
 from ._parallel import ProgressArg, check_workers, parallel_map
@@ -226,6 +227,14 @@ class Basins(ReadOnlyArrays):
             f"Basins(axes={self.axes}, shape={self.labels.shape}, attractors={len(self.attractors)}, "
             f"interrupted={self.interrupted}, wall_time={self.wall_time:.3g})"
         )
+
+    _repr_html_ = html_repr
+
+    def _display_rows(self) -> list[tuple[str, Any]]:
+        return [("axes", self.axes), ("shape", self.labels.shape),
+                ("attractors", text("; ".join(a.description for a in self.attractors) or "none")),
+                ("failed cells", int(np.sum(self.errors != ""))), ("interrupted", self.interrupted),
+                ("wall_time", text(f"{self.wall_time:.3g} s")), ("params", self.params)]
 
     def table(self) -> dict[str, np.ndarray]:
         """The attractors as columns: ``label``, ``regime``, ``period``, ``share``, ``cells``, ``section_kind`` and

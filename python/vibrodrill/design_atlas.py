@@ -28,9 +28,10 @@ from typing import Any
 import numpy as np
 
 from . import regime_boundaries
+from ._display import html_repr, text
 from ._fields import check_range, count_at_least, require
 from ._frozen import ReadOnlyArrays
-from ._json import json_float, jsonable, write_json
+from ._json import jsonable, write_json
 from ._parallel import ProgressArg
 from .params import Params, check_axis_names
 from .regime_boundaries import BoundaryCurve
@@ -72,7 +73,7 @@ class Atlas(ReadOnlyArrays):
         The computed boundary curves in the plane (``vibrodrill.boundaries``); empty when not computed.
     box : dict of str to (float, float)
         The paper's claimed box on the plane's axes (``PAPER_BOX``), or the one given.
-    numbers : dict of str to float
+    numbers : dict of str to float or int
         :func:`box_numbers` of the grid (the box against the stable region), plus ``box_distance_to_<kind>``
         for each kind of boundary curve: the shortest distance from the box to the curve's points [-].
     interrupted : bool
@@ -104,6 +105,17 @@ class Atlas(ReadOnlyArrays):
             f"curves={len(self.curves)}, lyapunov={self.lyapunov is not None}, interrupted={self.interrupted})"
         )
 
+    _repr_html_ = html_repr
+
+    def _display_rows(self) -> list[tuple[str, Any]]:
+        x, y = self.values
+        return [("axes", text(f"{self.axes[0]} {x.min():.6g} to {x.max():.6g}, {self.axes[1]} {y.min():.6g} to "
+                              f"{y.max():.6g}")), ("shape", self.stable.shape),
+                ("box", text(", ".join(f"{k} {lo:.6g} to {hi:.6g}" for k, (lo, hi) in self.box.items()))),
+                ("numbers", self.numbers), ("curves", text(", ".join(str(c.kind) for c in self.curves) or "none")),
+                ("lyapunov", self.lyapunov is not None), ("interrupted", self.interrupted),
+                ("wall_time", text(f"{self.wall_time:.3g} s"))]
+
     def summary(self) -> dict[str, Any]:
         """The atlas's answer as plain data (JSON-ready): the box, the numbers, the stable region's extent, the
         count of each regime, the curves (kind and points), what was computed and how long it took."""
@@ -122,7 +134,7 @@ class Atlas(ReadOnlyArrays):
             "axes": list(self.axes),
             "values": {self.axes[0]: [float(v) for v in x], self.axes[1]: [float(v) for v in y]},
             "box": {k: list(v) for k, v in self.box.items()},
-            "numbers": {k: json_float(v) for k, v in self.numbers.items()},
+            "numbers": jsonable(self.numbers),
             "stable_extent": extent,
             "regime_counts": dict(sorted(counts.items())),
             "curves": [
@@ -177,7 +189,7 @@ def box_numbers(
 
     Returns
     -------
-    dict of str to float
+    dict of str to float or int
         ``box_share_stable``: the share of the box's area (the part the grid covers) lying in stable cells [-]
         (NaN if the grid does not reach the box); ``box_covered``: the share of the box's area the grid covers;
         ``box_cells`` and ``box_cells_stable``: cells whose centre lies in the box, and how many are stable;
@@ -206,12 +218,12 @@ def box_numbers(
     return {
         "box_share_stable": float(np.sum(overlap * st)) / covered if covered > 0 else math.nan,
         "box_covered": covered / box_area if box_area > 0 else math.nan,
-        "box_cells": float(np.sum(inside)),
-        "box_cells_stable": float(np.sum(inside & st)),
+        "box_cells": int(np.sum(inside)),
+        "box_cells_stable": int(np.sum(inside & st)),
         "box_distance_to_stable": float(to_stable.min()) if to_stable.size else math.nan,
         "box_distance_to_unstable": float(to_unstable.min()) if to_unstable.size else math.nan,
-        "stable_cells": float(np.sum(st & done)),
-        "cells": float(np.sum(done)),
+        "stable_cells": int(np.sum(st & done)),
+        "cells": int(np.sum(done)),
     }
 
 

@@ -21,6 +21,7 @@ import numpy as np
 
 from . import _core
 from ._core import IntegrationError
+from ._display import html_repr, short_repr, text
 from ._fields import count_at_least, finite_reals, positive_real, require
 from ._frozen import ReadOnlyArrays
 from ._parallel import Progress, ProgressArg
@@ -68,6 +69,9 @@ class PeriodicOrbit(ReadOnlyArrays):
     residual: float
     iterations: int
     events: tuple[str, ...]
+
+    __repr__ = short_repr
+    _repr_html_ = html_repr
 
     @property
     def state(self) -> np.ndarray:
@@ -286,6 +290,9 @@ class Branch(ReadOnlyArrays):
     stopped : str
         With ``"arclength"``: why the branch ended (``"left the range"``, ``"max_points"``, ``"step below
         min_step"``, ``"interrupted"``).
+    failures : tuple of str
+        With ``"natural"``: why shooting failed at each value (the error's type and message), ``""`` where an
+        orbit was found; empty for ``"arclength"`` (its start must be found, its other points are).
     """
 
     axis: str
@@ -299,6 +306,22 @@ class Branch(ReadOnlyArrays):
     arclength: np.ndarray | None = None
     points: tuple[BifurcationPoint, ...] = ()
     stopped: str = ""
+    #: Why shooting failed at each value (``""`` where an orbit was found), in the order of ``values``.
+    failures: tuple[str, ...] = ()
+
+    __repr__ = short_repr
+    _repr_html_ = html_repr
+
+    def _display_rows(self) -> list[tuple[str, Any]]:
+        found = sum(o is not None for o in self.orbits)
+        stable = sum(bool(o is not None and o.stable) for o in self.orbits)
+        span = f"{np.min(self.values):.6g} to {np.max(self.values):.6g}" if self.values.size else "none"
+        return [("axis", self.axis), ("values", text(f"{self.values.size} from {span}")),
+                ("orbits", text(f"{found} found, {stable} stable")),
+                ("bifurcations", text(", ".join(f"{k} near {v:.6g}" for v, k in self.bifurcations) or "none")),
+                ("points", text(", ".join(f"{p.kind} at {p.value:.6g}" for p in self.points) or "none")),
+                ("hold", self.hold), ("method", self.method), ("stopped", self.stopped),
+                ("interrupted", self.interrupted)]
 
 
 def continue_orbit(
@@ -395,6 +418,7 @@ def continue_orbit(
         if given is not None:
             raise ValueError(f"{name} = {given!r} is out of range: only with method='arclength'")
     orbits: list[PeriodicOrbit | None] = []
+    failures: list[str] = []
     interrupted = False
     with Progress(vals.size, progress, desc="continuation", unit="orbits") as bar:
         try:
@@ -406,8 +430,11 @@ def continue_orbit(
                     z = orb.z
                 except KeyboardInterrupt:
                     raise  # an interrupt stops the continuation, it is not a failed value
-                except (ValueError, IntegrationError):
+                except (ValueError, IntegrationError) as e:
                     orb = None
+                    failures.append(f"{type(e).__name__}: {e}")
+                else:
+                    failures.append("")
                 orbits.append(orb)
                 bar.step(failed=orb is None)
         except KeyboardInterrupt:
@@ -415,6 +442,7 @@ def continue_orbit(
     if interrupted:
         warnings.warn(f"continuation interrupted: {len(orbits)} of {vals.size} values done, the others have no "
                       "orbit", RuntimeWarning, stacklevel=2)
+        failures += ["interrupted"] * (vals.size - len(orbits))
         orbits += [None] * (vals.size - len(orbits))
     mm = np.array([np.max(np.abs(o.multipliers)) if o else np.nan for o in orbits])
     bif: list[tuple[float, str]] = []
@@ -430,7 +458,7 @@ def continue_orbit(
         lead = b.multipliers[0] if not b.stable else a.multipliers[0]
         kind = "neimark_sacker" if abs(lead.imag) > 1e-9 else ("period_doubling" if lead.real < 0 else "fold")
         bif.append((0.5 * (vals[i - 1] + vals[i]), kind))
-    return Branch(axis, vals, orbits, mm, bif, hold, interrupted)
+    return Branch(axis, vals, orbits, mm, bif, hold, interrupted, failures=tuple(failures))
 
 
 #: Scales of the section point ``(x1, x1', x2')`` in the continuation's unknowns [m, m/s, m/s]: arclength and

@@ -14,6 +14,7 @@ import numpy as np
 
 from . import _core, _fields
 from ._core import BudgetError, IntegrationError, Interrupted, SolverError, ZenoError
+from ._display import html_repr, short_repr, text
 from ._frozen import freeze
 from .options import (
     AUTO_STIFFNESS,
@@ -230,6 +231,60 @@ class Result:
         """Absolute bit velocity ``x1' + v`` [m/s]; exactly zero in stick."""
         u = self.y[:, 2] + self.params.v
         return np.where(self.mode == STICK, 0.0, u)
+
+    __repr__ = short_repr
+    _repr_html_ = html_repr
+
+    def _display_rows(self) -> list[tuple[str, Any]]:
+        s = self.settings
+        kinds, counts = np.unique(self.events.kind, return_counts=True)
+        return [
+            ("samples", text(f"{self.t.size} at t = {self.t[0]:g} to {self.t[-1]:g} s" if self.t.size else "none")),
+            ("t_end", s.get("t_end")),
+            ("complete", s.get("stopped") is None),
+            *([("stopped", s["stopped"])] if s.get("stopped") is not None else []),
+            ("method", s.get("method")),
+            ("rtol", s.get("rtol")),
+            ("events", text(f"{len(self.events)}" + (" (" + ", ".join(
+                f"{k} {c}" for k, c in zip(kinds.tolist(), counts.tolist())) + ")" if len(self.events) else ""))),
+            ("steps", self.stats.get("steps")),
+            ("params", self.params),
+        ]
+
+    def to_pandas(self) -> Any:
+        """The samples as a ``pandas.DataFrame`` indexed by ``t`` [s]: ``x1, x2, v1, v2, x_abs, bit_velocity,
+        friction, contact_force, mode, contact`` (and ``energy_*`` with ``energy=True``); units in ``df.attrs``.
+
+        Needs pandas (``pip install 'vibrodrill[pandas]'``).
+
+        Examples
+        --------
+        >>> import vibrodrill as vd
+        >>> df = vd.simulate(vd.Params(), t_end=1.0).to_pandas()
+        >>> df.shape, df.index.name
+        ((1001, 10), 't')
+        """
+        from ._export import result_to_pandas
+
+        return result_to_pandas(self)
+
+    def to_xarray(self) -> Any:
+        """The run as an ``xarray.Dataset``: the samples over the dimension ``t`` [s] and the event log over
+        ``event``, with units on each variable and the settings and parameters (as JSON) as attributes, ready
+        for ``to_netcdf``.
+
+        Needs xarray (``pip install 'vibrodrill[xarray]'``).
+
+        Examples
+        --------
+        >>> import vibrodrill as vd
+        >>> ds = vd.simulate(vd.Params(), t_end=1.0).to_xarray()
+        >>> ds.sizes["t"], ds.attrs["method"]
+        (1001, 'dopri5')
+        """
+        from ._export import result_to_xarray
+
+        return result_to_xarray(self)
 
 
 def _reduce(obj: Any) -> tuple[Any, ...]:

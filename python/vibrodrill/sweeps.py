@@ -35,6 +35,7 @@ import numpy as np
 
 from . import _core
 from ._core import IntegrationError
+from ._display import html_repr, text
 from ._fields import count_at_least, finite_real, finite_reals, require
 from ._frozen import ReadOnlyArrays
 from ._optional import optional_import
@@ -166,6 +167,36 @@ class SweepResult(ReadOnlyArrays):
             f"shape={self.shape}, metrics={self.metric_names}, interrupted={self.interrupted}, "
             f"wall_time={self.wall_time:.3g})"
         )
+
+    _repr_html_ = html_repr
+
+    def _display_rows(self) -> list[tuple[str, Any]]:
+        regimes, counts = np.unique(self.table["regime"][self.table["ok"]], return_counts=True)
+        return [("axes", text(", ".join(f"{a} {np.min(self.table[a]):.6g} to {np.max(self.table[a]):.6g}"
+                                        for a in self.axes) if len(self) else "none")),
+                ("points", len(self)), ("ok", int(np.sum(self.table["ok"]))), ("shape", self.shape),
+                ("regimes", text(", ".join(f"{r} {c}" for r, c in zip(regimes.tolist(), counts.tolist())) or "none")),
+                ("t_end", self.settings.get("t_end")), ("interrupted", self.interrupted),
+                ("wall_time", text(f"{self.wall_time:.3g} s"))]
+
+    def to_xarray(self) -> Any:
+        """The table as an ``xarray.Dataset``: a grid sweep over its axes as dimensions (the grid's values as
+        coordinates), a sweep of explicit points over the dimension ``point``; the settings (and the base
+        parameters, as JSON) as attributes. Sections are not included.
+
+        Needs xarray (``pip install 'vibrodrill[xarray]'``).
+
+        Examples
+        --------
+        >>> import vibrodrill as vd
+        >>> s = vd.sweep(vd.Params(), grid={"v_cr": [1.5, 2.0], "gap": [0.02, 0.03, 0.04]}, t_end=2.0,
+        ...              progress=False)
+        >>> s.to_xarray()["frequency"].dims
+        ('v_cr', 'gap')
+        """
+        from ._export import sweep_to_xarray
+
+        return sweep_to_xarray(self)
 
     def column(self, name: str) -> np.ndarray:
         """One column of the table (read-only array of length ``len(self)``)."""

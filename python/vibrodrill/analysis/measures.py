@@ -9,6 +9,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from .._display import html_repr, short_repr
 from .._fields import finite_real, positive_real, reject, require, to_real
 from .._frozen import ReadOnlyArrays
 from ..lyapunov import largest_over
@@ -243,6 +244,9 @@ class Summary:
     t_from: float
     lyapunov: float = float("nan")
     lyapunov_spread: float = float("nan")
+
+    __repr__ = short_repr
+    _repr_html_ = html_repr
 
 
 def failed_summary(t_from: float = float("nan")) -> Summary:

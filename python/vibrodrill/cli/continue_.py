@@ -55,6 +55,9 @@ def run(args: argparse.Namespace) -> int:
               f"{stable} stable")
         for v, kind in branch.bifurcations:
             print(f"  {kind} near {args.param} = {v:.6g}")
+        for v, why in zip(branch.values, branch.failures):
+            if why:
+                print(f"  no orbit at {args.param} = {v:.6g}: {why}")
     if args.csv:
         with open(args.csv, "w", newline="") as fh:
             w = csv.writer(fh)
@@ -64,7 +67,9 @@ def run(args: argparse.Namespace) -> int:
                                   ["", "", "", "", "", ""]))
         print(f"table: {args.csv}")
     interrupted = branch.interrupted
-    if args.plot:
+    if args.plot and not found:
+        say(f"figure not written: no orbit was found, so {args.plot} would show nothing")
+    elif args.plot:
         from ..plotting import plot_branch, save_figure
 
         sw = None
