@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Set up a fresh Debian 12 machine: system libraries (SUNDIALS 6.4, Eigen, GoogleTest, Google Benchmark),
-# a virtual environment in .venv, and vibrodrill installed into it with its test extras (pytest and the tools of
-# the gates in scripts/test.sh: ruff, mypy with stubtest, Sphinx with numpydoc and myst-parser).
+# a virtual environment in .venv, and vibrodrill installed into it with its runtime dependencies alone (numpy,
+# matplotlib, tqdm). scripts/test.sh adds the test extras its gates need; the optional extras by use are
+# [pandas], [xarray], [dask] and [all] (pip install ".[xarray]").
 set -euo pipefail
 cd "$(dirname "$0")/.."
 SUDO=""
@@ -22,7 +23,5 @@ if [ ! -x .venv/bin/python ]; then
 fi
 .venv/bin/python -m pip install -q --upgrade pip
 echo "== building and installing vibrodrill into .venv"
-.venv/bin/python -m pip install -q ".[test]"
-.venv/bin/python -m ruff --version
-.venv/bin/python -c "import mypy.stubtest, myst_parser, numpydoc, sphinx; print('sphinx', sphinx.__version__)"
+.venv/bin/python -m pip install -q .
 .venv/bin/python -c "import vibrodrill; print('vibrodrill', vibrodrill.__version__, 'ready')"

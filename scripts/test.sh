@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
-# Every test and gate, in order: the C++ suite through CTest (plain CMake dev tree in build/dev), pytest on the
+# Every test and gate, in order, after installing the package with its test extras (pytest and the gates' tools):
+# the C++ suite through CTest (plain CMake dev tree in build/dev), pytest on the
 # installed package, ruff, mypy, stubtest of the compiled module against its stub, the documentation site with
 # warnings as errors, and the C++ suite again under AddressSanitizer + UBSan (CMake preset "asan", build/asan).
 # Each gate prints a "=== gate:" header; the first failure stops the script and is named on the last line.
@@ -13,6 +14,10 @@ step() {
   echo
   echo "=== gate: $1"
 }
+
+step "test extras (pip install .[test] into .venv)"
+"$PY" -m pip install -q ".[test]"
+"$PY" -c "import mypy.stubtest, myst_parser, numpydoc, sphinx; print('sphinx', sphinx.__version__)"
 
 step "C++ tests (CTest, build/dev)"
 cmake -S . -B build/dev -G Ninja -DCMAKE_BUILD_TYPE=Release -DVIBRODRILL_WERROR=ON >/dev/null

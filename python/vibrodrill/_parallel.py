@@ -8,7 +8,9 @@ number of workers because each task is a pure function of its item and lands at 
 
 from __future__ import annotations
 
+import contextlib
 import os
+import sys
 import threading
 from collections.abc import Callable, Sequence
 from concurrent.futures import FIRST_COMPLETED, Executor, Future, ThreadPoolExecutor, wait
@@ -21,9 +23,10 @@ from ._fields import count_at_least
 T = TypeVar("T")
 R = TypeVar("R")
 
-#: What ``progress=`` accepts: ``True`` (a tqdm bar on stderr), ``False`` (nothing), or a callable
+#: What ``progress=`` accepts: ``None`` (the default: a bar where a person watches, that is on a terminal or in a
+#: notebook, and none in a pipe or a log), ``True`` (a bar always), ``False`` (nothing), or a callable
 #: ``f(done, total)`` called after every finished task.
-ProgressArg = Union[bool, Callable[[int, int], Any]]
+ProgressArg = Union[bool, None, Callable[[int, int], Any]]
 
 #: One line: ``sweep 12/40 [########......] 30.0 %  3.10 points/s  00:04<00:09  (1 failed)``.
 _BAR_FORMAT = (
@@ -37,9 +40,21 @@ _POLL = 0.25
 CANCEL_GRACE = 1.0
 
 
+def watched(stream: TextIO | None = None) -> bool:
+    """Whether a person watches ``stream`` (default ``sys.stderr``): it is a terminal, or this is a Jupyter kernel
+    (whose streams are pipes to the notebook)."""
+    s = sys.stderr if stream is None else stream
+    with contextlib.suppress(AttributeError, ValueError):
+        if s.isatty():
+            return True
+    shell = getattr(sys.modules.get("IPython"), "get_ipython", lambda: None)()
+    return shell is not None and type(shell).__name__ == "ZMQInteractiveShell"
+
+
 def _tqdm_bar(total: int, desc: str, unit: str, stream: TextIO | None) -> Any:
-    """A tqdm bar that also shows the failure count (tqdm is imported only when a bar is drawn)."""
-    from tqdm import tqdm  # type: ignore[import-untyped]  # tqdm ships no types
+    """A tqdm bar that also shows the failure count (tqdm is imported only when a bar is drawn; ``tqdm.auto``
+    draws a widget in a notebook with ipywidgets, text elsewhere)."""
+    from tqdm.auto import tqdm  # type: ignore[import-untyped]  # tqdm ships no types
 
     class Bar(tqdm):
         failed = 0
@@ -61,8 +76,9 @@ class Progress:
     ----------
     total : int
         Number of tasks.
-    progress : bool or callable
-        ``True``: draw the bar; ``False``: nothing; a callable: ``progress(done, total)`` at each update.
+    progress : bool, None or callable
+        ``None``: draw the bar if a person watches ``stream`` (a terminal or a notebook, :func:`watched`);
+        ``True``: draw it always; ``False``: nothing; a callable: ``progress(done, total)`` at each update.
     desc : str
         The bar's first word (``"sweep"``, ``"paper"``).
     unit : str
@@ -71,15 +87,17 @@ class Progress:
         Where the bar goes (default ``sys.stderr``).
     """
 
-    def __init__(self, total: int, progress: ProgressArg = True, desc: str = "", unit: str = "tasks",
+    def __init__(self, total: int, progress: ProgressArg = None, desc: str = "", unit: str = "tasks",
                  stream: TextIO | None = None) -> None:
-        if not (isinstance(progress, bool) or callable(progress)):
-            raise ValueError(f"progress = {progress!r} is out of range: must be True, False or callable(done, total)")
+        if not (progress is None or isinstance(progress, bool) or callable(progress)):
+            raise ValueError(f"progress = {progress!r} is out of range: must be None, True, False or "
+                             "callable(done, total)")
         self.total = total
         self.done = 0
         self.failed = 0
-        self._callback = None if isinstance(progress, bool) else progress
-        self._bar = _tqdm_bar(total, desc, unit, stream) if progress is True and total > 0 else None
+        self._callback = None if progress is None or isinstance(progress, bool) else progress
+        bar = progress is True or (progress is None and watched(stream))
+        self._bar = _tqdm_bar(total, desc, unit, stream) if bar and total > 0 else None
 
     def update(self, done: int, failed: int = 0, final: bool = False) -> None:
         """Set the counts: ``done`` tasks finished, ``failed`` of them failed; ``final`` closes the bar."""
@@ -158,7 +176,7 @@ def parallel_map(
     *,
     executor: Executor | None = None,
     workers: int | None = None,
-    progress: ProgressArg | Progress = True,
+    progress: ProgressArg | Progress = None,
     desc: str = "",
     unit: str = "tasks",
     failed: Callable[[R], bool] | None = None,

@@ -1,3 +1,3 @@
 """The one version of vibrodrill: pyproject.toml (scikit-build-core's regex provider) and CMakeLists.txt read it."""
 
-__version__ = "0.2.0"
+__version__ = "0.3.0"

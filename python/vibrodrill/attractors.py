@@ -301,7 +301,7 @@ def basins(
     solver: Mapping[str, Any] | None = None,
     executor: Executor | None = None,
     workers: int | None = None,
-    progress: ProgressArg = True,
+    progress: ProgressArg = None,
 ) -> Basins:
     """Basins of attraction over a grid of initial states: the attractor reached from each, and their table.
 

@@ -287,7 +287,7 @@ def atlas(
     solver: Mapping[str, Any] | None = None,
     executor: Executor | None = None,
     workers: int | None = None,
-    progress: ProgressArg = True,
+    progress: ProgressArg = None,
 ) -> Atlas:
     """The regime atlas of a design plane: where the drill hammers periodically and stably, and the paper's box.
 

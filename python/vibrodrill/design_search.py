@@ -68,7 +68,7 @@ def design(
     n: int = 7,
     refine: int = 1,
     t_end: float = 60.0,
-    progress: ProgressArg = True,
+    progress: ProgressArg = None,
     hold: Hold = DEFAULT_HOLD,
     **sweep_kwargs: Any,
 ) -> Design:

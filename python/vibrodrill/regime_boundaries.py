@@ -422,7 +422,7 @@ def boundaries(
     max_points: int = 100,
     verify: int = 3,
     workers: int | None = None,
-    progress: ProgressArg = True,
+    progress: ProgressArg = None,
 ) -> tuple[BoundaryCurve, ...]:
     """Every fold, period-doubling, Neimark-Sacker and grazing boundary of the period-``n_impacts`` orbit found in
     a box of two parameters, clipped to the box.
@@ -453,8 +453,9 @@ def boundaries(
         Threads for the seeding, the one-parameter runs and the side checks (the solver releases the GIL);
         default ``os.cpu_count()``. The curves are followed one after the other (each new one is first compared
         with those found).
-    progress : bool or callable
-        Progress bars (tqdm) for each stage, or ``progress(done, total)``.
+    progress : bool, None or callable
+        Progress bars (tqdm) for each stage (by default where a person watches: a terminal or a notebook; see
+        :func:`vibrodrill.sweep`), or ``progress(done, total)``.
 
     Returns
     -------

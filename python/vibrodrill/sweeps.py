@@ -760,7 +760,7 @@ def sweep(
     points: Sequence[Mapping[str, float]] | None = None,
     executor: Executor | None = None,
     workers: int | None = None,
-    progress: ProgressArg = True,
+    progress: ProgressArg = None,
     t_settle: float | None = None,
     n_section: int = DEFAULT_N_SECTION,
     *,
@@ -804,9 +804,10 @@ def sweep(
         or the calling thread alone when ``workers == 1``.
     workers : int, optional
         Threads of the default executor (>= 1; default ``os.cpu_count()``). Not with ``executor``.
-    progress : bool or callable
-        ``True``: a progress bar on stderr (tqdm); ``False``: none; a callable: ``progress(done, total)``
-        after every point.
+    progress : bool, None or callable
+        ``None`` (default): a progress bar on stderr (``tqdm.auto``: a widget in a notebook) where a person
+        watches, that is when stderr is a terminal or in a Jupyter kernel, and none in a pipe or a log;
+        ``True``: the bar always; ``False``: none; a callable: ``progress(done, total)`` after every point.
     t_settle : float, optional
         Start of the settled tail over which everything is measured [s], in ``[0, t_end)``; default
         ``t_end / 2``. The tail must hold at least 3 samples.

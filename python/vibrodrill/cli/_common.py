@@ -138,7 +138,17 @@ def add_run_options(p: argparse.ArgumentParser) -> None:
     )
     p.add_argument("--csv", default=None, metavar="FILE", help="write the table as CSV")
     p.add_argument("--plot", default=None, metavar="FILE", help="write the figure (PNG, PDF, ...)")
-    p.add_argument("--no-progress", action="store_true", help="no progress bar on stderr")
+    add_progress_option(p)
+
+
+def add_progress_option(p: argparse.ArgumentParser) -> None:
+    """``--progress`` / ``--no-progress`` into ``args.progress``: True, False, or None (the default: a bar on
+    stderr only when it is a terminal, so that pipes and logs get no carriage-return frames)."""
+    g = p.add_mutually_exclusive_group()
+    g.add_argument("--progress", dest="progress", action="store_const", const=True, default=None,
+                   help="a progress bar on stderr even when it is not a terminal (default: only on a terminal)")
+    g.add_argument("--no-progress", dest="progress", action="store_const", const=False,
+                   help="no progress bar")
 
 
 def add_hold_option(p: argparse.ArgumentParser) -> None:

@@ -14,6 +14,7 @@ from ._assign import base_params
 from ._common import (
     EXIT_INTERRUPTED,
     EXIT_OK,
+    add_progress_option,
     finite_number,
     interrupt_reported_by_the_command,
     output_dir,
@@ -46,7 +47,7 @@ def run(args: argparse.Namespace) -> int:
             lyapunov=not args.no_lyapunov,
             boundaries=not args.no_boundaries,
             workers=args.workers,
-            progress=not args.no_progress,
+            progress=args.progress,
         )
     wall = time.perf_counter() - t0
     print_sweep_report(a.sweep, f"atlas over beta [{args.beta[0]:g}, {args.beta[1]:g}] x ratio "
@@ -100,5 +101,5 @@ def register(subparsers: Any) -> None:
                     help="override a base parameter, e.g. --set gap=0.02 --set v_cr=3")
     ap.add_argument("--no-lyapunov", action="store_true", help="skip the Lyapunov-exponent panel")
     ap.add_argument("--no-boundaries", action="store_true", help="skip the boundary curves")
-    ap.add_argument("--no-progress", action="store_true", help="no progress bar on stderr")
+    add_progress_option(ap)
     ap.set_defaults(func=run)

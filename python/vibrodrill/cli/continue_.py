@@ -37,10 +37,10 @@ def run(args: argparse.Namespace) -> int:
     values = np.linspace(args.start, args.stop, args.n)
     with interrupt_reported_by_the_command():
         if args.method == "arclength":
-            branch = continue_orbit(base, args.param, [args.start, args.stop], progress=not args.no_progress,
+            branch = continue_orbit(base, args.param, [args.start, args.stop], progress=args.progress,
                                     hold=args.hold, method="arclength", max_points=args.max_points)
         else:
-            branch = continue_orbit(base, args.param, values, progress=not args.no_progress, hold=args.hold)
+            branch = continue_orbit(base, args.param, values, progress=args.progress, hold=args.hold)
     found = sum(o is not None for o in branch.orbits)
     stable = sum(bool(o is not None and o.stable) for o in branch.orbits)
     if branch.method == "arclength":
@@ -76,7 +76,7 @@ def run(args: argparse.Namespace) -> int:
         if args.with_sweep and not interrupted:  # the same axis and the same hold: one family of parameters
             with interrupt_reported_by_the_command():
                 sw = sweep(base, grid={args.param: values}, t_end=args.t_end, workers=args.workers,
-                           progress=not args.no_progress, hold=args.hold)
+                           progress=args.progress, hold=args.hold)
             interrupted = sw.interrupted
         ax = plot_branch(branch, sweep_result=sw)
         ax.set_title(f"periodic vibro-impact orbit continued in {args.param}", fontsize=10)

@@ -6,7 +6,7 @@ import argparse
 import time
 from typing import Any
 
-from ._common import EXIT_INTERRUPTED, EXIT_OK, output_dir, say
+from ._common import EXIT_INTERRUPTED, EXIT_OK, add_progress_option, output_dir, say
 
 
 def run(args: argparse.Namespace) -> int:
@@ -16,7 +16,7 @@ def run(args: argparse.Namespace) -> int:
     out = output_dir(args.out, "--out")
     t0 = time.perf_counter()
     try:
-        res = paper.reproduce(out, progress=not args.quiet, quick=args.quick)
+        res = paper.reproduce(out, progress=False if args.quiet else args.progress, quick=args.quick)
     except KeyboardInterrupt:
         say(f"interrupted: the report needs every run; the figures written so far are in {out}")
         return EXIT_INTERRUPTED
@@ -33,5 +33,6 @@ def register(subparsers: Any) -> None:
                                   "REPRODUCTION.md")
     paper.add_argument("--out", default="paper", help="output folder (default ./paper)")
     paper.add_argument("--quick", action="store_true", help="12-s scenes and coarse sweeps (a smoke test)")
-    paper.add_argument("--quiet", action="store_true", help="no progress lines")
+    paper.add_argument("--quiet", action="store_true", help="no progress bar (as --no-progress)")
+    add_progress_option(paper)
     paper.set_defaults(func=run)

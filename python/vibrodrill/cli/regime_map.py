@@ -39,7 +39,7 @@ def run(args: argparse.Namespace) -> int:
             t_end=args.t_end,
             t_settle=args.t_settle,
             workers=args.workers,
-            progress=not args.no_progress,
+            progress=args.progress,
         )
     print_sweep_report(
         r,

@@ -41,7 +41,7 @@ def run(args: argparse.Namespace) -> int:
             t_end=args.t_end,
             t_settle=args.t_settle,
             workers=args.workers,
-            progress=not args.no_progress,
+            progress=args.progress,
             hold=args.hold,
             warm_start=args.warm_start,
             t_warm=args.t_warm,

@@ -26,7 +26,7 @@ _AFTER_RUNS = ("figures 6-11", "figures 12-18", "figures 19-27", "calibration fi
                "REPRODUCTION.md")
 
 
-def reproduce(out: str | Path, progress: ProgressArg = True, quick: bool = False,
+def reproduce(out: str | Path, progress: ProgressArg = None, quick: bool = False,
               config: Config | None = None) -> dict[str, Any]:
     """Regenerate the counterparts of Figs 6-27, the calibration plots, the design map and REPRODUCTION.md.
 
@@ -34,8 +34,9 @@ def reproduce(out: str | Path, progress: ProgressArg = True, quick: bool = False
     ----------
     out : str or Path
         Output folder (created).
-    progress : bool or callable
-        Progress bars on stderr (tqdm) over the runs and the figures, nothing, or ``progress(done, total)``.
+    progress : bool, None or callable
+        Progress bars on stderr (tqdm) over the runs and the figures (by default only where a person watches:
+        a terminal or a notebook), always (``True``), nothing (``False``), or ``progress(done, total)``.
     quick : bool
         A smoke run, ``Config.quick()``: 12-s scenes and coarse sweeps (for tests); the numbers are then not
         the paper's steady state.
