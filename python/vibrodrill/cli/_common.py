@@ -48,52 +48,67 @@ def _reason(e: OSError) -> str:
     return e.strerror or type(e).__name__
 
 
+def _creatable_folder(folder: Path, option: str, path: str | Path) -> None:
+    """Check that ``folder`` is, or can be made, a writable folder, creating nothing: its nearest existing
+    ancestor is a folder that can be written (a missing folder is made when the output is written, by
+    :func:`created`, the same way for every output option)."""
+    probe = folder
+    while not probe.exists() and probe != probe.parent:
+        probe = probe.parent
+    if not probe.is_dir():
+        raise ValueError(f"{option} = {str(path)!r} is out of range: {str(probe)!r} is a file, not a folder")
+    try:
+        with tempfile.TemporaryFile(dir=probe):  # the one sure test of writability (os.access lies for root)
+            pass
+    except OSError as e:
+        raise ValueError(f"{option} = {str(path)!r} is out of range: cannot write in {str(probe)!r} "
+                         f"({_reason(e)})") from None
+
+
 def output_dir(path: str | Path, option: str) -> Path:
-    """The folder ``path`` of ``option``, created if missing and checked writable, before any computation.
+    """The folder ``path`` of ``option``, checked before any computation: a writable folder, or one that can be
+    made (it is made only when something is written, by :func:`created`).
 
     Raises
     ------
     ValueError
-        Naming the option and the path: it names a file, it cannot be created (its parent is a file, say) or it
+        Naming the option and the path: it names a file, it cannot be made (an ancestor is a file, say) or it
         cannot be written.
     """
     p = Path(path)
     if p.exists() and not p.is_dir():
         raise ValueError(f"{option} = {str(path)!r} is out of range: it names a file, not a folder")
-    try:
-        p.mkdir(parents=True, exist_ok=True)
-        with tempfile.TemporaryFile(dir=p):  # the one sure test of writability (os.access lies for root)
-            pass
-    except OSError as e:
-        raise ValueError(f"{option} = {str(path)!r} is out of range: cannot create or write this folder "
-                         f"({_reason(e)})") from None
+    _creatable_folder(p, option, path)
     return p
 
 
 def output_file(path: str | Path, option: str) -> Path:
-    """The file ``path`` of ``option``, checked writable before any computation (a file made only for the check
-    is removed again).
+    """The file ``path`` of ``option``, checked writable before any computation (its folder may be missing: it is
+    made when the file is written, as for every output option; nothing is created by the check).
 
     Raises
     ------
     ValueError
-        Naming the option and the path: it names a folder, its folder does not exist, or it cannot be written.
+        Naming the option and the path: it names a folder, its folder cannot be made, or it cannot be written.
     """
     p = Path(path)
     if p.is_dir():
         raise ValueError(f"{option} = {str(path)!r} is out of range: it names a folder, not a file")
-    folder = p.parent
-    if not folder.is_dir():
-        what = "is a file" if folder.exists() else "does not exist"
-        raise ValueError(f"{option} = {str(path)!r} is out of range: its folder {str(folder)!r} {what}")
-    existed = p.exists()
-    try:
-        with open(p, "a"):
-            pass
-    except OSError as e:
-        raise ValueError(f"{option} = {str(path)!r} is out of range: cannot write this file ({_reason(e)})") from None
-    if not existed:
-        p.unlink()
+    _creatable_folder(p.parent, option, path)
+    if p.exists():
+        try:
+            with open(p, "a"):
+                pass
+        except OSError as e:
+            raise ValueError(f"{option} = {str(path)!r} is out of range: cannot write this file "
+                             f"({_reason(e)})") from None
+    return p
+
+
+def created(path: str | Path, folder: bool = False) -> Path:
+    """``path`` with its folder (``path`` itself if ``folder``) made if missing: called just before writing."""
+    p = Path(path)
+    (p if folder else p.parent).mkdir(parents=True, exist_ok=True)
     return p
 
 
@@ -157,7 +172,8 @@ def add_hold_option(p: argparse.ArgumentParser) -> None:
         "--hold",
         choices=HOLDS,
         default=DEFAULT_HOLD,
-        help=f"what PARAM = beta keeps: the spring k2 or omega2/omega1 (default {DEFAULT_HOLD})",
+        help=f"what beta (a swept PARAM or --set beta=) keeps besides m1: the spring k2 or omega2/omega1 "
+        f"(default {DEFAULT_HOLD})",
     )
 
 
@@ -177,7 +193,7 @@ def refuse_overridden_sets(items: Sequence[str], axes: Sequence[str]) -> None:
     ValueError
         Naming the ``--set`` item, the axis and the field it writes.
     """
-    written = {_AXIS_SETS.get(a, a): a for a in axes}
+    written = {**{_AXIS_SETS.get(a, a): a for a in axes}, **{a: a for a in axes}}
     for item in items:
         name = item.split("=", 1)[0].strip()
         if name in written:
@@ -233,11 +249,40 @@ def written_outputs(args: argparse.Namespace) -> str:
     return " and ".join(names) if names else "nothing (no --csv or --plot)"
 
 
+#: The columns ``print_table`` shows, after the axes.
+TABLE_COLUMNS = ("regime", "frequency", "stick_fraction", "impacts_per_cycle", "striker_velocity_swing")
+#: Rows ``print_table`` shows in full; a longer table shows its first and last rows.
+TABLE_ROWS = 40
+
+
+def print_table(result: SweepResult) -> None:
+    """The sweep's table on stdout (the axes and the main measures; the first and last rows of a long one), and
+    how to keep it: for a command given neither ``--csv`` nor ``--plot``, which would otherwise show nothing."""
+    names = [*result.axes, *(c for c in TABLE_COLUMNS if c in result.table), "error"]
+
+    def cell(name: str, i: int) -> str:
+        v = result.table[name][i]
+        return f"{v:.6g}" if isinstance(v, (float, np.floating)) else str(v)
+
+    n = len(result)
+    shown = list(range(n)) if n <= TABLE_ROWS else [*range(TABLE_ROWS // 2), -1, *range(n - TABLE_ROWS // 2, n)]
+    rows = [[cell(c, i) for c in names] if i >= 0 else ["..."] * len(names) for i in shown]
+    widths = [max(len(c), *(len(r[k]) for r in rows)) for k, c in enumerate(names)]
+    print("  ".join(c.ljust(w) for c, w in zip(names, widths)).rstrip())
+    for r in rows:
+        print("  ".join(v.ljust(w) for v, w in zip(r, widths)).rstrip())
+    more = f" ({n - TABLE_ROWS} rows not shown)" if n > TABLE_ROWS else ""
+    print(f"table not written{more}: --csv FILE keeps every column, --plot FILE draws the figure")
+
+
 def finish_sweep(result: SweepResult, args: argparse.Namespace, figure: Callable[[], Any]) -> int:
-    """Write the table to ``--csv`` and ``figure()`` to ``--plot`` (also after Ctrl-C: the finished points);
-    ``EXIT_INTERRUPTED`` with one line on stderr if the sweep was cut short, else ``EXIT_OK``."""
+    """Write the table to ``--csv`` and ``figure()`` to ``--plot`` (also after Ctrl-C: the finished points), or
+    print it when neither is given; ``EXIT_INTERRUPTED`` with one line on stderr if the sweep was cut short,
+    else ``EXIT_OK``."""
+    if not args.csv and not args.plot:
+        print_table(result)
     if args.csv:
-        result.to_csv(args.csv)
+        result.to_csv(created(args.csv))
         print(f"table: {args.csv}")
     if args.plot:
         from ..plotting import save_figure

@@ -15,6 +15,7 @@ from ._common import (
     EXIT_INTERRUPTED,
     EXIT_OK,
     add_progress_option,
+    created,
     finite_number,
     interrupt_reported_by_the_command,
     output_dir,
@@ -63,7 +64,7 @@ def run(args: argparse.Namespace) -> int:
     for key, value in n.items():
         if key.startswith("box_distance_to_") and key not in ("box_distance_to_stable", "box_distance_to_unstable"):
             print(f"{key}: {value:.3g}")
-    a.sweep.to_csv(out / "atlas.csv")
+    a.sweep.to_csv(created(out, folder=True) / "atlas.csv")
     a.to_json(out / "atlas.json")
     from ..plotting import plot_atlas, save_figure
 
@@ -74,6 +75,11 @@ def run(args: argparse.Namespace) -> int:
         say(f"interrupted: {done} of {len(a.sweep)} cells finished; wrote them to {out} ({', '.join(_FILES)})")
         return EXIT_INTERRUPTED
     return EXIT_OK
+
+
+def _pair(values: Any) -> str:
+    """``0.1 1`` for a range's default in --help, spelt as it is typed (not as a Python tuple)."""
+    return " ".join(f"{v:g}" for v in values)
 
 
 def register(subparsers: Any) -> None:
@@ -87,9 +93,10 @@ def register(subparsers: Any) -> None:
     )
     ap.add_argument("--out", default="atlas", help="output folder (default ./atlas)")
     ap.add_argument("--beta", type=finite_number, nargs=2, default=DEFAULT_AXES["beta"], metavar=("LO", "HI"),
-                    help="mass ratio range (default %(default)s)")
+                    help=f"mass ratio range (default {_pair(DEFAULT_AXES['beta'])})")
     ap.add_argument("--ratio", type=finite_number, nargs=2, default=DEFAULT_AXES["frequency_ratio"],
-                    metavar=("LO", "HI"), help="frequency ratio range (default %(default)s)")
+                    metavar=("LO", "HI"),
+                    help=f"frequency ratio range (default {_pair(DEFAULT_AXES['frequency_ratio'])})")
     ap.add_argument("--n", type=int, nargs=2, default=(19, 17), metavar=("NB", "NR"),
                     help="values of beta and of the ratio (default 19 17)")
     ap.add_argument("--t-end", type=finite_number, default=60.0, metavar="T",

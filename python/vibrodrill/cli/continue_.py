@@ -19,6 +19,7 @@ from ._common import (
     add_hold_option,
     add_run_options,
     check_outputs,
+    created,
     interrupt_reported_by_the_command,
     refuse_overridden_sets,
     say,
@@ -32,7 +33,7 @@ def run(args: argparse.Namespace) -> int:
     if args.n < 2:
         raise ValueError(f"--n = {args.n} is out of range: must be >= 2")
     refuse_overridden_sets(args.set, [args.param])
-    base = base_params(args.set)
+    base = base_params(args.set, args.hold)
     check_outputs(args)
     values = np.linspace(args.start, args.stop, args.n)
     with interrupt_reported_by_the_command():
@@ -59,7 +60,7 @@ def run(args: argparse.Namespace) -> int:
             if why:
                 print(f"  no orbit at {args.param} = {v:.6g}: {why}")
     if args.csv:
-        with open(args.csv, "w", newline="") as fh:
+        with open(created(args.csv), "w", newline="") as fh:
             w = csv.writer(fh)
             w.writerow([args.param, "period", "stable", "max_multiplier", "x1", "v1", "v2"])
             for v, o in zip(branch.values, branch.orbits):

@@ -29,8 +29,13 @@ def run(args: argparse.Namespace) -> int:
 
 def register(subparsers: Any) -> None:
     """Add ``paper`` to ``vibrodrill``'s sub-commands."""
-    paper = subparsers.add_parser("paper", help="reproduce the paper's section 4: Figs 6-27, calibration, "
-                                  "REPRODUCTION.md")
+    paper = subparsers.add_parser(
+        "paper",
+        help="reproduce the paper's section 4: Figs 6-27, calibration, REPRODUCTION.md",
+        description="Regenerate the counterpart of every figure of the paper's section 4 (Figs 6-27), the "
+        "calibration sweeps of v_cr and the gap, a regime map over beta and omega2/omega1, and REPRODUCTION.md: "
+        "one row per number or claim of the paper with the value reproduced, a verdict and the evidence.",
+    )
     paper.add_argument("--out", default="paper", help="output folder (default ./paper)")
     paper.add_argument("--quick", action="store_true", help="12-s scenes and coarse sweeps (a smoke test)")
     paper.add_argument("--quiet", action="store_true", help="no progress bar (as --no-progress)")

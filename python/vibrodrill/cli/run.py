@@ -7,6 +7,7 @@ interrupt carries the ``Result`` up to where it stopped (``.result``), and the s
 from __future__ import annotations
 
 import argparse
+import math
 import time
 from dataclasses import asdict
 from pathlib import Path
@@ -15,18 +16,44 @@ from typing import Any
 from .. import __version__
 from .._core import IntegrationError
 from .._json import write_json
-from ..analysis import natural_frequencies, summarize
+from ..analysis import Summary, natural_frequencies, summarize
 from ..options import METHODS
 from ..params import Params
 from ..simulation import Result, simulate
 from ._assign import base_params
-from ._common import EXIT_FAILURE, EXIT_INTERRUPTED, EXIT_OK, finite_number, output_dir, say
+from ._common import (
+    EXIT_FAILURE,
+    EXIT_INTERRUPTED,
+    EXIT_OK,
+    add_hold_option,
+    created,
+    finite_number,
+    output_dir,
+    say,
+)
 
 
 def _reached(r: Result) -> float:
     """The last time the run settled [s]: its last sample or event."""
     times = [float(a[-1]) for a in (r.t, r.events.t) if a.size]
     return max(times) if times else 0.0
+
+
+def regime_line(s: Summary) -> str:
+    """The summary's regime line: the period of the Poincare section (the bit's velocity maxima) when it repeats,
+    what was looked for when it does not, and whether the run settled: a section still outside its final range
+    after the measured window began (``settling_time >= t_from``) has not, and the line says the least
+    ``--t-end`` that puts the window after that time (twice it, as the window is the run's second half)."""
+    if s.period_n > 0:
+        head = f"regime: {s.regime} (the Poincare section repeats with period {s.period_n})"
+    else:
+        head = f"regime: {s.regime} (no repeating Poincare section over t >= {s.t_from:g} s)"
+    if math.isfinite(s.settling_time) and s.settling_time < s.t_from:
+        return f"{head}; settled from t = {s.settling_time:.3g} s"
+    when = f"still drifts at t = {s.settling_time:.3g} s" if math.isfinite(s.settling_time) else "has too few points"
+    need = f"at least --t-end {2 * s.settling_time:.3g}" if math.isfinite(s.settling_time) else "a longer --t-end"
+    return (f"{head}; unsettled: the section {when}, inside the measured window, so this reading may be a "
+            f"transient's ({need} to measure a settled tail)")
 
 
 def _write(r: Result, p: Params, out: Path, args: argparse.Namespace, wall: float, stopped: str | None,
@@ -62,7 +89,7 @@ def _write(r: Result, p: Params, out: Path, args: argparse.Namespace, wall: floa
     if s is not None:
         lines += [
             f"steady cycle frequency (t >= {s.t_from:g} s, {s.cycles} cycles): {s.frequency:.2f} rad/s",
-            f"regime: {s.regime} (Poincare section period {s.period_n}; 0 = none found)",
+            regime_line(s),
             f"stick fraction: {s.stick_fraction:.3f}",
             f"impacts per cycle: {s.impacts_per_cycle:.2f}",
             f"striker velocity swing: {s.striker_velocity_swing:.2f} m/s",
@@ -74,7 +101,7 @@ def _write(r: Result, p: Params, out: Path, args: argparse.Namespace, wall: floa
         f"events: {r.stats['events']}, steps: {r.stats['steps']}, wall time {wall * 1e3:.0f} ms",
         f"method: {r.settings['method']}" + (f" (auto: {choice})" if choice else ""),
     ]
-    write_json(out / "summary.json", summary)
+    write_json(created(out, folder=True) / "summary.json", summary)
     (out / "summary.txt").write_text("\n".join(lines) + "\n")
     print("\n".join(lines))
     written = ["summary.txt", "summary.json"]
@@ -92,7 +119,7 @@ def _write(r: Result, p: Params, out: Path, args: argparse.Namespace, wall: floa
 def run(args: argparse.Namespace) -> int:
     """Simulate, summarise, and write the summary and (unless ``--no-plot``) the figure; after Ctrl-C or a run
     failure, write the partial run and return 130 or 1."""
-    p = base_params(args.set)
+    p = base_params(args.set, args.hold)
     if args.no_impact:
         p = p.replace(impact=False)
     out = output_dir(args.out, "--out")
@@ -133,7 +160,14 @@ def run(args: argparse.Namespace) -> int:
 
 def register(subparsers: Any) -> None:
     """Add ``run`` to ``vibrodrill``'s sub-commands."""
-    run_ = subparsers.add_parser("run", help="simulate the paper's case; write summary.txt/json and run.png")
+    run_ = subparsers.add_parser(
+        "run",
+        help="simulate the paper's case; write summary.txt/json and run.png",
+        description="Simulate the paper's case (section 4.2.1, or with --set overrides) from rest, print the "
+        "natural and partial frequencies, the steady cycle's frequency, stick fraction, impacts per cycle and "
+        "striker swing over the run's second half, and write summary.txt, summary.json and run.png (time "
+        "history and phase portraits) into --out.",
+    )
     run_.add_argument("--t-end", type=finite_number, default=60.0, help="simulated time [s] (default 60)")
     run_.add_argument("--out", default="results", help="output folder (default ./results)")
     run_.add_argument("--method", choices=("auto", *METHODS), default="auto",
@@ -146,5 +180,6 @@ def register(subparsers: Any) -> None:
     run_.add_argument("--no-impact", action="store_true", help="the no-impact system of eq 5")
     run_.add_argument("--set", action="append", default=[], metavar="NAME=VALUE",
                       help="override a parameter, e.g. --set m2=75 --set gap=0.02")
+    add_hold_option(run_)
     run_.add_argument("--no-plot", action="store_true", help="skip the figure")
     run_.set_defaults(func=run)

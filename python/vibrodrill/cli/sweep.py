@@ -31,7 +31,7 @@ def run(args: argparse.Namespace) -> int:
             f"--t-warm = {args.t_warm}, --direction = {args.direction} are out of range without --warm-start"
         )
     refuse_overridden_sets(args.set, [args.param])
-    base = base_params(args.set)
+    base = base_params(args.set, args.hold)
     check_outputs(args)
     values = np.linspace(args.start, args.stop, args.n)
     with interrupt_reported_by_the_command():

@@ -18,6 +18,14 @@ def pyplot() -> Any:
     return optional_import("matplotlib.pyplot", "plotting")
 
 
+def no_data(ax: Any, message: str) -> None:
+    """Say on the canvas why ``ax`` shows no data (centred, in grey), and drop its meaningless value ticks: a panel
+    is never left blank without a word."""
+    ax.text(0.5, 0.5, message, transform=ax.transAxes, ha="center", va="center", fontsize=10, color="0.35",
+            wrap=True)
+    ax.set_yticks([])
+
+
 def figure_path(path: str | Path, name: str = "path") -> Path:
     """The file ``savefig(path)`` writes, checked before anything is drawn: the format comes from the suffix
     (matplotlib's default format, with its suffix appended, when there is none).
@@ -42,8 +50,10 @@ def figure_path(path: str | Path, name: str = "path") -> Path:
 
 
 def save_figure(fig: Any, path: str | Path, dpi: int = 120) -> Path:
-    """Write ``fig`` to ``path`` (the format from its suffix) and close it; the path written."""
+    """Write ``fig`` to ``path`` (the format from its suffix), making its folder if missing, and close it; the path
+    written."""
     written = figure_path(path)
+    written.parent.mkdir(parents=True, exist_ok=True)
     fig.savefig(written, dpi=dpi)
     pyplot().close(fig)
     return written

@@ -9,7 +9,7 @@ import numpy as np
 from .._fields import require
 from ..limit_cycle import Branch
 from ..sweeps import DIRECTIONS_DIFFER, DOWN_SUFFIX, SECTION_AT_SLIP, SECTIONS, SweepResult
-from ._mpl import pyplot
+from ._mpl import no_data, pyplot
 
 #: Axis label and display scale of every sweepable parameter (value shown = scale * SI value).
 AXIS_LABELS: dict[str, tuple[str, float]] = {
@@ -90,10 +90,12 @@ def plot_bifurcation(
         ]
     else:
         groups = [(everywhere, samples, "k", "at each impact (contact on)")]
+    drawn = 0
     for mask, group, color, label in groups:
         chosen = [(xi, s) for xi, s, m in zip(x, group, mask) if m and s.size]
         if not chosen:
             continue
+        drawn += len(chosen)
         xs = np.concatenate([np.full(s.size, xi) for xi, s in chosen])
         ys = yscale * np.concatenate([s for _, s in chosen])
         ax.plot(
@@ -111,6 +113,10 @@ def plot_bifurcation(
     empty = np.array([s.size == 0 for s in samples], dtype=bool)
     _mark(ax, x, ok & empty, 0.03, "|", "tab:gray", 5,
           "no impact" if section == "impact_velocity" else "no cycle (steady sliding)")
+    if not drawn:
+        what = "no impact" if section == "impact_velocity" else "no stick-slip cycle (steady sliding)"
+        why = f"{what} at any of the {int(np.sum(ok))} settled points" if np.any(ok) else "no point ran"
+        no_data(ax, f"{why}: this section is empty")
     _mark(ax, x, ~ok, 0.02, "x", "tab:red", 4, "failed run")
     if DIRECTIONS_DIFFER in sweep_result.table:
         _mark(ax, x, np.asarray(sweep_result.column(DIRECTIONS_DIFFER), dtype=bool), 0.97, "v", "tab:purple", 4,
@@ -172,6 +178,13 @@ def plot_branch(branch: Branch, ax: Any = None, sweep_result: SweepResult | None
         ax.plot(scale * v, yv, marks[kind], color="k", ms=7, label=kind.replace("_", " "))
     ax.set_xlabel(label)
     ax.set_ylabel("bit velocity $\\dot x$ at first touch [m/s]")
+    if not np.any(np.isfinite(y)) and not (sweep_result is not None and vs):
+        reasons = sorted({f.split(":", 1)[-1].strip() for f in branch.failures if f})
+        no_data(ax, f"no periodic orbit found at any of the {branch.values.size} values"
+                + (f":\n{reasons[0]}" if len(reasons) == 1 else " (Branch.failures says why at each)"))
+        if branch.values.size:
+            ax.set_xlim(scale * float(np.min(branch.values)), scale * float(np.max(branch.values)) or 1.0)
+        return ax
     handles, labels = ax.get_legend_handles_labels()
     uniq = dict(zip(labels, handles))
     ax.legend(uniq.values(), uniq.keys(), fontsize=8, loc="best")
