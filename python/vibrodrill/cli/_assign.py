@@ -1,5 +1,5 @@
 """``NAME=VALUE`` parsing for the commands' ``--set`` option, strict by the kind of each field of the core's table
-(``vibrodrill.params.FIELDS``): a new parameter joins without an edit here. ``beta`` and ``frequency_ratio`` are
+(``vibrodrill.core.params.FIELDS``): a new parameter joins without an edit here. ``beta`` and ``frequency_ratio`` are
 accepted too and applied through the one axis rule (``Params.with_axes``, with the command's ``--hold``)."""
 
 from __future__ import annotations
@@ -9,7 +9,7 @@ import math
 from collections.abc import Sequence
 from typing import Any
 
-from ..params import DEFAULT_HOLD, DERIVED_AXES, FIELDS, Hold, Params
+from ..core.params import DEFAULT_HOLD, DERIVED_AXES, FIELDS, Hold, Params
 
 #: Every name ``--set`` takes: the core's fields, then the derived axes.
 NAMES: tuple[str, ...] = (*FIELDS, *DERIVED_AXES)
