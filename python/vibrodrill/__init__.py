@@ -26,13 +26,13 @@ from .analysis import Impacts, NaturalFrequencies, Summary, impacts, natural_fre
 from .core.options import SolverOptions
 from .core.params import Params
 from .core.simulation import Events, Result, simulate
-from .storage import load, save
 from .studies.atlas import Atlas, atlas
 from .studies.basins import Attractor, Basins, basins
 from .studies.boundaries import BoundaryCurve, boundaries, continue_boundary
 from .studies.design import Design, design
 from .studies.lyapunov import LyapunovSpectrum, lyapunov_exponents
 from .studies.orbits import BifurcationPoint, Branch, PeriodicOrbit, continue_orbit, find_periodic_orbit
+from .studies.storage import load, save
 from .studies.sweep import SweepResult, sweep
 
 if TYPE_CHECKING:

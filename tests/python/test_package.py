@@ -42,7 +42,7 @@ def test_all_holds_entry_points_types_and_errors_only():
         "NaturalFrequencies", "SweepResult", "PeriodicOrbit", "Branch", "Design", "IntegrationError", "Interrupted",
         "SolverError", "ZenoError", "BudgetError", "plotting", "__version__", "lyapunov_exponents",
         "LyapunovSpectrum", "atlas", "basins", "Atlas", "Attractor", "Basins",
-        "BifurcationPoint", "boundaries", "continue_boundary", "BoundaryCurve",
+        "BifurcationPoint", "boundaries", "continue_boundary", "BoundaryCurve", "save", "load",
     }
     assert set(vd.__all__) <= expected and expected - set(vd.__all__) <= {"SolverOptions"}
     for name in vd.__all__:

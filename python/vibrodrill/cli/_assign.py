@@ -20,7 +20,8 @@ _DERIVED_DOC = {"beta": "mass ratio m2/m1 [-]; must be finite and > 0",
 
 def _takes(name: str) -> str:
     """``m2 (striker mass [kg]; must be finite and > 0)``: what ``--set NAME=`` takes, for a refusal."""
-    doc = _DERIVED_DOC[name] if name in _DERIVED_DOC else f"{FIELDS[name].doc}; {FIELDS[name].range}"
+    f = FIELDS.get(name)
+    doc = _DERIVED_DOC[name] if f is None else f"{f.doc} [{f.unit}]; {f.range}" if f.unit else f"{f.doc}; {f.range}"
     return f"{name} takes a number: {doc}"
 
 

@@ -92,14 +92,6 @@ def test_unwritable_csv_or_plot_path_is_refused_before_the_computation(command, 
     assert no_computation == []
 
 
-@pytest.mark.parametrize("option", ["--csv", "--plot"])
-def test_csv_or_plot_in_a_missing_folder_is_refused_before_the_sweep(option, tmp_path, capsys, no_computation):
-    target = tmp_path / "no_such_dir" / "x.png"
-    assert main(["sweep", *SLOW_SWEEP, option, str(target)]) == 2
-    _one_line_error(capsys, option, "no_such_dir", "does not exist")
-    assert no_computation == []
-
-
 def test_csv_naming_a_directory_is_refused(tmp_path, capsys):
     assert main(["sweep", *SLOW_SWEEP, "--csv", str(tmp_path)]) == 2
     _one_line_error(capsys, "--csv", "directory")

@@ -18,20 +18,34 @@ from typing import Any
 
 import numpy as np
 
-from ._version import __version__
+from .._version import __version__
+from ..analysis.linear import NaturalFrequencies
+from ..analysis.measures import Impacts, Summary
+from ..core.options import SolverOptions
+from ..core.params import Params
+from ..core.simulation import Events, Result
+from .atlas import Atlas
+from .basins import Attractor, Basins
+from .boundaries import BoundaryCurve
+from .design import Design
+from .lyapunov import LyapunovSpectrum
+from .orbits import BifurcationPoint, Branch, PeriodicOrbit
+from .sweep import SweepResult
 
 #: The JSON member of the archive.
 _META = "__vibrodrill__.json"
 #: Bumped when the layout changes in a way an older ``load`` cannot read.
 FORMAT = 1
+#: The types a file may name, by their public name (``vd.Result``, ...): the package's result types and what
+#: they hold. Nothing else is ever built by :func:`load`.
+TYPES: tuple[type, ...] = (
+    Atlas, Attractor, Basins, BifurcationPoint, BoundaryCurve, Branch, Design, Events, Impacts, LyapunovSpectrum,
+    NaturalFrequencies, Params, PeriodicOrbit, Result, SolverOptions, Summary, SweepResult,
+)
 
 
 def _types() -> dict[str, type]:
-    """The types a file may name: every dataclass among the package's public names."""
-    import vibrodrill
-
-    return {n: t for n in vibrodrill.__all__ if isinstance(t := getattr(vibrodrill, n, None), type)
-            and dataclasses.is_dataclass(t)}
+    return {t.__name__: t for t in TYPES}
 
 
 def save(obj: Any, path: str | Path) -> Path:
@@ -97,7 +111,7 @@ def load(path: str | Path) -> Any:
         if meta.get("format") != FORMAT:
             raise ValueError(f"path = {str(path)!r} is out of range: format {meta.get('format')!r}, this version "
                              f"reads format {FORMAT}")
-        arrays = {k: npz[k] for k in npz.files}
+        arrays = {k: npz[k] for k in npz.files if k != _META}
     return _decode(meta["tree"], arrays, _types(), str(path))
 
 
