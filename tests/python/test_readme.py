@@ -2,6 +2,7 @@
 
 import contextlib
 import io
+import os
 import re
 from pathlib import Path
 
@@ -12,14 +13,33 @@ README = Path(__file__).resolve().parents[2] / "README.md"
 
 
 @pytest.fixture(scope="module")
-def namespace() -> dict:
+def namespace(tmp_path_factory: pytest.TempPathFactory) -> dict:
     blocks = re.findall(r"```python\n(.*?)```", README.read_text(), flags=re.S)
     assert len(blocks) >= 4, "README lost its examples"
     ns: dict = {}
-    with contextlib.redirect_stdout(io.StringIO()), contextlib.redirect_stderr(io.StringIO()):
-        for code in blocks:
-            exec(compile(code, str(README), "exec"), ns)
+    here = os.getcwd()
+    os.chdir(tmp_path_factory.mktemp("readme"))  # the examples write files (vd.save) where they run
+    try:
+        with contextlib.redirect_stdout(io.StringIO()), contextlib.redirect_stderr(io.StringIO()):
+            for code in blocks:
+                exec(compile(code, str(README), "exec"), ns)
+    finally:
+        os.chdir(here)
     return ns
+
+
+def test_every_example_imports_what_it_uses():
+    """Each block runs alone in a fresh namespace as far as its names go: it imports np and vd itself."""
+    for code in re.findall(r"```python\n(.*?)```", README.read_text(), flags=re.S):
+        for name, module in (("np.", "numpy"), ("vd.", "vibrodrill")):
+            if name in code:
+                assert f"import {module}" in code or f", {module}" in code, code[:80]
+
+
+def test_notebook_example_shows_a_short_repr_and_saves_and_loads_the_run(namespace):
+    r, same = namespace["r"], namespace["same"]
+    assert repr(r).startswith("Result(samples=5001 at t = 0 to 5 s") and "method='dopri5'" in repr(r)
+    assert np.array_equal(same.y, r.y) and same.settings == r.settings and same.params == r.params
 
 
 def test_first_example_runs_with_the_documented_method_and_frequencies(namespace):

@@ -29,7 +29,8 @@ def unknown_name(item: str, name: str) -> ValueError:
     """The refusal of an unknown ``--set`` name: the nearest known one, then every name."""
     near = difflib.get_close_matches(name, NAMES, n=1, cutoff=0.5)
     hint = f" (did you mean {near[0]!r}?)" if near else ""
-    return ValueError(f"--set {item!r}: unknown parameter {name!r}{hint}; the parameters are {', '.join(NAMES)}")
+    names = ", ".join(map(repr, NAMES))
+    return ValueError(f"--set {item!r}: unknown parameter {name!r}{hint}; the parameters are {names}")
 
 #: The spellings of a flag (case-insensitive); anything else is refused, so ``impact=ture`` is an error, not False.
 TRUE_WORDS: tuple[str, ...] = ("true", "yes", "on", "1")

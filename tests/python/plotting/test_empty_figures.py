@@ -9,7 +9,7 @@ import vibrodrill as vd
 
 pytest.importorskip("matplotlib")
 
-from vibrodrill.plotting import bifurcation_figure, plot_branch  # noqa: E402
+from vibrodrill.plotting import bifurcation_figure, plot_branch
 
 
 def _texts(ax) -> str:

@@ -117,8 +117,8 @@ def test_sweep_to_xarray_puts_the_grid_axes_as_dimensions(grid_sweep):
     assert list(ds["gap"].to_numpy()) == [0.02, 0.03, 0.04] and list(ds["v_cr"].to_numpy()) == [1.5, 2.0]
     for i in range(len(grid_sweep)):  # each cell holds the table's row of its axis values
         v, g = grid_sweep.table["v_cr"][i], grid_sweep.table["gap"][i]
-        cell = ds["frequency"].sel(v_cr=v, gap=g).item()
-        assert cell == grid_sweep.table["frequency"][i] or (math.isnan(cell) and math.isnan(grid_sweep.table["frequency"][i]))
+        cell, row = ds["frequency"].sel(v_cr=v, gap=g).item(), grid_sweep.table["frequency"][i]
+        assert cell == row or (math.isnan(cell) and math.isnan(row))
     assert ds.attrs["t_end"] == 2.0 and ds.attrs["hold"] == "k2"
 
 
@@ -179,5 +179,5 @@ def test_save_refuses_an_object_it_cannot_store_naming_where_it_is(run, tmp_path
 def test_load_refuses_a_file_save_did_not_write(tmp_path):
     other = tmp_path / "other.npz"
     np.savez(other, a=np.arange(3))
-    with pytest.raises(ValueError, match="not a file written by vibrodrill.save"):
+    with pytest.raises(ValueError, match=r"not a file written by vibrodrill\.save"):
         vd.load(other)
