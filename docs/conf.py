@@ -34,6 +34,7 @@ extensions = [
     "sphinx.ext.viewcode",
     "numpydoc",
     "myst_parser",
+    "sphinx_gallery.gen_gallery",
 ]
 # No intersphinx: the build machines have no network to fetch other projects' inventories.
 
@@ -41,10 +42,23 @@ source_suffix = {".rst": "restructuredtext", ".md": "markdown"}
 root_doc = "index"
 # README.md is the folder's page list for people browsing the repository, not a page of the site. The two
 # tables under performance/ are generated fragments that performance.md already reproduces in its sections 4 and 6.
-exclude_patterns = ["_build", "README.md", "performance/*.md"]
+exclude_patterns = ["_build", "README.md", "performance/*.md", "gallery/*.ipynb", "gallery/*.py", "gallery/*.zip",
+                    "gallery/*.json", "gallery/*.codeobj.json"]
 
 # --- Markdown pages (performance.md, paper/REPRODUCTION.md) ---
 myst_heading_anchors = 3
+
+# --- The gallery: examples/plot_*.py, run at every build (each a few seconds at a reduced resolution) ---
+sphinx_gallery_conf = {
+    "examples_dirs": "../examples",
+    "gallery_dirs": "gallery",
+    "filename_pattern": r"/plot_",
+    "within_subsection_order": "FileNameSortKey",  # plot_01_ ... plot_08_: from one run to the atlas
+    "download_all_examples": False,
+    "show_memory": False,
+    "abort_on_example_error": True,
+    "image_scrapers": ("matplotlib",),
+}
 
 # --- API reference ---
 autodoc_member_order = "bysource"

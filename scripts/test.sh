@@ -16,8 +16,10 @@ step() {
 }
 
 step "test extras (pip install .[test] into .venv)"
-"$PY" -m pip install -q ".[test]"
-"$PY" -c "import mypy.stubtest, myst_parser, numpydoc, sphinx; print('sphinx', sphinx.__version__)"
+pins=()
+if [ -f constraints/gates.txt ]; then pins=(-c constraints/gates.txt); fi  # the gate tools' pinned versions
+"$PY" -m pip install -q "${pins[@]}" ".[test]"
+"$PY" -c "import mypy.stubtest, myst_parser, numpydoc, sphinx, sphinx_gallery; print('sphinx', sphinx.__version__)"
 
 step "C++ tests (CTest, build/dev)"
 cmake -S . -B build/dev -G Ninja -DCMAKE_BUILD_TYPE=Release -DVIBRODRILL_WERROR=ON >/dev/null
