@@ -29,8 +29,8 @@ ctest --test-dir build/dev --output-on-failure --parallel 2
 step "Python tests (pytest)"
 "$PY" -m pytest -q
 
-step "ruff (python tests bench)"
-"$PY" -m ruff check python tests bench
+step "ruff (python tests bench examples)"
+"$PY" -m ruff check python tests bench examples
 
 step "mypy (the package)"
 "$PY" -m mypy

@@ -65,6 +65,12 @@ def natural_frequencies(params: Params | None = None) -> NaturalFrequencies:
     ------
     TypeError
         For ``params`` not a ``Params``.
+
+    Examples
+    --------
+    >>> import vibrodrill as vd
+    >>> [round(w, 2) for w in vd.natural_frequencies(vd.Params()).undamped]   # rad/s; the paper: 29.34, 15.97
+    [29.37, 15.96]
     """
     p = Params() if params is None else require("params", params, Params)
     a = _core.linear_analysis(p.to_core())

@@ -322,6 +322,13 @@ def summarize(result: Result, t_from: float | None = None, section_rtol: float =
         For ``result`` not a ``Result``.
     ValueError
         For fewer than 3 samples, or ``t_from`` outside the samples.
+
+    Examples
+    --------
+    >>> import vibrodrill as vd
+    >>> s = vd.summarize(vd.simulate(vd.Params(impact=False), t_end=30.0))   # over t = 15-30 s
+    >>> round(s.frequency, 1)                            # rad/s; the paper's no-impact cycle: 29.29
+    29.3
     """
     require("result", result, Result)
     t = result.t

@@ -399,6 +399,13 @@ def simulate(
     RuntimeWarning
         When BDF (chosen or picked by ``"auto"``) runs regularised friction with ``epsilon < 1e-6`` m/s at
         ``rtol > 1e-10``: measured wrong there (docs/performance.md, section 6).
+
+    Examples
+    --------
+    >>> import vibrodrill as vd
+    >>> r = vd.simulate(vd.Params(), t_end=1.0)          # the paper's case, 1 s from rest (milliseconds)
+    >>> r.t.size, r.settings["method"], r.settings["stopped"] is None
+    (1001, 'dopri5', True)
     """
     p = Params() if params is None else params
     _fields.require("params", p, Params)

@@ -202,6 +202,13 @@ def find_periodic_orbit(
         For ``params`` not a ``Params``.
     ValueError
         Bad input, no impacts in the approach, or no convergence within ``max_iter`` (the message says how far).
+
+    Examples
+    --------
+    >>> import vibrodrill as vd
+    >>> orb = vd.find_periodic_orbit(vd.Params(gap=0.01, c0=60000.0))   # a period-1 slip cycle (under a second)
+    >>> round(orb.period, 4), orb.stable
+    (0.2126, True)
     """
     p = require("params", params, Params)
     n_impacts = count_at_least("n_impacts", n_impacts, 1)
@@ -396,6 +403,13 @@ def continue_orbit(
     A ``KeyboardInterrupt`` (Ctrl-C) stops the continuation cleanly, as it stops a sweep: the orbits found so far
     are kept, the values not reached have none, ``Branch.interrupted`` is True and a ``RuntimeWarning`` says how
     far it got.
+
+    Examples
+    --------
+    >>> import vibrodrill as vd
+    >>> b = vd.continue_orbit(vd.Params(gap=0.01, c0=60000.0), "gap", [0.01, 0.0105], progress=False)
+    >>> [o.stable for o in b.orbits]                      # two values, about a second
+    [True, True]
     """
     require("params", params, Params)
     check_axis_names((axis,), "continuation")

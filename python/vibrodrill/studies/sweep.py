@@ -899,6 +899,13 @@ def sweep(
     line cut short, when the lines run in this process's threads (from another process only whole lines
     return). The table is the same for any executor and any number of workers, bit for bit: each line is a pure
     function of its parameters.
+
+    Examples
+    --------
+    >>> import vibrodrill as vd
+    >>> res = vd.sweep(vd.Params(), grid={"m2": [90.0, 110.0]}, t_end=2.0, progress=False)
+    >>> len(res), bool(res.ok.all()), res.axes
+    (2, True, ('m2',))
     """
     wall_start = time.perf_counter()
     # Check everything before the first run.
