@@ -7,16 +7,18 @@ interrupt carries the ``Result`` up to where it stopped (``.result``), and the s
 from __future__ import annotations
 
 import argparse
-import math
 import time
 from dataclasses import asdict
 from pathlib import Path
 from typing import Any
 
+import numpy as np
+
 from .._core import IntegrationError
 from .._support.jsonio import write_json
 from .._version import __version__
 from ..analysis import Summary, natural_frequencies, summarize
+from ..analysis.signal import local_maxima
 from ..core.options import METHODS
 from ..core.params import Params
 from ..core.simulation import Result, simulate
@@ -39,21 +41,44 @@ def _reached(r: Result) -> float:
     return max(times) if times else 0.0
 
 
-def regime_line(s: Summary) -> str:
+#: A tail whose Poincare section (the bit's velocity maxima) spans more than this share of its mean ...
+TREND_SPREAD = 0.01
+#: ... and whose values rank with time (Spearman's rho) beyond this is still drifting: a transient. Measured on the
+#: paper's scenes (from rest, and launched 1e-12 off): the build-up of 5-30 s runs has rho 0.97-1.00 and spreads of
+#: 2-37 %; the irregular motion of 60-120 s runs |rho| <= 0.17; a settled cycle a spread below 1e-4.
+TREND_RHO = 0.5
+
+
+def section_trend(r: Result, t_from: float) -> tuple[float, float]:
+    """(spread, rho) of the run's Poincare section over ``t >= t_from``: the spread of the bit's velocity maxima
+    relative to their mean [-], and the rank correlation of those maxima with time (0 when they do not vary)."""
+    tm, um = local_maxima(np.asarray(r.t), np.asarray(r.bit_velocity))
+    w = um[tm >= t_from]
+    if w.size < 4 or not np.mean(w):
+        return 0.0, 0.0
+    spread = float(np.ptp(w) / abs(np.mean(w)))
+    if spread < 1e-6:
+        return spread, 0.0
+    ranks = np.argsort(np.argsort(w))
+    return spread, float(np.corrcoef(np.arange(w.size), ranks)[0, 1])
+
+
+def regime_line(s: Summary, r: Result) -> str:
     """The summary's regime line: the period of the Poincare section (the bit's velocity maxima) when it repeats,
-    what was looked for when it does not, and whether the run settled: a section still outside its final range
-    after the measured window began (``settling_time >= t_from``) has not, and the line says the least
-    ``--t-end`` that puts the window after that time (twice it, as the window is the run's second half)."""
+    what was looked for when it does not, and whether the run has settled. A section that still trends over the
+    measured window (it spans more than ``TREND_SPREAD`` of its mean and ranks with time beyond ``TREND_RHO``:
+    the build-up from rest) has not: the reading may be the transient's, and the line names the least
+    ``--t-end`` that could settle it (twice this run's: its whole window is still inside the transient)."""
     if s.period_n > 0:
         head = f"regime: {s.regime} (the Poincare section repeats with period {s.period_n})"
     else:
         head = f"regime: {s.regime} (no repeating Poincare section over t >= {s.t_from:g} s)"
-    if math.isfinite(s.settling_time) and s.settling_time < s.t_from:
-        return f"{head}; settled from t = {s.settling_time:.3g} s"
-    when = f"still drifts at t = {s.settling_time:.3g} s" if math.isfinite(s.settling_time) else "has too few points"
-    need = f"at least --t-end {2 * s.settling_time:.3g}" if math.isfinite(s.settling_time) else "a longer --t-end"
-    return (f"{head}; unsettled: the section {when}, inside the measured window, so this reading may be a "
-            f"transient's ({need} to measure a settled tail)")
+    spread, rho = section_trend(r, s.t_from)
+    if spread > TREND_SPREAD and abs(rho) > TREND_RHO:
+        way = "grows" if rho > 0 else "decays"
+        return (f"{head}; unsettled: the section still {way} through the measured window (by {100 * spread:.0f} %), "
+                f"so this may be the transient's reading: run at least --t-end {2 * float(r.t[-1]):g}")
+    return f"{head}; settled over the window (the section does not trend)"
 
 
 def _write(r: Result, p: Params, out: Path, args: argparse.Namespace, wall: float, stopped: str | None,
@@ -89,7 +114,7 @@ def _write(r: Result, p: Params, out: Path, args: argparse.Namespace, wall: floa
     if s is not None:
         lines += [
             f"steady cycle frequency (t >= {s.t_from:g} s, {s.cycles} cycles): {s.frequency:.2f} rad/s",
-            regime_line(s),
+            regime_line(s, r),
             f"stick fraction: {s.stick_fraction:.3f}",
             f"impacts per cycle: {s.impacts_per_cycle:.2f}",
             f"striker velocity swing: {s.striker_velocity_swing:.2f} m/s",

@@ -131,15 +131,28 @@ def test_a_short_run_is_labelled_unsettled_with_the_time_it_would_need(tmp_path,
     assert need > 5.0
 
 
-def test_a_settled_periodic_run_says_settled_not_unsettled(tmp_path, capsys):
+def test_a_settled_periodic_run_says_settled_not_unsettled():
     """A period-1 vibro-impact cycle (gap 10 mm, c0 = 6e4: the orbit tests' SLIP_CYCLE) over 60 s, and the same
     launch perturbed by 1e-12 (a fact of the attractor, not of one trajectory)."""
+    from vibrodrill.cli.run import regime_line
+
     for y0 in ([0.0, 0.0, 0.0, 0.0], [1e-12, 0.0, 0.0, 0.0]):
         r = vd.simulate(vd.Params(gap=0.01, c0=60000.0), t_end=60.0, y0=y0)
-        from vibrodrill.cli.run import regime_line
+        line = regime_line(vd.summarize(r), r)
+        assert "repeats with period 1" in line and "settled over the window" in line and "unsettled" not in line
 
-        line = regime_line(vd.summarize(r))
-        assert "repeats with period 1" in line and "settled from" in line and "unsettled" not in line
+
+def test_irregular_motion_is_not_taken_for_a_transient():
+    """The paper's case over 60 s is irregular (no repeating section, the atlas's chaotic/quasi-periodic box) but
+    its tail does not trend: it is read as settled, from rest and from a launch 1e-12 off; over 20 s the build-up
+    from rest still fills the window and the line says so."""
+    from vibrodrill.cli.run import regime_line
+
+    for y0 in ([0.0, 0.0, 0.0, 0.0], [1e-12, 0.0, 0.0, 0.0]):
+        r = vd.simulate(vd.Params(), t_end=60.0, y0=y0)
+        assert "unsettled" not in regime_line(vd.summarize(r), r)
+        short = vd.simulate(vd.Params(), t_end=20.0, y0=y0)
+        assert "unsettled: the section still grows" in regime_line(vd.summarize(short), short)
 
 
 # ---------------------------------------------------------------------------------------------- --help
