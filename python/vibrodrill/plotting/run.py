@@ -20,12 +20,24 @@ def plot_time_history(result: Result, ax: Any = None, t_from: float = 0.0) -> An
         _, ax = plt.subplots(figsize=(9, 3.5))
     w = result.t >= t_from
     t = result.t[w]
-    ax.plot(t, 1e3 * result.x1[w], lw=0.8, label="bit $x_1$ [mm]")
-    ax.plot(t, 1e3 * result.x2[w], lw=0.8, label="striker $x_2$ [mm]")
+    x1, x2, u = 1e3 * result.x1[w], 1e3 * result.x2[w], result.bit_velocity[w]
+    edges = _cycle_bins(t, x1)
+    ax2 = ax.twinx()
+    if edges is None:
+        ax.plot(t, x1, lw=0.8, label="bit $x_1$ [mm]")
+        ax.plot(t, x2, lw=0.8, label="striker $x_2$ [mm]")
+        ax2.plot(t, u, color="k", lw=0.6, alpha=0.7, label="bit velocity $\\dot x$ [m/s]")
+    else:  # too many cycles to draw one by one: each quantity's range over every cycle, a band in time
+        for y, color, label in ((x1, "tab:blue", "bit $x_1$ [mm]"), (x2, "tab:orange", "striker $x_2$ [mm]")):
+            tc, lo, hi = _band(t, y, edges)
+            ax.fill_between(tc, lo, hi, color=color, alpha=0.45, lw=0, label=label)
+        tc, lo, hi = _band(t, u, edges)
+        ax2.plot(tc, hi, color="k", lw=0.8, label="bit velocity $\\dot x$ [m/s]")
+        ax2.plot(tc, lo, color="k", lw=0.8)
+        ax.text(0.01, 0.97, f"{edges.size - 1} bins: the range of each\nquantity over every 1.5 cycles",
+                transform=ax.transAxes, ha="left", va="top", fontsize=8, color="0.3")
     ax.set_xlabel("time t [s]")
     ax.set_ylabel("displacement relative to drive [mm]")
-    ax2 = ax.twinx()
-    ax2.plot(t, result.bit_velocity[w], color="k", lw=0.6, alpha=0.7, label="bit velocity $\\dot x$ [m/s]")
     ax2.set_ylabel("absolute bit velocity [m/s]")
     stick = result.mode[w] == STICK
     if np.any(stick):
@@ -38,6 +50,35 @@ def plot_time_history(result: Result, ax: Any = None, t_from: float = 0.0) -> An
     ax.legend(lines[0] + lines2[0], lines[1] + lines2[1], loc="lower left", bbox_to_anchor=(0.0, 1.0),
               fontsize=8, ncol=5, frameon=False, borderaxespad=0.2)
     return ax
+
+
+#: Above this many cycles in view, a time history draws each quantity's range per cycle instead of the curve
+#: (60 s of the paper's case is 280 cycles: drawn one by one they fill the panel solid).
+MAX_DRAWN_CYCLES = 40
+
+
+def _cycle_bins(t: np.ndarray, y: np.ndarray) -> np.ndarray | None:
+    """Edges of bins of about 1.5 cycles each (the cycle from the count of ``y``'s upward mean crossings), or None
+    when few enough cycles are in view to draw them."""
+    if t.size < 3:
+        return None
+    s = np.sign(y - np.mean(y))
+    cycles = int(np.sum((s[:-1] < 0) & (s[1:] >= 0)))
+    if cycles <= MAX_DRAWN_CYCLES:
+        return None
+    n_bins = max(int(cycles / 1.5), 2)
+    return np.linspace(float(t[0]), float(t[-1]), n_bins + 1)
+
+
+def _band(t: np.ndarray, y: np.ndarray, edges: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Bin centres, minimum and maximum of ``y`` in each bin of ``edges`` (empty bins dropped)."""
+    k = np.clip(np.searchsorted(edges, t, side="right") - 1, 0, edges.size - 2)
+    lo = np.full(edges.size - 1, np.inf)
+    hi = np.full(edges.size - 1, -np.inf)
+    np.minimum.at(lo, k, y)
+    np.maximum.at(hi, k, y)
+    keep = np.isfinite(lo)
+    return 0.5 * (edges[:-1] + edges[1:])[keep], lo[keep], hi[keep]
 
 
 def plot_phase(result: Result, ax: Any = None, body: str = "bit", t_from: float = 0.0) -> Any:
