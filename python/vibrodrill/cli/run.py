@@ -45,7 +45,7 @@ def _reached(r: Result) -> float:
 TREND_SPREAD = 0.01
 #: ... and whose values rank with time (Spearman's rho) beyond this is still drifting: a transient. Measured on the
 #: paper's scenes (from rest, and launched 1e-12 off): the build-up of 5-30 s runs has rho 0.97-1.00 and spreads of
-#: 2-37 %; the irregular motion of 60-120 s runs |rho| <= 0.17; a settled cycle a spread below 1e-4.
+#: 2-37 %; the irregular motion of 60-120 s runs abs(rho) <= 0.17; a settled cycle a spread below 1e-4.
 TREND_RHO = 0.5
 
 
