@@ -215,3 +215,25 @@ def test_progress_default_draws_on_a_terminal_stream_only():
             bar.step()
         assert ("work 2/2" in stream.text) is tty
     np.testing.assert_equal(Path(__file__).exists(), True)
+
+
+def test_progress_default_draws_in_a_jupyter_kernel(monkeypatch):
+    """A Jupyter kernel's streams are pipes, yet a person watches the notebook: the default bar is drawn there."""
+    import types
+
+    from vibrodrill._support import parallel
+
+    class ZMQInteractiveShell:  # the class name IPython's kernel shell has
+        pass
+
+    fake = types.ModuleType("IPython")
+    fake.get_ipython = ZMQInteractiveShell  # type: ignore[attr-defined]
+    monkeypatch.setitem(sys.modules, "IPython", fake)
+
+    class Pipe:
+        def isatty(self) -> bool:
+            return False
+
+    assert parallel.watched(Pipe())  # type: ignore[arg-type]
+    monkeypatch.delitem(sys.modules, "IPython")
+    assert not parallel.watched(Pipe())  # type: ignore[arg-type]
