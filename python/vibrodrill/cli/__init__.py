@@ -30,36 +30,36 @@ DESCRIPTION = (
 )
 #: The sub-commands, in the order ``vibrodrill --help`` lists them.
 COMMANDS = (run, paper, sweep, regime_map, continue_, atlas)
-#: The examples at the end of each command's ``--help``, with what each costs on 2 cores.
+#: The examples at the end of each command's ``--help``, with what each took here (2 cores, shared).
 EXAMPLES: dict[str, tuple[str, ...]] = {
     "run": (
-        "vibrodrill run --out results                          # the paper's case, 60 s (about 1 s)",
+        "vibrodrill run --out results                          # the paper's case, 60 s, with its figure (~8 s)",
         "vibrodrill run --no-impact --t-end 30 --out no_impact # eq 5's system alone",
         "vibrodrill run --set beta=0.6 --set frequency_ratio=0.75 --set gap=0.02 --set v_cr=3 --out cycle",
         "                                                      # the README's stable limit cycle",
     ),
     "paper": (
-        "vibrodrill paper --out paper                          # every figure and REPRODUCTION.md (about 20 s)",
+        "vibrodrill paper --out paper                          # every figure and REPRODUCTION.md (~20 s)",
         "vibrodrill paper --quick --out paper_quick            # 12-s scenes: a smoke test",
     ),
     "sweep": (
-        "vibrodrill sweep m2 50 150 --n 21 --t-end 30          # the table on stdout (about 10 s)",
+        "vibrodrill sweep m2 50 150 --n 21 --t-end 30          # the table on stdout (~2 s)",
         "vibrodrill sweep beta 0.2 0.8 --n 31 --hold frequency_ratio --csv beta.csv --plot beta.png",
         "vibrodrill sweep v_cr 1 4 --n 61 --warm-start --direction both --plot v_cr.png",
     ),
     "regime-map": (
-        "vibrodrill regime-map --n 10 10 --t-end 30 --plot map.png   # 100 cells (about 30 s)",
+        "vibrodrill regime-map --n 10 10 --t-end 30 --plot map.png   # 100 cells (~9 s)",
         "vibrodrill regime-map --beta 0.25 0.4 --ratio 0.75 0.8 --n 8 8 --csv box.csv",
     ),
     "continue": (
         "vibrodrill continue gap 0.02 0.025 --set beta=0.6 --set frequency_ratio=0.75 --set v_cr=3 --n 6 \\",
-        "    --plot gap.png                                    # a stable stick-slip-impact cycle (about 10 s)",
-        "vibrodrill continue gap 0.0225 0.0245 --method arclength --set beta=0.6 --set frequency_ratio=0.75 \\",
-        "    --set v_cr=3 --csv branch.csv                     # through its fold, bifurcations located",
+        "    --plot gap.png                                    # the README cycle, period doubling near 0.0235 (~3 s)",
+        "vibrodrill continue mu 0.72 0.8 --method arclength --set gap=0.01 --set c0=60000 --plot fold.png",
+        "                                                      # through a fold, located (~5 s)",
     ),
     "atlas": (
-        "vibrodrill atlas --n 6 5 --t-end 20 --no-boundaries --out atlas_small   # a coarse atlas (about 1 min)",
-        "vibrodrill atlas --out atlas                          # the full atlas (19 x 17 cells: minutes)",
+        "vibrodrill atlas --n 6 5 --t-end 20 --no-boundaries --out atlas_small   # a coarse atlas (~7 s)",
+        "vibrodrill atlas --out atlas                          # the full atlas, 19 x 17 cells (minutes)",
     ),
 }
 _DEBUG_HELP = "on an error, show the Python traceback instead of the one-line message"
