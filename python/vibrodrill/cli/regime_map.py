@@ -48,10 +48,11 @@ def run(args: argparse.Namespace) -> int:
     )
 
     def figure() -> Any:
-        from ..paper.scenes import PAPER_BANDS
+        from ..analysis.grid import PAPER_BOX
         from ..plotting import plot_regime_map
 
-        return plot_regime_map(r, "beta", "frequency_ratio", bands=PAPER_BANDS).figure
+        # the box the atlas measures (the conclusions' beta 0.25-0.4 and the ratio rule), beta across as there
+        return plot_regime_map(r, "beta", "frequency_ratio", bands=PAPER_BOX).figure
 
     return finish_sweep(r, args, figure)
 

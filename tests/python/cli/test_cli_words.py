@@ -237,3 +237,22 @@ def test_progress_default_draws_in_a_jupyter_kernel(monkeypatch):
     assert parallel.watched(Pipe())  # type: ignore[arg-type]
     monkeypatch.delitem(sys.modules, "IPython")
     assert not parallel.watched(Pipe())  # type: ignore[arg-type]
+
+
+def test_the_cli_regime_map_draws_the_atlas_box_with_beta_across(tmp_path, monkeypatch, capsys):
+    """One box definition (analysis.grid.PAPER_BOX: beta 0.25-0.4, ratio 0.75-0.8) and one orientation (beta on
+    the horizontal axis) for the CLI's map and the atlas."""
+    import vibrodrill.plotting as plotting
+    from vibrodrill.analysis.grid import PAPER_BOX
+
+    seen = {}
+    real = plotting.plot_regime_map
+
+    def spy(res, x_axis, y_axis, ax=None, bands=None):
+        seen.update(x=x_axis, y=y_axis, bands=bands)
+        return real(res, x_axis, y_axis, ax=ax, bands=bands)
+
+    monkeypatch.setattr(plotting, "plot_regime_map", spy)
+    assert main(["regime-map", "--n", "2", "2", "--t-end", "2", "--no-progress", "--plot",
+                 str(tmp_path / "m.png")]) == 0
+    assert seen == {"x": "beta", "y": "frequency_ratio", "bands": PAPER_BOX}
