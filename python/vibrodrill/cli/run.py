@@ -81,6 +81,15 @@ def regime_line(s: Summary, r: Result) -> str:
     return f"{head}; settled over the window (the section does not trend)"
 
 
+def _settled(s: Summary, r: Result) -> dict[str, Any]:
+    """What ``regime_line`` decided, as data: the tail section's spread and rank correlation with time, and
+    whether the run settled (else the least ``t_end`` that could)."""
+    spread, rho = section_trend(r, s.t_from)
+    settled = not (spread > TREND_SPREAD and abs(rho) > TREND_RHO)
+    return {"settled": settled, "section_spread": spread, "section_rank_correlation": rho,
+            "t_end_at_least": None if settled else 2 * float(r.t[-1])}
+
+
 def _write(r: Result, p: Params, out: Path, args: argparse.Namespace, wall: float, stopped: str | None,
            figure: bool = True) -> list[str]:
     """summary.json, summary.txt and (if ``figure``, unless ``--no-plot``) run.png of ``r``; ``stopped`` says why
@@ -96,6 +105,7 @@ def _write(r: Result, p: Params, out: Path, args: argparse.Namespace, wall: floa
         "natural_frequencies_rad_s": {"undamped": nf.undamped, "damped": nf.damped},
         "partial_frequencies_rad_s": {"omega1": nf.omega1, "omega2": nf.omega2, "ratio": nf.ratio},
         "steady": asdict(s) if s is not None else None,
+        "settled": _settled(s, r) if s is not None else None,
         "stats": r.stats,
         "settings": r.settings,
         "wall_time_s": wall,

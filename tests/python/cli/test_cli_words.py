@@ -128,7 +128,10 @@ def test_a_short_run_is_labelled_unsettled_with_the_time_it_would_need(tmp_path,
     line = next(x for x in capsys.readouterr().out.splitlines() if x.startswith("regime:"))
     assert "unsettled" in line and "at least --t-end" in line
     need = float(line.split("at least --t-end ")[1].split()[0])
-    assert need > 5.0
+    import json
+
+    settled = json.loads((tmp_path / "summary.json").read_text())["settled"]
+    assert need > 5.0 and settled["settled"] is False and settled["t_end_at_least"] == need
 
 
 def test_a_settled_periodic_run_says_settled_not_unsettled():
