@@ -112,7 +112,7 @@ def test_sweep_without_outputs_prints_its_table_and_how_to_keep_it(capsys):
 
 
 def test_continue_that_finds_no_orbit_says_why_at_each_value_and_writes_no_figure(tmp_path, capsys):
-    """The issue's scene (v_cr = 3, m2 = 150 over gap 20-25 mm): no impact in the approach, at every value."""
+    """v_cr = 3, m2 = 150 over gap 20-25 mm: the striker never reaches the gap in the approach, at any value."""
     png = tmp_path / "c.png"
     assert main(["continue", "gap", "0.02", "0.025", "--n", "3", "--set", "v_cr=3", "--set", "m2=150",
                  "--no-progress", "--plot", str(png)]) == 0
