@@ -6,6 +6,7 @@ from dataclasses import dataclass
 
 from .. import _core
 from .._support.checks import require
+from .._support.display import html_repr, short_repr
 from ..core.params import Params
 
 
@@ -47,6 +48,9 @@ class NaturalFrequencies:
     sliding_growth_rate: tuple[float, float]
     sliding_frequency: tuple[float, float]
     friction_slope: float
+
+    __repr__ = short_repr
+    _repr_html_ = html_repr
 
 
 def _pair(values: list[float]) -> tuple[float, float]:

@@ -72,6 +72,9 @@ class Impacts(ReadOnlyArrays):
     bit_velocity: np.ndarray
     phase: np.ndarray
 
+    __repr__ = short_repr
+    _repr_html_ = html_repr
+
     def __len__(self) -> int:
         return int(self.t_on.size)
 

@@ -111,6 +111,9 @@ class Events:
     recovered: np.ndarray
     phi: np.ndarray | None = None
 
+    __repr__ = short_repr
+    _repr_html_ = html_repr
+
     def __post_init__(self) -> None:
         freeze(self)
 

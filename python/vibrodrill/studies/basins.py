@@ -28,7 +28,7 @@ from typing import Any
 import numpy as np
 
 from .._support.checks import check_range, positive_real, require, to_state
-from .._support.display import html_repr, text
+from .._support.display import html_repr, short_repr, text
 from .._support.frozen import ReadOnlyArrays
 from .._support.parallel import ProgressArg, check_workers, parallel_map
 from ..core.params import Params
@@ -96,6 +96,9 @@ class Attractor(ReadOnlyArrays):
     share: float
     cells: int
     y0: np.ndarray
+
+    __repr__ = short_repr
+    _repr_html_ = html_repr
 
     @property
     def description(self) -> str:

@@ -35,6 +35,7 @@ import numpy as np
 
 from .._core import IntegrationError
 from .._support.checks import check_range, count_at_least, require
+from .._support.display import html_repr, short_repr
 from .._support.frozen import ReadOnlyArrays
 from .._support.parallel import Progress, ProgressArg, parallel_map
 from ..analysis.grid import polyline_distance
@@ -228,6 +229,9 @@ class BoundaryCurve(ReadOnlyArrays):
     hold: str
     checks: BoundaryChecks
     start: BifurcationPoint
+
+    __repr__ = short_repr
+    _repr_html_ = html_repr
 
 
 def _test_function(kind: str, margin: str, n_impacts: int) -> Any:

@@ -16,6 +16,7 @@ from typing import Any
 import numpy as np
 
 from .._support.checks import count_at_least, finite_reals, require
+from .._support.display import html_repr, short_repr
 from .._support.parallel import ProgressArg
 from ..core.params import DEFAULT_HOLD, Hold, Params
 from .orbits import PeriodicOrbit, find_periodic_orbit
@@ -59,6 +60,9 @@ class Design:
     stable: bool
     rounds: list[SweepResult]
     feasible_points: int
+
+    __repr__ = short_repr
+    _repr_html_ = html_repr
 
 
 def design(

@@ -22,6 +22,7 @@ import numpy as np
 
 from .._core import IntegrationError, Interrupted
 from .._support.checks import finite_real, positive_real, reject, require
+from .._support.display import html_repr, short_repr
 from .._support.frozen import ReadOnlyArrays
 from ..analysis.lyapunov import largest_over
 from ..core.options import SolverOptions
@@ -79,6 +80,9 @@ class LyapunovSpectrum(ReadOnlyArrays):
     interval: float
     complete: bool
     settings: dict[str, Any]
+
+    __repr__ = short_repr
+    _repr_html_ = html_repr
 
     @property
     def largest(self) -> float:

@@ -612,6 +612,9 @@ class BifurcationPoint(ReadOnlyArrays):
     margin: str = ""
     hold: str = DEFAULT_HOLD
 
+    __repr__ = short_repr
+    _repr_html_ = html_repr
+
 
 class NoConvergence(Exception):
     """The corrector did not converge (the caller shrinks the step)."""

@@ -54,7 +54,9 @@ def _fake_basins() -> Basins:
 
 def _every_result(run, grid_sweep, branch):
     orbit = next(o for o in branch.orbits if o is not None)
-    return [run, vd.summarize(run), grid_sweep, orbit, branch, _fake_atlas(grid_sweep), _fake_basins()]
+    spectrum = vd.lyapunov_exponents(SLIP_CYCLE, 2.0, y0=orbit.state, t_transient=0.0)
+    return [run, vd.summarize(run), grid_sweep, orbit, branch, _fake_atlas(grid_sweep), _fake_basins(),
+            run.events, vd.impacts(run), vd.natural_frequencies(), spectrum]
 
 
 def test_reprs_are_one_short_line_without_array_dumps_or_numpy_scalar_spellings(run, grid_sweep, branch):
