@@ -237,9 +237,9 @@ def test_progress_default_draws_in_a_jupyter_kernel(monkeypatch):
         def isatty(self) -> bool:
             return False
 
-    assert parallel.watched(Pipe())  # type: ignore[arg-type]
+    assert parallel.person_watches(Pipe())  # type: ignore[arg-type]
     monkeypatch.delitem(sys.modules, "IPython")
-    assert not parallel.watched(Pipe())  # type: ignore[arg-type]
+    assert not parallel.person_watches(Pipe())  # type: ignore[arg-type]
 
 
 def test_the_cli_regime_map_draws_the_atlas_box_with_beta_across(tmp_path, monkeypatch, capsys):
