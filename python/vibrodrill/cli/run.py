@@ -73,11 +73,14 @@ def regime_line(s: Summary, r: Result) -> str:
         head = f"regime: {s.regime} (the Poincare section repeats with period {s.period_n})"
     else:
         head = f"regime: {s.regime} (no repeating Poincare section over t >= {s.t_from:g} s)"
+    need = f"run at least --t-end {2 * float(r.t[-1]):g}"
+    if s.regime == "unsettled":  # summarize's own reading: the sections have not settled
+        return f"{head}; the sections have not settled over the window, so there is no reading yet: {need}"
     spread, rho = section_trend(r, s.t_from)
     if spread > TREND_SPREAD and abs(rho) > TREND_RHO:
         way = "grows" if rho > 0 else "decays"
         return (f"{head}; unsettled: the section still {way} through the measured window (by {100 * spread:.0f} %), "
-                f"so this may be the transient's reading: run at least --t-end {2 * float(r.t[-1]):g}")
+                f"so this may be the transient's reading: {need}")
     return f"{head}; settled over the window (the section does not trend)"
 
 
@@ -85,7 +88,7 @@ def _settled(s: Summary, r: Result) -> dict[str, Any]:
     """What ``regime_line`` decided, as data: the tail section's spread and rank correlation with time, and
     whether the run settled (else the least ``t_end`` that could)."""
     spread, rho = section_trend(r, s.t_from)
-    settled = not (spread > TREND_SPREAD and abs(rho) > TREND_RHO)
+    settled = s.regime != "unsettled" and not (spread > TREND_SPREAD and abs(rho) > TREND_RHO)
     return {"settled": settled, "section_spread": spread, "section_rank_correlation": rho,
             "t_end_at_least": None if settled else 2 * float(r.t[-1])}
 

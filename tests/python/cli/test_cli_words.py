@@ -126,7 +126,7 @@ def test_a_short_run_is_labelled_unsettled_with_the_time_it_would_need(tmp_path,
     """5 s of the paper's case: the section's transient reaches into the measured window (t >= 2.5 s)."""
     assert main(["run", "--t-end", "5", "--no-plot", "--out", str(tmp_path)]) == 0
     line = next(x for x in capsys.readouterr().out.splitlines() if x.startswith("regime:"))
-    assert "unsettled" in line and "at least --t-end" in line
+    assert ("unsettled" in line or "have not settled" in line) and "at least --t-end" in line
     need = float(line.split("at least --t-end ")[1].split()[0])
     import json
 
