@@ -234,7 +234,8 @@ def test_the_atlas_command_interrupted_in_the_boundaries_exits_130_having_writte
     # The issue's command: SIGINT as the boundaries' line runs start (their bar appears on stderr), inside the
     # atlas command; it must say so, write what it had and exit 130.
     argv = ["atlas", "--n", "2", "2", "--beta", "0.55", "0.65", "--ratio", "0.72", "0.78", "--set", "gap=0.0235",
-            "--set", "v_cr=3", "--t-end", "10", "--no-lyapunov", "--workers", "2", "--out", str(tmp_path)]
+            "--set", "v_cr=3", "--t-end", "10", "--no-lyapunov", "--workers", "2", "--out", str(tmp_path),
+            "--progress"]  # the bar into the pipe: it is the marker (by default a pipe gets none)
     _, code, err = _interrupted_child("", argv=argv, marker="boundaries: lines", from_stderr=True)
     assert code == 130, err[-3000:]
     assert "interrupted" in err and (tmp_path / "atlas.json").exists()
