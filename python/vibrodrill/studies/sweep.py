@@ -35,7 +35,17 @@ import numpy as np
 
 from .. import _core
 from .._core import IntegrationError
-from .._support.checks import check_work, count_at_least, finite_real, require, to_state
+from .._support.checks import (
+    check_work,
+    count_at_least,
+    finite_real,
+    finite_reals,
+    require,
+    to_choice,
+    to_flag,
+    to_state,
+    wrong_type,
+)
 from .._support.display import html_repr, text
 from .._support.frozen import ReadOnlyArrays
 from .._support.optional import optional_import
@@ -212,14 +222,12 @@ class SweepResult(ReadOnlyArrays):
 
     def column(self, name: str) -> np.ndarray:
         """One column of the table (read-only array of length ``len(self)``)."""
-        if name not in self.table:
-            raise ValueError(f"name = {name!r} is out of range: must be one of {list(self.table)}")
+        to_choice("name", name, list(self.table))
         return self.table[name]
 
     def section(self, name: str) -> tuple[np.ndarray, ...]:
         """The per-point samples of one Poincare section (``"impact_velocity"`` or ``"stick_x1"``)."""
-        if name not in self.sections:
-            raise ValueError(f"section = {name!r} is out of range: must be one of {list(self.sections)}")
+        to_choice("section", name, list(self.sections))
         return self.sections[name]
 
     def as_grid(self, name: str) -> np.ndarray:
@@ -505,23 +513,24 @@ def reduce_point(task: PointTask, r: Result, before: Sections | None = None) -> 
 
 
 def _grid_points(grid: Mapping[str, Any]) -> tuple[tuple[str, ...], list[dict[str, float]], tuple[int, ...]]:
-    if not isinstance(grid, Mapping) or not grid:
+    if not isinstance(grid, Mapping):
+        raise wrong_type("grid", grid, "a non-empty dict axis name -> values")
+    if not grid:
         raise ValueError(f"grid = {grid!r} is out of range: must be a non-empty dict axis name -> values")
     names = tuple(grid)
     check_axis_names(names, "grid")
     for name in names:
         raw = grid[name]
-        if isinstance(raw, (str, bytes)) or np.ndim(raw) != 1:
-            raise ValueError(f"grid[{name!r}] = {raw!r} is out of range: must be a 1-D sequence of numbers")
+        if isinstance(raw, (str, bytes, Mapping, set, frozenset)) or not hasattr(raw, "__len__"):
+            raise wrong_type(f"grid[{name!r}]", raw, "a 1-D sequence of numbers")
     lengths = [len(grid[name]) for name in names]
     check_work("grid", "{" + ", ".join(f"{k!r}: <{m} values>" for k, m in zip(names, lengths)) + "}",
                math.prod(lengths), POINT_BYTES, "points")
     columns: list[list[float]] = []
     for name in names:
-        raw = grid[name]
-        values = [finite_real(f"grid[{name!r}][{i}]", v) for i, v in enumerate(raw)]
+        values = finite_reals(f"grid[{name!r}]", grid[name])
         if not values:
-            raise ValueError(f"grid[{name!r}] = {raw!r} is out of range: must hold at least one value")
+            raise ValueError(f"grid[{name!r}] = {grid[name]!r} is out of range: must hold at least one value")
         columns.append(values)
     points = [dict(zip(names, combo)) for combo in itertools.product(*columns)]
     return names, points, tuple(len(c) for c in columns)
@@ -532,7 +541,9 @@ def _explicit_points(points: Sequence[Mapping[str, Any]]) -> tuple[tuple[str, ..
         raise ValueError(f"points = {points!r} is out of range: must be a non-empty list of dicts")
     check_work("points", f"<{len(points)} points>", len(points), POINT_BYTES, "points")
     first = points[0]
-    if not isinstance(first, Mapping) or not first:
+    if not isinstance(first, Mapping):
+        raise wrong_type("points[0]", first, "a non-empty dict axis name -> value")
+    if not first:
         raise ValueError(
             f"points[0] = {first!r} is out of range: must be a non-empty dict axis name -> value"
         )
@@ -540,7 +551,9 @@ def _explicit_points(points: Sequence[Mapping[str, Any]]) -> tuple[tuple[str, ..
     check_axis_names(names, "points")
     out: list[dict[str, float]] = []
     for i, pt in enumerate(points):
-        if not isinstance(pt, Mapping) or set(pt) != set(names):
+        if not isinstance(pt, Mapping):
+            raise wrong_type(f"points[{i}]", pt, f"a dict with exactly the keys {list(names)}")
+        if set(pt) != set(names):
             raise ValueError(
                 f"points[{i}] = {pt!r} is out of range: must be a dict with exactly the keys {list(names)}"
             )
@@ -577,7 +590,7 @@ def check_solver(solver: Mapping[str, Any] | None, base: Params) -> tuple[dict[s
     (a bad value raises ``ValueError`` naming it), and the core's options they make. ``"auto"`` is resolved per
     point by ``simulate``, so it is checked as the method it picks for the base parameters."""
     if solver is not None and not isinstance(solver, Mapping):
-        raise ValueError(f"solver = {solver!r} is out of range: must be a dict of solver options")
+        raise wrong_type("solver", solver, "a dict of solver options")
     solver_d = dict(solver or {})
     for key in solver_d:
         if key not in _SOLVER_KEYS:
@@ -600,9 +613,7 @@ def _check_samples(t_end: float, t_settle: float, dt: float, core_options: _core
 
 def _check_metrics(metrics: Mapping[str, MetricFn] | None) -> dict[str, MetricFn]:
     if metrics is not None and not isinstance(metrics, Mapping):
-        raise ValueError(
-            f"metrics = {metrics!r} is out of range: must be a dict name -> callable(Result) -> float"
-        )
+        raise wrong_type("metrics", metrics, "a dict name -> callable(Result) -> float")
     user = dict(metrics or {})
     for name, fn in user.items():
         if not isinstance(name, str) or not name or name in _RESERVED:
@@ -1067,8 +1078,7 @@ def _plan(
 
 def _check_flags(**flags: Any) -> None:
     for name, flag in flags.items():
-        if not isinstance(flag, bool):
-            raise ValueError(f"{name} = {flag!r} is out of range: must be True or False")
+        to_flag(name, flag)
 
 
 def _check_walk(
@@ -1078,8 +1088,7 @@ def _check_walk(
     [s] (NaN for a cold sweep)."""
     _check_flags(warm_start=walk.warm_start, stop_when_periodic=walk.stop_when_periodic,
                  confirm_irregular=walk.confirm_irregular)
-    if walk.direction not in DIRECTIONS:
-        raise ValueError(f"direction = {walk.direction!r} is out of range: must be one of {list(DIRECTIONS)}")
+    to_choice("direction", walk.direction, DIRECTIONS)
     if walk.warm_start and shape is None:
         raise ValueError("warm_start = True is out of range with points: it needs a grid (lines along its last axis)")
     if not walk.warm_start:
