@@ -2,10 +2,10 @@
 # Set up a fresh Debian 12 machine: system libraries (SUNDIALS 6.4, Eigen, GoogleTest, Google Benchmark),
 # SUNDIALS once more from Debian's source package of the installed version, built as Debian meant it (-O2;
 # scripts/build_sundials.sh, once, into ~/.cache/vibrodrill; without network the system's -O0 library is used and
-# configure says so), a virtual environment in .venv, and vibrodrill installed into it with its test extras
-# (pytest and the tools of the gates in scripts/test.sh: ruff, mypy with stubtest, Sphinx with numpydoc and
-# myst-parser), the gate tools at the versions of constraints/gates.txt (a tool's new release must not change a
-# gate's verdict by accident).
+# configure says so), a virtual environment in .venv, and vibrodrill installed into it with its runtime
+# dependencies alone (numpy, matplotlib, tqdm). scripts/test.sh adds the test extras its gates need, the gate tools
+# at the versions of constraints/gates.txt; the optional extras by use are [pandas], [xarray], [dask] and [all]
+# (pip install ".[xarray]").
 set -euo pipefail
 cd "$(dirname "$0")/.."
 SUDO=""
@@ -33,7 +33,5 @@ if bash scripts/build_sundials.sh >/dev/null; then
 fi
 .venv/bin/python -m pip install -q --upgrade pip
 echo "== building and installing vibrodrill into .venv"
-.venv/bin/python -m pip install -q -c constraints/gates.txt "${sundials[@]}" ".[test]"
-.venv/bin/python -m ruff --version
-.venv/bin/python -c "import mypy.stubtest, myst_parser, numpydoc, sphinx; print('sphinx', sphinx.__version__)"
+.venv/bin/python -m pip install -q "${sundials[@]}" .
 .venv/bin/python -c "import vibrodrill; print('vibrodrill', vibrodrill.__version__, 'ready, SUNDIALS:', vibrodrill._core.SUNDIALS_BUILD)"

@@ -33,6 +33,7 @@ from .studies.census import Census, CensusOptions, orbit_census
 from .studies.design import Design, design
 from .studies.lyapunov import LyapunovSpectrum, lyapunov_exponents
 from .studies.orbits import BifurcationPoint, Branch, PeriodicOrbit, continue_orbit, find_periodic_orbit
+from .studies.storage import load, save
 from .studies.sweep import SweepResult, sweep
 
 if TYPE_CHECKING:
@@ -91,11 +92,13 @@ __all__ = [
     "design",
     "find_periodic_orbit",
     "impacts",
+    "load",
     "lyapunov_exponents",
     "natural_frequencies",
     "orbit_census",
     "plotting",
     "reproduce",
+    "save",
     "simulate",
     "summarize",
     "sweep",

@@ -43,7 +43,7 @@ def test_all_holds_entry_points_types_and_errors_only():
         "SolverError", "ZenoError", "BudgetError", "plotting", "__version__", "lyapunov_exponents",
         "LyapunovSpectrum", "atlas", "basins", "Atlas", "Attractor", "Basins",
         "BifurcationPoint", "boundaries", "continue_boundary", "BoundaryCurve", "orbit_census", "Census",
-        "CensusOptions",
+        "CensusOptions", "save", "load",
     }
     assert set(vd.__all__) <= expected and expected - set(vd.__all__) <= {"SolverOptions"}
     for name in vd.__all__:

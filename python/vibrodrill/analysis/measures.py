@@ -11,6 +11,7 @@ from typing import NamedTuple
 import numpy as np
 
 from .._support.checks import finite_real, positive_real, reject, require, to_real
+from .._support.display import html_repr, short_repr
 from .._support.frozen import ReadOnlyArrays
 from ..core.simulation import STICK, Result
 from .lyapunov import largest_over
@@ -104,6 +105,9 @@ class Impacts(ReadOnlyArrays):
     impulse: np.ndarray
     bit_velocity: np.ndarray
     phase: np.ndarray
+
+    __repr__ = short_repr
+    _repr_html_ = html_repr
 
     def __len__(self) -> int:
         return int(self.t_on.size)
@@ -412,6 +416,9 @@ class Summary:
     lyapunov_spread: float = float("nan")
     settled: bool = True
 
+    __repr__ = short_repr
+    _repr_html_ = html_repr
+
 
 def failed_summary(t_from: float = float("nan")) -> Summary:
     """The summary recorded for a run that raised an ``IntegrationError`` (regime ``"failed"``)."""
@@ -531,6 +538,13 @@ def summarize(
         For ``result`` not a ``Result``.
     ValueError
         For fewer than 3 samples, or ``t_from`` outside the samples.
+
+    Examples
+    --------
+    >>> import vibrodrill as vd
+    >>> s = vd.summarize(vd.simulate(vd.Params(impact=False), t_end=30.0))   # over t = 15-30 s
+    >>> round(s.frequency, 1)                            # rad/s; the paper's no-impact cycle: 29.29
+    29.3
     """
     return summarize_with_sections(result, t_from, section_rtol, before=before)[0]
 

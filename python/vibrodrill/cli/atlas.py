@@ -14,6 +14,8 @@ from ._assign import base_params
 from ._common import (
     EXIT_INTERRUPTED,
     EXIT_OK,
+    add_progress_option,
+    created,
     finite_number,
     interrupt_reported_by_the_command,
     output_dir,
@@ -48,7 +50,7 @@ def run(args: argparse.Namespace) -> int:
             census=not args.no_census,
             census_options={"launches": args.census_launches, "max_period": args.census_period},
             workers=args.workers,
-            progress=not args.no_progress,
+            progress=args.progress,
         )
     wall = time.perf_counter() - t0
     print_sweep_report(a.sweep, f"atlas over beta [{args.beta[0]:g}, {args.beta[1]:g}] x ratio "
@@ -77,7 +79,7 @@ def run(args: argparse.Namespace) -> int:
     for key, value in n.items():
         if key.startswith("box_distance_to_") and key not in ("box_distance_to_stable", "box_distance_to_unstable"):
             print(f"{key}: {value:.3g}")
-    a.to_csv(out / "atlas.csv")
+    a.to_csv(created(out, folder=True) / "atlas.csv")
     a.to_json(out / "atlas.json")
     from ..plotting import plot_atlas, save_figure
 
@@ -88,6 +90,11 @@ def run(args: argparse.Namespace) -> int:
         say(f"interrupted: {done} of {len(a.sweep)} cells finished; wrote them to {out} ({', '.join(_FILES)})")
         return EXIT_INTERRUPTED
     return EXIT_OK
+
+
+def _pair(values: Any) -> str:
+    """``0.1 1`` for a range's default in --help, spelt as it is typed (not as a Python tuple)."""
+    return " ".join(f"{v:g}" for v in values)
 
 
 def register(subparsers: Any) -> None:
@@ -101,9 +108,10 @@ def register(subparsers: Any) -> None:
     )
     ap.add_argument("--out", default="atlas", help="output folder (default ./atlas)")
     ap.add_argument("--beta", type=finite_number, nargs=2, default=DEFAULT_AXES["beta"], metavar=("LO", "HI"),
-                    help="mass ratio range (default %(default)s)")
+                    help=f"mass ratio range (default {_pair(DEFAULT_AXES['beta'])})")
     ap.add_argument("--ratio", type=finite_number, nargs=2, default=DEFAULT_AXES["frequency_ratio"],
-                    metavar=("LO", "HI"), help="frequency ratio range (default %(default)s)")
+                    metavar=("LO", "HI"),
+                    help=f"frequency ratio range (default {_pair(DEFAULT_AXES['frequency_ratio'])})")
     ap.add_argument("--n", type=int, nargs=2, default=(19, 17), metavar=("NB", "NR"),
                     help="values of beta and of the ratio (default 19 17)")
     ap.add_argument("--t-end", type=finite_number, default=60.0, metavar="T",
@@ -121,5 +129,5 @@ def register(subparsers: Any) -> None:
                     help="launches over the state space per cell (default %(default)s)")
     ap.add_argument("--census-period", type=int, default=DEFAULT_CENSUS["max_period"], metavar="Q",
                     help="longest orbit looked for, in impacts per period (default %(default)s)")
-    ap.add_argument("--no-progress", action="store_true", help="no progress bar on stderr")
+    add_progress_option(ap)
     ap.set_defaults(func=run)

@@ -19,6 +19,7 @@ from ._common import (
     add_hold_option,
     add_run_options,
     check_outputs,
+    created,
     interrupt_reported_by_the_command,
     refuse_overridden_sets,
     say,
@@ -32,15 +33,15 @@ def run(args: argparse.Namespace) -> int:
     if args.n < 2:
         raise ValueError(f"--n = {args.n} is out of range: must be >= 2")
     refuse_overridden_sets(args.set, [args.param])
-    base = base_params(args.set)
+    base = base_params(args.set, args.hold)
     check_outputs(args)
     values = np.linspace(args.start, args.stop, args.n)
     with interrupt_reported_by_the_command():
         if args.method == "arclength":
-            branch = continue_orbit(base, args.param, [args.start, args.stop], progress=not args.no_progress,
+            branch = continue_orbit(base, args.param, [args.start, args.stop], progress=args.progress,
                                     hold=args.hold, method="arclength", max_points=args.max_points)
         else:
-            branch = continue_orbit(base, args.param, values, progress=not args.no_progress, hold=args.hold)
+            branch = continue_orbit(base, args.param, values, progress=args.progress, hold=args.hold)
     found = sum(o is not None for o in branch.orbits)
     stable = sum(bool(o is not None and o.stable) for o in branch.orbits)
     if branch.method == "arclength":
@@ -55,8 +56,11 @@ def run(args: argparse.Namespace) -> int:
               f"{stable} stable")
         for v, kind in branch.bifurcations:
             print(f"  {kind} near {args.param} = {v:.6g}")
+        for v, why in zip(branch.values, branch.failures):
+            if why:
+                print(f"  no orbit at {args.param} = {v:.6g}: {why}")
     if args.csv:
-        with open(args.csv, "w", newline="") as fh:
+        with open(created(args.csv), "w", newline="") as fh:
             w = csv.writer(fh)
             w.writerow([args.param, "period", "stable", "max_multiplier", "x1", "v1", "v2"])
             for v, o in zip(branch.values, branch.orbits):
@@ -64,14 +68,16 @@ def run(args: argparse.Namespace) -> int:
                                   ["", "", "", "", "", ""]))
         print(f"table: {args.csv}")
     interrupted = branch.interrupted
-    if args.plot:
+    if args.plot and not found:
+        say(f"figure not written: no orbit was found, so {args.plot} would show nothing")
+    elif args.plot:
         from ..plotting import plot_branch, save_figure
 
         sw = None
         if args.with_sweep and not interrupted:  # the same axis and the same hold: one family of parameters
             with interrupt_reported_by_the_command():
                 sw = sweep(base, grid={args.param: values}, t_end=args.t_end, workers=args.workers,
-                           progress=not args.no_progress, hold=args.hold)
+                           progress=args.progress, hold=args.hold)
             interrupted = sw.interrupted
         ax = plot_branch(branch, sweep_result=sw)
         ax.set_title(f"periodic vibro-impact orbit continued in {args.param}", fontsize=10)

@@ -9,7 +9,7 @@ import time
 from pathlib import Path
 from typing import Any
 
-from ._common import EXIT_FAILURE, EXIT_INTERRUPTED, EXIT_OK, output_dir, say
+from ._common import EXIT_FAILURE, EXIT_INTERRUPTED, EXIT_OK, add_progress_option, output_dir, say
 
 
 def run(args: argparse.Namespace) -> int:
@@ -27,7 +27,7 @@ def run(args: argparse.Namespace) -> int:
         out = output_dir(args.out, "--out")
     t0 = time.perf_counter()
     try:
-        res = paper.reproduce(out, progress=not args.quiet, quick=args.quick)
+        res = paper.reproduce(out, progress=False if args.quiet else args.progress, quick=args.quick)
     except KeyboardInterrupt:
         say(f"interrupted: the report needs every run; the figures written so far are in {out}")
         return EXIT_INTERRUPTED
@@ -52,12 +52,18 @@ def run(args: argparse.Namespace) -> int:
 
 def register(subparsers: Any) -> None:
     """Add ``paper`` to ``vibrodrill``'s sub-commands."""
-    paper = subparsers.add_parser("paper", help="reproduce the paper's section 4: Figs 6-27, calibration, "
-                                  "REPRODUCTION.md")
+    paper = subparsers.add_parser(
+        "paper",
+        help="reproduce the paper's section 4: Figs 6-27, calibration, REPRODUCTION.md",
+        description="Regenerate the counterpart of every figure of the paper's section 4 (Figs 6-27), the "
+        "calibration sweeps of v_cr and the gap, a regime map over beta and omega2/omega1, and REPRODUCTION.md: "
+        "one row per number or claim of the paper with the value reproduced, a verdict and the evidence.",
+    )
     paper.add_argument("--out", default="paper", help="output folder (default ./paper)")
     paper.add_argument("--check", metavar="DIR", default=None,
                        help="regenerate into a scratch folder and compare with DIR/REPRODUCTION.md, number by "
                        "number (exit 1 if it is stale); nothing is written to DIR")
     paper.add_argument("--quick", action="store_true", help="12-s scenes and coarse sweeps (a smoke test)")
-    paper.add_argument("--quiet", action="store_true", help="no progress lines")
+    paper.add_argument("--quiet", action="store_true", help="no progress bar (as --no-progress)")
+    add_progress_option(paper)
     paper.set_defaults(func=run)

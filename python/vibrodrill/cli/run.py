@@ -12,21 +12,85 @@ from dataclasses import asdict
 from pathlib import Path
 from typing import Any
 
+import numpy as np
+
 from .._core import IntegrationError
 from .._support.jsonio import write_json
 from .._version import __version__
-from ..analysis import natural_frequencies, summarize
+from ..analysis import Summary, natural_frequencies, summarize
+from ..analysis.signal import local_maxima
 from ..core.options import METHODS
 from ..core.params import Params
 from ..core.simulation import Result, simulate
 from ._assign import base_params
-from ._common import EXIT_FAILURE, EXIT_INTERRUPTED, EXIT_OK, finite_number, output_dir, say
+from ._common import (
+    EXIT_FAILURE,
+    EXIT_INTERRUPTED,
+    EXIT_OK,
+    add_hold_option,
+    created,
+    finite_number,
+    output_dir,
+    say,
+)
 
 
 def _reached(r: Result) -> float:
     """The last time the run settled [s]: its last sample or event."""
     times = [float(a[-1]) for a in (r.t, r.events.t) if a.size]
     return max(times) if times else 0.0
+
+
+#: A tail whose Poincare section (the bit's velocity maxima) spans more than this share of its mean ...
+TREND_SPREAD = 0.01
+#: ... and whose values rank with time (Spearman's rho) beyond this is still drifting: a transient. Measured on the
+#: paper's scenes (from rest, and launched 1e-12 off): the build-up of 5-30 s runs has rho 0.97-1.00 and spreads of
+#: 2-37 %; the irregular motion of 60-120 s runs abs(rho) <= 0.17; a settled cycle a spread below 1e-4.
+TREND_RHO = 0.5
+
+
+def section_trend(r: Result, t_from: float) -> tuple[float, float]:
+    """(spread, rho) of the run's Poincare section over ``t >= t_from``: the spread of the bit's velocity maxima
+    relative to their mean [-], and the rank correlation of those maxima with time (0 when they do not vary)."""
+    tm, um = local_maxima(np.asarray(r.t), np.asarray(r.bit_velocity))
+    w = um[tm >= t_from]
+    if w.size < 4 or not np.mean(w):
+        return 0.0, 0.0
+    spread = float(np.ptp(w) / abs(np.mean(w)))
+    if spread < 1e-6:
+        return spread, 0.0
+    ranks = np.argsort(np.argsort(w))
+    return spread, float(np.corrcoef(np.arange(w.size), ranks)[0, 1])
+
+
+def regime_line(s: Summary, r: Result) -> str:
+    """The summary's regime line: the period of the Poincare section (the bit's velocity maxima) when it repeats,
+    what was looked for when it does not, and whether the run has settled. A section that still trends over the
+    measured window (it spans more than ``TREND_SPREAD`` of its mean and ranks with time beyond ``TREND_RHO``:
+    the build-up from rest) has not: the reading may be the transient's, and the line names the least
+    ``--t-end`` that could settle it (twice this run's: its whole window is still inside the transient)."""
+    if s.period_n > 0:
+        head = f"regime: {s.regime} (the Poincare section repeats with period {s.period_n})"
+    else:
+        head = f"regime: {s.regime} (no repeating Poincare section over t >= {s.t_from:g} s)"
+    need = f"run at least --t-end {2 * float(r.t[-1]):g}"
+    if s.regime == "unsettled":  # summarize's own reading: the sections have not settled
+        return f"{head}; the sections have not settled over the window, so there is no reading yet: {need}"
+    spread, rho = section_trend(r, s.t_from)
+    if spread > TREND_SPREAD and abs(rho) > TREND_RHO:
+        way = "grows" if rho > 0 else "decays"
+        return (f"{head}; unsettled: the section still {way} through the measured window (by {100 * spread:.0f} %), "
+                f"so this may be the transient's reading: {need}")
+    return f"{head}; settled over the window (the section does not trend)"
+
+
+def _settled(s: Summary, r: Result) -> dict[str, Any]:
+    """What ``regime_line`` decided, as data: the tail section's spread and rank correlation with time, and
+    whether the run settled (else the least ``t_end`` that could)."""
+    spread, rho = section_trend(r, s.t_from)
+    settled = s.regime != "unsettled" and not (spread > TREND_SPREAD and abs(rho) > TREND_RHO)
+    return {"settled": settled, "section_spread": spread, "section_rank_correlation": rho,
+            "t_end_at_least": None if settled else 2 * float(r.t[-1])}
 
 
 def _write(r: Result, p: Params, out: Path, args: argparse.Namespace, wall: float, stopped: str | None,
@@ -44,6 +108,7 @@ def _write(r: Result, p: Params, out: Path, args: argparse.Namespace, wall: floa
         "natural_frequencies_rad_s": {"undamped": nf.undamped, "damped": nf.damped},
         "partial_frequencies_rad_s": {"omega1": nf.omega1, "omega2": nf.omega2, "ratio": nf.ratio},
         "steady": asdict(s) if s is not None else None,
+        "settled": _settled(s, r) if s is not None else None,
         "stats": r.stats,
         "settings": r.settings,
         "wall_time_s": wall,
@@ -62,7 +127,7 @@ def _write(r: Result, p: Params, out: Path, args: argparse.Namespace, wall: floa
     if s is not None:
         lines += [
             f"steady cycle frequency (t >= {s.t_from:g} s, {s.cycles} cycles): {s.frequency:.2f} rad/s",
-            f"regime: {s.regime} (Poincare section period {s.period_n}; 0 = none found)",
+            regime_line(s, r),
             f"stick fraction: {s.stick_fraction:.3f}",
             f"impacts per cycle: {s.impacts_per_cycle:.2f}",
             f"striker velocity swing: {s.striker_velocity_swing:.2f} m/s",
@@ -74,7 +139,7 @@ def _write(r: Result, p: Params, out: Path, args: argparse.Namespace, wall: floa
         f"events: {r.stats['events']}, steps: {r.stats['steps']}, wall time {wall * 1e3:.0f} ms",
         f"method: {r.settings['method']}" + (f" (auto: {choice})" if choice else ""),
     ]
-    write_json(out / "summary.json", summary)
+    write_json(created(out, folder=True) / "summary.json", summary)
     (out / "summary.txt").write_text("\n".join(lines) + "\n")
     print("\n".join(lines))
     written = ["summary.txt", "summary.json"]
@@ -92,7 +157,7 @@ def _write(r: Result, p: Params, out: Path, args: argparse.Namespace, wall: floa
 def run(args: argparse.Namespace) -> int:
     """Simulate, summarise, and write the summary and (unless ``--no-plot``) the figure; after Ctrl-C or a run
     failure, write the partial run and return 130 or 1."""
-    p = base_params(args.set)
+    p = base_params(args.set, args.hold)
     if args.no_impact:
         p = p.replace(impact=False)
     out = output_dir(args.out, "--out")
@@ -133,7 +198,14 @@ def run(args: argparse.Namespace) -> int:
 
 def register(subparsers: Any) -> None:
     """Add ``run`` to ``vibrodrill``'s sub-commands."""
-    run_ = subparsers.add_parser("run", help="simulate the paper's case; write summary.txt/json and run.png")
+    run_ = subparsers.add_parser(
+        "run",
+        help="simulate the paper's case; write summary.txt/json and run.png",
+        description="Simulate the paper's case (section 4.2.1, or with --set overrides) from rest, print the "
+        "natural and partial frequencies, the steady cycle's frequency, stick fraction, impacts per cycle and "
+        "striker swing over the run's second half, and write summary.txt, summary.json and run.png (time "
+        "history and phase portraits) into --out.",
+    )
     run_.add_argument("--t-end", type=finite_number, default=60.0, help="simulated time [s] (default 60)")
     run_.add_argument("--out", default="results", help="output folder (default ./results)")
     run_.add_argument("--method", choices=("auto", *METHODS), default="auto",
@@ -146,5 +218,6 @@ def register(subparsers: Any) -> None:
     run_.add_argument("--no-impact", action="store_true", help="the no-impact system of eq 5")
     run_.add_argument("--set", action="append", default=[], metavar="NAME=VALUE",
                       help="override a parameter, e.g. --set m2=75 --set gap=0.02")
+    add_hold_option(run_)
     run_.add_argument("--no-plot", action="store_true", help="skip the figure")
     run_.set_defaults(func=run)

@@ -27,9 +27,10 @@ from typing import Any
 
 import numpy as np
 
-from .._support.checks import check_range, check_resolution, count_at_least, renamed, require
+from .._support.checks import check_range, check_resolution, check_work, count_at_least, renamed, require
+from .._support.display import html_repr, text
 from .._support.frozen import ReadOnlyArrays
-from .._support.jsonio import json_float, jsonable, write_json
+from .._support.jsonio import jsonable, write_json
 from .._support.parallel import ProgressArg
 from ..analysis.grid import PAPER_BOX, box_numbers, distance_to_box
 from ..core.params import Params, check_axis_names
@@ -70,7 +71,7 @@ class Atlas(ReadOnlyArrays):
         The computed boundary curves in the plane (:func:`vibrodrill.boundaries`); empty when not computed.
     box : dict of str to (float, float)
         The paper's claimed box on the plane's axes (``PAPER_BOX``), or the one given.
-    numbers : dict of str to float
+    numbers : dict of str to float or int
         :func:`box_numbers` of the grid (the box against the stable region), plus ``box_distance_to_<kind>``
         for each kind of boundary curve: the shortest distance from the box to the curve's points [-];
         ``sweep_stable_cells``: the cells the sweep from rest reads ``STABLE_REGIME``; with the census also
@@ -114,6 +115,17 @@ class Atlas(ReadOnlyArrays):
             f"curves={len(self.curves)}, lyapunov={self.lyapunov is not None}, interrupted={self.interrupted})"
         )
 
+    _repr_html_ = html_repr
+
+    def _display_rows(self) -> list[tuple[str, Any]]:
+        x, y = self.values
+        return [("axes", text(f"{self.axes[0]} {x.min():.6g} to {x.max():.6g}, {self.axes[1]} {y.min():.6g} to "
+                              f"{y.max():.6g}")), ("shape", self.stable.shape),
+                ("box", text(", ".join(f"{k} {lo:.6g} to {hi:.6g}" for k, (lo, hi) in self.box.items()))),
+                ("numbers", self.numbers), ("curves", text(", ".join(str(c.kind) for c in self.curves) or "none")),
+                ("lyapunov", self.lyapunov is not None), ("interrupted", self.interrupted),
+                ("wall_time", text(f"{self.wall_time:.3g} s"))]
+
     def summary(self) -> dict[str, Any]:
         """The atlas's answer as plain data (JSON-ready): the box, the numbers, the stable region's extent, the
         count of each regime, the curves (kind and points), what was computed and how long it took."""
@@ -132,7 +144,7 @@ class Atlas(ReadOnlyArrays):
             "axes": list(self.axes),
             "values": {self.axes[0]: [float(v) for v in x], self.axes[1]: [float(v) for v in y]},
             "box": {k: list(v) for k, v in self.box.items()},
-            "numbers": {k: json_float(v) for k, v in self.numbers.items()},
+            "numbers": jsonable(self.numbers),
             "stable_extent": extent,
             "regime_counts": dict(sorted(counts.items())),
             "curves": [
@@ -361,7 +373,7 @@ def atlas(
     solver: Mapping[str, Any] | None = None,
     executor: Executor | None = None,
     workers: int | None = None,
-    progress: ProgressArg = True,
+    progress: ProgressArg = None,
 ) -> Atlas:
     """The regime atlas of a design plane: where the drill hammers periodically and stably, and the paper's box.
 

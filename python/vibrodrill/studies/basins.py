@@ -29,6 +29,7 @@ from typing import Any
 import numpy as np
 
 from .._support.checks import check_range, check_resolution, positive_real, require, to_state
+from .._support.display import html_repr, short_repr, text
 from .._support.frozen import ReadOnlyArrays
 from .._support.parallel import ProgressArg, check_workers, parallel_map
 from ..analysis.measures import section_period
@@ -96,6 +97,9 @@ class Attractor(ReadOnlyArrays):
     share: float
     cells: int
     y0: np.ndarray
+
+    __repr__ = short_repr
+    _repr_html_ = html_repr
 
     @property
     def description(self) -> str:
@@ -233,6 +237,14 @@ class Basins(ReadOnlyArrays):
             f"interrupted={self.interrupted}, wall_time={self.wall_time:.3g})"
         )
 
+    _repr_html_ = html_repr
+
+    def _display_rows(self) -> list[tuple[str, Any]]:
+        return [("axes", self.axes), ("shape", self.labels.shape),
+                ("attractors", text("; ".join(a.description for a in self.attractors) or "none")),
+                ("failed cells", int(np.sum(self.errors != ""))), ("interrupted", self.interrupted),
+                ("wall_time", text(f"{self.wall_time:.3g} s")), ("params", self.params)]
+
     def table(self) -> dict[str, np.ndarray]:
         """The attractors as columns: ``label``, ``regime``, ``period``, ``share``, ``cells``, ``section_kind`` and
         ``section`` (each attractor's section points flattened, as text)."""
@@ -296,7 +308,7 @@ def basins(
     solver: Mapping[str, Any] | None = None,
     executor: Executor | None = None,
     workers: int | None = None,
-    progress: ProgressArg = True,
+    progress: ProgressArg = None,
 ) -> Basins:
     """Basins of attraction over a grid of initial states: the attractor reached from each, and their table.
 

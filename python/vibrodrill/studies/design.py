@@ -16,6 +16,7 @@ from typing import Any
 import numpy as np
 
 from .._support.checks import check_work, count_at_least, finite_reals, require
+from .._support.display import html_repr, short_repr
 from .._support.parallel import PartialInterrupt, ProgressArg
 from ..core.params import DEFAULT_HOLD, Hold, Params
 from .orbits import PeriodicOrbit, find_periodic_orbit
@@ -60,6 +61,9 @@ class Design:
     rounds: list[SweepResult]
     feasible_points: int
 
+    __repr__ = short_repr
+    _repr_html_ = html_repr
+
 
 def design(
     base: Params,
@@ -68,7 +72,7 @@ def design(
     n: int = 7,
     refine: int = 1,
     t_end: float = 60.0,
-    progress: ProgressArg = True,
+    progress: ProgressArg = None,
     hold: Hold = DEFAULT_HOLD,
     **sweep_kwargs: Any,
 ) -> Design:
