@@ -29,9 +29,11 @@ from .core.simulation import Events, Result, simulate
 from .studies.atlas import Atlas, atlas
 from .studies.basins import Attractor, Basins, basins
 from .studies.boundaries import BoundaryCurve, boundaries, continue_boundary
+from .studies.census import Census, CensusOptions, orbit_census
 from .studies.design import Design, design
 from .studies.lyapunov import LyapunovSpectrum, lyapunov_exponents
 from .studies.orbits import BifurcationPoint, Branch, PeriodicOrbit, continue_orbit, find_periodic_orbit
+from .studies.storage import load, save
 from .studies.sweep import SweepResult, sweep
 
 if TYPE_CHECKING:
@@ -64,6 +66,8 @@ __all__ = [
     "BoundaryCurve",
     "Branch",
     "BudgetError",
+    "Census",
+    "CensusOptions",
     "Design",
     "Events",
     "Impacts",
@@ -88,10 +92,13 @@ __all__ = [
     "design",
     "find_periodic_orbit",
     "impacts",
+    "load",
     "lyapunov_exponents",
     "natural_frequencies",
+    "orbit_census",
     "plotting",
     "reproduce",
+    "save",
     "simulate",
     "summarize",
     "sweep",

@@ -2,6 +2,7 @@
 
 import contextlib
 import io
+import os
 import re
 from pathlib import Path
 
@@ -12,14 +13,33 @@ README = Path(__file__).resolve().parents[2] / "README.md"
 
 
 @pytest.fixture(scope="module")
-def namespace() -> dict:
+def namespace(tmp_path_factory: pytest.TempPathFactory) -> dict:
     blocks = re.findall(r"```python\n(.*?)```", README.read_text(), flags=re.S)
     assert len(blocks) >= 4, "README lost its examples"
     ns: dict = {}
-    with contextlib.redirect_stdout(io.StringIO()), contextlib.redirect_stderr(io.StringIO()):
-        for code in blocks:
-            exec(compile(code, str(README), "exec"), ns)
+    here = os.getcwd()
+    os.chdir(tmp_path_factory.mktemp("readme"))  # the examples write files (vd.save) where they run
+    try:
+        with contextlib.redirect_stdout(io.StringIO()), contextlib.redirect_stderr(io.StringIO()):
+            for code in blocks:
+                exec(compile(code, str(README), "exec"), ns)
+    finally:
+        os.chdir(here)
     return ns
+
+
+def test_every_example_imports_what_it_uses():
+    """Each block runs alone in a fresh namespace as far as its names go: it imports np and vd itself."""
+    for code in re.findall(r"```python\n(.*?)```", README.read_text(), flags=re.S):
+        for name, module in (("np.", "numpy"), ("vd.", "vibrodrill")):
+            if name in code:
+                assert f"import {module}" in code or f", {module}" in code, code[:80]
+
+
+def test_notebook_example_shows_a_short_repr_and_saves_and_loads_the_run(namespace):
+    r, same = namespace["r"], namespace["same"]
+    assert repr(r).startswith("Result(samples=5001 at t = 0 to 5 s") and "method='dopri5'" in repr(r)
+    assert np.array_equal(same.y, r.y) and same.settings == r.settings and same.params == r.params
 
 
 def test_first_example_runs_with_the_documented_method_and_frequencies(namespace):
@@ -61,6 +81,12 @@ def test_design_example_gives_the_documented_optimum(namespace):
 
 def test_atlas_example_gives_the_documented_answer(namespace):
     a = namespace["atlas"]
-    # "# 0 cells, 0 % of the box" and the regime counts of the 40 cells
-    assert a.numbers["stable_cells"] == 0 and a.numbers["box_share_stable"] == 0 and a.lyapunov is not None
+    # "# 4 cells hold a stable orbit, 0 % of the box", "# 0: from rest, none ..." and the regime counts from rest
+    assert a.numbers["stable_cells"] == 4 and a.numbers["box_share_stable"] == 0 and a.lyapunov is not None
+    assert a.numbers["reached_stable_cells"] == 0 and a.numbers["sweep_stable_cells"] == 0
     assert a.summary()["regime_counts"] == {"chaotic": 1, "quasi_periodic": 5, "slip_only": 6, "stick_slip": 28}
+    # the census of the box's corner at gap 20 mm: its stable period-1 orbit, not reached from rest
+    (o,) = [o for o in namespace["c"].orbits if o.vibro_impact]
+    assert o.stable and o.impacts == 1 and o.sticks == 1 and not o.reached_from_rest
+    assert o.impact_velocity[0] == pytest.approx(2.15, abs=0.005)
+    assert float(np.max(np.abs(o.multipliers))) == pytest.approx(0.622, abs=0.001)

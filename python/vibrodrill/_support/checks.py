@@ -296,6 +296,19 @@ def check_range(label: str, rng: Any) -> tuple[float, float]:
     return lo, hi
 
 
+def check_resolution(resolution: Any, bytes_each: float = 0.0) -> tuple[int, int]:
+    """Values per axis of a two-axis grid: one int for both, or a pair (each >= 2), of at most ``MAX_WORK_UNITS``
+    cells in all and ``bytes_each`` per cell within ``MAX_WORK_BYTES`` (:func:`check_work`)."""
+    if isinstance(resolution, (tuple, list)):
+        if len(resolution) != 2:
+            raise ValueError(f"resolution = {resolution!r} is out of range: must be an int or a pair of ints")
+        nx, ny = (count_at_least(f"resolution[{k}]", r, 2) for k, r in enumerate(resolution))
+    else:
+        nx = ny = count_at_least("resolution", resolution, 2)
+    check_work("resolution", repr(resolution), nx * ny, bytes_each, "cells")
+    return int(nx), int(ny)
+
+
 STATE_TEXT = "must be 4 real numbers (x1, x2, x1', x2'), shape (4,)"
 
 

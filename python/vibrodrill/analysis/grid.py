@@ -69,7 +69,7 @@ def box_numbers(
 
     Returns
     -------
-    dict of str to float
+    dict of str to float or int (the counts)
         ``box_share_stable``: the share of the box's area (the part the grid covers) lying in stable cells [-]
         (NaN if the grid does not reach the box); ``box_covered``: the share of the box's area the grid covers;
         ``box_cells`` and ``box_cells_stable``: cells whose centre lies in the box, and how many are stable;
@@ -98,12 +98,12 @@ def box_numbers(
     return {
         "box_share_stable": float(np.sum(overlap * st)) / covered if covered > 0 else math.nan,
         "box_covered": covered / box_area if box_area > 0 else math.nan,
-        "box_cells": float(np.sum(inside)),
-        "box_cells_stable": float(np.sum(inside & st)),
+        "box_cells": int(np.sum(inside)),
+        "box_cells_stable": int(np.sum(inside & st)),
         "box_distance_to_stable": float(to_stable.min()) if to_stable.size else math.nan,
         "box_distance_to_unstable": float(to_unstable.min()) if to_unstable.size else math.nan,
-        "stable_cells": float(np.sum(st & done)),
-        "cells": float(np.sum(done)),
+        "stable_cells": int(np.sum(st & done)),
+        "cells": int(np.sum(done)),
     }
 
 

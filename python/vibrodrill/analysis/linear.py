@@ -6,6 +6,7 @@ from dataclasses import dataclass
 
 from .. import _core
 from .._support.checks import require
+from .._support.display import html_repr, short_repr
 from ..core.params import Params
 
 
@@ -48,6 +49,9 @@ class NaturalFrequencies:
     sliding_frequency: tuple[float, float]
     friction_slope: float
 
+    __repr__ = short_repr
+    _repr_html_ = html_repr
+
 
 def _pair(values: list[float]) -> tuple[float, float]:
     return (float(values[0]), float(values[1]))
@@ -65,6 +69,12 @@ def natural_frequencies(params: Params | None = None) -> NaturalFrequencies:
     ------
     TypeError
         For ``params`` not a ``Params``.
+
+    Examples
+    --------
+    >>> import vibrodrill as vd
+    >>> [round(w, 2) for w in vd.natural_frequencies(vd.Params()).undamped]   # rad/s; the paper: 29.34, 15.97
+    [29.37, 15.96]
     """
     p = Params() if params is None else require("params", params, Params)
     a = _core.linear_analysis(p.to_core())

@@ -31,7 +31,7 @@ def run(args: argparse.Namespace) -> int:
             f"--t-warm = {args.t_warm}, --direction = {args.direction} are out of range without --warm-start"
         )
     refuse_overridden_sets(args.set, [args.param])
-    base = base_params(args.set)
+    base = base_params(args.set, args.hold)
     check_outputs(args)
     values = np.linspace(args.start, args.stop, args.n)
     with interrupt_reported_by_the_command():
@@ -41,7 +41,7 @@ def run(args: argparse.Namespace) -> int:
             t_end=args.t_end,
             t_settle=args.t_settle,
             workers=args.workers,
-            progress=not args.no_progress,
+            progress=args.progress,
             hold=args.hold,
             warm_start=args.warm_start,
             t_warm=args.t_warm,

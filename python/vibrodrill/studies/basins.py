@@ -15,6 +15,7 @@ impacts on the sweep's ``stick_x1`` section (``x1`` at each stick end, or at eac
 
 from __future__ import annotations
 
+import dataclasses
 import functools
 import math
 import threading
@@ -27,16 +28,17 @@ from typing import Any
 
 import numpy as np
 
-from .._support.checks import check_range, positive_real, require, to_state
+from .._support.checks import check_range, check_resolution, positive_real, require, to_state
+from .._support.display import html_repr, short_repr, text
 from .._support.frozen import ReadOnlyArrays
 from .._support.parallel import ProgressArg, check_workers, parallel_map
 from ..analysis.measures import section_period
 from ..core.params import Params
-from .atlas import check_resolution
 from .orbits import first_touches
 from .sweep import (
     PERIOD_RTOL,
     PERIOD_WINDOW,
+    POINT_BYTES,
     POINT_FAILURES,
     TAIL_SAMPLE_INTERVAL,
     PointTask,
@@ -56,7 +58,7 @@ STATE_COMPONENTS: tuple[str, ...] = ("x1", "x2", "x1'", "x2'")
 #: sooner from another cell.
 MATCH_RTOL = 10 * PERIOD_RTOL
 #: Regimes without a section point to tell one attractor from another: each forms one attractor of the map.
-SECTIONLESS: tuple[str, ...] = ("irregular", "quasi_periodic", "chaotic", "failed")
+SECTIONLESS: tuple[str, ...] = ("irregular", "quasi_periodic", "chaotic", "unsettled", "failed")
 #: Label of a cell that failed (its run raised) or was not reached (Ctrl-C).
 NO_LABEL = -1
 
@@ -96,6 +98,9 @@ class Attractor(ReadOnlyArrays):
     cells: int
     y0: np.ndarray
 
+    __repr__ = short_repr
+    _repr_html_ = html_repr
+
     @property
     def description(self) -> str:
         """``"periodic vibro impact, period 1 (62 %)"``: what a legend says."""
@@ -123,6 +128,9 @@ class _CellOutcome:
     section_kind: str
     section: np.ndarray
     error: str
+    #: The last first touch of the tail ``(x1, x1', x2')`` [m, m/s, m/s] (empty without one): where shooting
+    #: for a periodic orbit starts from (:mod:`vibrodrill.census`).
+    z_last: np.ndarray = dataclasses.field(default_factory=lambda: np.empty(0))
 
 
 def _sorted_section(points: np.ndarray) -> np.ndarray:
@@ -152,16 +160,17 @@ def _evaluate_cell(task: _CellTask, cancel: threading.Event | None = None) -> _C
         raise
     except POINT_FAILURES as e:
         return _CellOutcome(task.index, "failed", 0, "none", np.empty((0, 0)), error_text(e))
-    if o.regime in SECTIONLESS:
-        return _CellOutcome(task.index, o.regime, 0, "none", np.empty((0, 0)), "")
     touches = first_touches(r, p)
     touches = touches[r.events.t[touches] >= task.t_settle][-PERIOD_WINDOW:]
+    z = r.events.state[touches][:, [0, 2, 3]]
+    z_last = z[-1].copy() if touches.size else np.empty(0)
+    if o.regime in SECTIONLESS:
+        return _CellOutcome(task.index, o.regime, 0, "none", np.empty((0, 0)), "", z_last)
     if touches.size:
-        z = r.events.state[touches][:, [0, 2, 3]]
         q = _joint_period(z, p)
         if q == 0 or z.shape[0] < q:
-            return _CellOutcome(task.index, o.regime, 0, "none", np.empty((0, 0)), "")
-        return _CellOutcome(task.index, o.regime, q, "contact", _sorted_section(z[-q:]), "")
+            return _CellOutcome(task.index, o.regime, 0, "none", np.empty((0, 0)), "", z_last)
+        return _CellOutcome(task.index, o.regime, q, "contact", _sorted_section(z[-q:]), "", z_last)
     x1 = o.sections["stick_x1"]
     q = int(o.ints["section_period"])
     if q == 0 or x1.size < q:  # steady sliding: no section point to tell it by
@@ -228,6 +237,14 @@ class Basins(ReadOnlyArrays):
             f"interrupted={self.interrupted}, wall_time={self.wall_time:.3g})"
         )
 
+    _repr_html_ = html_repr
+
+    def _display_rows(self) -> list[tuple[str, Any]]:
+        return [("axes", self.axes), ("shape", self.labels.shape),
+                ("attractors", text("; ".join(a.description for a in self.attractors) or "none")),
+                ("failed cells", int(np.sum(self.errors != ""))), ("interrupted", self.interrupted),
+                ("wall_time", text(f"{self.wall_time:.3g} s")), ("params", self.params)]
+
     def table(self) -> dict[str, np.ndarray]:
         """The attractors as columns: ``label``, ``regime``, ``period``, ``share``, ``cells``, ``section_kind`` and
         ``section`` (each attractor's section points flattened, as text)."""
@@ -291,7 +308,7 @@ def basins(
     solver: Mapping[str, Any] | None = None,
     executor: Executor | None = None,
     workers: int | None = None,
-    progress: ProgressArg = True,
+    progress: ProgressArg = None,
 ) -> Basins:
     """Basins of attraction over a grid of initial states: the attractor reached from each, and their table.
 
@@ -352,7 +369,7 @@ def basins(
     p = require("params", params, Params)
     ranges = check_state_axes(axes)
     names: tuple[str, str] = tuple(ranges)  # type: ignore[assignment]
-    n0, n1 = check_resolution(resolution)
+    n0, n1 = check_resolution(resolution, POINT_BYTES)
     t_end_f, t_settle_f, dt = check_tail(t_end, t_settle, sample_interval)
     rtol = positive_real("match_rtol", match_rtol)
     if not isinstance(lyapunov, bool):
@@ -364,45 +381,15 @@ def basins(
 
     v0 = np.linspace(*ranges[names[0]], n0)
     v1 = np.linspace(*ranges[names[1]], n1)
-    k0, k1 = STATE_COMPONENTS.index(names[0]), STATE_COMPONENTS.index(names[1])
-    tasks = []
-    for i in range(n0):
-        for j in range(n1):
-            y = base_y.copy()
-            y[k0], y[k1] = v0[i], v1[j]
-            tasks.append(_CellTask(i * n1 + j, p, tuple(float(c) for c in y), t_end_f, t_settle_f, dt, solver_items,
-                                   lyapunov))
+    tasks = [_CellTask(k, p, y, t_end_f, t_settle_f, dt, solver_items, lyapunov)
+             for k, y in enumerate(_initial_states(base_y, names, v0, v1))]
     in_process = executor is None or isinstance(executor, ThreadPoolExecutor)
     cancel = threading.Event() if in_process else None
     fn = _evaluate_cell if cancel is None else functools.partial(_evaluate_cell, cancel=cancel)
     mapped = parallel_map(fn, tasks, executor=executor, workers=workers, progress=progress, desc="basins",
                           unit="cells", failed=lambda o: bool(o.error), cancel=cancel)
-
-    # Group the cells into attractors, in grid order, then label them by decreasing basin size.
     outcomes = mapped.results
-    groups: list[list[int]] = []
-    refs: list[_CellOutcome] = []
-    for k, o in enumerate(outcomes):
-        if o is None or o.error:
-            continue
-        for g, ref in enumerate(refs):
-            if _same(o, ref, p, rtol):
-                groups[g].append(k)
-                break
-        else:
-            refs.append(o)
-            groups.append([k])
-    order = sorted(range(len(groups)), key=lambda g: (-len(groups[g]), groups[g][0]))
-    computed = sum(len(g) for g in groups)
-    labels = np.full(n0 * n1, NO_LABEL, dtype=np.int64)
-    attractors = []
-    for label, g in enumerate(order):
-        labels[groups[g]] = label
-        ref = refs[g]
-        attractors.append(Attractor(
-            label=label, regime=ref.regime, period=ref.period, section_kind=ref.section_kind, section=ref.section,
-            share=len(groups[g]) / computed, cells=len(groups[g]), y0=np.array(tasks[groups[g][0]].y0),
-        ))
+    labels, attractors = _label(outcomes, group_outcomes(outcomes, p, rtol), tasks)
     regimes = np.array([("" if o is None else o.regime) for o in outcomes], dtype="<U32")
     errors = np.array([("interrupted" if o is None else o.error) for o in outcomes], dtype=str)
     if mapped.interrupted:
@@ -410,28 +397,60 @@ def basins(
         warnings.warn(f"basins interrupted: {done} of {len(tasks)} cells done, the others labelled {NO_LABEL} "
                       "with error 'interrupted'", RuntimeWarning, stacklevel=2)
     return Basins(
-        params=p,
-        axes=names,
-        values=(v0, v1),
-        y0=base_y,
-        labels=labels.reshape(n0, n1),
-        regimes=regimes.reshape(n0, n1),
-        errors=errors.reshape(n0, n1),
-        attractors=tuple(attractors),
+        params=p, axes=names, values=(v0, v1), y0=base_y, labels=labels.reshape(n0, n1),
+        regimes=regimes.reshape(n0, n1), errors=errors.reshape(n0, n1), attractors=tuple(attractors),
         interrupted=mapped.interrupted,
-        settings={
-            "t_end": t_end_f,
-            "t_settle": t_settle_f,
-            "sample_interval": dt,
-            "resolution": (n0, n1),
-            "match_rtol": rtol,
-            "lyapunov": lyapunov,
-            "solver": dict(solver_items),
-            "executor": mapped.executor,
-            "workers": mapped.workers,
-        },
+        settings={"t_end": t_end_f, "t_settle": t_settle_f, "sample_interval": dt, "resolution": (n0, n1),
+                  "match_rtol": rtol, "lyapunov": lyapunov, "solver": dict(solver_items),
+                  "executor": mapped.executor, "workers": mapped.workers},
         wall_time=time.perf_counter() - wall_start,
     )
+
+
+def _initial_states(base_y: np.ndarray, names: tuple[str, str], v0: np.ndarray,
+                    v1: np.ndarray) -> list[tuple[float, ...]]:
+    """The initial state of every cell, in grid order: ``base_y`` with the two axes' components set."""
+    k0, k1 = STATE_COMPONENTS.index(names[0]), STATE_COMPONENTS.index(names[1])
+    states = []
+    for a in v0:
+        for b in v1:
+            y = base_y.copy()
+            y[k0], y[k1] = a, b
+            states.append(tuple(float(c) for c in y))
+    return states
+
+
+def group_outcomes(outcomes: Sequence[_CellOutcome | None], p: Params,
+                   rtol: float) -> list[tuple[list[int], _CellOutcome]]:
+    """The runs read the same way grouped into attractors, in order: the same regime, period and section points
+    (``_same`` to ``rtol``); each group's indices and its first reading. Failed and missing runs are left out."""
+    groups: list[tuple[list[int], _CellOutcome]] = []
+    for k, o in enumerate(outcomes):
+        if o is None or o.error:
+            continue
+        for members, ref in groups:
+            if _same(o, ref, p, rtol):
+                members.append(k)
+                break
+        else:
+            groups.append(([k], o))
+    return groups
+
+
+def _label(outcomes: Sequence[_CellOutcome | None], groups: list[tuple[list[int], _CellOutcome]],
+           tasks: Sequence[_CellTask]) -> tuple[np.ndarray, list[Attractor]]:
+    """Each cell's label, the attractors by decreasing basin size (ties: the first in grid order)."""
+    order = sorted(groups, key=lambda g: (-len(g[0]), g[0][0]))
+    computed = sum(len(m) for m, _ in groups)
+    labels = np.full(len(outcomes), NO_LABEL, dtype=np.int64)
+    attractors = []
+    for label, (members, ref) in enumerate(order):
+        labels[members] = label
+        attractors.append(Attractor(
+            label=label, regime=ref.regime, period=ref.period, section_kind=ref.section_kind, section=ref.section,
+            share=len(members) / computed, cells=len(members), y0=np.array(tasks[members[0]].y0),
+        ))
+    return labels, attractors
 
 
 __all__ = ["MATCH_RTOL", "NO_LABEL", "SECTIONLESS", "STATE_COMPONENTS", "Attractor", "Basins", "basins"]

@@ -35,6 +35,7 @@ import numpy as np
 
 from .._core import IntegrationError
 from .._support.checks import check_range, check_work, count_at_least, require
+from .._support.display import html_repr, short_repr
 from .._support.frozen import ReadOnlyArrays
 from .._support.parallel import Progress, ProgressArg, check_progress, parallel_map
 from ..analysis.grid import polyline_distance
@@ -229,6 +230,9 @@ class BoundaryCurve(ReadOnlyArrays):
     hold: str
     checks: BoundaryChecks
     start: BifurcationPoint
+
+    __repr__ = short_repr
+    _repr_html_ = html_repr
 
 
 def _test_function(kind: str, margin: str, n_impacts: int) -> Any:
@@ -447,7 +451,7 @@ def boundaries(
     max_points: int = 100,
     verify: int = 3,
     workers: int | None = None,
-    progress: ProgressArg = True,
+    progress: ProgressArg = None,
 ) -> tuple[BoundaryCurve, ...]:
     """Every fold, period-doubling, Neimark-Sacker and grazing boundary of the period-``n_impacts`` orbit found in
     a box of two parameters, clipped to the box.
@@ -478,8 +482,9 @@ def boundaries(
         Threads for the seeding, the one-parameter runs and the side checks (the solver releases the GIL);
         default ``os.cpu_count()``. The curves are followed one after the other (each new one is first compared
         with those found).
-    progress : bool or callable
-        Progress bars (tqdm) for each stage, or ``progress(done, total)``.
+    progress : bool, None or callable
+        Progress bars (tqdm) for each stage (by default where a person watches: a terminal or a notebook; see
+        :func:`vibrodrill.sweep`), or ``progress(done, total)``.
 
     Returns
     -------

@@ -22,6 +22,7 @@ import numpy as np
 from .. import _core
 from .._core import IntegrationError
 from .._support.checks import check_work, count_at_least, finite_reals, positive_real, require
+from .._support.display import html_repr, short_repr, text
 from .._support.frozen import ReadOnlyArrays
 from .._support.parallel import Progress, ProgressArg, check_progress
 from ..core.options import SolverOptions
@@ -68,6 +69,9 @@ class PeriodicOrbit(ReadOnlyArrays):
     residual: float
     iterations: int
     events: tuple[str, ...]
+
+    __repr__ = short_repr
+    _repr_html_ = html_repr
 
     @property
     def state(self) -> np.ndarray:
@@ -198,6 +202,13 @@ def find_periodic_orbit(
         For ``params`` not a ``Params``.
     ValueError
         Bad input, no impacts in the approach, or no convergence within ``max_iter`` (the message says how far).
+
+    Examples
+    --------
+    >>> import vibrodrill as vd
+    >>> orb = vd.find_periodic_orbit(vd.Params(gap=0.01, c0=60000.0))   # a period-1 slip cycle (under a second)
+    >>> round(orb.period, 4), orb.stable
+    (0.2126, True)
     """
     p = require("params", params, Params)
     n_impacts = count_at_least("n_impacts", n_impacts, 1)
@@ -287,6 +298,9 @@ class Branch(ReadOnlyArrays):
     stopped : str
         With ``"arclength"``: why the branch ended (``"left the range"``, ``"max_points"``, ``"step below
         min_step"``, ``"interrupted"``).
+    failures : tuple of str
+        With ``"natural"``: why shooting failed at each value (the error's type and message), ``""`` where an
+        orbit was found; empty for ``"arclength"`` (its start must be found, its other points are).
     """
 
     axis: str
@@ -300,6 +314,22 @@ class Branch(ReadOnlyArrays):
     arclength: np.ndarray | None = None
     points: tuple[BifurcationPoint, ...] = ()
     stopped: str = ""
+    #: Why shooting failed at each value (``""`` where an orbit was found), in the order of ``values``.
+    failures: tuple[str, ...] = ()
+
+    __repr__ = short_repr
+    _repr_html_ = html_repr
+
+    def _display_rows(self) -> list[tuple[str, Any]]:
+        found = sum(o is not None for o in self.orbits)
+        stable = sum(bool(o is not None and o.stable) for o in self.orbits)
+        span = f"{np.min(self.values):.6g} to {np.max(self.values):.6g}" if self.values.size else "none"
+        return [("axis", self.axis), ("values", text(f"{self.values.size} from {span}")),
+                ("orbits", text(f"{found} found, {stable} stable")),
+                ("bifurcations", text(", ".join(f"{k} near {v:.6g}" for v, k in self.bifurcations) or "none")),
+                ("points", text(", ".join(f"{p.kind} at {p.value:.6g}" for p in self.points) or "none")),
+                ("hold", self.hold), ("method", self.method), ("stopped", self.stopped),
+                ("interrupted", self.interrupted)]
 
 
 def continue_orbit(
@@ -375,6 +405,13 @@ def continue_orbit(
     A ``KeyboardInterrupt`` (Ctrl-C) stops the continuation cleanly, as it stops a sweep: the orbits found so far
     are kept, the values not reached have none, ``Branch.interrupted`` is True and a ``RuntimeWarning`` says how
     far it got.
+
+    Examples
+    --------
+    >>> import vibrodrill as vd
+    >>> b = vd.continue_orbit(vd.Params(gap=0.01, c0=60000.0), "gap", [0.01, 0.0105], progress=False)
+    >>> [o.stable for o in b.orbits]                      # two values, about a second
+    [True, True]
     """
     require("params", params, Params)
     check_axis_names((axis,), "continuation")
@@ -400,6 +437,7 @@ def continue_orbit(
         if given is not None:
             raise ValueError(f"{name} = {given!r} is out of range: only with method='arclength'")
     orbits: list[PeriodicOrbit | None] = []
+    failures: list[str] = []
     interrupted = False
     with Progress(vals.size, progress, desc="continuation", unit="orbits") as bar:
         try:
@@ -411,8 +449,11 @@ def continue_orbit(
                     z = orb.z
                 except KeyboardInterrupt:
                     raise  # an interrupt stops the continuation, it is not a failed value
-                except (ValueError, IntegrationError):
+                except (ValueError, IntegrationError) as e:
                     orb = None
+                    failures.append(f"{type(e).__name__}: {e}")
+                else:
+                    failures.append("")
                 orbits.append(orb)
                 bar.step(failed=orb is None)
         except KeyboardInterrupt:
@@ -420,6 +461,7 @@ def continue_orbit(
     if interrupted:
         warnings.warn(f"continuation interrupted: {len(orbits)} of {vals.size} values done, the others have no "
                       "orbit", RuntimeWarning, stacklevel=2)
+        failures += ["interrupted"] * (vals.size - len(orbits))
         orbits += [None] * (vals.size - len(orbits))
     mm = np.array([np.max(np.abs(o.multipliers)) if o else np.nan for o in orbits])
     bif: list[tuple[float, str]] = []
@@ -435,7 +477,7 @@ def continue_orbit(
         lead = b.multipliers[0] if not b.stable else a.multipliers[0]
         kind = "neimark_sacker" if abs(lead.imag) > 1e-9 else ("period_doubling" if lead.real < 0 else "fold")
         bif.append((0.5 * (vals[i - 1] + vals[i]), kind))
-    return Branch(axis, vals, orbits, mm, bif, hold, interrupted)
+    return Branch(axis, vals, orbits, mm, bif, hold, interrupted, failures=tuple(failures))
 
 
 #: Scales of the section point ``(x1, x1', x2')`` in the continuation's unknowns [m, m/s, m/s]: arclength and
@@ -574,6 +616,9 @@ class BifurcationPoint(ReadOnlyArrays):
     detail: str = ""
     margin: str = ""
     hold: str = DEFAULT_HOLD
+
+    __repr__ = short_repr
+    _repr_html_ = html_repr
 
 
 class NoConvergence(Exception):

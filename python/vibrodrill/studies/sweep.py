@@ -46,6 +46,7 @@ from .._support.checks import (
     to_state,
     wrong_type,
 )
+from .._support.display import html_repr, text
 from .._support.frozen import ReadOnlyArrays
 from .._support.optional import optional_import
 from .._support.parallel import Progress, ProgressArg, check_workers, parallel_map
@@ -189,6 +190,36 @@ class SweepResult(ReadOnlyArrays):
             f"wall_time={self.wall_time:.3g})"
         )
 
+    _repr_html_ = html_repr
+
+    def _display_rows(self) -> list[tuple[str, Any]]:
+        regimes, counts = np.unique(self.table["regime"][self.table["ok"]], return_counts=True)
+        return [("axes", text(", ".join(f"{a} {np.min(self.table[a]):.6g} to {np.max(self.table[a]):.6g}"
+                                        for a in self.axes) if len(self) else "none")),
+                ("points", len(self)), ("ok", int(np.sum(self.table["ok"]))), ("shape", self.shape),
+                ("regimes", text(", ".join(f"{r} {c}" for r, c in zip(regimes.tolist(), counts.tolist())) or "none")),
+                ("t_end", self.settings.get("t_end")), ("interrupted", self.interrupted),
+                ("wall_time", text(f"{self.wall_time:.3g} s"))]
+
+    def to_xarray(self) -> Any:
+        """The table as an ``xarray.Dataset``: a grid sweep over its axes as dimensions (the grid's values as
+        coordinates), a sweep of explicit points over the dimension ``point``; the settings (and the base
+        parameters, as JSON) as attributes. Sections are not included.
+
+        Needs xarray (``pip install 'vibrodrill[xarray]'``).
+
+        Examples
+        --------
+        >>> import vibrodrill as vd
+        >>> s = vd.sweep(vd.Params(), grid={"v_cr": [1.5, 2.0], "gap": [0.02, 0.03, 0.04]}, t_end=2.0,
+        ...              progress=False)
+        >>> s.to_xarray()["frequency"].dims
+        ('v_cr', 'gap')
+        """
+        from .._support.export import sweep_to_xarray
+
+        return sweep_to_xarray(self)
+
     def column(self, name: str) -> np.ndarray:
         """One column of the table (read-only array of length ``len(self)``)."""
         to_choice("name", name, list(self.table))
@@ -217,12 +248,18 @@ class SweepResult(ReadOnlyArrays):
 
     def to_csv(self, path: str | Path) -> None:
         """The table as CSV, one row per point (floats in full precision, bools as ``true``/``false``)."""
-        names = list(self.table)
-        with open(path, "w", newline="") as fh:
-            w = csv.writer(fh)
-            w.writerow(names)
-            for i in range(len(self)):
-                w.writerow([_csv_cell(self.table[n][i]) for n in names])
+        write_table_csv(path, self.table)
+
+
+def write_table_csv(path: str | Path, table: Mapping[str, np.ndarray]) -> None:
+    """Columns of equal length as CSV, one row each (floats in full precision, bools as ``true``/``false``)."""
+    names = list(table)
+    rows = len(table[names[0]]) if names else 0
+    with open(path, "w", newline="") as fh:
+        w = csv.writer(fh)
+        w.writerow(names)
+        for i in range(rows):
+            w.writerow([_csv_cell(table[n][i]) for n in names])
 
 
 def _csv_cell(x: Any) -> str:
@@ -763,7 +800,7 @@ def sweep(
     points: Sequence[Mapping[str, float]] | None = None,
     executor: Executor | None = None,
     workers: int | None = None,
-    progress: ProgressArg = True,
+    progress: ProgressArg = None,
     t_settle: float | None = None,
     n_section: int = DEFAULT_N_SECTION,
     *,
@@ -809,9 +846,10 @@ def sweep(
         or the calling thread alone when ``workers == 1``.
     workers : int, optional
         Threads of the default executor (>= 1; default ``os.cpu_count()``). Not with ``executor``.
-    progress : bool or callable
-        ``True``: a progress bar on stderr (tqdm); ``False``: none; a callable: ``progress(done, total)``
-        after every point.
+    progress : bool, None or callable
+        ``None`` (default): a progress bar on stderr (``tqdm.auto``: a widget in a notebook) where a person
+        watches, that is when stderr is a terminal or in a Jupyter kernel, and none in a pipe or a log;
+        ``True``: the bar always; ``False``: none; a callable: ``progress(done, total)`` after every point.
     t_settle : float, optional
         Start of the settled tail over which everything is measured [s], in ``[0, t_end)``; default
         ``t_end / 2``. The tail must hold at least 3 samples.
@@ -916,6 +954,13 @@ def sweep(
     line cut short, when the lines run in this process's threads (from another process only whole lines
     return). The table is the same for any executor and any number of workers, bit for bit: each line is a pure
     function of its parameters.
+
+    Examples
+    --------
+    >>> import vibrodrill as vd
+    >>> res = vd.sweep(vd.Params(), grid={"m2": [90.0, 110.0]}, t_end=2.0, progress=False)
+    >>> len(res), bool(res.ok.all()), res.axes
+    (2, True, ('m2',))
     """
     wall_start = time.perf_counter()
     plan = _plan(
