@@ -414,10 +414,12 @@ def main(argv: list[str] | None = None) -> int:
     a = ap.parse_args(argv)
     if a.repeats < 1:
         raise ValueError(f"--repeats = {a.repeats} is out of range: must be >= 1")
-    if a.peer_sweep < 0 or a.peer_sweep % 2:
-        raise ValueError(f"--peer-sweep = {a.peer_sweep} is out of range: must be an even count >= 0")
     if peer_diffrax is None:
+        if a.peer_sweep:
+            raise SystemExit(f"--peer-sweep = {a.peer_sweep} needs the peer extra: pip install '.[peer]'")
         log("(no row for the diffrax peer: jax and diffrax are not installed; pip install '.[peer]')")
+    else:
+        peer_diffrax.check_points("--peer-sweep", a.peer_sweep)
     a.out.mkdir(parents=True, exist_ok=True)
     if not cvode_model.available():
         log(f"(no row for {CVODE}: pycvodes is not installed; {cvode_model.INSTALL_HINT})")
@@ -427,8 +429,6 @@ def main(argv: list[str] | None = None) -> int:
     info["load_after"] = os.getloadavg()[0]
     md = table_md(rows, info)
     if a.peer_sweep:
-        if peer_diffrax is None:
-            raise SystemExit(f"--peer-sweep = {a.peer_sweep} needs the peer extra: pip install '.[peer]'")
         sw = peer_diffrax.sweep(vd, a.peer_sweep, a.repeats, "dopri5")
         md += (f"\n\n{sw['points']}-point m2 sweep (no impact, v_cr = 3 m/s), wall time, median of {a.repeats}: "
                f"the peer's time over `vd.sweep`'s on 2 workers: {sw['loop_s'] / sw['vd.sweep_s']:.2f} as a loop on "

@@ -261,7 +261,8 @@ SCENES: dict[str, tuple[dict[str, Any], float]] = {
 }
 
 
-def _median_time(call: Callable[[], Any]) -> float:
+def _wall(call: Callable[[], Any]) -> float:
+    """Wall time [s] of one call."""
     t0 = time.perf_counter()
     call()
     return time.perf_counter() - t0
@@ -312,7 +313,7 @@ def single_runs(vd: Any, repeats: int, solver: str) -> list[dict[str, Any]]:
         times: dict[str, list[float]] = {k: [] for k in runs}
         for _ in range(repeats):
             for k, call in runs.items():
-                times[k].append(_median_time(call))
+                times[k].append(_wall(call))
         med = {k: statistics.median(v) for k, v in times.items()}
         auto = vd.simulate(p, t_end=T_END, t_eval=[], rtol=RTOL, atol=ATOL)
         dp = vd.simulate(p, t_end=T_END, t_eval=[], rtol=RTOL, atol=ATOL, method="dopri5")
@@ -365,9 +366,9 @@ def sweep(vd: Any, points: int, repeats: int, solver: str) -> dict[str, Any]:
 
     times: dict[str, list[float]] = {"vd.sweep": [], "loop": [], "vmap": []}
     for _ in range(repeats):
-        times["vd.sweep"].append(_median_time(vd_sweep))
-        times["loop"].append(_median_time(loop))
-        times["vmap"].append(_median_time(vmapped))
+        times["vd.sweep"].append(_wall(vd_sweep))
+        times["loop"].append(_wall(loop))
+        times["vmap"].append(_wall(vmapped))
     n_loop = np.array([int(o[2]) for o in loop()])
     n_vmap = np.asarray(vmapped()[2]).reshape(-1)
     if not np.array_equal(n_loop, n_vmap):
@@ -380,6 +381,12 @@ def sweep(vd: Any, points: int, repeats: int, solver: str) -> dict[str, Any]:
           f"peer / vd.sweep: loop {med['loop'] / med['vd.sweep']:.2f}, vmap {med['vmap'] / med['vd.sweep']:.2f}",
           flush=True)
     return out
+
+
+def check_points(arg: str, n: int) -> None:
+    """Refuse a sweep's point count that the two devices cannot share evenly (0: no sweep)."""
+    if n < 0 or n % 2:
+        raise ValueError(f"{arg} = {n} is out of range: must be an even count >= 0 (0: no sweep)")
 
 
 def table_md(rows: list[dict[str, Any]], sw: dict[str, Any] | None, solver: str, repeats: int) -> str:
@@ -412,8 +419,7 @@ def main(argv: list[str] | None = None) -> int:
     a = ap.parse_args(argv)
     if a.repeats < 1:
         raise ValueError(f"--repeats = {a.repeats} is out of range: must be >= 1")
-    if a.sweep_points < 0 or a.sweep_points % 2:
-        raise ValueError(f"--sweep-points = {a.sweep_points} is out of range: must be an even count >= 0")
+    check_points("--sweep-points", a.sweep_points)
     rows = single_runs(vd, a.repeats, a.solver)
     sw = sweep(vd, a.sweep_points, a.repeats, a.solver) if a.sweep_points else None
     print()
