@@ -27,11 +27,12 @@ from typing import Any
 
 import numpy as np
 
-from .._support.checks import check_range, check_resolution, check_work, count_at_least, renamed, require
+from .._support.checks import check_range, check_resolution, count_at_least, renamed, require
 from .._support.display import html_repr, text
 from .._support.frozen import ReadOnlyArrays
 from .._support.jsonio import jsonable, write_json
 from .._support.parallel import ProgressArg
+from .._support.renamed import renamed_arguments
 from ..analysis.grid import PAPER_BOX, box_numbers, distance_to_box
 from ..core.params import Params, check_axis_names
 from . import boundaries as regime_boundaries
@@ -267,16 +268,16 @@ def _check_options(name: str, options: Any, allowed: Sequence[str]) -> dict[str,
     return dict(options)
 
 
-def _plan(base: Any, axes: Any, resolution: Any, box: Any, lyapunov: Any, boundaries: Any,
+def _plan(params: Any, axes: Any, resolution: Any, box: Any, lyapunov: Any, boundaries: Any,
           boundary_options: Any, census: Any, census_options: Any, workers: Any, progress: Any) -> _Plan:
-    base_p = Params() if base is None else require("base", base, Params)
+    base_p = Params() if params is None else require("params", params, Params)
     ranges = check_plane_axes(DEFAULT_AXES if axes is None else axes)
     names: tuple[str, str] = tuple(ranges)  # type: ignore[assignment]
     nx, ny = check_resolution(resolution, POINT_BYTES)
     box_d = check_plane_box(box, names)
     _check_flag("lyapunov", lyapunov)
     # only boundaries' own tuning options: the atlas passes the base, the plane and its progress and workers itself
-    tunable = set(inspect.signature(regime_boundaries.boundaries).parameters) - {"base", "axes", "progress",
+    tunable = set(inspect.signature(regime_boundaries.boundaries).parameters) - {"params", "axes", "progress",
                                                                                      "workers"}
     curves = _check_options("boundary_options", boundary_options, sorted(tunable))
     if curves and not _check_flag("boundaries", boundaries):  # an option for a stage that does not run is refused
@@ -289,7 +290,7 @@ def _plan(base: Any, axes: Any, resolution: Any, box: Any, lyapunov: Any, bounda
     cens = {**DEFAULT_CENSUS, **_check_options("census_options", census_options, sorted(DEFAULT_CENSUS))}
     if _check_flag("census", census):
         if not base_p.impact:
-            raise ValueError("census = True is out of range with base.impact = False: the census needs impacts "
+            raise ValueError("census = True is out of range with params.impact = False: the census needs impacts "
                              "(pass census=False)")
         count_at_least("census_options['max_period']", cens["max_period"], 1)
         count_at_least("census_options['launches']", cens["launches"], 0)
@@ -357,8 +358,9 @@ def _numbers(plan: _Plan, stable: np.ndarray, by_sweep: np.ndarray, done: np.nda
     return numbers
 
 
+@renamed_arguments(base="params")
 def atlas(
-    base: Params | None = None,
+    params: Params | None = None,
     axes: Mapping[str, tuple[float, float]] | None = None,
     resolution: int | tuple[int, int] = 12,
     t_end: float = 60.0,
@@ -379,7 +381,7 @@ def atlas(
 
     Parameters
     ----------
-    base : Params, optional
+    params : Params, optional
         Everything but the two axes (default ``Params()``: the paper's case at the default gap and ``v_cr``).
     axes : dict of two str to (float, float)
         Axis name -> ``(low, high)`` [SI], any two of ``params.AXES`` (default ``DEFAULT_AXES``: ``beta`` 0.1-1.0
@@ -398,7 +400,7 @@ def atlas(
         Compute the boundary curves of the period-1 vibro-impact orbit in the plane (:func:`vibrodrill.boundaries`:
         fold, period doubling, Neimark-Sacker, grazing; each checked by simulation there). Default True.
     boundary_options : dict, optional
-        Passed on to :func:`vibrodrill.boundaries` (``seeds``, ``max_points``, ...), and checked by it
+        Passed on to :func:`vibrodrill.boundaries` (``resolution``, ``max_points``, ...), and checked by it
         (``studies.boundaries.check_search``) before the map runs; refused with ``boundaries=False``.
     census : bool
         Take the orbit census of every cell (:func:`vibrodrill.studies.census.census_map`: shooting from the run
@@ -423,7 +425,7 @@ def atlas(
     Raises
     ------
     TypeError
-        For ``base`` not a ``Params``.
+        For ``params`` not a ``Params``.
     ValueError
         For a bad argument: the message names it, its value and the valid range (an unknown axis name, a range
         with ``low >= high``, a resolution below 2 or of more cells than ``_support.checks.MAX_WORK_UNITS``, a
@@ -444,7 +446,7 @@ def atlas(
     a ``RuntimeWarning`` says so.
     """
     wall_start = time.perf_counter()
-    plan = _plan(base, axes, resolution, box, lyapunov, boundaries, boundary_options, census, census_options,
+    plan = _plan(params, axes, resolution, box, lyapunov, boundaries, boundary_options, census, census_options,
                  workers, progress)
     s = _map(plan, t_end, t_settle, lyapunov, solver, executor, workers, progress)
     shape = (plan.x.size, plan.y.size)

@@ -38,6 +38,7 @@ from .._support.checks import check_range, check_work, count_at_least, require
 from .._support.display import html_repr, short_repr
 from .._support.frozen import ReadOnlyArrays
 from .._support.parallel import Progress, ProgressArg, check_progress, parallel_map
+from .._support.renamed import renamed_arguments
 from ..analysis.grid import polyline_distance
 from ..core.params import DEFAULT_HOLD, Hold, Params, check_axis_names, check_box, check_hold
 from ..core.simulation import simulate
@@ -442,10 +443,11 @@ def _distance(curve: BoundaryCurve, point: np.ndarray, span: np.ndarray) -> floa
     return polyline_distance((curve.points - span[:, 0]) / scale, (point - span[:, 0]) / scale)
 
 
+@renamed_arguments(base="params", seeds="resolution")
 def boundaries(
-    base: Params,
+    params: Params,
     axes: Mapping[str, Sequence[float]],
-    seeds: int = 6,
+    resolution: int = 6,
     n_impacts: int = 1,
     hold: Hold = DEFAULT_HOLD,
     max_points: int = 100,
@@ -456,20 +458,20 @@ def boundaries(
     """Every fold, period-doubling, Neimark-Sacker and grazing boundary of the period-``n_impacts`` orbit found in
     a box of two parameters, clipped to the box.
 
-    Seeds: a ``seeds`` x ``seeds`` grid over the box, where Newton shooting (from a simulated approach) looks for
-    the orbit; from the first orbit found on each grid line, ``continue_orbit(method="arclength")`` runs along
-    that line to both edges of the box. Every bifurcation and switching change located on those runs starts a
+    Seeds: a ``resolution`` x ``resolution`` grid over the box, where Newton shooting (from a simulated approach)
+    looks for the orbit; from the first orbit found on each grid line, ``continue_orbit(method="arclength")``
+    runs along that line to both edges of the box. Every bifurcation and switching change located on those runs starts a
     :func:`continue_boundary`, unless it lies on a curve of its kind already (then it counts as a further seed of
     that curve: ``checks.seeds``, ``checks.seed_distance``).
 
     Parameters
     ----------
-    base : Params
-        Everything but the two axes, with ``impact=True``.
+    params : Params
+        The base scene: everything but the two axes, with ``impact=True``.
     axes : dict
         ``{axis: (lo, hi)}`` for two axes, e.g. ``{"beta": (0.25, 0.6), "frequency_ratio": (0.65, 0.9)}``.
-    seeds : int
-        Grid lines per axis (>= 2).
+    resolution : int
+        Lines per axis of the seeding grid (>= 2).
     n_impacts : int
         First touches per period of the orbit followed.
     hold : {"k2", "frequency_ratio"}
@@ -497,7 +499,7 @@ def boundaries(
     of the one it cut short, ``"interrupted"`` in its ``checks.stopped``) are returned and a ``RuntimeWarning``
     says in which stage it stopped.
     """
-    search = check_search(base, axes, seeds, n_impacts, hold, max_points, verify, workers, progress)
+    search = check_search(params, axes, resolution, n_impacts, hold, max_points, verify, workers, progress)
     curves: list[BoundaryCurve] = []
     stage = "seeding"
     try:  # a Ctrl-C between the stages, too, returns the curves finished
@@ -569,7 +571,7 @@ class Search:
         return _line(self.names, self.span, self.hold, self.n_impacts, _LINE_POINTS * self.max_points, line)
 
 
-def check_search(base: Any, axes: Any, seeds: Any = 6, n_impacts: Any = 1, hold: Any = DEFAULT_HOLD,
+def check_search(params: Any, axes: Any, resolution: Any = 6, n_impacts: Any = 1, hold: Any = DEFAULT_HOLD,
                  max_points: Any = 100, verify: Any = 3, workers: Any = None, progress: Any = True) -> Search:
     """Every argument of :func:`boundaries` checked, before any of its work (the atlas checks its
     ``boundary_options`` here before its map): the box also against the parameters' ranges, and the seeding
@@ -578,11 +580,11 @@ def check_search(base: Any, axes: Any, seeds: Any = 6, n_impacts: Any = 1, hold:
     Raises
     ------
     TypeError
-        For ``base`` not a ``Params``.
+        For ``params`` not a ``Params``.
     ValueError
         For a bad argument: the message names it, its value and the valid range.
     """
-    base = require("base", base, Params)
+    base = require("params", params, Params)
     names = tuple(axes) if isinstance(axes, Mapping) else ()
     if len(names) != 2:
         raise ValueError(f"axes = {axes!r} is out of range: must give (lo, hi) for exactly two axes")
@@ -591,8 +593,8 @@ def check_search(base: Any, axes: Any, seeds: Any = 6, n_impacts: Any = 1, hold:
     span = check_axis_box("axes", names, axes)
     assert span is not None
     check_box(base, "axes", {a: (float(lo), float(hi)) for a, (lo, hi) in zip(names, span)}, hold)
-    seeds = count_at_least("seeds", seeds, 2)
-    check_work("seeds", repr(seeds), seeds * seeds, _SEED_BYTES, "seeding orbits")
+    seeds = count_at_least("resolution", resolution, 2)
+    check_work("resolution", repr(seeds), seeds * seeds, _SEED_BYTES, "seeding orbits")
     max_points = count_at_least("max_points", max_points, 2)
     check_work("max_points", repr(max_points), _LINE_POINTS * max_points, BRANCH_POINT_BYTES,
                "points of each seeding run")

@@ -18,6 +18,7 @@ import numpy as np
 from .._support.checks import check_work, count_at_least, finite_reals, require
 from .._support.display import html_repr, short_repr
 from .._support.parallel import PartialInterrupt, ProgressArg
+from .._support.renamed import renamed_arguments
 from ..core.params import DEFAULT_HOLD, Hold, Params
 from .orbits import PeriodicOrbit, find_periodic_orbit
 from .sweep import POINT_BYTES, SweepResult, sweep
@@ -65,11 +66,12 @@ class Design:
     _repr_html_ = html_repr
 
 
+@renamed_arguments(base="params", n="resolution")
 def design(
-    base: Params,
+    params: Params,
     bounds: Mapping[str, tuple[float, float]],
     objective: str | Callable[[Mapping[str, np.ndarray]], np.ndarray] = "impact_power",
-    n: int = 7,
+    resolution: int = 7,
     refine: int = 1,
     t_end: float = 60.0,
     progress: ProgressArg = None,
@@ -80,17 +82,17 @@ def design(
 
     Parameters
     ----------
-    base : Params
+    params : Params
         Everything not in ``bounds``.
     bounds : dict axis -> (low, high)
         Any sweep axis (a ``Params`` field, ``beta`` or ``frequency_ratio``), SI units.
     objective : str or callable
         ``"impact_power"`` (blow energy per second, W), or a function of the sweep table (dict of columns) that
         returns one value per point, larger is better.
-    n : int
+    resolution : int
         Values per axis in each grid (>= 2).
     refine : int
-        Refinement rounds: each a grid of ``n`` values per axis over one coarse cell around the best point.
+        Refinement rounds: each a grid of ``resolution`` values per axis over one coarse cell around the best point.
     t_end : float
         Simulated time per point [s].
     progress : bool or callable
@@ -104,7 +106,7 @@ def design(
     Raises
     ------
     TypeError
-        For ``base`` not a ``Params``.
+        For ``params`` not a ``Params``.
     ValueError
         Bad bounds, counts or objective, or no feasible point in the coarse grid.
     KeyboardInterrupt
@@ -112,7 +114,7 @@ def design(
         whose points were not all run. The exception's ``partial`` holds the rounds run (a list of
         ``SweepResult``, the last one interrupted).
     """
-    require("base", base, Params)
+    base = require("params", params, Params)
     if not isinstance(bounds, Mapping) or not bounds:
         raise ValueError(f"bounds = {bounds!r} is out of range: give at least one axis with (low, high)")
     lo: dict[str, float] = {}
@@ -122,8 +124,8 @@ def design(
         if len(pair) != 2 or not pair[0] < pair[1]:
             raise ValueError(f"bounds[{ax!r}] = {lh!r} is out of range: must be (low, high) with low < high")
         lo[ax], hi[ax] = pair
-    n = count_at_least("n", n, 2)
-    check_work("n", repr(n), n ** len(lo), POINT_BYTES, f"points in each grid of {len(lo)} axes")
+    n = count_at_least("resolution", resolution, 2)
+    check_work("resolution", repr(n), n ** len(lo), POINT_BYTES, f"points in each grid of {len(lo)} axes")
     refine = count_at_least("refine", refine, 0)
     f = OBJECTIVES.get(objective) if isinstance(objective, str) else objective
     if f is None or not callable(f):
@@ -150,7 +152,8 @@ def design(
             if best is None or vals[k] > best[0]:
                 best = (float(vals[k]), {ax: float(res.column(ax)[k]) for ax in bounds})
         if best is None:
-            raise ValueError("bounds give no periodic vibro-impact cycle on the coarse grid: widen them or raise n")
+            raise ValueError("bounds give no periodic vibro-impact cycle on the coarse grid: widen them or raise "
+                             "resolution")
         for ax in bounds:  # the next grid spans one cell of this one around the best point
             cell = (hi[ax] - lo[ax]) / (n - 1)
             c = best[1][ax]

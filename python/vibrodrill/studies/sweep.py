@@ -50,6 +50,7 @@ from .._support.display import html_repr, text
 from .._support.frozen import ReadOnlyArrays
 from .._support.optional import optional_import
 from .._support.parallel import Progress, ProgressArg, check_workers, parallel_map
+from .._support.renamed import renamed_arguments
 from ..analysis.measures import (
     PERIOD_MAX,
     PERIOD_RTOL,
@@ -792,8 +793,9 @@ def _run_lines(
 # The sweep.
 
 
+@renamed_arguments(base_params="params")
 def sweep(
-    base_params: Params | None = None,
+    params: Params | None = None,
     grid: Mapping[str, Sequence[float] | np.ndarray] | None = None,
     t_end: float = 60.0,
     metrics: Mapping[str, MetricFn] | None = None,
@@ -821,7 +823,7 @@ def sweep(
 
     Parameters
     ----------
-    base_params : Params, optional
+    params : Params, optional
         Parameters shared by every point (default ``Params()``, the paper's case); each point overrides
         its axes.
     grid : dict of str to sequence of float, optional
@@ -921,7 +923,7 @@ def sweep(
     Raises
     ------
     TypeError
-        For ``base_params`` not a ``Params``.
+        For ``params`` not a ``Params``.
     ValueError
         For a bad argument (the message names it, its value and the valid range), also a tail of more samples
         per point than the solver's ``max_samples``, and an axis value that puts any point's parameters out of
@@ -964,7 +966,7 @@ def sweep(
     """
     wall_start = time.perf_counter()
     plan = _plan(
-        base_params, grid, points, t_end, t_settle, sample_interval, n_section, y0, solver, hold, metrics,
+        params, grid, points, t_end, t_settle, sample_interval, n_section, y0, solver, hold, metrics,
         executor, workers, _Walk(warm_start, t_warm, warm_tail, stop_when_periodic, confirm_irregular, direction),
         settle_cap, lyapunov,
     )
@@ -1038,7 +1040,7 @@ class _Plan:
 
 
 def _plan(
-    base_params: Params | None, grid: Mapping[str, Sequence[float] | np.ndarray] | None,
+    params: Params | None, grid: Mapping[str, Sequence[float] | np.ndarray] | None,
     points: Sequence[Mapping[str, float]] | None, t_end: float, t_settle: float | None, sample_interval: float,
     n_section: int, y0: Sequence[float] | np.ndarray | None, solver: Mapping[str, Any] | None, hold: Hold,
     metrics: Mapping[str, MetricFn] | None, executor: Executor | None, workers: int | None, walk: _Walk,
@@ -1046,7 +1048,7 @@ def _plan(
 ) -> _Plan:
     """Check every argument of ``sweep`` and make its point tasks: every point's parameters are checked here, so a
     bad axis value refuses the sweep before any run."""
-    base = Params() if base_params is None else require("base_params", base_params, Params)
+    base = Params() if params is None else require("params", params, Params)
     if (grid is None) == (points is None):
         raise ValueError(
             f"grid = {grid!r}, points = {points!r} are out of range: give exactly one of grid and points"

@@ -227,14 +227,14 @@ def test_the_boundary_curves_of_the_plane_are_drawn_and_measured_against_the_box
     asked = {}
     curve = SimpleNamespace(kind="period_doubling", points=np.array([[0.5, 0.7], [0.55, 0.72]]))
 
-    def fake_boundaries(base, axes, **options):
-        asked.update(base=base, axes=axes, **options)
+    def fake_boundaries(params, axes, **options):
+        asked.update(params=params, axes=axes, **options)
         return (curve,)
 
     monkeypatch.setattr("vibrodrill.studies.atlas.boundary_curves", fake_boundaries)
-    a = vd.atlas(SCENE, axes=AXES, resolution=2, t_end=10.0, progress=False, boundary_options={"seeds": 3},
+    a = vd.atlas(SCENE, axes=AXES, resolution=2, t_end=10.0, progress=False, boundary_options={"resolution": 3},
                  census=False)
-    assert asked == {"base": SCENE, "axes": AXES, "seeds": 3, "progress": False, "workers": None}
+    assert asked == {"params": SCENE, "axes": AXES, "resolution": 3, "progress": False, "workers": None}
     assert a.curves == (curve,)
     # the shortest distance from the paper's box (beta 0.25-0.4, ratio 0.75-0.8) to the curve's points
     assert a.numbers["box_distance_to_period_doubling"] == pytest.approx(math.hypot(0.1, 0.05))

@@ -85,7 +85,7 @@ def test_boundaries_of_a_small_box_find_the_period_doubling_curve(pd_curve):
     # continue_boundary followed from the gap run's located point: the same curve from a different seed.
     base = STICK_CYCLE.replace(gap=pd_curve.start.orbit.params.gap)
     box = {"beta": (0.55, 0.65), "frequency_ratio": (0.72, 0.78)}
-    curves = vd.boundaries(base, box, seeds=3, max_points=10, progress=False)
+    curves = vd.boundaries(base, box, resolution=3, max_points=10, progress=False)
     pds = [c for c in curves if c.kind == "period_doubling"]
     assert pds
     lo, hi = np.array(list(box.values())).T
@@ -175,8 +175,8 @@ def test_bad_arguments(pd_start):
         vd.continue_boundary(pd_start, axes=PLANE, box={"beta": (0.7, 0.5), "frequency_ratio": (0.6, 0.9)})
     with pytest.raises(ValueError, match="axes"):
         vd.boundaries(STICK_CYCLE, {"beta": (0.5, 0.7)})
-    with pytest.raises(ValueError, match="seeds = 1 is out of range"):
-        vd.boundaries(STICK_CYCLE, {"beta": (0.5, 0.7), "frequency_ratio": (0.6, 0.9)}, seeds=1)
+    with pytest.raises(ValueError, match="resolution = 1 is out of range"):
+        vd.boundaries(STICK_CYCLE, {"beta": (0.5, 0.7), "frequency_ratio": (0.6, 0.9)}, resolution=1)
 
 
 def test_impact_grazing_curve_bounds_the_impacting_orbit():
@@ -229,7 +229,7 @@ def test_ctrl_c_while_following_the_curves_returns_those_finished(monkeypatch, p
     base = STICK_CYCLE.replace(gap=pd_curve.start.orbit.params.gap)
     box = {"beta": (0.55, 0.65), "frequency_ratio": (0.72, 0.78)}
     with pytest.warns(RuntimeWarning, match="boundaries interrupted during the curves: returning the 1 curves"):
-        curves = vd.boundaries(base, box, seeds=3, max_points=10, progress=False, verify=0)
+        curves = vd.boundaries(base, box, resolution=3, max_points=10, progress=False, verify=0)
     assert len(curves) == 1 and len(calls) == 2
 
 
@@ -305,7 +305,7 @@ def test_ctrl_c_during_a_curve_stops_boundaries_at_that_curve(monkeypatch, pd_cu
     box = {"beta": (0.55, 0.65), "frequency_ratio": (0.72, 0.78)}
     with pytest.warns(RuntimeWarning, match=r"boundaries interrupted during the curves: returning the \d+ curves "
                                             r"finished [(]the last one cut short"):
-        curves = vd.boundaries(base, box, seeds=3, max_points=10, progress=False, verify=0)
+        curves = vd.boundaries(base, box, resolution=3, max_points=10, progress=False, verify=0)
     assert "interrupted" in stops[-1] and not any("interrupted" in st for st in stops[:-1])
     assert curves and sum("interrupted" in c.checks.stopped for c in curves) == 1
 
@@ -332,7 +332,7 @@ def test_ctrl_c_during_the_one_parameter_runs_stops_boundaries_there(monkeypatch
     base = STICK_CYCLE.replace(gap=pd_curve.start.orbit.params.gap)
     box = {"beta": (0.55, 0.65), "frequency_ratio": (0.72, 0.78)}
     with pytest.warns(RuntimeWarning, match="boundaries interrupted during the one-parameter runs"):
-        curves = vd.boundaries(base, box, seeds=3, max_points=10, progress=False, verify=0, workers=1)
+        curves = vd.boundaries(base, box, resolution=3, max_points=10, progress=False, verify=0, workers=1)
     assert curves == () and starts == []
 
 

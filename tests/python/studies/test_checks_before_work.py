@@ -29,12 +29,12 @@ def start() -> BifurcationPoint:
 
 CASES: list[tuple[str, Callable[[BifurcationPoint], Any], str]] = [
     ("atlas boundary option for the later stage", lambda s: vd.atlas(STICK, PLANE_BOX, 2, boundary_options={
-        "seeds": 1}), r"boundary_options\['seeds'\] = 1 is out of range .*must be an integer >= 2"),
+        "resolution": 1}), r"boundary_options\['resolution'\] = 1 is out of range .*must be an integer >= 2"),
     ("atlas verify for the later stage", lambda s: vd.atlas(STICK, PLANE_BOX, 2, boundary_options={"verify": -1}),
      r"boundary_options\['verify'\] = -1 is out of range"),
     ("atlas boundary options without boundaries", lambda s: vd.atlas(
-        STICK, PLANE_BOX, 2, boundaries=False, boundary_options={"seeds": 3}),
-     r"boundary_options = \{'seeds': 3\} is out of range: only with boundaries=True"),
+        STICK, PLANE_BOX, 2, boundaries=False, boundary_options={"resolution": 3}),
+     r"boundary_options = \{'resolution': 3\} is out of range: only with boundaries=True"),
     ("atlas box the boundaries cannot use", lambda s: vd.atlas(STICK, {"gap": (-0.01, 0.03), "beta": (0.5, 0.7)}, 2),
      r"axes = .* is out of range: at its corner gap = -0.01"),
     ("atlas work size", lambda s: vd.atlas(STICK, PLANE_BOX, (10**4, 10**4)),
@@ -43,8 +43,8 @@ CASES: list[tuple[str, Callable[[BifurcationPoint], Any], str]] = [
         STICK, {"gap": (-0.01, 0.03), "beta": (0.5, 0.7)}),
      r"axes = .* is out of range: at its corner gap = -0.01, beta = 0.5: gap = -0.01 is out of range"),
     ("boundaries progress", lambda s: vd.boundaries(STICK, PLANE_BOX, progress="yes"), r"progress = 'yes'"),
-    ("boundaries seeding size", lambda s: vd.boundaries(STICK, PLANE_BOX, seeds=2000),
-     r"seeds = 2000 is out of range: it asks for 4000000 seeding orbits, about 16 GB"),
+    ("boundaries seeding size", lambda s: vd.boundaries(STICK, PLANE_BOX, resolution=2000),
+     r"resolution = 2000 is out of range: it asks for 4000000 seeding orbits, about 16 GB"),
     ("continue_boundary box against the parameters' ranges", lambda s: vd.continue_boundary(
         s, axes=("gap", "beta"), box={"gap": (-0.01, 0.03), "beta": (0.5, 0.7)}),
      r"box = .* is out of range: at its corner gap = -0.01"),

@@ -11,7 +11,7 @@ BOUNDS = {"gap": (0.005, 0.03), "beta": (0.4, 0.8)}
 
 
 def test_design_maximises_impact_power_over_feasible_points():
-    d = design(BASE, BOUNDS, n=4, refine=1, t_end=30.0, progress=False)
+    d = design(BASE, BOUNDS, resolution=4, refine=1, t_end=30.0, progress=False)
     assert d.feasible_points > 0
     for ax, (lo, hi) in BOUNDS.items():
         assert lo <= d.values[ax] <= hi
@@ -26,7 +26,7 @@ def test_design_maximises_impact_power_over_feasible_points():
 
 
 def test_design_with_a_callable_objective_and_bad_input():
-    d = design(BASE, BOUNDS, objective=lambda t: -t["gap"], n=4, refine=0, t_end=30.0, progress=False)
+    d = design(BASE, BOUNDS, objective=lambda t: -t["gap"], resolution=4, refine=0, t_end=30.0, progress=False)
     res = d.rounds[0]
     ok = res.ok & (res.column("regime") == "periodic_vibro_impact")
     assert d.values["gap"] == pytest.approx(np.min(res.column("gap")[ok]))
@@ -58,4 +58,4 @@ def test_ctrl_c_during_a_design_sweep_stops_the_search():
             raise KeyboardInterrupt
 
     with pytest.warns(RuntimeWarning, match="sweep interrupted"), pytest.raises(KeyboardInterrupt):
-        design(BASE, BOUNDS, n=3, refine=1, t_end=4.0, progress=stop, workers=1)
+        design(BASE, BOUNDS, resolution=3, refine=1, t_end=4.0, progress=stop, workers=1)

@@ -177,7 +177,7 @@ def test_boundaries_interrupted_in_a_threaded_stage_exits_with_the_curves_finish
     out = _check(*_interrupted_child(f"""
         with warnings.catch_warnings(record=True) as caught:
             warnings.simplefilter("always")
-            curves = vd.boundaries(STICK, BOX, seeds=3, max_points=10, workers=2, progress=stop_at({at}))
+            curves = vd.boundaries(STICK, BOX, resolution=3, max_points=10, workers=2, progress=stop_at({at}))
         report(curves=len(curves), warnings=[str(w.message) for w in caught])
     """))
     assert out["curves"] == 0
@@ -202,7 +202,7 @@ def test_an_atlas_interrupted_in_its_map_or_in_its_boundaries_exits_with_what_it
     # once every stage that answers for it has (with the census: once its census has).
     out = _check(*_interrupted_child(f"""
         a = vd.atlas(STICK, axes=BOX, resolution=2, t_end=10.0, lyapunov=False, workers=2, census={census},
-                     boundary_options={{"seeds": 3, "verify": 0}}, progress=stop_at({at}))
+                     boundary_options={{"resolution": 3, "verify": 0}}, progress=stop_at({at}))
         report(interrupted=a.interrupted, cells=int(a.numbers["cells"]), curves=len(a.curves))
     """))
     assert out["interrupted"]
@@ -214,7 +214,7 @@ def test_an_atlas_interrupted_in_its_map_or_in_its_boundaries_exits_with_what_it
 def test_a_design_search_interrupted_in_its_sweep_raises_with_the_rounds_it_ran():
     out = _check(*_interrupted_child("""
         try:
-            vd.design(vd.Params(), {"m2": (80.0, 120.0), "v_cr": (0.6, 1.0)}, n=3, t_end=30.0, workers=2,
+            vd.design(vd.Params(), {"m2": (80.0, 120.0), "v_cr": (0.6, 1.0)}, resolution=3, t_end=30.0, workers=2,
                       progress=stop_at(1))
         except KeyboardInterrupt as e:
             rounds = e.partial
