@@ -133,3 +133,38 @@ def test_the_checker_sees_an_upward_import(tmp_path):
     found = [(m, n) for _, m, n in _imports(src, where=fake)]
     assert found == [("vibrodrill.plotting.maps", "regime_map")]
     assert _target_floor(*found[0]) > _floor(_dotted(fake))
+
+
+#: The longest a function may be, its docstring excluded: a longer driver is written as its named steps.
+MAX_FUNCTION_LINES = 80
+
+
+def _function_lengths(path: Path) -> list[tuple[str, int, int]]:
+    """(name, first line, lines without the docstring) of every function and method in ``path``."""
+    tree = ast.parse(path.read_text(), filename=str(path))
+    out = []
+    for node in ast.walk(tree):
+        if isinstance(node, (ast.FunctionDef, ast.AsyncFunctionDef)):
+            body = node.body
+            first = body[0]
+            doc = isinstance(first, ast.Expr) and isinstance(first.value, ast.Constant) and isinstance(
+                first.value.value, str)
+            docstring_lines = (first.end_lineno or first.lineno) - first.lineno + 1 if doc else 0
+            out.append((node.name, node.lineno, (node.end_lineno or node.lineno) - node.lineno + 1 - docstring_lines))
+    return out
+
+
+@pytest.mark.parametrize("path", _modules(), ids=lambda p: str(p.relative_to(PACKAGE)))
+def test_no_function_is_longer_than_its_named_steps_would_be(path):
+    """No function over ``MAX_FUNCTION_LINES`` lines, its signature included and its docstring excluded."""
+    long = [f"{name} (line {line}): {n} lines" for name, line, n in _function_lengths(path) if n > MAX_FUNCTION_LINES]
+    assert not long, f"{path.relative_to(PACKAGE)}: {long}"
+
+
+def test_the_length_rule_counts_a_long_body_and_not_its_docstring(tmp_path):
+    """A function of 81 code lines is found; one of 10 code lines under a 100-line docstring is not."""
+    src = tmp_path / "probe.py"
+    doc = '    """' + "\n" * 100 + '    """\n'
+    src.write_text("def long():\n" + "    x = 1\n" * 80 + "\n\ndef short():\n" + doc + "    y = 2\n" * 9)
+    lengths = {name: n for name, _, n in _function_lengths(src)}
+    assert lengths == {"long": 81, "short": 10}

@@ -90,26 +90,7 @@ def plot_bifurcation(
         ]
     else:
         groups = [(everywhere, samples, "k", "at each impact (contact on)")]
-    drawn = 0
-    for mask, group, color, label in groups:
-        chosen = [(xi, s) for xi, s, m in zip(x, group, mask) if m and s.size]
-        if not chosen:
-            continue
-        drawn += len(chosen)
-        xs = np.concatenate([np.full(s.size, xi) for xi, s in chosen])
-        ys = yscale * np.concatenate([s for _, s in chosen])
-        ax.plot(
-            xs,
-            ys,
-            ls="none",
-            marker=".",
-            markersize=1.5,
-            markeredgewidth=0,
-            color=color,
-            alpha=0.8,
-            rasterized=True,
-        )
-        ax.plot([], [], ls="none", marker=".", markersize=6, color=color, label=label)  # legend entry
+    drawn = _draw_groups(ax, x, groups, yscale)
     empty = np.array([s.size == 0 for s in samples], dtype=bool)
     _mark(ax, x, ok & empty, 0.03, "|", "tab:gray", 5,
           "no impact" if section == "impact_velocity" else "no cycle (steady sliding)")
@@ -121,27 +102,41 @@ def plot_bifurcation(
     if DIRECTIONS_DIFFER in sweep_result.table:
         _mark(ax, x, np.asarray(sweep_result.column(DIRECTIONS_DIFFER), dtype=bool), 0.97, "v", "tab:purple", 4,
               "up and down walks differ")
+    _label_section_axes(ax, x, xlabel, ylabel, sweep_result.settings)
+    return ax
+
+
+def _draw_groups(ax: Any, x: np.ndarray, groups: list[tuple[np.ndarray, Any, str, str]], yscale: float) -> int:
+    """Each group's section values as dots over its points' ``x`` (one legend entry a group); the points drawn."""
+    drawn = 0
+    for mask, group, color, label in groups:
+        chosen = [(xi, s) for xi, s, m in zip(x, group, mask) if m and s.size]
+        if not chosen:
+            continue
+        drawn += len(chosen)
+        xs = np.concatenate([np.full(s.size, xi) for xi, s in chosen])
+        ys = yscale * np.concatenate([s for _, s in chosen])
+        ax.plot(xs, ys, ls="none", marker=".", markersize=1.5, markeredgewidth=0, color=color, alpha=0.8,
+                rasterized=True)
+        ax.plot([], [], ls="none", marker=".", markersize=6, color=color, label=label)  # legend entry
+    return drawn
+
+
+def _label_section_axes(ax: Any, x: np.ndarray, xlabel: str, ylabel: str, settings: Any) -> None:
+    """Axis labels, the parameter range with a 1 % margin, the window read as the title, the legend above."""
     ax.set_xlabel(xlabel)
     ax.set_ylabel(ylabel)
     if x.size > 1 and np.ptp(x) > 0:
         pad = 0.01 * float(np.ptp(x))
         ax.set_xlim(float(np.min(x)) - pad, float(np.max(x)) + pad)
-    t = sweep_result.settings
+    t = settings
     title = f"section, t = {t['t_settle']:g}-{t['t_end']:g} s" if t.get("warm_start") else (
         f"Poincare section, t = {t['t_settle']:g}-{t['t_end']:g} s")
     if t.get("warm_start"):
         title += f"; warm: {t['warm_tail']:g} s after <= {t['t_warm']:g} s"
     ax.set_title(title, loc="right", fontsize=9)
-    ax.legend(
-        loc="lower left",
-        bbox_to_anchor=(0.0, 1.0),
-        fontsize=8,
-        ncol=3,
-        frameon=False,
-        borderaxespad=0.2,
-        handletextpad=0.3,
-    )
-    return ax
+    ax.legend(loc="lower left", bbox_to_anchor=(0.0, 1.0), fontsize=8, ncol=3, frameon=False, borderaxespad=0.2,
+              handletextpad=0.3)
 
 
 def plot_branch(branch: Branch, ax: Any = None, sweep_result: SweepResult | None = None) -> Any:
