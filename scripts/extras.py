@@ -3,8 +3,9 @@ package itself (``vibrodrill[all]``) expanded: ``python scripts/extras.py test``
 without reinstalling the package (which would rebuild its extension)."""
 
 import sys
-import tomllib
 from pathlib import Path
+
+import tomllib
 
 ROOT = Path(__file__).resolve().parents[1]
 

@@ -25,7 +25,24 @@ def _pip_installs(script: str) -> list[str]:
 
 def test_setup_installs_the_runtime_package_and_test_adds_the_test_extras():
     assert _pip_installs("scripts/setup.sh") == ["."]
-    assert _pip_installs("scripts/test.sh") == ['".[test]"']
+    test_sh = (ROOT / "scripts" / "test.sh").read_text()
+    assert _pip_installs("scripts/test.sh") == []  # the package itself is setup.sh's: no second build
+    assert "scripts/extras.py test > build/test-requirements.txt" in test_sh
+    assert "pip install -q -c constraints/gates.txt -r build/test-requirements.txt" in test_sh
+
+
+def test_the_test_requirements_are_the_test_extra_with_its_own_extras_expanded():
+    """scripts/extras.py prints [test] with vibrodrill[all] replaced by the requirements of pandas, xarray, dask."""
+    import subprocess
+    import sys
+
+    out = subprocess.run([sys.executable, str(ROOT / "scripts" / "extras.py"), "test"], capture_output=True,
+                         text=True, check=True).stdout.split()
+    extras = PYPROJECT["project"]["optional-dependencies"]
+    own = [r for r in extras["test"] if not r.startswith("vibrodrill[")]
+    inner = [r for name in ("pandas", "xarray", "dask") for r in extras[name]]
+    assert set(out) == set(own) | set(inner) and len(out) == len(set(out))
+    assert not any(r.startswith("vibrodrill") for r in out)
     runtime = {re.split(r"[<>=\[ ]", d)[0] for d in PYPROJECT["project"]["dependencies"]}
     assert runtime == {"numpy", "matplotlib", "tqdm"}  # no test tool, no dataframe or cluster library
 

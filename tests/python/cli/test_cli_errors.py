@@ -372,13 +372,14 @@ def test_run_on_ctrl_c_writes_the_partial_run_and_says_so(tmp_path):
 
 @pytest.mark.skipif(os.name != "posix", reason="SIGINT to a child process")
 def test_sweep_on_ctrl_c_writes_the_finished_points_and_exits_130(tmp_path):
-    # The signal goes once the progress bar shows a finished point: there is always one to write, and (40
+    # The signal goes once the progress bar (asked for: stderr is a pipe) shows a finished point: there is always
+    # one to write, and (40
     # points of 1000 s on two workers) many still to run.
     def one_done(err: str) -> bool:
         return any(int(n) >= 1 for n in _SWEEP_DONE.findall(err))
 
     r = _interrupt_when([sys.executable, "-m", "vibrodrill", "sweep", "m2", "90", "110", "--n", "40", "--t-end",
-                         "1000", "--workers", "2", "--csv", "s.csv"], one_done, "stderr", tmp_path)
+                         "1000", "--workers", "2", "--csv", "s.csv", "--progress"], one_done, "stderr", tmp_path)
     assert r.returncode == 130, r.stderr
     # besides the progress bar (its redraws end with \r), one line: what was interrupted and where it went
     said = [line for line in r.stderr.strip().splitlines() if not _SWEEP_DONE.search(line)]

@@ -410,7 +410,7 @@ def test_table_accessors_and_to_pandas():
     try:
         import pandas  # noqa: F401
     except ImportError:
-        with pytest.raises(ImportError, match="pip install pandas"):
+        with pytest.raises(ImportError, match=r"pip install .vibrodrill\[pandas\]."):
             r.to_pandas()
     else:
         df = r.to_pandas()
