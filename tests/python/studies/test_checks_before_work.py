@@ -60,7 +60,8 @@ CASES: list[tuple[str, Callable[[BifurcationPoint], Any], str]] = [
     ("basins work size", lambda s: vd.basins(STICK, {"x1": (0.0, 0.01), "x2": (0.0, 0.01)}, resolution=5000),
      r"resolution = 5000 is out of range: it asks for 25000000 cells"),
     ("design work size", lambda s: vd.design(STICK, {"m2": (80.0, 120.0), "v_cr": (0.5, 1.0), "c2": (0.1, 1.0)},
-                                             n=200), r"n = 200 is out of range: it asks for 8000000 points"),
+                                             resolution=200),
+     r"resolution = 200 is out of range: it asks for 8000000 points"),
     ("lyapunov run's options, before the transient run", lambda s: vd.lyapunov_exponents(
         STICK, 100.0, t_transient=50.0, friction="regularised", epsilon=1e-3),
         r"friction = 'regularised'.* is out of range: lyapunov_exponents needs friction='switched'"),

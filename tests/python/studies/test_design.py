@@ -37,8 +37,8 @@ def test_design_with_a_callable_objective_and_bad_input():
 
 
 @pytest.mark.parametrize("kwargs, message", [
-    (dict(n=2.7), r"n = 2.7 has type float: must be an integer"),
-    (dict(n=1), r"n = 1 is out of range: must be an integer >= 2"),
+    (dict(resolution=2.7), r"^resolution = 2.7 has type float: must be an integer"),
+    (dict(resolution=1), r"^resolution = 1 is out of range: must be an integer >= 2"),
     (dict(refine=0.5), r"refine = 0.5 has type float: must be an integer"),
     (dict(bounds={"gap": ("0.01", "0.02")}), r"bounds\['gap'\]\[0\] = '0.01' has type str"),
     (dict(bounds={"gap": (0.01, 0.02, 0.03)}), r"bounds\['gap'\] = \(0.01, 0.02, 0.03\) is out of range"),
