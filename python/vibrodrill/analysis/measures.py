@@ -603,3 +603,52 @@ def summarize_with_sections(
         lyapunov_spread=spread,
         settled=sec.settled,
     ), sec
+
+
+# --------------------------------------------------------------------------------------------------------
+# A drift through the window: the one test of a build-up that the two-window settling cannot see.
+
+#: A tail whose Poincare section (the bit's velocity maxima) spans more than this share of its mean ...
+TREND_SPREAD = 0.01
+#: ... and whose values rank with time (Spearman's rho) beyond this is still drifting: a transient. Measured on the
+#: paper's scenes (from rest, and launched 1e-12 off): the build-up of 5-30 s runs has rho 0.97-1.00 and spreads of
+#: 2-37 %; the irregular motion of 60-120 s runs abs(rho) <= 0.17; a settled cycle a spread below 1e-4.
+TREND_RHO = 0.5
+
+
+class Trend(NamedTuple):
+    """How the Poincare section (the bit's velocity maxima) of a tail drifts: ``spread``, its range over its mean
+    [-]; ``rho``, the rank correlation of its values with time (0 when they do not vary)."""
+
+    spread: float
+    rho: float
+
+    @property
+    def drifting(self) -> bool:
+        """Whether the section still grows or decays through the window (``TREND_SPREAD``, ``TREND_RHO``)."""
+        return self.spread > TREND_SPREAD and abs(self.rho) > TREND_RHO
+
+
+def section_trend(result: Result, t_from: float) -> Trend:
+    """The :class:`Trend` of the run's Poincare section over ``t >= t_from`` [s] (a run with samples).
+
+    :func:`summarize` reads a tail as ``"unsettled"`` when its two windows neither repeat nor spread alike; a
+    section that rises steadily through the whole window (the build-up from rest of a short run) spreads alike in
+    both and passes that test, so a reading that must say whether the run has settled checks this too
+    (``Summary.regime != "unsettled" and not section_trend(...).drifting``).
+    """
+    tm, um = local_maxima(np.asarray(result.t), np.asarray(result.bit_velocity))
+    w = um[tm >= t_from]
+    if w.size < 4 or not np.mean(w):
+        return Trend(0.0, 0.0)
+    spread = float(np.ptp(w) / abs(np.mean(w)))
+    if spread < 1e-6:
+        return Trend(spread, 0.0)
+    ranks = np.argsort(np.argsort(w))
+    return Trend(spread, float(np.corrcoef(np.arange(w.size), ranks)[0, 1]))
+
+
+def settled(summary: Summary, result: Result) -> bool:
+    """Whether the run has settled over the summary's window: its sections settled (not ``"unsettled"``) and not
+    drifting through it (:func:`section_trend`)."""
+    return summary.regime != "unsettled" and not section_trend(result, summary.t_from).drifting

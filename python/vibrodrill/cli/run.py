@@ -12,13 +12,11 @@ from dataclasses import asdict
 from pathlib import Path
 from typing import Any
 
-import numpy as np
-
 from .._core import IntegrationError
 from .._support.jsonio import write_json
 from .._version import __version__
 from ..analysis import Summary, natural_frequencies, summarize
-from ..analysis.signal import local_maxima
+from ..analysis.measures import section_trend, settled
 from ..core.options import METHODS
 from ..core.params import Params
 from ..core.simulation import Result, simulate
@@ -41,34 +39,12 @@ def _reached(r: Result) -> float:
     return max(times) if times else 0.0
 
 
-#: A tail whose Poincare section (the bit's velocity maxima) spans more than this share of its mean ...
-TREND_SPREAD = 0.01
-#: ... and whose values rank with time (Spearman's rho) beyond this is still drifting: a transient. Measured on the
-#: paper's scenes (from rest, and launched 1e-12 off): the build-up of 5-30 s runs has rho 0.97-1.00 and spreads of
-#: 2-37 %; the irregular motion of 60-120 s runs abs(rho) <= 0.17; a settled cycle a spread below 1e-4.
-TREND_RHO = 0.5
-
-
-def section_trend(r: Result, t_from: float) -> tuple[float, float]:
-    """(spread, rho) of the run's Poincare section over ``t >= t_from``: the spread of the bit's velocity maxima
-    relative to their mean [-], and the rank correlation of those maxima with time (0 when they do not vary)."""
-    tm, um = local_maxima(np.asarray(r.t), np.asarray(r.bit_velocity))
-    w = um[tm >= t_from]
-    if w.size < 4 or not np.mean(w):
-        return 0.0, 0.0
-    spread = float(np.ptp(w) / abs(np.mean(w)))
-    if spread < 1e-6:
-        return spread, 0.0
-    ranks = np.argsort(np.argsort(w))
-    return spread, float(np.corrcoef(np.arange(w.size), ranks)[0, 1])
-
-
 def regime_line(s: Summary, r: Result) -> str:
     """The summary's regime line: the period of the Poincare section (the bit's velocity maxima) when it repeats,
     what was looked for when it does not, and whether the run has settled. A section that still trends over the
-    measured window (it spans more than ``TREND_SPREAD`` of its mean and ranks with time beyond ``TREND_RHO``:
-    the build-up from rest) has not: the reading may be the transient's, and the line names the least
-    ``--t-end`` that could settle it (twice this run's: its whole window is still inside the transient)."""
+    measured window (``analysis.measures.section_trend``: the build-up from rest) has not: the reading may be the
+    transient's, and the line names the least ``--t-end`` that could settle it (twice this run's: its whole window
+    is still inside the transient)."""
     if s.period_n > 0:
         head = f"regime: {s.regime} (the Poincare section repeats with period {s.period_n})"
     else:
@@ -76,21 +52,21 @@ def regime_line(s: Summary, r: Result) -> str:
     need = f"run at least --t-end {2 * float(r.t[-1]):g}"
     if s.regime == "unsettled":  # summarize's own reading: the sections have not settled
         return f"{head}; the sections have not settled over the window, so there is no reading yet: {need}"
-    spread, rho = section_trend(r, s.t_from)
-    if spread > TREND_SPREAD and abs(rho) > TREND_RHO:
-        way = "grows" if rho > 0 else "decays"
-        return (f"{head}; unsettled: the section still {way} through the measured window (by {100 * spread:.0f} %), "
-                f"so this may be the transient's reading: {need}")
+    trend = section_trend(r, s.t_from)
+    if trend.drifting:
+        way = "grows" if trend.rho > 0 else "decays"
+        return (f"{head}; unsettled: the section still {way} through the measured window "
+                f"(by {100 * trend.spread:.0f} %), so this may be the transient's reading: {need}")
     return f"{head}; settled over the window (the section does not trend)"
 
 
 def _settled(s: Summary, r: Result) -> dict[str, Any]:
     """What ``regime_line`` decided, as data: the tail section's spread and rank correlation with time, and
     whether the run settled (else the least ``t_end`` that could)."""
-    spread, rho = section_trend(r, s.t_from)
-    settled = s.regime != "unsettled" and not (spread > TREND_SPREAD and abs(rho) > TREND_RHO)
-    return {"settled": settled, "section_spread": spread, "section_rank_correlation": rho,
-            "t_end_at_least": None if settled else 2 * float(r.t[-1])}
+    trend = section_trend(r, s.t_from)
+    done = settled(s, r)
+    return {"settled": done, "section_spread": trend.spread, "section_rank_correlation": trend.rho,
+            "t_end_at_least": None if done else 2 * float(r.t[-1])}
 
 
 def _write(r: Result, p: Params, out: Path, args: argparse.Namespace, wall: float, stopped: str | None,

@@ -106,3 +106,20 @@ def test_read_sections_settles_on_a_repeating_or_a_steadily_spread_section_not_o
     assert not spread_alike(closing_in)
     assert section_period(np.tile([0.1, 0.5, 0.2], 11), 1e-6) == 3
     assert not spread_alike(x[:-1])  # fewer than two windows: not judged settled
+
+
+def test_the_trend_reading_tells_the_build_up_from_rest_from_the_settled_motion():
+    """Fact (measured on the paper's case, the TREND_* constants): a 20-s run from rest is still building up (the
+    section rises through its window, rho near 1), a 60-s run's irregular tail is not drifting, and a period-1
+    cycle's section hardly spreads. Each holds for the launch from rest and one 1e-12 off."""
+    from vibrodrill.analysis import section_trend, settled
+
+    for y0 in ([0.0, 0.0, 0.0, 0.0], [0.0, 1e-12, 0.0, 0.0]):
+        short = vd.simulate(vd.Params(), t_end=20.0, y0=y0)
+        trend = section_trend(short, vd.summarize(short).t_from)
+        assert trend.drifting and trend.rho > 0.9
+        assert not settled(vd.summarize(short), short)
+        long = vd.simulate(vd.Params(), t_end=60.0, y0=y0)
+        assert not section_trend(long, 30.0).drifting and settled(vd.summarize(long), long)
+        cycle = vd.simulate(vd.Params(gap=0.01, c0=60000.0), t_end=60.0, y0=y0)
+        assert section_trend(cycle, 30.0).spread < 1e-4
