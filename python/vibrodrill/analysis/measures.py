@@ -549,10 +549,41 @@ def summarize(
     return summarize_with_sections(result, t_from, section_rtol, before=before)[0]
 
 
-def summarize_with_sections(
+class TailReading(NamedTuple):
+    """What every reading of a tail needs, read once (:func:`read_tail`): the window, the Poincare sections, the
+    cycle counts from the event log and the samples, and the regime. :func:`summarize` adds its descriptors (the
+    FFT frequency, the impacts' energy, impulse and phase, the settling time); the sweep's table holds none of
+    those and reads this alone."""
+
+    window: _Window
+    sections: Sections
+    stick_fraction: float
+    impacts: int
+    reversals: int
+    striker_velocity_swing: float
+    striker_extra_oscillation: bool
+    lyapunov: float
+    lyapunov_spread: float
+    regime: str
+
+    @property
+    def cycles(self) -> int:
+        return self.window.cycles
+
+    @property
+    def frequency(self) -> float:
+        """Mean angular frequency of the bit's cycles in the window [rad/s] (NaN without a cycle)."""
+        w = self.window
+        return float(2.0 * np.pi * w.cycles / (w.b - w.a)) if w.cycles else float("nan")
+
+    def per_cycle(self, count: int) -> float:
+        return count / self.window.cycles if self.window.cycles else float("nan")
+
+
+def read_tail(
     result: Result, t_from: float | None = None, section_rtol: float = PERIOD_RTOL, *, before: Sections | None = None
-) -> tuple[Summary, Sections]:
-    """:func:`summarize` and the :class:`Sections` it read the period from (for the sweep, which keeps them)."""
+) -> TailReading:
+    """The :class:`TailReading` of a run over ``t >= t_from`` [s] (arguments as :func:`summarize`'s)."""
     require("result", result, Result)
     win = _window(result, t_from)
     t = result.t
@@ -561,15 +592,7 @@ def summarize_with_sections(
     stick_fraction = float(np.mean(result.mode[in_window] == STICK)) if np.any(in_window) else float("nan")
     ev = result.events
     in_ev = (ev.t >= win.a) & (ev.t < win.b)
-    n_imp = int(np.sum(in_ev & (ev.kind == "contact_on")))
-    n_rev = int(np.sum(in_ev & (ev.kind == "reversal")))
     sec = read_sections(result, win.t0, before, section_rtol)
-    cycles = win.cycles
-    imp = impacts(result, win.a, win.b, period=(win.b - win.a) / cycles if cycles else None)
-    try:
-        fft_f = fft_frequency(t[w], result.x1[w])
-    except ValueError:
-        fft_f = float("nan")
     lam = spread = float("nan")
     if result.lyapunov_times is not None and result.lyapunov_trace is not None:
         lam, spread = largest_over(result.lyapunov_times, result.lyapunov_trace, win.t0)
@@ -578,31 +601,58 @@ def summarize_with_sections(
     tail = ev.t >= win.t0
     has_stick = bool(np.any(tail & (ev.kind == "stick"))) or bool(stick_fraction > 0)
     has_impacts = bool(np.any(tail & (ev.kind == "contact_on")))
-    frequency = 2.0 * np.pi * cycles / (win.b - win.a) if cycles else float("nan")
     v2 = result.v2[w]
+    return TailReading(
+        window=win,
+        sections=sec,
+        stick_fraction=stick_fraction,
+        impacts=int(np.sum(in_ev & (ev.kind == "contact_on"))),
+        reversals=int(np.sum(in_ev & (ev.kind == "reversal"))),
+        striker_velocity_swing=float(v2.max() - v2.min()),
+        striker_extra_oscillation=_extra_oscillation(result, win),
+        lyapunov=lam,
+        lyapunov_spread=spread,
+        regime=classify(has_stick, has_impacts, sec.period, oscillating=win.cycles > 0, lyapunov=lam,
+                        lyapunov_spread=spread, settled=sec.settled),
+    )
+
+
+def summarize_with_sections(
+    result: Result, t_from: float | None = None, section_rtol: float = PERIOD_RTOL, *, before: Sections | None = None
+) -> tuple[Summary, Sections]:
+    """:func:`summarize` and the :class:`Sections` it read the period from."""
+    tr = read_tail(result, t_from, section_rtol, before=before)
+    win, cycles = tr.window, tr.cycles
+    t = result.t
+    w = t >= win.t0
+    imp = impacts(result, win.a, win.b, period=(win.b - win.a) / cycles if cycles else None)
+    try:
+        fft_f = fft_frequency(t[w], result.x1[w])
+    except ValueError:
+        fft_f = float("nan")
+    frequency = tr.frequency
     return Summary(
-        frequency=float(frequency),
+        frequency=frequency,
         fft_frequency=fft_f,
         period=float(2 * np.pi / frequency) if cycles else float("nan"),
         cycles=int(cycles),
-        period_n=sec.period,
-        stick_fraction=stick_fraction,
-        impacts_per_cycle=n_imp / cycles if cycles else float("nan"),
+        period_n=tr.sections.period,
+        stick_fraction=tr.stick_fraction,
+        impacts_per_cycle=tr.per_cycle(tr.impacts),
         impact_energy=_mean_finite(imp.energy),
         impact_impulse=_mean_finite(imp.impulse),
         impact_phase=_mean_finite(imp.phase),
-        striker_velocity_swing=float(v2.max() - v2.min()),
+        striker_velocity_swing=tr.striker_velocity_swing,
         bit_velocity_max=float(result.bit_velocity[w].max()),
-        striker_extra_oscillation=_extra_oscillation(result, win),
-        reversals_per_cycle=n_rev / cycles if cycles else float("nan"),
+        striker_extra_oscillation=tr.striker_extra_oscillation,
+        reversals_per_cycle=tr.per_cycle(tr.reversals),
         settling_time=_settling_time(result),
-        regime=classify(has_stick, has_impacts, sec.period, oscillating=cycles > 0, lyapunov=lam,
-                        lyapunov_spread=spread, settled=sec.settled),
+        regime=tr.regime,
         t_from=win.t0,
-        lyapunov=lam,
-        lyapunov_spread=spread,
-        settled=sec.settled,
-    ), sec
+        lyapunov=tr.lyapunov,
+        lyapunov_spread=tr.lyapunov_spread,
+        settled=tr.sections.settled,
+    ), tr.sections
 
 
 # --------------------------------------------------------------------------------------------------------

@@ -60,7 +60,7 @@ from ..analysis.measures import (
     SPREAD_WINDOW,
     Sections,
     impacts,
-    summarize_with_sections,
+    read_tail,
 )
 from ..analysis.signal import detect_period
 from ..core.options import SolverOptions
@@ -480,18 +480,20 @@ def _evaluate_line(
 
 
 def reduce_point(task: PointTask, r: Result, before: Sections | None = None) -> PointOutcome:
-    """One point's run reduced to its metrics, its sections and its regime: ``summarize`` over the tail (the one
-    reading of the period and the regime; ``before``: the sections of the piece of tail before this run), the blow
-    energy and impulse, the user metrics."""
-    s, sec = summarize_with_sections(r, t_from=task.t_settle, before=before)
+    """One point's run reduced to its metrics, its sections and its regime: ``read_tail`` over the tail (the one
+    reading of the period and the regime, ``summarize``'s without the descriptors the table does not hold;
+    ``before``: the sections of the piece of tail before this run), the blow energy and impulse, the user
+    metrics."""
+    s = read_tail(r, t_from=task.t_settle, before=before)
+    sec = s.sections
     imp = impacts(r, t_from=task.t_settle)
     impulses = imp.impulse[np.isfinite(imp.t_off)]  # the contacts that ended before t_end
     floats = {
         "frequency": s.frequency,
         "stick_fraction": s.stick_fraction,
-        "impacts_per_cycle": s.impacts_per_cycle,
+        "impacts_per_cycle": s.per_cycle(s.impacts),
         "striker_velocity_swing": s.striker_velocity_swing,
-        "reversals_per_cycle": s.reversals_per_cycle,
+        "reversals_per_cycle": s.per_cycle(s.reversals),
         "impact_energy": float(np.mean(imp.energy)) if len(imp) else math.nan,
         "impact_impulse": float(np.mean(impulses)) if impulses.size else math.nan,
         "lyapunov": s.lyapunov,
