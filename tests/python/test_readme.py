@@ -38,13 +38,13 @@ def test_every_example_imports_what_it_uses():
 
 def test_notebook_example_shows_a_short_repr_and_saves_and_loads_the_run(namespace):
     r, same = namespace["r"], namespace["same"]
-    assert repr(r).startswith("Result(samples=5001 at t = 0 to 5 s") and "method='dopri5'" in repr(r)
+    assert repr(r).startswith("Result(samples=5001 at t = 0 to 5 s") and "method='verner'" in repr(r)
     assert np.array_equal(same.y, r.y) and same.settings == r.settings and same.params == r.params
 
 
 def test_first_example_runs_with_the_documented_method_and_frequencies(namespace):
     r, vd = namespace["r"], namespace["vd"]
-    assert r.settings["method"] == "dopri5" and r.settings["method_choice"]  # "# dopri5, and why"
+    assert r.settings["method"] == "verner" and r.settings["method_choice"]  # "# verner, and why"
     np.testing.assert_allclose(vd.natural_frequencies(vd.Params()).undamped, (29.37, 15.96), atol=0.005)
     assert namespace["q"].t.size == 0 and namespace["e"]["drive_work"] > 0
 

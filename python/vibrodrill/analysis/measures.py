@@ -662,8 +662,10 @@ def summarize_with_sections(
 TREND_SPREAD = 0.01
 #: ... and whose values rank with time (Spearman's rho) beyond this is still drifting: a transient. Measured on the
 #: paper's scenes (from rest, and launched 1e-12 off): the build-up of 5-30 s runs has rho 0.97-1.00 and spreads of
-#: 2-37 %; the irregular motion of 60-120 s runs abs(rho) <= 0.17; a settled cycle a spread below 1e-4.
-TREND_RHO = 0.5
+#: 2-37 %; the irregular motion over 60-120 s abs(rho) <= 0.19, and over 30-60 s of a 60-s run, which still grows a
+#: little, -0.04 to 0.51 (10 launches each of Dormand-Prince and Verner at rtol 1e-8; spreads 10-12 %); a settled
+#: cycle a spread below 1e-4. The threshold lies midway between 0.51 and 0.97.
+TREND_RHO = 0.75
 
 
 class Trend(NamedTuple):

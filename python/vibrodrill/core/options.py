@@ -75,14 +75,14 @@ AUTO_STIFFNESS = 3.0
 #: Dormand-Prince steps 2.1-2.3 rtol^(1/5) / omega at rtol 1e-12 to 1e-8 (omega the bit's frequency).
 TOLERANCE_STEP = 2.0
 #: On a non-stiff scene ``method="auto"`` takes Verner 6(5) below this rtol and Dormand-Prince 5(4) at and above it
-#: (docs/performance.md, "Crossovers"): measured side by side on the paper's stick-slip cycle and the first impact
-#: second, with event states re-integrated, Verner at the same rtol is as accurate as Dormand-Prince (final state,
-#: event times, sampled frequency) and at least 20 % cheaper on both scenes from rtol 1e-9 down (22-58 % in two runs
-#: of the study), while at 1e-8 and looser the difference is within the timing noise on one of them.
-#: Fehlberg 7(8) is the cheapest to a given final-state error below 1e-6 but at the same rtol is less accurate than
-#: Dormand-Prince without impact, and its samples (degree-5 dense output over its long steps) are worse at every
-#: tolerance: it is never picked, only pinned.
-HIGH_ORDER_RTOL = 1e-8
+#: (docs/performance.md, "Crossovers"), the rule read at equal final-state error on the -O2 library: from rtol
+#: 1e-7 down Verner is both cheaper and more accurate than Dormand-Prince at the same rtol on the paper's stick-slip
+#: cycle and its first impact second (1e-8: 2.80 against 4.02 ms at 3.1e-9 against 3.2e-8; 0.53 against 0.58 ms at
+#: 2.5e-8 against 1.0e-7), and at 1e-6 the two tie at equal error, where Dormand-Prince is the cheaper at the same
+#: rtol. Fehlberg 7(8) is the cheapest to a given final-state error below 1e-5 but at the same rtol is less accurate
+#: than Dormand-Prince without impact (8.1e-8 against 3.2e-8 at 1e-8), and its samples (degree-5 dense output over
+#: its long steps) are worse at every tolerance: it is never picked, only pinned.
+HIGH_ORDER_RTOL = 1e-6
 #: Eigenvalues with a damping ratio ``-Re(lambda) / abs(lambda)`` up to this one (and growing ones) oscillate:
 #: motion the solution follows, unless it dies out faster than the slowest of them turns a radian. The rest are
 #: transients that an implicit method steps over and an explicit one must stay stable on.
@@ -191,8 +191,8 @@ def choose_method(params: Params, friction: str = "switched", epsilon: float | N
     explicit pair fails on, at x1'' = inf). The blow is one at ``blow_speed(params, y0)``. When the stability
     step is more than ``AUTO_STIFFNESS`` times shorter in either group the scene is stiff and BDF steps over what
     the explicit pair must creep through. Otherwise the explicit pair that is cheapest at this ``rtol`` on the
-    paper's scenes (docs/performance.md, "Crossovers"): Dormand-Prince at ``rtol >= HIGH_ORDER_RTOL`` (1e-8, the
-    default), Verner 6(5) below it.
+    paper's scenes (docs/performance.md, "Crossovers"): Verner 6(5) below ``HIGH_ORDER_RTOL`` (1e-6; so at the
+    default 1e-8), Dormand-Prince at and above it.
 
     Parameters
     ----------
@@ -263,10 +263,9 @@ class SolverOptions:
         events by root finding on their dense output; the explicit pairs then take the state at the event from a
         real step of the method (``reintegrate_events``). ``"auto"`` (the default): the cheapest for the scene
         (:func:`choose_method`: BDF where the eigenvalues of the scene make it stiff at this ``rtol``, else
-        Dormand-Prince at ``rtol >= 1e-8`` and Verner below; Dormand-Prince whenever ``fixed_step`` is given or the
-        friction is ``"sign"``), resolved by
-        :meth:`resolve`. Pass a method by
-        name to pin it (results then do not move when the crossovers of ``auto`` are re-measured).
+        Verner below ``rtol = 1e-6`` (the default 1e-8 included) and Dormand-Prince at and above it; Dormand-Prince
+        whenever ``fixed_step`` is given or the friction is ``"sign"``), resolved by :meth:`resolve`. Pass a method
+        by name to pin it (results then do not move when the crossovers of ``auto`` are re-measured).
     rtol, atol : float
         Relative tolerance, in [1e-15, 1e-3] (below 1e-15 is below double precision; above 1e-3 the error control
         no longer holds the answer: at 1e-2 the state was wrong by 87 % after 2 s), and absolute tolerance in state

@@ -290,7 +290,7 @@ class Result:
         >>> import vibrodrill as vd
         >>> ds = vd.simulate(vd.Params(), t_end=1.0).to_xarray()
         >>> ds.sizes["t"], ds.attrs["method"]
-        (1001, 'dopri5')
+        (1001, 'verner')
         """
         from .._support.export import result_to_xarray
 
@@ -410,7 +410,7 @@ def simulate(
     >>> import vibrodrill as vd
     >>> r = vd.simulate(vd.Params(), t_end=1.0)          # the paper's case, 1 s from rest (milliseconds)
     >>> r.t.size, r.settings["method"], r.settings["stopped"] is None
-    (1001, 'dopri5', True)
+    (1001, 'verner', True)
     """
     p, given = _checked_call(params, options, cancel, shortcuts)
     y = _state(y0)

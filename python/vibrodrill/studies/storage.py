@@ -77,7 +77,7 @@ def save(obj: Any, path: str | Path) -> Path:
     >>> path = vd.save(r, pathlib.Path(tempfile.mkdtemp()) / "run")
     >>> back = vd.load(path)
     >>> path.name, bool((back.y == r.y).all()), back.settings["method"]
-    ('run.npz', True, 'dopri5')
+    ('run.npz', True, 'verner')
     """
     known = _types()
     arrays: dict[str, np.ndarray] = {}

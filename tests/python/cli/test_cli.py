@@ -19,9 +19,9 @@ def test_run_writes_summary_and_figure(tmp_path):
     s = json.loads((out / "summary.json").read_text(), parse_constant=_reject_constant)
     assert s["settings"]["max_step"] is None
     assert s["natural_frequencies_rad_s"]["undamped"][0] > 29
-    assert s["settings"]["method"] == "dopri5" and "non-stiff" in s["settings"]["method_choice"]  # auto
+    assert s["settings"]["method"] == "verner" and "non-stiff" in s["settings"]["method_choice"]  # auto
     text = (out / "summary.txt").read_text()
-    assert text.startswith("natural frequencies") and "method: dopri5 (auto: non-stiff" in text
+    assert text.startswith("natural frequencies") and "method: verner (auto: non-stiff" in text
     png = (out / "run.png").read_bytes()
     assert png[:8] == b"\x89PNG\r\n\x1a\n" and len(png) > 10000
 

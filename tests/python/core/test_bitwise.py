@@ -4,9 +4,9 @@ The hashes are SHA-256 over the raw bytes of the sample times, states, event tim
 state; any change to the arithmetic of the core, however small, changes them, so a refactoring that must change
 no behaviour is checked by them. A deliberate change of numerics updates them in the same commit and says why.
 
-The explicit pairs (auto = dopri5, dopri5_variational, verner) take their event states from a real step of the
-method (``reintegrate_events``); with it off they give the interpolated event states of CVODE-style root finding,
-whose hashes are kept too.
+The explicit pairs (dopri5, dopri5_variational, verner, and auto: verner at the default rtol 1e-8) take their
+event states from a real step of the method (``reintegrate_events``); with it off they give the interpolated event
+states of CVODE-style root finding, whose hashes are kept too.
 """
 
 import hashlib
@@ -32,8 +32,8 @@ CASES = {
 EXPECTED = {
     "adams/impact": "816187c7a687fb19d3656a06c933870eec741b441a010aa54eab7c5dbac868c3",
     "adams/no_impact": "9df0884b13f55c2977545c4a2d3ca54fa2e8bbe16a0a300e0a956de834ff6b1c",
-    "auto/impact": "ff4d3ed1cf14b4bbca2e2126b31a2887bce551f7d300e6fddd8086c1fefd01b7",
-    "auto/no_impact": "46db2cfcb2a1fc7fb7681d8b4de71fd504caf3e6f80cad41b8cd130071d10368",
+    "auto/impact": "179b2cbaf4431868d3312008f3df61438e4919da098d1138c9fc0db7b36152b0",
+    "auto/no_impact": "630cec0d79bf811c8f7a04ec18bedfa8c6f9753c10051b3c2008ff5015c259ac",
     "bdf/impact": "d83d4b7ddf06836132bb54be3ddb1877c5acf43f6a24beeb7c9e1a0269518eaa",
     "bdf/no_impact": "53319c7ac460a1fe9b4fa3c90a2ba1820b6ed25536f2d46c5510eed62d0fea5d",
     "bdf_energy/impact": "425304de4a8e41ea181d7d9c19d1ea07354748b90ec84770d99f8417404b5ca9",
@@ -77,8 +77,8 @@ def test_each_method_on_the_paper_case_is_bitwise_unchanged(case, impact):
 #: 0.2.0's hashes of the explicit pairs, which ``reintegrate_events=False`` (event states from ARKODE's dense output,
 #: as before) must still give.
 DENSE_OUTPUT_EVENTS = {
-    "auto/impact": "0c7dc470ecfb69d26c41c3e20dd1b884e46369a9b28a3c5f0905889474403b77",
-    "auto/no_impact": "e0f7a52de790c1a6fbb5170be623e7e4ddb058c948aeb9c7985a77b8f68546d6",
+    "auto/impact": "4ee1804a80c67de6b4c98e61871f00616eba071457990adaee6d5e1fcde15a21",
+    "auto/no_impact": "11f90b40692b8d75b23693de66cfbe23eea05c11af2613d8db331fcb25313ac4",
     "dopri5/impact": "0c7dc470ecfb69d26c41c3e20dd1b884e46369a9b28a3c5f0905889474403b77",
     "dopri5/no_impact": "e0f7a52de790c1a6fbb5170be623e7e4ddb058c948aeb9c7985a77b8f68546d6",
     "dopri5_variational/impact": "4b613cc8d10a1d6ca8d98e48bccf8232a5d048ce7eb117f48ef2f855ab3eaee5",

@@ -21,9 +21,9 @@ STIFF = vd.Params(c2=1e6)
 
 def test_auto_choice_follows_the_scene_when_scenes_alternate() -> None:
     """Invariant: the cached method of a scene is the one choose_method computes for it, whatever was asked before."""
-    assert choose_method(STIFF)[0] == "bdf" and choose_method(vd.Params())[0] == "dopri5"
+    assert choose_method(STIFF)[0] == "bdf" and choose_method(vd.Params())[0] == "verner"
     for _ in range(3):
-        for p, method in ((vd.Params(), "dopri5"), (STIFF, "bdf"), (vd.Params(gap=0.02), "dopri5")):
+        for p, method in ((vd.Params(), "verner"), (STIFF, "bdf"), (vd.Params(gap=0.02), "verner")):
             o, why = SolverOptions().resolve(p)
             assert (o.method, why) == choose_method(p)
             r = vd.simulate(p, t_end=1e-3, t_eval=[])
@@ -32,11 +32,11 @@ def test_auto_choice_follows_the_scene_when_scenes_alternate() -> None:
 
 
 def test_auto_choice_follows_rtol_for_the_same_scene() -> None:
-    """Invariant: rtol is part of the question (Verner below 1e-8, Dormand-Prince at and above it)."""
+    """Invariant: rtol is part of the question (Verner below 1e-6, Dormand-Prince at and above it)."""
     p = vd.Params()
-    assert SolverOptions(rtol=1e-10).resolve(p)[0].method == "verner"
-    assert SolverOptions(rtol=1e-8).resolve(p)[0].method == "dopri5"
-    assert SolverOptions(rtol=1e-10).resolve(p)[0].method == "verner"
+    assert SolverOptions(rtol=1e-8).resolve(p)[0].method == "verner"
+    assert SolverOptions(rtol=1e-6).resolve(p)[0].method == "dopri5"
+    assert SolverOptions(rtol=1e-8).resolve(p)[0].method == "verner"
 
 
 def test_refused_values_are_refused_on_every_call() -> None:
@@ -66,8 +66,8 @@ def test_two_runs_share_no_mutable_state() -> None:
     b = vd.simulate(vd.Params(), t_end=1e-3, t_eval=[])
     assert a.settings is not b.settings and a.stats is not b.stats
     a.settings["method"] = "changed"
-    assert b.settings["method"] == "dopri5"
-    assert vd.simulate(vd.Params(), t_end=1e-3, t_eval=[]).settings["method"] == "dopri5"
+    assert b.settings["method"] == "verner"
+    assert vd.simulate(vd.Params(), t_end=1e-3, t_eval=[]).settings["method"] == "verner"
 
 
 def test_readonly_copies_containers_and_freezes_arrays_inside() -> None:

@@ -191,7 +191,7 @@ def test_an_options_object_and_keyword_shortcuts_give_the_same_run():
 
 def test_resolve_turns_auto_into_a_method_with_its_reason():
     o, why = SolverOptions().resolve(vd.Params())
-    assert o.method == "dopri5" and "non-stiff" in why
+    assert o.method == "verner" and "non-stiff" in why
     o, why = SolverOptions(fixed_step=1e-4).resolve(vd.Params())
     assert o.method == "dopri5" and "fixed step" in why
     o, why = SolverOptions(method="adams").resolve(vd.Params())
@@ -204,7 +204,7 @@ def test_old_imports_from_simulate_still_work():
     from vibrodrill.core.simulation import AUTO_STIFFNESS, BDF_NARROW_RTOL, choose_method, make_options
 
     assert AUTO_STIFFNESS == 3.0 and BDF_NARROW_RTOL == 1e-10
-    assert choose_method(vd.Params())[0] == "dopri5"
+    assert choose_method(vd.Params())[0] == "verner"
     assert make_options(method="verner", rtol=1e-9).method == _core.Method.Verner
 
 

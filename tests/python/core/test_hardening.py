@@ -210,14 +210,14 @@ def test_a_run_in_a_thread_leaves_the_gil_free_while_it_integrates():
 def test_a_budget_error_carries_the_run_up_to_its_last_settled_time():
     # Regression: a BudgetError discarded everything computed before it.
     with pytest.raises(vd.BudgetError) as info:
-        vd.simulate(t_end=10.0, max_steps=2000, energy=True)
+        vd.simulate(t_end=10.0, max_steps=1000, energy=True)
     e = info.value
     r = e.result
     stop = r.settings["t_end"]
     assert 0 < stop <= e.t < 10.0 and r.settings["t_requested"] == 10.0
-    assert r.settings["stopped"].startswith("BudgetError: step budget max_steps = 2000 exhausted")
+    assert r.settings["stopped"].startswith("BudgetError: step budget max_steps = 1000 exhausted")
     assert r.t.size == math.floor(stop / DEFAULT_SAMPLE_INTERVAL) + 1 and r.t[-1] <= stop  # samples so far
-    assert r.stats["steps"] >= 2000 and r.settings["max_steps"] == 2000
+    assert r.stats["steps"] >= 1000 and r.settings["max_steps"] == 1000
     np.testing.assert_array_equal(r.t, vd.simulate(t_end=10.0).t[: r.t.size])  # the same samples, not re-run
     assert abs(r.energy_end["residual"]) < 1e-6 * r.energy_end["drive_work"]
 
@@ -425,7 +425,7 @@ CONTACT_STIFF = [
 def test_auto_finishes_where_a_contact_is_the_stiffest_mode(name, p):
     """Invariant: auto finishes whenever a method does, also where only the touching modes are stiff (every explicit
     pair stops there with x1'' = inf, BDF finishes); the reason names the touching mode."""
-    assert choose_method(p.replace(impact=False))[0] == "dopri5", name  # not stiff in free flight
+    assert choose_method(p.replace(impact=False))[0] == "verner", name  # not stiff in free flight
     kw = dict(t_end=0.6, y0=CONTACT_STIFF_LAUNCH, t_eval=[], max_steps=AUTO_BUDGET)
     assert vd.simulate(p, method="bdf", **kw).settings["t_end"] == 0.6
     r = vd.simulate(p, **kw)
@@ -441,7 +441,7 @@ def test_a_launch_deep_in_the_contact_sets_the_blow_of_the_stiffness_test():
     e0 = 0.5 * (p.m1 * 0.8**2 + p.m2 * 2.05**2 + p.k1 * 0.043**2 + p.k2 * 0.031**2 + p.k0 * (0.012 - p.gap) ** 2)
     w = blow_speed(p, np.array(CONTACT_STIFF_LAUNCH))
     assert (2 * e0 / p.m2) ** 0.5 <= w < 2 * (2 * e0 / p.m2) ** 0.5  # rounded up to a power of two
-    assert choose_method(p.replace(v=5.0))[0] == "dopri5"  # a blow at 5 m/s does not make it stiff
+    assert choose_method(p.replace(v=5.0))[0] == "verner"  # a blow at 5 m/s does not make it stiff
     assert choose_method(p.replace(v=5.0), y0=np.array(CONTACT_STIFF_LAUNCH))[0] == "bdf"
 
 
@@ -451,7 +451,8 @@ def test_auto_records_its_numbers():
     for number in ("spectral radius rho = 2.5e+08 1/s", "omega = 25", "stiffness 1.52e+05 > 3"):
         assert number in why, why
     method, why = choose_method(vd.Params(), rtol=1e-8)
-    assert method == "dopri5" and why.startswith("non-stiff scene") and "stiffness 0.0152 <= 3" in why
+    assert method == "verner" and why.startswith("non-stiff scene") and "stiffness 0.0152 <= 3" in why
+    assert choose_method(vd.Params(), rtol=1e-6)[0] == "dopri5"
 
 
 # ------------------------------------------------------------------------------------------ strict named checks

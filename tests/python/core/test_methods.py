@@ -83,12 +83,12 @@ def test_sign_friction_fixed_step_holds_the_block_near_rest():
 
 
 def test_defaults_are_auto_with_exact_switching():
-    # The default method is "auto" (Dormand-Prince on this non-stiff scene, the choice recorded); everything
+    # The default method is "auto" (Verner 6(5) on this non-stiff scene at rtol 1e-8, the choice recorded); everything
     # else is the exact formulation: switched friction, located events, extremum companions.
     r = vd.simulate(BLOCK, t_end=0.5, t_eval=[])
     s = r.settings
     assert (s["method"], s["friction"], s["event_location"], s["fixed_step"], s["epsilon"], s["smoothing"]) == (
-        "dopri5", "switched", "roots", None, None, None)
+        "verner", "switched", "roots", None, None, None)
     assert "non-stiff" in s["method_choice"]
     assert s["detect_grazing"] is True
 
@@ -119,6 +119,8 @@ def test_bad_option_combinations_raise_value_error_naming_the_argument(kwargs, n
 
 def test_auto_picks_the_cheapest_method_for_the_scene_and_records_why():
     r = vd.simulate(vd.Params(), t_end=0.5, t_eval=[], method="auto")
+    assert r.settings["method"] == "verner" and "non-stiff" in r.settings["method_choice"]
+    r = vd.simulate(vd.Params(), t_end=0.5, t_eval=[], method="auto", rtol=1e-6)  # at loose tolerances
     assert r.settings["method"] == "dopri5" and "non-stiff" in r.settings["method_choice"]
     r = vd.simulate(vd.Params(impact=False), t_end=0.5, t_eval=[], method="auto", friction="regularised",
                     epsilon=1e-6)
@@ -128,7 +130,7 @@ def test_auto_picks_the_cheapest_method_for_the_scene_and_records_why():
     # blow of eq 6 lets go within a few of its own fast time constants (measured: 0.6x BDF's steps).
     assert vd.simulate(vd.Params(m2=1e-6), t_end=0.2, t_eval=[], method="auto").settings["method"] == "bdf"
     overdamped_contact = vd.Params(c0=20 * 2 * (9e6 * 100.0) ** 0.5)
-    assert vd.simulate(overdamped_contact, t_end=0.2, t_eval=[], method="auto").settings["method"] == "dopri5"
+    assert vd.simulate(overdamped_contact, t_end=0.2, t_eval=[], method="auto").settings["method"] == "verner"
     assert vd.simulate(vd.Params(), t_end=0.2, t_eval=[], method="bdf").settings["method_choice"] is None  # pinned
     r = vd.simulate(BLOCK, t_end=0.2, t_eval=[], fixed_step=1e-4)  # a fixed step needs an explicit pair
     assert r.settings["method"] == "dopri5" and "fixed step" in r.settings["method_choice"]

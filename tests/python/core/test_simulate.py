@@ -61,7 +61,7 @@ def test_energy_balance_closes(paper_run):
 
 def test_settings_record_every_approximation(paper_run):
     s = paper_run.settings
-    assert s["method"] == "dopri5" and s["rtol"] == 1e-8 and s["atol"] == 1e-10  # method="auto" by default
+    assert s["method"] == "verner" and s["rtol"] == 1e-8 and s["atol"] == 1e-10  # method="auto" by default
     assert s["detect_grazing"] and s["contact_guards"] and s["smoothing"] is None
 
 
@@ -195,16 +195,18 @@ def test_modes_are_consistent_with_the_state(name, p):
 
 @pytest.mark.parametrize("m2, gap", [(142.30769230769232, 0.01625), (144.23076923076923, 0.0175)])
 def test_tangent_stops_found_by_a_sweep_do_not_loop_at_constant_time(m2, gap):
-    # Two points of a 1000-point sweep where the default (Dormand-Prince) spent its 5-million-step budget at a
+    # Two points of a 1000-point sweep where Dormand-Prince (then the default) spent its 5-million-step budget at a
     # constant t: (1) a slide starting at u = 0 read one ulp of interpolation below zero as a stop; (2) a stop
     # whose force would exceed the threshold within the look-ahead window restarted a slide that was still
-    # decelerating. Fact: both runs finish in a normal number of steps and agree with BDF on the cycle frequency.
+    # decelerating. Fact: the runs of both explicit pairs (Verner: the default now) finish in a normal number of
+    # steps and agree with BDF on the cycle frequency.
     p = vd.Params(m2=m2, gap=gap)
     t_eval = 30.0 + 0.002 * np.arange(15001)
-    r = vd.simulate(p, t_end=60.0, t_eval=t_eval, max_steps=200_000)
-    assert r.settings["method"] == "dopri5" and r.stats["steps"] < 100_000
     rb = vd.simulate(p, t_end=60.0, t_eval=t_eval, method="bdf")
-    assert vd.summarize(r).frequency == pytest.approx(vd.summarize(rb).frequency, rel=1e-3)
+    for method in ("dopri5", "verner"):
+        r = vd.simulate(p, t_end=60.0, t_eval=t_eval, max_steps=200_000, method=method)
+        assert r.stats["steps"] < 100_000
+        assert vd.summarize(r).frequency == pytest.approx(vd.summarize(rb).frequency, rel=1e-3)
 
 
 @pytest.mark.parametrize("method", ["bdf", "adams", "dopri5", "verner", "fehlberg8"])
