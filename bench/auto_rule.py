@@ -11,7 +11,7 @@ For each pair (Dormand-Prince 5(4), Verner 6(5), Fehlberg 7(8)) and rtol (atol =
 rtol 1e-14 (per component, relative to the component's amplitude over the run, the largest). A run whose event
 kinds differ from the reference's is marked and never counted as accurate.
 
-    .venv/bin/python bench/auto_rule.py [--repeats 5] [--out bench/results/auto_rule.md]
+    .venv/bin/python bench/auto_rule.py --out bench/results     # writes bench/results/auto_rule.md
 """
 
 from __future__ import annotations
@@ -30,6 +30,7 @@ import vibrodrill as vd
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 from provenance import provenance
 
+COMMAND = ".venv/bin/python bench/auto_rule.py --out bench/results"
 PAIRS = ("dopri5", "verner", "fehlberg8")
 RTOLS = (1e-5, 1e-6, 1e-7, 1e-8, 1e-9, 1e-10)
 SCENES = {
@@ -115,13 +116,14 @@ def study(repeats: int) -> list[str]:
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--repeats", type=int, default=5)
-    ap.add_argument("--out", type=Path, default=Path("bench/results/auto_rule.md"))
+    ap.add_argument("--out", type=Path, default=Path("bench/results"), help="folder of auto_rule.md")
     args = ap.parse_args()
     body = study(args.repeats)
-    args.out.parent.mkdir(parents=True, exist_ok=True)
-    head = provenance(f".venv/bin/python bench/auto_rule.py --repeats {args.repeats}")
-    args.out.write_text("\n".join([head, "", f"SUNDIALS: {vd._core.SUNDIALS_BUILD}", "", *body]))
-    print(f"wrote {args.out}")
+    args.out.mkdir(parents=True, exist_ok=True)
+    head = provenance(COMMAND + (f" --repeats {args.repeats}" if args.repeats != 5 else ""))
+    path = args.out / "auto_rule.md"
+    path.write_text("\n".join([head, "", f"SUNDIALS: {vd._core.SUNDIALS_BUILD}", "", *body]))
+    print(f"wrote {path}")
 
 
 if __name__ == "__main__":

@@ -33,6 +33,7 @@ PERFORMANCE = {
     ".venv/bin/python bench/work_precision.py --out bench/results": (
         "work_precision_summary.md", "crossovers.md", "work_precision.csv", "wp_*.png"),
     ".venv/bin/python bench/stability_map.py --out bench/results": ("stability_map.md", "stability_k0.png"),
+    ".venv/bin/python bench/auto_rule.py --out bench/results": ("auto_rule.md",),
 }
 
 

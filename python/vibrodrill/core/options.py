@@ -75,14 +75,14 @@ AUTO_STIFFNESS = 3.0
 #: Dormand-Prince steps 2.1-2.3 rtol^(1/5) / omega at rtol 1e-12 to 1e-8 (omega the bit's frequency).
 TOLERANCE_STEP = 2.0
 #: On a non-stiff scene ``method="auto"`` takes Verner 6(5) below this rtol and Dormand-Prince 5(4) at and above it
-#: (docs/performance.md, "Crossovers"), the rule read at equal final-state error on the -O2 library: from rtol
-#: 1e-7 down Verner is both cheaper and more accurate than Dormand-Prince at the same rtol on the paper's stick-slip
-#: cycle and its first impact second (1e-8: 2.80 against 4.02 ms at 3.1e-9 against 3.2e-8; 0.53 against 0.58 ms at
-#: 2.5e-8 against 1.0e-7), and at 1e-6 the two tie at equal error, where Dormand-Prince is the cheaper at the same
-#: rtol. Fehlberg 7(8) is the cheapest to a given final-state error below 1e-5 but at the same rtol is less accurate
-#: than Dormand-Prince without impact (8.1e-8 against 3.2e-8 at 1e-8), and its samples (degree-5 dense output over
-#: its long steps) are worse at every tolerance: it is never picked, only pinned.
-HIGH_ORDER_RTOL = 1e-6
+#: (docs/performance.md, section 13e; ``bench/auto_rule.py``: 60-s runs from rest of the paper's scenes, three
+#: launches 1e-12 apart, on the -O2 library). From rtol 1e-6 down Verner is cheaper than Dormand-Prince at the same
+#: rtol (1.1-1.8x; at the default 1e-8 1.3-1.5x, with half the steps) and more accurate (2-20x in final state), on
+#: every scene but one point (1e-10 without impact: 1.8e-9 against 1.2e-9); at 1e-5 Dormand-Prince is the cheaper on
+#: two scenes of three. Fehlberg 7(8) is the cheapest to a given final-state error but at the same rtol is 2.5x less
+#: accurate than Dormand-Prince without impact, and its samples (degree-5 dense output over its long steps) are worse
+#: at every tolerance: it is never picked, only pinned.
+HIGH_ORDER_RTOL = 1e-5
 #: Eigenvalues with a damping ratio ``-Re(lambda) / abs(lambda)`` up to this one (and growing ones) oscillate:
 #: motion the solution follows, unless it dies out faster than the slowest of them turns a radian. The rest are
 #: transients that an implicit method steps over and an explicit one must stay stable on.
@@ -191,7 +191,7 @@ def choose_method(params: Params, friction: str = "switched", epsilon: float | N
     explicit pair fails on, at x1'' = inf). The blow is one at ``blow_speed(params, y0)``. When the stability
     step is more than ``AUTO_STIFFNESS`` times shorter in either group the scene is stiff and BDF steps over what
     the explicit pair must creep through. Otherwise the explicit pair that is cheapest at this ``rtol`` on the
-    paper's scenes (docs/performance.md, "Crossovers"): Verner 6(5) below ``HIGH_ORDER_RTOL`` (1e-6; so at the
+    paper's scenes (docs/performance.md, "Crossovers"): Verner 6(5) below ``HIGH_ORDER_RTOL`` (1e-5; so at the
     default 1e-8), Dormand-Prince at and above it.
 
     Parameters
@@ -263,7 +263,7 @@ class SolverOptions:
         events by root finding on their dense output; the explicit pairs then take the state at the event from a
         real step of the method (``reintegrate_events``). ``"auto"`` (the default): the cheapest for the scene
         (:func:`choose_method`: BDF where the eigenvalues of the scene make it stiff at this ``rtol``, else
-        Verner below ``rtol = 1e-6`` (the default 1e-8 included) and Dormand-Prince at and above it; Dormand-Prince
+        Verner below ``rtol = 1e-5`` (the default 1e-8 included) and Dormand-Prince at and above it; Dormand-Prince
         whenever ``fixed_step`` is given or the friction is ``"sign"``), resolved by :meth:`resolve`. Pass a method
         by name to pin it (results then do not move when the crossovers of ``auto`` are re-measured).
     rtol, atol : float

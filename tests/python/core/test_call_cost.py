@@ -32,10 +32,10 @@ def test_auto_choice_follows_the_scene_when_scenes_alternate() -> None:
 
 
 def test_auto_choice_follows_rtol_for_the_same_scene() -> None:
-    """Invariant: rtol is part of the question (Verner below 1e-6, Dormand-Prince at and above it)."""
+    """Invariant: rtol is part of the question (Verner below 1e-5, Dormand-Prince at and above it)."""
     p = vd.Params()
     assert SolverOptions(rtol=1e-8).resolve(p)[0].method == "verner"
-    assert SolverOptions(rtol=1e-6).resolve(p)[0].method == "dopri5"
+    assert SolverOptions(rtol=1e-5).resolve(p)[0].method == "dopri5"
     assert SolverOptions(rtol=1e-8).resolve(p)[0].method == "verner"
 
 

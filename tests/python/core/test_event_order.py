@@ -73,11 +73,12 @@ def test_no_event_is_missed_and_the_sequence_holds_over_the_tolerance_ladder(sce
 
 
 def test_auto_picks_the_pair_by_tolerance_and_records_why():
-    # Fact (docs/performance.md, "Crossovers"): on a non-stiff scene Dormand-Prince at rtol >= 1e-8 (the default)
-    # and Verner 6(5) below, where it is at least 20 % cheaper at the same accuracy; a stiff scene stays BDF at
-    # any tolerance, and a pinned method is kept.
+    # Fact (docs/performance.md, section 13e): on a non-stiff scene Dormand-Prince at rtol >= 1e-5 and Verner 6(5)
+    # below (the default 1e-8 included), where it is cheaper and more accurate at the same rtol; a stiff scene stays
+    # BDF at any tolerance, and a pinned method is kept.
     p = vd.Params()
-    for rtol, method in ((1e-6, "dopri5"), (HIGH_ORDER_RTOL, "dopri5"), (1e-9, "verner"), (1e-12, "verner")):
+    for rtol, method in ((1e-4, "dopri5"), (HIGH_ORDER_RTOL, "dopri5"), (1e-6, "verner"), (1e-8, "verner"),
+                         (1e-12, "verner")):
         s = vd.simulate(p, t_end=0.1, t_eval=[], rtol=rtol, atol=1e-2 * rtol).settings
         assert s["method"] == method, (rtol, s["method_choice"])
         assert s["method_choice"].startswith("non-stiff scene") and f"rtol = {rtol:g}" in s["method_choice"]

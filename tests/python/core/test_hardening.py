@@ -452,7 +452,7 @@ def test_auto_records_its_numbers():
         assert number in why, why
     method, why = choose_method(vd.Params(), rtol=1e-8)
     assert method == "verner" and why.startswith("non-stiff scene") and "stiffness 0.0152 <= 3" in why
-    assert choose_method(vd.Params(), rtol=1e-6)[0] == "dopri5"
+    assert choose_method(vd.Params(), rtol=1e-5)[0] == "dopri5"
 
 
 # ------------------------------------------------------------------------------------------ strict named checks

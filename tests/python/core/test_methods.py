@@ -120,7 +120,7 @@ def test_bad_option_combinations_raise_value_error_naming_the_argument(kwargs, n
 def test_auto_picks_the_cheapest_method_for_the_scene_and_records_why():
     r = vd.simulate(vd.Params(), t_end=0.5, t_eval=[], method="auto")
     assert r.settings["method"] == "verner" and "non-stiff" in r.settings["method_choice"]
-    r = vd.simulate(vd.Params(), t_end=0.5, t_eval=[], method="auto", rtol=1e-6)  # at loose tolerances
+    r = vd.simulate(vd.Params(), t_end=0.5, t_eval=[], method="auto", rtol=1e-5)  # at loose tolerances
     assert r.settings["method"] == "dopri5" and "non-stiff" in r.settings["method_choice"]
     r = vd.simulate(vd.Params(impact=False), t_end=0.5, t_eval=[], method="auto", friction="regularised",
                     epsilon=1e-6)
