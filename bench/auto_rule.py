@@ -115,12 +115,12 @@ def study(repeats: int) -> list[str]:
 
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--repeats", type=int, default=5)
+    ap.add_argument("--repeats", type=int, default=7)
     ap.add_argument("--out", type=Path, default=Path("bench/results"), help="folder of auto_rule.md")
     args = ap.parse_args()
     body = study(args.repeats)
     args.out.mkdir(parents=True, exist_ok=True)
-    head = provenance(COMMAND + (f" --repeats {args.repeats}" if args.repeats != 5 else ""))
+    head = provenance(COMMAND + (f" --repeats {args.repeats}" if args.repeats != 7 else ""))
     path = args.out / "auto_rule.md"
     path.write_text("\n".join([head, "", f"SUNDIALS: {vd._core.SUNDIALS_BUILD}", "", *body]))
     print(f"wrote {path}")
