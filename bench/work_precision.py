@@ -295,7 +295,7 @@ def methods(quick: bool) -> list[Method]:
     eps = [1e-2, 1e-3, 1e-4] if quick else [1e-2, 1e-3, 1e-4, 1e-5]
     hs = [1e-3, 1e-4] if quick else [1e-3, 3e-4, 1e-4, 3e-5, 1e-5]
     return [
-        Method("auto (default)", "vibrodrill", tols, vd_runner(method="auto")),  # picks dopri5 on these scenes
+        Method("auto (default)", "vibrodrill", tols, vd_runner(method="auto")),  # dopri5 at rtol >= 1e-5, verner below
         Method("bdf", "vibrodrill", tols, vd_runner(method="bdf")),
         Method("adams", "vibrodrill", tols, vd_runner(method="adams")),
         Method("dopri5", "vibrodrill", tols, vd_runner(method="dopri5")),
