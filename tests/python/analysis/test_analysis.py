@@ -123,3 +123,20 @@ def test_the_trend_reading_tells_the_build_up_from_rest_from_the_settled_motion(
         assert not section_trend(long, 30.0).drifting and settled(vd.summarize(long), long)
         cycle = vd.simulate(vd.Params(gap=0.01, c0=60000.0), t_end=60.0, y0=y0)
         assert section_trend(cycle, 30.0).spread < 1e-4
+
+
+def test_the_sweep_reading_is_summarize_s_reading_bit_for_bit():
+    """Invariant: read_tail (what a sweep point reads) and summarize read the same window, sections, counts and
+    regime, on an impacting, a stick-slip and a stopped-early run."""
+    from vibrodrill.analysis.measures import read_tail
+
+    for r in (vd.simulate(vd.Params(), t_end=20.0), vd.simulate(vd.Params(impact=False), t_end=20.0),
+              vd.simulate(vd.Params(gap=0.01, c0=60000.0), t_end=20.0, y0=[0.0, 1e-12, 0.0, 0.0])):
+        s, tail = vd.summarize(r, t_from=10.0), read_tail(r, t_from=10.0)
+        assert (s.regime, s.cycles, s.period_n, s.settled) == (tail.regime, tail.cycles, tail.sections.period,
+                                                               tail.sections.settled)
+        np.testing.assert_array_equal(
+            [s.frequency, s.stick_fraction, s.impacts_per_cycle, s.reversals_per_cycle, s.striker_velocity_swing],
+            [tail.frequency, tail.stick_fraction, tail.per_cycle(tail.impacts), tail.per_cycle(tail.reversals),
+             tail.striker_velocity_swing])
+        assert s.striker_extra_oscillation == tail.striker_extra_oscillation
