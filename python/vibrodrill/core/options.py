@@ -78,10 +78,10 @@ TOLERANCE_STEP = 2.0
 #: (docs/performance.md, section 13e; ``bench/auto_rule.py``: 60-s runs from rest of the paper's scenes, three
 #: launches 1e-12 apart, on the -O2 library). From rtol 1e-6 down Verner is cheaper than Dormand-Prince at the same
 #: rtol (1.0-1.9x; at the default 1e-8 1.3-1.8x, with half the steps) and more accurate (2-20x in final state), on
-#: every scene but one point (1e-10 without impact: 1.8e-9 against 1.2e-9); at 1e-5 Dormand-Prince is the cheaper on
-#: all three scenes (by 3-10 %). Fehlberg 7(8) is the cheapest to a given final-state error but at the same rtol is 2.5x less
-#: accurate than Dormand-Prince without impact, and its samples (degree-5 dense output over its long steps) are worse
-#: at every tolerance: it is never picked, only pinned.
+#: every scene but one point (1e-10 without impact: 1.8e-9 against 1.2e-9); at 1e-5 Dormand-Prince is the cheaper
+#: on all three scenes (by 3-10 %). Fehlberg 7(8) is the cheapest to a given final-state error but at the same rtol
+#: is 2.5x less accurate than Dormand-Prince without impact, and its samples (degree-5 dense output over its long
+#: steps) are worse at every tolerance: it is never picked, only pinned.
 HIGH_ORDER_RTOL = 1e-5
 #: Eigenvalues with a damping ratio ``-Re(lambda) / abs(lambda)`` up to this one (and growing ones) oscillate:
 #: motion the solution follows, unless it dies out faster than the slowest of them turns a radian. The rest are

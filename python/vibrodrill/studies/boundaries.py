@@ -42,6 +42,7 @@ from .._support.renamed import renamed_arguments
 from ..analysis.grid import polyline_distance
 from ..core.params import DEFAULT_HOLD, Hold, Params, check_axis_names, check_box, check_hold
 from ..core.simulation import simulate
+from .census import orbit_census
 from .orbits import (
     BRANCH_POINT_BYTES,
     IMPACT_GRAZING_VELOCITY,
@@ -458,9 +459,11 @@ def boundaries(
     """Every fold, period-doubling, Neimark-Sacker and grazing boundary of the period-``n_impacts`` orbit found in
     a box of two parameters, clipped to the box.
 
-    Seeds: a ``resolution`` x ``resolution`` grid over the box, where Newton shooting (from a simulated approach)
-    looks for the orbit; from the first orbit found on each grid line, ``continue_orbit(method="arclength")``
-    runs along that line to both edges of the box. Every bifurcation and switching change located on those runs starts a
+    Seeds: a ``resolution`` x ``resolution`` grid over the box, at each node of which an orbit census
+    (:func:`vibrodrill.orbit_census`: shooting from the run from rest and from ``SEED_LAUNCHES`` space-filling
+    launches) finds the period-``n_impacts`` orbits, stable or not; from each orbit found on a grid line that no
+    earlier run of the line passed through, ``continue_orbit(method="arclength")`` runs along that line to both
+    edges of the box. Every bifurcation and switching change located on those runs starts a
     :func:`continue_boundary`, unless it lies on a curve of its kind already (then it counts as a further seed of
     that curve: ``checks.seeds``, ``checks.seed_distance``).
 
@@ -504,7 +507,7 @@ def boundaries(
     stage = "seeding"
     try:  # a Ctrl-C between the stages, too, returns the curves finished
         orbits = parallel_map(search.seed, search.nodes(), workers=search.workers, progress=search.progress,
-                              desc="boundaries: seeds", unit="orbits", failed=lambda o: o is None)
+                              desc="boundaries: seeds", unit="nodes", failed=lambda o: not o)
         if orbits.interrupted:
             return _interrupted(curves, stage)
         stage = "the one-parameter runs"
@@ -557,13 +560,13 @@ class Search:
         ticks = [np.linspace(self.span[k, 0], self.span[k, 1], self.seeds) for k in range(2)]
         return [(i, j, float(a), float(b)) for i, a in enumerate(ticks[0]) for j, b in enumerate(ticks[1])]
 
-    def seed(self, node: tuple[int, int, float, float]) -> PeriodicOrbit | None:
+    def seed(self, node: tuple[int, int, float, float]) -> tuple[PeriodicOrbit, ...]:
         return _seed(self.base, self.names, self.hold, self.n_impacts, node)
 
-    def lines(self, orbits: Sequence[PeriodicOrbit | None]) -> list[tuple[int, list[PeriodicOrbit]]]:
-        """The grid lines along each axis, each with the orbits shot on it (lines with none are left out)."""
-        found = {(i, j): o for (i, j, _, _), o in zip(self.nodes(), orbits) if o is not None}
-        lines = [(k, [found[key] for key in sorted(found) if key[1 - k] == fixed])
+    def lines(self, orbits: Sequence[Sequence[PeriodicOrbit] | None]) -> list[tuple[int, list[PeriodicOrbit]]]:
+        """The grid lines along each axis, each with the orbits found on it (lines with none are left out)."""
+        found = {(i, j): o for (i, j, _, _), o in zip(self.nodes(), orbits) if o}
+        lines = [(k, [orb for key in sorted(found) if key[1 - k] == fixed for orb in found[key]])
                  for k in range(2) for fixed in range(self.seeds)]
         return [line for line in lines if line[1]]
 
@@ -649,14 +652,24 @@ def _count_as_seed(search: Search, pt: BifurcationPoint, curves: list[BoundaryCu
 _LINE_POINTS = 3
 
 
+#: Space-filling launches of each seeding node's census, besides the run from rest. Where the approach from rest
+#: is chaotic, which orbit Newton shooting from its end converges to (if any) depends on where that one run ends,
+#: so a seeding from it alone finds different curves for a launch moved by 1e-12 or another integrator; the
+#: census shoots from the rest run and from these launches, and seeds with every period-``n_impacts`` orbit any of
+#: them finds.
+SEED_LAUNCHES = 2
+
+
 def _seed(base: Params, names: tuple[str, ...], hold: Hold, n_impacts: int,
-          node: tuple[int, int, float, float]) -> PeriodicOrbit | None:
-    """The orbit shot at one node of the seeding grid (from a simulated approach), or None."""
+          node: tuple[int, int, float, float]) -> tuple[PeriodicOrbit, ...]:
+    """The period-``n_impacts`` orbits, stable or not, that the census of one node of the seeding grid finds (none
+    where the scene does not impact or a run fails)."""
     try:
-        return find_periodic_orbit(base.with_axes({names[0]: node[2], names[1]: node[3]}, hold),
-                                   n_impacts=n_impacts)
+        c = orbit_census(base.with_axes({names[0]: node[2], names[1]: node[3]}, hold), max_period=n_impacts,
+                         launches=SEED_LAUNCHES, workers=1)
     except (ValueError, IntegrationError):
-        return None
+        return ()
+    return tuple(o.orbit for o in c.orbits if o.n_impacts == n_impacts)
 
 
 def _line(names: tuple[str, ...], span: np.ndarray, hold: Hold, n_impacts: int, max_points: int,
