@@ -12,7 +12,7 @@ switched friction of eq 3 and the normal-force reading of eq 4:
   ``x2 = gap`` or when the formula turns compressive, ends when it turns tensile) and the choice at rest of
   ``Model::mode_at_rest`` (the force balance 1 us ahead).
 
-One ``diffrax.diffeqsolve`` per smooth piece (Dormand-Prince 5(4) or Tsit5, a PID controller), ended by one
+One ``diffrax.diffeqsolve`` per smooth piece (Dormand-Prince 5(4), Tsit5 or Dormand-Prince 8(7), a PID controller), ended by one
 ``diffrax.Event`` on the minimum of the mode's guards, its root found by bisection (optimistix); the mode switch
 and the restart are a ``lax.while_loop`` over the pieces. Everything, the loop included, is one compiled function
 of the parameters, so an m2 sweep neither retraces nor recompiles, and ``jax.vmap`` batches it.
@@ -150,7 +150,7 @@ def make_peer(impact: bool, t_end: float, rtol: float = 1e-8, atol: float = 1e-1
     """The compiled run from rest: a function of the parameter vector (``param_vector``) giving (event times,
     event kinds, number of events, final state, accepted steps, rejected steps, pieces, ok). ``impact`` and the
     tolerances are baked in; ``jax.jit`` of it is compiled at its first call."""
-    stepper = {"dopri5": diffrax.Dopri5, "tsit5": diffrax.Tsit5}[solver]()
+    stepper = {"dopri5": diffrax.Dopri5, "tsit5": diffrax.Tsit5, "dopri8": diffrax.Dopri8}[solver]()
     controller = diffrax.PIDController(rtol=rtol, atol=atol)
     # both the bracket [s] and the scaled guard must fall below atol (optimistix ends on both); under vmap the
     # finder also runs, masked, on points without an event, whose bracket holds no root: expand, not raise
@@ -414,7 +414,7 @@ def main(argv: list[str] | None = None) -> int:
 
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("--repeats", type=int, default=3, help="timing rounds (median of)")
-    ap.add_argument("--solver", choices=("dopri5", "tsit5"), default="dopri5")
+    ap.add_argument("--solver", choices=("dopri5", "tsit5", "dopri8"), default="dopri5")
     ap.add_argument("--sweep-points", type=int, default=200, help="0: no sweep")
     a = ap.parse_args(argv)
     if a.repeats < 1:
