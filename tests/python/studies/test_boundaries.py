@@ -351,3 +351,19 @@ def test_a_bad_box_or_axes_range_names_the_argument_its_value_and_the_valid_rang
         vd.continue_boundary(pd_start, axes=PLANE, box=box)
     with pytest.raises(error, match=message.replace("box", "axes", 1)):
         vd.boundaries(STICK_CYCLE, box)
+
+
+def test_a_seeding_node_is_seeded_with_every_orbit_its_census_finds():
+    """Cross-check: a node of the seeding grid gets the period-1 orbits of an orbit census there (the run from rest
+    and SEED_LAUNCHES launches), stable or not, the one shot from the approach from rest among them, so that the
+    curves found do not hang on where one run from rest ends."""
+    from vibrodrill.studies.boundaries import SEED_LAUNCHES, _seed
+    from vibrodrill.studies.census import orbit_census
+
+    node = (0, 0, 0.6, 0.75)
+    seeds = _seed(STICK_CYCLE, PLANE, "k2", 1, node)
+    p = STICK_CYCLE.with_axes({"beta": 0.6, "frequency_ratio": 0.75}, "k2")
+    census = orbit_census(p, max_period=1, launches=SEED_LAUNCHES, workers=1)
+    assert len(seeds) == len([o for o in census.orbits if o.n_impacts == 1]) >= 1
+    from_rest = vd.find_periodic_orbit(p)
+    assert min(float(np.max(np.abs(s.z - from_rest.z))) for s in seeds) < 1e-6
