@@ -3,12 +3,14 @@ The design atlas
 ================
 
 Where in the plane of the mass ratio and the frequency ratio does the drill settle on a stable periodic
-vibro-impact cycle, and how far is that from the paper's claimed box? The atlas colours each cell by its regime,
-outlines the stable region, hatches the cells where the largest Lyapunov exponent is positive, and draws the box.
-At the paper's gap (30 mm) no cell is stable; at gap 20 mm and ``v_cr`` 3 m/s a stable region appears.
+vibro-impact cycle, and how far is that from the paper's claimed box? The atlas colours each cell by the regime
+its launch from rest reaches, hatches the cells where a stable periodic vibro-impact orbit exists (the orbit
+census of each cell), marks the cells where attractors coexist, draws the box, and maps the largest Lyapunov
+exponent beside it. At the paper's gap (30 mm) the box holds no stable orbit, the nearest 0.15 away; at gap 20 mm
+and ``v_cr`` 3 m/s the stable region reaches into the box's corner (docs/atlas.rst).
 
 Full size: ``vibrodrill atlas --set gap=0.02 --set v_cr=3 --out atlas`` (19 x 17 cells with the boundary
-curves, a few minutes on 2 cores).
+curves; the committed 29 x 17 atlas of the paper's scene took 11 minutes on 2 cores, most of it the curves).
 """
 
 import vibrodrill as vd
