@@ -62,9 +62,12 @@ def cpu(fn, repeats: int) -> float:
 
 
 def at_error(points: list[tuple[float, float]], target: float) -> float | None:
-    """CPU time at a final-state error, interpolated log-log between the rtols that bracket it."""
-    pts = sorted((e, c) for e, c in points if np.isfinite(e) and e > 0)
-    for (e0, c0), (e1, c1) in zip(pts, pts[1:]):
+    """CPU time at a final-state error, interpolated log-log between the two neighbouring rtols (``points`` in
+    the order of ``RTOLS``) whose errors bracket it, the tightest such pair where the error is not monotone."""
+    pts = [(e, c) for e, c in points if np.isfinite(e) and e > 0]
+    for (e1, c1), (e0, c0) in reversed(list(zip(pts, pts[1:]))):  # from the tight end; e0 below e1 when monotone
+        if e0 > e1:
+            (e0, c0), (e1, c1) = (e1, c1), (e0, c0)
         if e0 <= target <= e1:
             w = (np.log(target) - np.log(e0)) / (np.log(e1) - np.log(e0)) if e1 > e0 else 0.0
             return float(np.exp(np.log(c0) + w * (np.log(c1) - np.log(c0))))
@@ -98,8 +101,8 @@ def study(repeats: int) -> list[str]:
         for rtol in RTOLS:
             cells = [f"{1e3 * rows[(m, rtol)][0]:.2f} / {rows[(m, rtol)][1]:.1e} / {rows[(m, rtol)][2]}" for m in PAIRS]
             e_dp = rows[("dopri5", rtol)][1]
-            ok = [m for m in PAIRS if rows[(m, rtol)][1] <= e_dp]
-            best = min(ok, key=lambda m: rows[(m, rtol)][0])
+            ok = [m for m in PAIRS if np.isfinite(rows[(m, rtol)][1]) and rows[(m, rtol)][1] <= e_dp]
+            best = min(ok, key=lambda m: rows[(m, rtol)][0]) if ok else "-"
             lines.append(f"| {rtol:.0e} | " + " | ".join(cells) + f" | {best} |")
         lines += ["", "At equal final-state error (CPU ms, interpolated log-log):", "",
                   "| error | " + " | ".join(PAIRS) + " |", "|---|" + "---|" * len(PAIRS)]

@@ -42,6 +42,21 @@ def renamed_arguments(**old_to_new: str) -> Callable[[F], F]:
                     kwargs[new] = kwargs.pop(old)
             return fn(*args, **kwargs)
 
+        wrapper.__renamed__ = dict(old_to_new)  # type: ignore[attr-defined]  # for options passed on by name
         return wrapper  # type: ignore[return-value]
 
     return decorate
+
+
+def renamed_keys(fn: Callable[..., Any], where: str, options: dict[str, Any]) -> dict[str, Any]:
+    """``options`` meant for ``fn`` (a dict passed on to it by name, e.g. the atlas's ``boundary_options``) with the
+    old names of ``fn``'s renamed arguments replaced by the new ones, warning as a direct call would."""
+    out = dict(options)
+    for old, new in getattr(fn, "__renamed__", {}).items():
+        if old in out:
+            if new in out:
+                raise TypeError(f"{where} has both {old!r} and its new name {new!r}: pass {new!r}")
+            warnings.warn(f"{where}[{old!r}] is now {where}[{new!r}]; {old!r} will be refused from vibrodrill "
+                          f"{REMOVED_IN}", DeprecationWarning, stacklevel=3)
+            out[new] = out.pop(old)
+    return out

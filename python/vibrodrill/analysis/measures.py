@@ -702,5 +702,7 @@ def section_trend(result: Result, t_from: float) -> Trend:
 
 def settled(summary: Summary, result: Result) -> bool:
     """Whether the run has settled over the summary's window: its sections settled (not ``"unsettled"``) and not
-    drifting through it (:func:`section_trend`)."""
-    return summary.regime != "unsettled" and not section_trend(result, summary.t_from).drifting
+    drifting through it (:func:`section_trend`). A failed run (``failed_summary``: no window) has not."""
+    if summary.regime in ("unsettled", "failed") or not np.isfinite(summary.t_from):
+        return False
+    return not section_trend(result, summary.t_from).drifting

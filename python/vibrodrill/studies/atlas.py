@@ -32,7 +32,7 @@ from .._support.display import html_repr, text
 from .._support.frozen import ReadOnlyArrays
 from .._support.jsonio import jsonable, write_json
 from .._support.parallel import ProgressArg
-from .._support.renamed import renamed_arguments
+from .._support.renamed import renamed_arguments, renamed_keys
 from ..analysis.grid import PAPER_BOX, box_numbers, distance_to_box
 from ..core.params import Params, check_axis_names
 from . import boundaries as regime_boundaries
@@ -279,6 +279,8 @@ def _plan(params: Any, axes: Any, resolution: Any, box: Any, lyapunov: Any, boun
     # only boundaries' own tuning options: the atlas passes the base, the plane and its progress and workers itself
     tunable = set(inspect.signature(regime_boundaries.boundaries).parameters) - {"params", "axes", "progress",
                                                                                      "workers"}
+    if isinstance(boundary_options, Mapping):  # boundaries' renamed arguments, by their old names too
+        boundary_options = renamed_keys(regime_boundaries.boundaries, "boundary_options", dict(boundary_options))
     curves = _check_options("boundary_options", boundary_options, sorted(tunable))
     if curves and not _check_flag("boundaries", boundaries):  # an option for a stage that does not run is refused
         raise ValueError(f"boundary_options = {curves!r} is out of range: only with boundaries=True")

@@ -663,12 +663,15 @@ SEED_LAUNCHES = 2
 def _seed(base: Params, names: tuple[str, ...], hold: Hold, n_impacts: int,
           node: tuple[int, int, float, float]) -> tuple[PeriodicOrbit, ...]:
     """The period-``n_impacts`` orbits, stable or not, that the census of one node of the seeding grid finds (none
-    where the scene does not impact or a run fails)."""
+    where the scene does not impact or a run fails). A Ctrl-C inside the census, which the census itself turns
+    into an interrupted result, is raised again here, so that the seeding stops there."""
     try:
         c = orbit_census(base.with_axes({names[0]: node[2], names[1]: node[3]}, hold), max_period=n_impacts,
                          launches=SEED_LAUNCHES, workers=1)
     except (ValueError, IntegrationError):
         return ()
+    if c.interrupted:
+        raise KeyboardInterrupt
     return tuple(o.orbit for o in c.orbits if o.n_impacts == n_impacts)
 
 

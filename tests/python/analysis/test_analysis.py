@@ -140,3 +140,11 @@ def test_the_sweep_reading_is_summarize_s_reading_bit_for_bit():
             [tail.frequency, tail.stick_fraction, tail.per_cycle(tail.impacts), tail.per_cycle(tail.reversals),
              tail.striker_velocity_swing])
         assert s.striker_extra_oscillation == tail.striker_extra_oscillation
+
+
+def test_a_failed_run_has_not_settled():
+    """settled() of a failed summary (no window, t_from NaN) is False, not the empty trend's 'no drift'."""
+    from vibrodrill.analysis import settled
+    from vibrodrill.analysis.measures import failed_summary
+
+    assert not settled(failed_summary(), vd.simulate(vd.Params(), t_end=1.0))

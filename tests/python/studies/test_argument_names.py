@@ -37,3 +37,15 @@ def test_an_old_name_warns_and_gives_the_same_table_as_the_new_one():
 def test_an_old_and_a_new_name_together_are_a_type_error_before_any_work():
     with pytest.raises(TypeError, match="got both 'seeds' and its new name 'resolution'"):
         vd.boundaries(vd.Params(), {"beta": (0.3, 0.4), "frequency_ratio": (0.7, 0.8)}, seeds=3, resolution=3)
+
+
+def test_the_atlas_passes_boundaries_options_by_their_old_names_too():
+    """boundary_options={"seeds": n} is boundaries' old name for resolution: renamed with a DeprecationWarning, then
+    checked before any work (a resolution of 1 is refused under its new name)."""
+    box = {"beta": (0.3, 0.4), "frequency_ratio": (0.7, 0.8)}
+    warned = pytest.warns(DeprecationWarning, match=r"boundary_options\['seeds'\] is now boundary_options\[")
+    refused = pytest.raises(ValueError, match=r"^boundary_options\['resolution'\] = 1 is out of range")
+    with warned, refused:
+        vd.atlas(vd.Params(), axes=box, resolution=2, boundary_options={"seeds": 1}, progress=False)
+    with pytest.raises(TypeError, match="both 'seeds' and its new name 'resolution'"):
+        vd.atlas(vd.Params(), axes=box, resolution=2, boundary_options={"seeds": 3, "resolution": 3}, progress=False)

@@ -367,3 +367,21 @@ def test_a_seeding_node_is_seeded_with_every_orbit_its_census_finds():
     assert len(seeds) == len([o for o in census.orbits if o.n_impacts == 1]) >= 1
     from_rest = vd.find_periodic_orbit(p)
     assert min(float(np.max(np.abs(s.z - from_rest.z))) for s in seeds) < 1e-6
+
+
+def test_a_ctrl_c_inside_a_seeding_census_stops_the_seeding(monkeypatch):
+    """Regression: the census turns a Ctrl-C into an interrupted result; the seeding must raise it again, else a
+    serial boundaries (workers=1) went on to the next node and finished as if nothing had happened."""
+    from vibrodrill.studies import boundaries as module
+
+    class Interrupted:
+        interrupted = True
+        orbits = ()
+
+    monkeypatch.setattr(module, "orbit_census", lambda *a, **k: Interrupted())
+    with pytest.raises(KeyboardInterrupt):
+        module._seed(STICK_CYCLE, PLANE, "k2", 1, (0, 0, 0.6, 0.75))
+    with pytest.warns(RuntimeWarning, match="boundaries interrupted during seeding"):
+        curves = vd.boundaries(STICK_CYCLE, {"beta": (0.55, 0.65), "frequency_ratio": (0.72, 0.78)}, resolution=2,
+                               workers=1, progress=False)
+    assert curves == ()
