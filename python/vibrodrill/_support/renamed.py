@@ -10,7 +10,7 @@ from __future__ import annotations
 
 import functools
 import warnings
-from collections.abc import Callable
+from collections.abc import Callable, Iterable
 from typing import Any, TypeVar
 
 F = TypeVar("F", bound=Callable[..., Any])
@@ -48,12 +48,15 @@ def renamed_arguments(**old_to_new: str) -> Callable[[F], F]:
     return decorate
 
 
-def renamed_keys(fn: Callable[..., Any], where: str, options: dict[str, Any]) -> dict[str, Any]:
+def renamed_keys(fn: Callable[..., Any], where: str, options: dict[str, Any], only: Iterable[str]) -> dict[str, Any]:
     """``options`` meant for ``fn`` (a dict passed on to it by name, e.g. the atlas's ``boundary_options``) with the
-    old names of ``fn``'s renamed arguments replaced by the new ones, warning as a direct call would."""
+    old names of ``fn``'s renamed arguments replaced by the new ones, warning as a direct call would; only the
+    arguments named in ``only`` (those the caller lets the dict set: an old name of one it sets itself stays, to
+    be refused by name)."""
     out = dict(options)
+    allowed = set(only)
     for old, new in getattr(fn, "__renamed__", {}).items():
-        if old in out:
+        if old in out and new in allowed:
             if new in out:
                 raise TypeError(f"{where} has both {old!r} and its new name {new!r}: pass {new!r}")
             warnings.warn(f"{where}[{old!r}] is now {where}[{new!r}]; {old!r} will be refused from vibrodrill "

@@ -280,7 +280,8 @@ def _plan(params: Any, axes: Any, resolution: Any, box: Any, lyapunov: Any, boun
     tunable = set(inspect.signature(regime_boundaries.boundaries).parameters) - {"params", "axes", "progress",
                                                                                      "workers"}
     if isinstance(boundary_options, Mapping):  # boundaries' renamed arguments, by their old names too
-        boundary_options = renamed_keys(regime_boundaries.boundaries, "boundary_options", dict(boundary_options))
+        boundary_options = renamed_keys(regime_boundaries.boundaries, "boundary_options", dict(boundary_options),
+                                        tunable)
     curves = _check_options("boundary_options", boundary_options, sorted(tunable))
     if curves and not _check_flag("boundaries", boundaries):  # an option for a stage that does not run is refused
         raise ValueError(f"boundary_options = {curves!r} is out of range: only with boundaries=True")
