@@ -10,13 +10,25 @@ from __future__ import annotations
 
 import functools
 import warnings
-from collections.abc import Callable, Iterable
+from collections.abc import Callable, Iterable, Mapping
 from typing import Any, TypeVar
 
 F = TypeVar("F", bound=Callable[..., Any])
 
 #: The release in which the old names stop being accepted.
 REMOVED_IN = "0.4"
+
+
+def _rename(names: dict[str, Any], old_to_new: Mapping[str, str], both: str, now: str, stacklevel: int) -> None:
+    """Move each ``old`` key of ``names`` to its ``new`` one, in place, with a DeprecationWarning; ``both`` and
+    ``now`` are the messages' heads, formatted with ``old`` and ``new``. Both names given is a TypeError."""
+    for old, new in old_to_new.items():
+        if old in names:
+            if new in names:
+                raise TypeError(f"{both.format(old=repr(old), new=repr(new))} and its new name {new!r}: pass {new!r}")
+            warnings.warn(f"{now.format(old=repr(old), new=repr(new))}; {old!r} will be refused from vibrodrill "
+                          f"{REMOVED_IN}", DeprecationWarning, stacklevel=stacklevel + 1)
+            names[new] = names.pop(old)
 
 
 def renamed_arguments(**old_to_new: str) -> Callable[[F], F]:
@@ -29,17 +41,8 @@ def renamed_arguments(**old_to_new: str) -> Callable[[F], F]:
     def decorate(fn: F) -> F:
         @functools.wraps(fn)
         def wrapper(*args: Any, **kwargs: Any) -> Any:
-            for old, new in old_to_new.items():
-                if old in kwargs:
-                    if new in kwargs:
-                        raise TypeError(f"{fn.__name__}() got both {old!r} and its new name {new!r}: pass {new!r}")
-                    warnings.warn(
-                        f"{fn.__name__}(): the argument {old!r} is now {new!r}; {old!r} will be refused from "
-                        f"vibrodrill {REMOVED_IN}",
-                        DeprecationWarning,
-                        stacklevel=2,
-                    )
-                    kwargs[new] = kwargs.pop(old)
+            _rename(kwargs, old_to_new, f"{fn.__name__}() got both {{old}}",
+                    f"{fn.__name__}(): the argument {{old}} is now {{new}}", stacklevel=2)
             return fn(*args, **kwargs)
 
         wrapper.__renamed__ = dict(old_to_new)  # type: ignore[attr-defined]  # for options passed on by name
@@ -55,11 +58,6 @@ def renamed_keys(fn: Callable[..., Any], where: str, options: dict[str, Any], on
     be refused by name)."""
     out = dict(options)
     allowed = set(only)
-    for old, new in getattr(fn, "__renamed__", {}).items():
-        if old in out and new in allowed:
-            if new in out:
-                raise TypeError(f"{where} has both {old!r} and its new name {new!r}: pass {new!r}")
-            warnings.warn(f"{where}[{old!r}] is now {where}[{new!r}]; {old!r} will be refused from vibrodrill "
-                          f"{REMOVED_IN}", DeprecationWarning, stacklevel=3)
-            out[new] = out.pop(old)
+    renames = {old: new for old, new in getattr(fn, "__renamed__", {}).items() if new in allowed}
+    _rename(out, renames, f"{where} has both {{old}}", f"{where}[{{old}}] is now {where}[{{new}}]", stacklevel=3)
     return out
